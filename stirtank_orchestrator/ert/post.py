@@ -1,0 +1,351 @@
+"""``stirtank post DIR``: everything ERT-like for one run, into DIR/post/results.h5 + summary.
+
+Data flow: dumps → per-frame X[P, R] (and virtual-ERT tomograms) → per-frame indexes →
+steady-state window → both time-averaging orders → comparison with the thesis's experiment.
+Frames are independent, so under MPI each rank takes a round-robin share and rank 0
+gathers them back into timestep order: the results equal the serial run bit for bit.
+Nothing is written unless every step succeeded. scipy and h5py are imported only when a
+run is actually post-processed, so ``stirtank --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import click
+import numpy as np
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+from stirtank_orchestrator.ert.experiment import experiment_reference, tomogram_indexes
+from stirtank_orchestrator.ert.layout import ErtLayout
+from stirtank_orchestrator.ert.parallel import my_share, world_comm
+from stirtank_orchestrator.ert.readers import find_dumps, read_liggghts_dump
+from stirtank_orchestrator.ert.rings import (
+    particle_volume,
+    ring_concentrations,
+    validate_particles,
+)
+from stirtank_orchestrator.ert.steady import detect_steady_state
+from stirtank_orchestrator.indexes import (
+    INDEX_NAMES,
+    mixing_indexes,
+    relative_error,
+    time_averaged_indexes,
+)
+
+DEFAULT_DUMP_GLOB = "DEM/post/dump*.liggghts"
+DEFAULT_DEM_DT = 2e-5  # thesis Table 7
+_LAYOUT_KEYS = ("planes", "plane_heights", "slab_thickness", "rings", "n_rings", "ring_spacing")
+
+
+@dataclass(frozen=True)
+class PostOptions:
+    dump_glob: str = DEFAULT_DUMP_GLOB
+    radial: str = "centre"
+    virtual_ert: bool = True
+    xt: float | None = None
+    solid_internals_volume: float = 0.0
+    dem_dt: float | None = None
+    n_window: int = 30
+    drift_tol: float = 0.02
+    rpm: int | None = None
+    skip_empty: bool = False
+
+
+# case file ---------------------------------------------------------------------------------
+def _first(table: Mapping[str, Any], *keys: str) -> Any:
+    return next((table[k] for k in keys if k in table), None)
+
+
+def layout_from_case(case: Mapping[str, Any]) -> ErtLayout:
+    """ErtLayout from a parsed case file: ``[ert]`` keys plus the tank's size."""
+    ert = dict(case.get("ert", {}))
+    table: dict[str, Any] = {k: ert[k] for k in _LAYOUT_KEYS if k in ert}
+    tank = case.get("tank", {})
+    radius = _first(tank, "radius")
+    diameter = _first(tank, "diameter", "T", "tank_diameter")
+    height = _first(tank, "liquid_height", "H", "height")
+    if radius is not None:
+        table["tank_radius"] = float(radius)
+    elif diameter is not None:
+        table["tank_diameter"] = float(diameter)
+    if height is not None:
+        table["liquid_height"] = float(height)
+    return ErtLayout.from_mapping(table)
+
+
+def read_case(run_dir: Path) -> tuple[dict[str, Any], str]:
+    path = run_dir / "case.toml"
+    if not path.is_file():
+        return {}, ""
+    text = path.read_text()
+    try:
+        return tomllib.loads(text), text
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{path}: not valid TOML ({exc})") from exc
+
+
+def _case_number(case: Mapping[str, Any], paths: Sequence[tuple[str, str]]) -> float | None:
+    for table, key in paths:
+        t = case.get(table, {})
+        if isinstance(t, Mapping) and key in t:
+            return float(t[key])
+    return None
+
+
+# per-frame work ----------------------------------------------------------------------------
+def process_frames(
+    files: Sequence[str],
+    layout: ErtLayout,
+    options: PostOptions,
+    rank: int = 0,
+    size: int = 1,
+) -> list[tuple[int, dict[str, Any]]]:
+    """(file index, frame result) for this rank's share of ``files``."""
+    from stirtank_orchestrator.ert.virtual_ert import VirtualErt  # scipy: only when used
+
+    vert = VirtualErt(layout) if options.virtual_ert else None
+    out = []
+    for i in my_share(len(files), rank, size):
+        frames = read_liggghts_dump(files[i])
+        if len(frames) != 1:
+            raise ValueError(f"{files[i]}: expected one frame per dump file, got {len(frames)}")
+        fr = frames[0]
+        if fr.n == 0:
+            if options.skip_empty:
+                continue
+            raise ValueError(f"{files[i]}: empty frame (0 particles); use --skip-empty")
+        if fr.diameters is None:
+            raise ValueError(f"{files[i]}: dump has no 'radius' (or 'diameter') column")
+        pos, d = validate_particles(fr.positions, fr.diameters, layout)
+        res: dict[str, Any] = {
+            "timestep": fr.timestep,
+            "n_particles": fr.n,
+            "particle_volume": particle_volume(d),
+            "X": ring_concentrations(pos, d, layout, radial=options.radial),  # type: ignore[arg-type]
+        }
+        if vert is not None:
+            res["tomograms"] = vert.tomograms(pos, d)
+        out.append((i, res))
+    return out
+
+
+def _gather(local: list[tuple[int, dict[str, Any]]], comm: Any | None):
+    if comm is None:
+        return local
+    parts = comm.gather(local, root=0)
+    if comm.Get_rank() != 0:
+        return None
+    return sorted((item for part in parts for item in part), key=lambda t: t[0])
+
+
+# assembling ---------------------------------------------------------------------------------
+def post_process(
+    run_dir: str | Path, options: PostOptions | None = None, comm: Any | None = "auto"
+) -> dict[str, Any] | None:
+    """Compute all results for a run; returns them on rank 0 (None on other ranks)."""
+    options = options or PostOptions()
+    run = Path(run_dir)
+    if not run.is_dir():
+        raise ValueError(f"run directory {run} does not exist")
+    case, case_text = read_case(run)
+    layout = layout_from_case(case)
+    files = find_dumps(str(run / options.dump_glob))
+    if not files:
+        raise ValueError(f"no particle dumps match {run / options.dump_glob}")
+    if comm == "auto":
+        comm = world_comm()
+    rank, size = (comm.Get_rank(), comm.Get_size()) if comm is not None else (0, 1)
+    local = process_frames(files, layout, options, rank, size)
+    merged = _gather(local, comm)
+    if merged is None:
+        return None
+    if not merged:
+        raise ValueError("every frame was empty; nothing to post-process")
+    return assemble(merged, files, layout, options, case, case_text)
+
+
+def assemble(
+    merged: list[tuple[int, dict[str, Any]]],
+    files: Sequence[str],
+    layout: ErtLayout,
+    options: PostOptions,
+    case: Mapping[str, Any],
+    case_text: str,
+) -> dict[str, Any]:
+    rows = [r for _, r in merged]
+    timesteps = np.array([r["timestep"] for r in rows], dtype=np.int64)
+    dt = options.dem_dt or _case_number(
+        case, (("dem", "dt"), ("dem", "timestep"), ("numerics", "dem_dt"))
+    ) or DEFAULT_DEM_DT
+    times = timesteps * dt
+    X = np.stack([r["X"] for r in rows])
+    pvol = np.array([r["particle_volume"] for r in rows])
+    internals = options.solid_internals_volume or (
+        _case_number(case, (("ert", "solid_internals_volume"),)) or 0.0
+    )
+    liquid = layout.liquid_volume - internals
+    if options.xt is not None:
+        xt, xt_source = float(options.xt), "given (--xt)"
+    else:
+        xt, xt_source = float(pvol.max() / liquid), "max particle volume over frames / liquid"
+    if not (math.isfinite(xt) and 0 < xt < 1):
+        raise ValueError(f"X_t = {xt!r} ({xt_source}); need 0 < X_t < 1")
+    per = [mixing_indexes(x, xt) for x in X]
+    series = {k: np.array([p[k] for p in per]) for k in INDEX_NAMES}
+    ss = detect_steady_state(
+        times, {"SI": series["SI"], "DI": series["DI"]},
+        n_window=options.n_window, drift_tol=options.drift_tol,
+    )
+    win = slice(ss.start, ss.stop)
+    avg = time_averaged_indexes(X[win], xt, times=times[win])
+    results: dict[str, Any] = {
+        "layout": layout.to_mapping(),
+        "options": {k: v for k, v in asdict(options).items() if v is not None},
+        "X_t": {"value": xt, "source": xt_source, "thesis_value": 0.0216,
+                "liquid_volume": liquid},
+        "frames": {
+            "timestep": timesteps,
+            "time": times,
+            "file": np.array([Path(files[i]).name for i, _ in merged]),
+            "n_particles": np.array([r["n_particles"] for r in rows]),
+            "X": X,
+            "indexes": series,
+        },
+        "steady_state": ss.to_mapping(),
+        "average": {
+            "n_frames": avg["n_frames"],
+            "window": np.array(avg["window"]),
+            "X_mean": X[win].mean(axis=0),
+            "index_of_mean": avg["index_of_mean"],
+            "mean_of_indexes": avg["mean_of_indexes"],
+            "std_of_indexes": avg["std_of_indexes"],
+        },
+    }
+    if options.virtual_ert:
+        tomo = np.stack([r["tomograms"] for r in rows])
+        vi = tomogram_indexes(tomo[win], xt, layout, times=times[win])
+        results["virtual_ert"] = {
+            "tomograms": tomo,
+            "X_zones_mean": vi["X_zones"].mean(axis=0),
+            "index_of_mean": vi["rings"]["index_of_mean"],
+            "mean_of_indexes": vi["rings"]["mean_of_indexes"],
+            "std_of_indexes": vi["rings"]["std_of_indexes"],
+            "elements": {k: vi["elements"][k] for k in
+                         ("index_of_mean", "mean_of_indexes", "std_of_indexes")},
+        }
+    rpm = options.rpm or _case_number(case, (("impeller", "rpm"), ("impeller", "speed_rpm")))
+    rpm = int(rpm) if rpm is not None else 550
+    try:
+        ref = experiment_reference(rpm)
+    except ValueError:
+        ref = None
+    if ref is not None:
+        comp: dict[str, Any] = {"rpm": rpm, "SI_exp": ref["SI"], "DI_exp": ref["DI"]}
+        m = avg["mean_of_indexes"]
+        comp["relative_error"] = relative_error(m["SI"], m["DI"], ref["SI"], ref["DI"])
+        if options.virtual_ert:
+            v = results["virtual_ert"]["mean_of_indexes"]
+            comp["relative_error_virtual_ert"] = relative_error(
+                v["SI"], v["DI"], ref["SI"], ref["DI"]
+            )
+        results["experiment"] = comp
+    return results
+
+
+# output ---------------------------------------------------------------------------------------
+def summary_text(results: Mapping[str, Any]) -> str:
+    ss = results["steady_state"]
+    avg = results["average"]
+    lines = [
+        "stirtank post: ERT-style summary",
+        f"frames: {len(results['frames']['timestep'])}, X_t = {results['X_t']['value']:.5f} "
+        f"({results['X_t']['source']}; thesis 0.0216)",
+        f"steady: {ss['steady']} from t = {ss['t_start']:.4g} s to {ss['t_end']:.4g} s "
+        f"({ss['n_frames']} frames; test: drift over {ss['n_window']} frames <= "
+        f"{ss['drift_tol']})",
+        "index        mean-of-frames ± std    index-of-mean",
+    ]
+    for k in INDEX_NAMES:
+        lines.append(
+            f"{k:<12} {avg['mean_of_indexes'][k]:>8.4f} ± {avg['std_of_indexes'][k]:<8.4f}"
+            f"      {avg['index_of_mean'][k]:>8.4f}"
+        )
+    if "virtual_ert" in results:
+        v = results["virtual_ert"]
+        lines.append(
+            f"virtual ERT: SI {v['mean_of_indexes']['SI']:.4f} ± {v['std_of_indexes']['SI']:.4f},"
+            f" DI {v['mean_of_indexes']['DI']:.4f} ± {v['std_of_indexes']['DI']:.4f}, "
+            f"Carletti {v['elements']['mean_of_indexes']['carletti']:.4f}"
+        )
+    if "experiment" in results:
+        e = results["experiment"]
+        line = (
+            f"experiment ({e['rpm']} RPM): SI {e['SI_exp']}, DI {e['DI_exp']}; "
+            f"relative error (Eq. 67) {e['relative_error']:.1f} %"
+        )
+        if "relative_error_virtual_ert" in e:
+            line += f", virtual ERT {e['relative_error_virtual_ert']:.1f} %"
+        lines.append(line)
+    return "\n".join(lines) + "\n"
+
+
+def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: str = "") -> Path:
+    """DIR/post/results.h5 and DIR/post/summary.txt, each written atomically."""
+    from stirtank_orchestrator.ert.store import atomic_path, write_results  # h5py: lazily
+
+    out = Path(run_dir) / "post"
+    h5 = write_results(out / "results.h5", results, case_spec=case_text)
+    with atomic_path(out / "summary.txt") as tmp:
+        tmp.write_text(summary_text(results))
+    return h5
+
+
+@click.command("post")
+@click.argument("run_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--dumps", "dump_glob", default=DEFAULT_DUMP_GLOB, show_default=True,
+              help="Glob of LIGGGHTS dump files, relative to RUN_DIR.")
+@click.option("--xt", type=float, default=None,
+              help="True solid fraction X_t (default: particle volume / liquid volume).")
+@click.option("--solid-internals-volume", type=float, default=0.0, show_default=True,
+              help="Baffle + impeller volume (m³) subtracted from the liquid volume.")
+@click.option("--radial", type=click.Choice(["centre", "exact"]), default="centre",
+              show_default=True, help="Ring assignment: particle centre, or exact split.")
+@click.option("--no-virtual-ert", is_flag=True, help="Skip the virtual ERT instrument.")
+@click.option("--dt", "dem_dt", type=float, default=None,
+              help="DEM time step (s) to turn timesteps into times [case file or 2e-5].")
+@click.option("--window", "n_window", type=int, default=30, show_default=True,
+              help="Frames in the steady-state test window.")
+@click.option("--drift-tol", type=float, default=0.02, show_default=True,
+              help="Largest fitted SI/DI change across the window that counts as steady.")
+@click.option("--rpm", type=int, default=None, help="Impeller speed for the experiment match.")
+@click.option("--skip-empty", is_flag=True, help="Skip dumps with no particles.")
+def post_command(run_dir: Path, **kw: Any) -> None:
+    """Mixing indexes, steady state and virtual ERT for one run.
+
+    Example: stirtank post runs/550rpm --xt 0.0216
+    """
+    opts = PostOptions(
+        dump_glob=kw["dump_glob"], radial=kw["radial"], virtual_ert=not kw["no_virtual_ert"],
+        xt=kw["xt"], solid_internals_volume=kw["solid_internals_volume"],
+        dem_dt=kw["dem_dt"], n_window=kw["n_window"], drift_tol=kw["drift_tol"],
+        rpm=kw["rpm"], skip_empty=kw["skip_empty"],
+    )
+    try:
+        results = post_process(run_dir, opts)
+        if results is None:
+            return
+        _, case_text = read_case(run_dir)
+        h5 = write_outputs(run_dir, results, case_text)
+    except ValueError as exc:
+        raise click.ClickException(str(exc)) from exc
+    click.echo(summary_text(results), nl=False)
+    click.echo(f"wrote {h5} and {h5.parent / 'summary.txt'}")

@@ -1,0 +1,190 @@
+"""`stirtank post DIR` end to end on a synthetic run whose answers are known."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+from stirtank_orchestrator.ert import ErtLayout
+from stirtank_orchestrator.ert.post import (
+    PostOptions,
+    post_command,
+    post_process,
+    process_frames,
+    write_outputs,
+)
+from stirtank_orchestrator.ert.readers import find_dumps
+from stirtank_orchestrator.ert.store import read_results
+
+N = 4000
+R, H = 0.1255, 0.251
+STEP = 2500  # DEM steps between dumps: 0.05 s at 2e-5 s
+
+
+def write_dump(path: Path, step: int, pos: np.ndarray) -> None:
+    rows = "\n".join(
+        f"{i + 1} 1 {float(x)!r} {float(y)!r} {float(z)!r} 0 0 0 0 0 0 0.001"
+        for i, (x, y, z) in enumerate(pos)
+    )
+    path.write_text(
+        f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(pos)}\n"
+        f"ITEM: BOX BOUNDS ff ff ff\n{-R} {R}\n{-R} {R}\n0 {H}\n"
+        "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n" + rows + "\n"
+    )
+
+
+def make_run(tmp: Path, n_frames: int = 36, settled: int = 4, case: str | None = None) -> Path:
+    """Frames 0..settled-1: all beads on the bottom; then uniformly suspended."""
+    dem = tmp / "DEM" / "post"
+    dem.mkdir(parents=True)
+    rng = np.random.default_rng(1)
+    for f in range(n_frames):
+        r = (R - 0.001) * np.sqrt(rng.random(N))
+        th = 2 * np.pi * rng.random(N)
+        z = 0.001 + (0.01 if f < settled else H - 0.002) * rng.random(N)
+        write_dump(dem / f"dump{(f + 1) * STEP}.liggghts",
+                   (f + 1) * STEP, np.column_stack([r * np.cos(th), r * np.sin(th), z]))
+    if case is not None:
+        (tmp / "case.toml").write_text(case)
+    return tmp
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory) -> Path:
+    return make_run(tmp_path_factory.mktemp("run"))
+
+
+@pytest.fixture(scope="module")
+def serial(run_dir) -> dict:
+    return post_process(run_dir, PostOptions(), comm=None)
+
+
+def test_post_finds_steady_state_after_settled_frames(serial):
+    ss = serial["steady_state"]
+    assert ss["steady"] and ss["start"] >= 4 and ss["n_frames"] == 36 - ss["start"]
+    si = serial["frames"]["indexes"]["SI"]
+    assert np.all(si[:4] == 0)
+    xt = serial["X_t"]["value"]
+    assert xt == pytest.approx(N * math.pi * 0.002**3 / 6 / (math.pi * R**2 * H), rel=1e-12)
+    # beads fill z in [1 mm, H - 1 mm] and r <= R - 1 mm: expected SI = H/(H - 2 mm)
+    # for slab interiors; Poisson noise on 4000 beads is ~ 2 % per frame, averaged over ~30
+    assert serial["average"]["mean_of_indexes"]["SI"] == pytest.approx(1.0, abs=0.03)
+    assert serial["average"]["n_frames"] == ss["n_frames"]
+
+
+def test_virtual_ert_sees_a_suspension_too(serial):
+    v = serial["virtual_ert"]
+    assert v["tomograms"].shape == (36, 4, 316)
+    assert v["mean_of_indexes"]["SI"] == pytest.approx(1.0, abs=0.1)
+    assert "carletti" in v["elements"]["mean_of_indexes"]
+
+
+def test_experiment_comparison_uses_eq67(serial):
+    e = serial["experiment"]
+    m = serial["average"]["mean_of_indexes"]
+    assert e["relative_error"] == pytest.approx(
+        50 * ((0.947 - m["SI"]) / 0.947 + (0.693 - m["DI"]) / 0.693)
+    )
+
+
+class FakeRoot:
+    """Rank 0 of a 3-rank world whose other ranks' shares were computed beforehand."""
+
+    def __init__(self, others):
+        self.others = others
+
+    def Get_rank(self):
+        return 0
+
+    def Get_size(self):
+        return 3
+
+    def gather(self, local, root=0):
+        return [local, *self.others]
+
+
+def test_frames_shared_among_ranks_give_identical_results(run_dir, serial):
+    files = find_dumps(str(run_dir / "DEM/post/dump*.liggghts"))
+    lay = ErtLayout.default()
+    others = [process_frames(files, lay, PostOptions(), rank, 3) for rank in (1, 2)]
+    par = post_process(run_dir, PostOptions(), comm=FakeRoot(others))
+    np.testing.assert_array_equal(par["frames"]["X"], serial["frames"]["X"])
+    np.testing.assert_array_equal(par["virtual_ert"]["tomograms"],
+                                  serial["virtual_ert"]["tomograms"])
+    assert par["average"]["mean_of_indexes"] == serial["average"]["mean_of_indexes"]
+
+
+def test_results_h5_and_summary_are_written(run_dir, serial):
+    h5 = write_outputs(run_dir, serial, "case = 1\n")
+    back = read_results(h5)
+    np.testing.assert_array_equal(back["frames"]["X"], serial["frames"]["X"])
+    assert back["provenance"]["case_spec"] == "case = 1\n"
+    assert "numpy" in back["provenance"]["versions"]
+    assert back["average"]["mean_of_indexes"]["SI"] == serial["average"]["mean_of_indexes"]["SI"]
+    text = (run_dir / "post" / "summary.txt").read_text()
+    assert "relative error (Eq. 67)" in text and "steady: True" in text
+    assert not [p for p in (run_dir / "post").iterdir() if p.name.startswith(".")]
+
+
+def test_case_file_sets_layout(tmp_path):
+    run = make_run(tmp_path, n_frames=3, settled=0,
+                   case='[tank]\ndiameter = 0.251\n[ert]\nrings = 4\nplanes = [0.06, 0.18]\n')
+    res = post_process(run, PostOptions(virtual_ert=False, n_window=2), comm=None)
+    assert res["frames"]["X"].shape == (3, 2, 4)
+    assert res["layout"]["rings"] == 4
+
+
+def test_cli_writes_outputs(tmp_path):
+    run = make_run(tmp_path, n_frames=3, settled=0)
+    out = CliRunner().invoke(post_command, [str(run), "--no-virtual-ert", "--xt", "0.0216",
+                                            "--window", "3"])
+    assert out.exit_code == 0, out.output
+    assert (run / "post" / "results.h5").is_file()
+    assert read_results(run / "post" / "results.h5")["X_t"]["value"] == 0.0216
+
+
+def test_cli_bad_frame_leaves_no_results_file(tmp_path):
+    run = make_run(tmp_path, n_frames=3, settled=0)
+    f = sorted((run / "DEM" / "post").iterdir())[1]
+    lines = f.read_text().splitlines()
+    parts = lines[9].split()
+    parts[2] = "nan"
+    lines[9] = " ".join(parts)
+    f.write_text("\n".join(lines) + "\n")
+    out = CliRunner().invoke(post_command, [str(run), "--no-virtual-ert"])
+    assert out.exit_code != 0
+    assert "NaN" in out.output
+    assert not (run / "post" / "results.h5").exists()
+
+
+def test_empty_frame_is_an_error_unless_skipped(tmp_path):
+    run = make_run(tmp_path, n_frames=3, settled=0)
+    write_dump(run / "DEM/post/dump1.liggghts", 1, np.zeros((0, 3)))
+    with pytest.raises(ValueError, match="empty frame"):
+        post_process(run, PostOptions(virtual_ert=False), comm=None)
+    res = post_process(run, PostOptions(virtual_ert=False, skip_empty=True, n_window=3),
+                       comm=None)
+    assert len(res["frames"]["timestep"]) == 3
+
+
+def test_mismatched_layout_in_case_file_is_an_error(tmp_path):
+    run = make_run(tmp_path, n_frames=1, settled=0, case="[ert]\nplanes = [0.1, 0.11]\n")
+    with pytest.raises(ValueError, match="overlap"):
+        post_process(run, PostOptions(virtual_ert=False), comm=None)
+
+
+def test_zero_xt_is_rejected(tmp_path):
+    run = make_run(tmp_path, n_frames=2, settled=0)
+    with pytest.raises(ValueError, match="X_t"):
+        post_process(run, PostOptions(virtual_ert=False, xt=0.0), comm=None)
+
+
+def test_post_is_a_stirtank_subcommand():
+    from stirtank_orchestrator.cli import main
+
+    out = CliRunner().invoke(main, ["post", "--help"])
+    assert out.exit_code == 0 and "RUN_DIR" in out.output
