@@ -188,3 +188,25 @@ def test_post_is_a_stirtank_subcommand():
 
     out = CliRunner().invoke(main, ["post", "--help"])
     assert out.exit_code == 0 and "RUN_DIR" in out.output
+
+
+def test_void_fraction_field_of_the_cfd_case_is_used(tmp_path):
+    run = make_run(tmp_path, n_frames=2, settled=0)
+    g = np.linspace(-0.12, 0.12, 41)
+    zs = np.linspace(0.002, 0.25, 120)
+    xx, yy, zz = np.meshgrid(g, g, zs, indexing="ij")
+    inside = np.hypot(xx, yy).ravel() < R
+    c = np.column_stack([xx.ravel(), yy.ravel(), zz.ravel()])[inside]
+    head = "FoamFile { format ascii; }\n"
+    for t in ("1", "2"):
+        d = run / "CFD" / t
+        d.mkdir(parents=True)
+        (d / "voidfraction").write_text(head + f"internalField uniform {1 - 0.02};\n")
+    vec = " ".join(f"({x!r} {y!r} {z!r})" for x, y, z in c.tolist())
+    (run / "CFD" / "1" / "C").write_text(head + f"internalField nonuniform List<vector> "
+                                         f"{len(c)}({vec});\n")
+    (run / "CFD" / "1" / "V").write_text(head + "internalField uniform 1e-6;\n")
+    res = post_process(run, PostOptions(virtual_ert=False, n_window=2, xt=0.02), comm=None)
+    f = res["void_fraction"]
+    np.testing.assert_allclose(f["X"], 0.02, rtol=1e-12)
+    assert f["average"]["mean_of_indexes"]["SI"] == pytest.approx(1.0, rel=1e-12)

@@ -58,6 +58,7 @@ class PostOptions:
     drift_tol: float = 0.02
     rpm: int | None = None
     skip_empty: bool = False
+    foam_case: str | None = None  # relative to the run; None: "CFD" if it has voidfraction
 
 
 # case file ---------------------------------------------------------------------------------
@@ -170,7 +171,40 @@ def post_process(
         return None
     if not merged:
         raise ValueError("every frame was empty; nothing to post-process")
-    return assemble(merged, files, layout, options, case, case_text)
+    results = assemble(merged, files, layout, options, case, case_text)
+    field = void_fraction_results(run, layout, options, results["X_t"]["value"])
+    if field is not None:
+        results["void_fraction"] = field
+    return results
+
+
+def void_fraction_results(
+    run: Path, layout: ErtLayout, options: PostOptions, xt: float
+) -> dict[str, Any] | None:
+    """X[P, R] from the CFD void-fraction field per written time, plus both averages over
+    the last ``n_window`` times. Skipped when the default folder has no such field."""
+    from stirtank_orchestrator.ert.readers import foam_time_dirs, read_void_fraction_series
+    from stirtank_orchestrator.ert.rings import ring_concentrations_from_field
+
+    case_dir = run / (options.foam_case or "CFD")
+    if options.foam_case is None and not (case_dir.is_dir() and foam_time_dirs(case_dir)):
+        return None
+    times, c, v, fields = read_void_fraction_series(case_dir)
+    X = np.stack([ring_concentrations_from_field(c, v, eps, layout) for eps in fields])
+    win = slice(max(0, len(times) - options.n_window), len(times))
+    avg = time_averaged_indexes(X[win], xt, times=times[win])
+    return {
+        "time": times,
+        "X": X,
+        "indexes": {k: np.array([mixing_indexes(x, xt)[k] for x in X]) for k in INDEX_NAMES},
+        "average": {
+            "n_frames": avg["n_frames"],
+            "window": np.array(avg["window"]),
+            "index_of_mean": avg["index_of_mean"],
+            "mean_of_indexes": avg["mean_of_indexes"],
+            "std_of_indexes": avg["std_of_indexes"],
+        },
+    }
 
 
 def assemble(
@@ -286,6 +320,9 @@ def summary_text(results: Mapping[str, Any]) -> str:
             f" DI {v['mean_of_indexes']['DI']:.4f} ± {v['std_of_indexes']['DI']:.4f}, "
             f"Carletti {v['elements']['mean_of_indexes']['carletti']:.4f}"
         )
+    if "void_fraction" in results:
+        f = results["void_fraction"]["average"]["mean_of_indexes"]
+        lines.append(f"void-fraction field: SI {f['SI']:.4f}, DI {f['DI']:.4f}")
     if "experiment" in results:
         e = results["experiment"]
         line = (
@@ -328,6 +365,8 @@ def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: st
               help="Largest fitted SI/DI change across the window that counts as steady.")
 @click.option("--rpm", type=int, default=None, help="Impeller speed for the experiment match.")
 @click.option("--skip-empty", is_flag=True, help="Skip dumps with no particles.")
+@click.option("--foam-case", default=None,
+              help="OpenFOAM case (relative to RUN_DIR) with voidfraction, C, V [CFD if present].")
 def post_command(run_dir: Path, **kw: Any) -> None:
     """Mixing indexes, steady state and virtual ERT for one run.
 
@@ -337,7 +376,7 @@ def post_command(run_dir: Path, **kw: Any) -> None:
         dump_glob=kw["dump_glob"], radial=kw["radial"], virtual_ert=not kw["no_virtual_ert"],
         xt=kw["xt"], solid_internals_volume=kw["solid_internals_volume"],
         dem_dt=kw["dem_dt"], n_window=kw["n_window"], drift_tol=kw["drift_tol"],
-        rpm=kw["rpm"], skip_empty=kw["skip_empty"],
+        rpm=kw["rpm"], skip_empty=kw["skip_empty"], foam_case=kw["foam_case"],
     )
     try:
         results = post_process(run_dir, opts)

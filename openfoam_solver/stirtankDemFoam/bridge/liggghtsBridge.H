@@ -1,0 +1,77 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+
+Description
+    The only door between the fluid solver and LIGGGHTS.
+
+    A plain C++ header on purpose: LIGGGHTS' own headers clash with
+    OpenFOAM's (class Pair, <error.h>, <memory.h>), so every LIGGGHTS call
+    lives in liggghtsBridge.C and nothing of OpenFOAM is included there.
+
+    Exchange arrays are LIGGGHTS' global per-tag blocks: shape
+    [maxTag][width], contiguous, viewed as double**. Pulls fill them on every
+    rank; pushes are summed over ranks, so each rank writes only the
+    particles it owns and zeros elsewhere.
+\*---------------------------------------------------------------------------*/
+
+#ifndef liggghtsBridge_H
+#define liggghtsBridge_H
+
+#include <mpi.h>
+#include <string>
+
+namespace stirtank
+{
+
+class LiggghtsBridge
+{
+    void* lmp_;
+    bool firstRun_;
+
+public:
+
+    //- Start LIGGGHTS on comm, log to logFile, and read the input script
+    LiggghtsBridge
+    (
+        MPI_Comm comm,
+        const std::string& script,
+        const std::string& logFile
+    );
+
+    ~LiggghtsBridge();
+
+    LiggghtsBridge(const LiggghtsBridge&) = delete;
+    LiggghtsBridge& operator=(const LiggghtsBridge&) = delete;
+
+    //- Run one LIGGGHTS command
+    void command(const std::string& cmd);
+
+    //- Advance the DEM by nSteps (set-up only on the very first call)
+    void run(int nSteps);
+
+    //- Largest particle tag (the length of every exchange array)
+    int maxTag() const;
+
+    //- DEM time step as set in the script
+    double timestep() const;
+
+    //- Number of particles LIGGGHTS holds (all ranks)
+    double nParticles() const;
+
+    //- (Re)allocate a [maxTag][width] exchange array, filled with init
+    void allocate(double**& data, int width, double init) const;
+
+    //- Release an array made by allocate
+    static void release(double**& data);
+
+    //- Fill data (every rank) with a per-particle property
+    void pull(const char* name, const char* type, double**& data) const;
+
+    //- Hand a per-particle property to LIGGGHTS (summed over ranks)
+    void push(const char* name, const char* type, double** data) const;
+};
+
+} // namespace stirtank
+
+#endif

@@ -1,0 +1,539 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+\*---------------------------------------------------------------------------*/
+
+#include "demCoupling.H"
+#include "Pstream.H"
+
+#include <chrono>
+#include <cstring>
+
+namespace
+{
+
+using clock_type = std::chrono::steady_clock;
+
+double secondsSince(const clock_type::time_point& t0)
+{
+    return std::chrono::duration<double>(clock_type::now() - t0).count();
+}
+
+bool finiteVec(const double* a)
+{
+    return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]);
+}
+
+//- Start MPI for a serial OpenFOAM run (LIGGGHTS always needs it)
+bool ensureMPI()
+{
+    int initialised = 0;
+    MPI_Initialized(&initialised);
+    if (!initialised)
+    {
+        MPI_Init(nullptr, nullptr);
+        return true;
+    }
+    return false;
+}
+
+} // namespace
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * //
+
+Foam::demCoupling::demCoupling
+(
+    const IOdictionary& dict,
+    const volVectorField& U,
+    const volScalarField& p,
+    volScalarField& voidfraction,
+    const vector& g,
+    const scalar rhoF,
+    const scalar muF
+)
+:
+    mesh_(U.mesh()),
+    dict_(dict),
+    modelType_(dict.getOrDefault<word>("modelType", "A")),
+    implicitParticles_(dict.getOrDefault<bool>("implicitParticleDrag", false)),
+    rhoF_(rhoF),
+    muF_(muF),
+    voidfractionMin_(dict.getOrDefault<scalar>("voidfractionMin", 0.3)),
+    demSteps_(0),
+    dem_(),
+    locator_(mesh_),
+    fields_(U, p, voidfraction, g, rhoF, muF),
+    drag_(dragModel::New(dict)),
+    voidFraction_(voidFractionModel::New(dict, locator_)),
+    forces_(),
+    reacts_(),
+    needsOmega_(false),
+    initialisedMPI_(false),
+    smoother_(),
+    voidfraction_(voidfraction),
+    Ksl_
+    (
+        IOobject("Ksl", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedScalar(dimless/dimTime, Zero),
+        voidfraction.boundaryField().types()
+    ),
+    KslUs_
+    (
+        IOobject("KslUs", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedVector(dimAcceleration, Zero),
+        voidfraction.boundaryField().types()
+    ),
+    fReaction_
+    (
+        IOobject("fReaction", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedVector(dimAcceleration, Zero),
+        voidfraction.boundaryField().types()
+    ),
+    nAlloc_(-1),
+    x_(nullptr),
+    v_(nullptr),
+    r_(nullptr),
+    omega_(nullptr),
+    fPush_(nullptr),
+    KPush_(nullptr),
+    ufPush_(nullptr),
+    cells_(),
+    nParticles_(0),
+    nLost_(0),
+    nNonFinite_(0),
+    rawMinVoidfraction_(1),
+    rawMinCell_(-1),
+    minVoidfraction_(1),
+    firstStep_(true),
+    sumForce_(Zero),
+    times_()
+{
+    if (modelType_ != "A" && modelType_ != "B")
+    {
+        FatalIOErrorInFunction(dict)
+            << "modelType " << modelType_ << " is not A or B (thesis Eq. 10-14)"
+            << exit(FatalIOError);
+    }
+    if (voidfractionMin_ <= 0 || voidfractionMin_ >= 1)
+    {
+        FatalIOErrorInFunction(dict)
+            << "voidfractionMin " << voidfractionMin_ << " outside (0, 1)"
+            << exit(FatalIOError);
+    }
+
+    // Time steps: the coupling interval is the fluid step, an integer
+    // number of DEM steps
+    const scalar dtDem = dict.get<scalar>("demTimeStep");
+    const scalar dtCfd = mesh_.time().deltaTValue();
+    const scalar ratio = dtCfd/dtDem;
+    demSteps_ = label(std::round(ratio));
+    if (demSteps_ < 1 || mag(ratio - demSteps_) > 1e-6*ratio)
+    {
+        FatalIOErrorInFunction(dict)
+            << "deltaT/demTimeStep = " << dtCfd << "/" << dtDem << " = "
+            << ratio << " is not a whole number" << exit(FatalIOError);
+    }
+
+    // Extra forces, exactly those named
+    const wordList names(dict.getOrDefault<wordList>("forceModels", wordList()));
+    if (names.found("buoyancy") && names.found("pressureGradient"))
+    {
+        FatalIOErrorInFunction(dict)
+            << "forceModels lists buoyancy and pressureGradient: the pressure"
+            << " gradient force already holds the buoyancy; keep one"
+            << exit(FatalIOError);
+    }
+    forces_.setSize(names.size());
+    reacts_.setSize(names.size());
+    forAll(names, i)
+    {
+        forces_.set(i, forceModel::New(names[i], dict, fields_));
+        reacts_[i] = forces_[i].reactsOnFluid(modelType_);
+        needsOmega_ = needsOmega_ || forces_[i].needsOmega();
+    }
+
+    smoother_.reset
+    (
+        new fieldSmoother
+        (
+            mesh_, dict, dict.getOrDefault<scalar>("referenceDiameter", 0)
+        )
+    );
+    if
+    (
+        dict.subOrEmptyDict("smoothing").getOrDefault<scalar>("length", 0) > 0
+     && dict.getOrDefault<scalar>("referenceDiameter", 0) <= 0
+    )
+    {
+        FatalIOErrorInFunction(dict)
+            << "smoothing needs referenceDiameter > 0 [m]" << exit(FatalIOError);
+    }
+
+    // LIGGGHTS in the same MPI job
+    initialisedMPI_ = ensureMPI();
+    const fileName script(dict.get<fileName>("liggghtsScript"));
+    if (!isFile(script))
+    {
+        FatalIOErrorInFunction(dict)
+            << "liggghtsScript " << script << " not found (relative to "
+            << cwd() << ")" << exit(FatalIOError);
+    }
+    Info<< "Starting LIGGGHTS with " << script << endl;
+    dem_.reset
+    (
+        new stirtank::LiggghtsBridge
+        (
+            MPI_COMM_WORLD,
+            script,
+            dict.getOrDefault<fileName>("liggghtsLog", "log.liggghts")
+        )
+    );
+    // Pulling before any run crashes LIGGGHTS: one set-up step now, and the
+    // first coupling step runs one step less to stay in time with the fluid
+    dem_->run(1);
+
+    const scalar dtScript = dem_->timestep();
+    if (mag(dtScript - dtDem) > 1e-9*dtDem)
+    {
+        FatalIOErrorInFunction(dict)
+            << "demTimeStep " << dtDem << " differs from the LIGGGHTS script's"
+            << " timestep " << dtScript << exit(FatalIOError);
+    }
+    Info<< "Coupling every " << demSteps_ << " DEM steps, model " << modelType_
+        << (implicitParticles_ ? ", implicit particle drag" : "") << endl;
+
+    if (Pstream::master())
+    {
+        mkDir(mesh_.time().path()/"postProcessing");
+        log_.reset
+        (
+            new OFstream(mesh_.time().path()/"postProcessing"/"coupling.dat")
+        );
+        log_()
+            << "# time nParticles nLost nNonFinite minVoidfractionRaw"
+            << " minVoidfraction sumFx sumFy sumFz courant"
+            << " tDEM tLocate tVoidfraction tForces tExchange tFluid" << nl;
+    }
+}
+
+
+Foam::demCoupling::~demCoupling()
+{
+    for (double** a : {x_, v_, r_, omega_, fPush_, KPush_, ufPush_})
+    {
+        double** b = a;
+        stirtank::LiggghtsBridge::release(b);
+    }
+    dem_.clear();
+    if (initialisedMPI_)
+    {
+        MPI_Finalize();
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Private Functions  * * * * * * * * * * * * //
+
+void Foam::demCoupling::allocate(const int maxTag)
+{
+    if (maxTag == nAlloc_)
+    {
+        return;
+    }
+    dem_->allocate(x_, 3, 0);
+    dem_->allocate(v_, 3, 0);
+    dem_->allocate(r_, 1, 0);
+    dem_->allocate(fPush_, 3, 0);
+    if (needsOmega_)
+    {
+        dem_->allocate(omega_, 3, 0);
+    }
+    if (implicitParticles_)
+    {
+        dem_->allocate(KPush_, 1, 0);
+        dem_->allocate(ufPush_, 3, 0);
+    }
+    const label old = cells_.size();
+    cells_.setSize(maxTag);
+    for (label i = old; i < maxTag; ++i)
+    {
+        cells_[i] = -1;
+    }
+    nAlloc_ = maxTag;
+}
+
+
+void Foam::demCoupling::locate(const int maxTag)
+{
+    label found = 0;
+    nParticles_ = 0;
+    nNonFinite_ = 0;
+    for (int i = 0; i < maxTag; ++i)
+    {
+        if (r_[i][0] <= 0)
+        {
+            cells_[i] = -1;
+            continue;
+        }
+        ++nParticles_;
+        if (!finiteVec(x_[i]) || !finiteVec(v_[i]))
+        {
+            ++nNonFinite_;
+            cells_[i] = -1;
+            continue;
+        }
+        cells_[i] = locator_.find(point(x_[i][0], x_[i][1], x_[i][2]), cells_[i]);
+        if (cells_[i] >= 0)
+        {
+            ++found;
+        }
+    }
+    reduce(found, sumOp<label>());
+    nLost_ = max(label(0), nParticles_ - nNonFinite_ - found);
+}
+
+
+void Foam::demCoupling::computeVoidfraction(const int maxTag)
+{
+    const scalarField& V = mesh_.V();
+    scalarField solidVolume(mesh_.nCells(), 0);
+
+    // Volume that a model puts outside the mesh goes back to the centre cell;
+    // in parallel the pieces may sit on other ranks, so sum them first
+    const bool spills = voidFraction_->type() != "centre";
+    scalarList added(spills && Pstream::parRun() ? maxTag : 0, scalar(0));
+
+    for (int i = 0; i < maxTag; ++i)
+    {
+        if (r_[i][0] <= 0 || !finiteVec(x_[i]))
+        {
+            continue;
+        }
+        const point x(x_[i][0], x_[i][1], x_[i][2]);
+        const scalar a = voidFraction_->add(x, r_[i][0], cells_[i], solidVolume);
+        if (added.size())
+        {
+            added[i] = a;
+        }
+        else if (spills && cells_[i] >= 0)
+        {
+            solidVolume[cells_[i]] +=
+                4.0/3.0*constant::mathematical::pi*pow3(r_[i][0]) - a;
+        }
+    }
+    if (added.size())
+    {
+        Pstream::listCombineGather(added, plusEqOp<scalar>());
+        Pstream::listCombineScatter(added);
+        for (int i = 0; i < maxTag; ++i)
+        {
+            if (cells_[i] >= 0)
+            {
+                solidVolume[cells_[i]] +=
+                    4.0/3.0*constant::mathematical::pi*pow3(r_[i][0]) - added[i];
+            }
+        }
+    }
+
+    volScalarField solid
+    (
+        IOobject("solidFraction", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedScalar(dimless, Zero),
+        voidfraction_.boundaryField().types()
+    );
+    solid.primitiveFieldRef() = solidVolume/V;
+    solid.correctBoundaryConditions();
+
+    // The raw figure is what the stability check judges
+    rawMinVoidfraction_ = 1;
+    rawMinCell_ = -1;
+    forAll(solid, celli)
+    {
+        if (1 - solid[celli] < rawMinVoidfraction_)
+        {
+            rawMinVoidfraction_ = 1 - solid[celli];
+            rawMinCell_ = celli;
+        }
+    }
+    reduce(rawMinVoidfraction_, minOp<scalar>());
+
+    smoother_->smooth(solid);
+
+    voidfraction_.primitiveFieldRef() = max(1 - solid.primitiveField(), voidfractionMin_);
+    voidfraction_.correctBoundaryConditions();
+    minVoidfraction_ = gMin(voidfraction_.primitiveField());
+}
+
+
+void Foam::demCoupling::computeForces(const int maxTag)
+{
+    const volVectorField& U = fields_.U();
+    const scalarField& V = mesh_.V();
+    fields_.clearCache();
+
+    std::memset(fPush_[0], 0, sizeof(double)*3*maxTag);
+    if (implicitParticles_)
+    {
+        std::memset(KPush_[0], 0, sizeof(double)*maxTag);
+        std::memset(ufPush_[0], 0, sizeof(double)*3*maxTag);
+    }
+
+    scalarField& Ksl = Ksl_.primitiveFieldRef();
+    vectorField& KslUs = KslUs_.primitiveFieldRef();
+    vectorField& fReaction = fReaction_.primitiveFieldRef();
+    Ksl = 0;
+    KslUs = Zero;
+    fReaction = Zero;
+    sumForce_ = Zero;
+
+    particleSample s;
+    s.omega = Zero;
+    for (int i = 0; i < maxTag; ++i)
+    {
+        const label celli = cells_[i];
+        if (celli < 0)
+        {
+            continue;
+        }
+        s.index = i;
+        s.cell = celli;
+        s.x = point(x_[i][0], x_[i][1], x_[i][2]);
+        s.v = vector(v_[i][0], v_[i][1], v_[i][2]);
+        if (needsOmega_)
+        {
+            s.omega = vector(omega_[i][0], omega_[i][1], omega_[i][2]);
+        }
+        s.d = 2*r_[i][0];
+        s.eps = voidfraction_[celli];
+        s.Uf = U[celli];
+
+        const vector Ur = s.Uf - s.v;
+        const scalar K = drag_->K(s.eps, mag(Ur), s.d, rhoF_, muF_);
+
+        vector Su(Zero);
+        vector SuReaction(Zero);
+        forAll(forces_, fi)
+        {
+            const vector f = forces_[fi].force(s);
+            Su += f;
+            if (reacts_[fi])
+            {
+                SuReaction += f;
+            }
+        }
+
+        const vector fParticle = K*Ur + Su;
+        sumForce_ += fParticle;
+        const vector fPushed = implicitParticles_ ? Su : fParticle;
+        for (direction d = 0; d < 3; ++d)
+        {
+            fPush_[i][d] = fPushed[d];
+        }
+        if (implicitParticles_)
+        {
+            KPush_[i][0] = K;
+            for (direction d = 0; d < 3; ++d)
+            {
+                ufPush_[i][d] = s.Uf[d];
+            }
+        }
+
+        const scalar w = 1.0/(rhoF_*V[celli]);
+        Ksl[celli] += w*K;
+        KslUs[celli] += w*K*s.v;
+        fReaction[celli] -= w*SuReaction;
+    }
+    reduce(sumForce_, sumOp<vector>());
+
+    Ksl_.correctBoundaryConditions();
+    KslUs_.correctBoundaryConditions();
+    fReaction_.correctBoundaryConditions();
+    smoother_->smooth(Ksl_);
+    smoother_->smooth(KslUs_);
+    smoother_->smooth(fReaction_);
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::demCoupling::evolve()
+{
+    auto t0 = clock_type::now();
+    const label n = firstStep_ ? demSteps_ - 1 : demSteps_;
+    firstStep_ = false;
+    if (n > 0)
+    {
+        dem_->run(n);
+    }
+    times_.dem = secondsSince(t0);
+
+    t0 = clock_type::now();
+    const int maxTag = dem_->maxTag();
+    allocate(maxTag);
+    if (maxTag > 0)
+    {
+        dem_->pull("x", "vector-atom", x_);
+        dem_->pull("v", "vector-atom", v_);
+        dem_->pull("radius", "scalar-atom", r_);
+        if (needsOmega_)
+        {
+            dem_->pull("omega", "vector-atom", omega_);
+        }
+    }
+    times_.exchange = secondsSince(t0);
+
+    t0 = clock_type::now();
+    locate(maxTag);
+    times_.locate = secondsSince(t0);
+
+    t0 = clock_type::now();
+    computeVoidfraction(maxTag);
+    times_.voidfraction = secondsSince(t0);
+
+    t0 = clock_type::now();
+    if (maxTag > 0)
+    {
+        computeForces(maxTag);
+    }
+    times_.forces = secondsSince(t0);
+
+    t0 = clock_type::now();
+    if (maxTag > 0)
+    {
+        dem_->push("dragforce", "vector-atom", fPush_);
+        if (implicitParticles_)
+        {
+            dem_->push("Ksl", "scalar-atom", KPush_);
+            dem_->push("uf", "vector-atom", ufPush_);
+        }
+    }
+    times_.exchange += secondsSince(t0);
+}
+
+
+void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds) const
+{
+    if (!log_.valid())
+    {
+        return;
+    }
+    log_()
+        << mesh_.time().timeName() << ' ' << nParticles_ << ' ' << nLost_ << ' '
+        << nNonFinite_ << ' ' << rawMinVoidfraction_ << ' ' << minVoidfraction_ << ' '
+        << sumForce_.x() << ' ' << sumForce_.y() << ' ' << sumForce_.z() << ' '
+        << courant << ' ' << times_.dem << ' ' << times_.locate << ' '
+        << times_.voidfraction << ' ' << times_.forces << ' '
+        << times_.exchange << ' ' << fluidSeconds << endl;
+}
+
+
+void Foam::demCoupling::writeRestart(const fileName& file)
+{
+    mkDir(file.path());
+    dem_->command("write_restart " + file);
+}

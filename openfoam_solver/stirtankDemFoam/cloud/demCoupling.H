@@ -1,0 +1,150 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+
+Class
+    Foam::demCoupling
+
+Description
+    One coupling step, CFDEM-style, in the order the physics needs it:
+      1. LIGGGHTS advances N = deltaT/demTimeStep steps with last step's forces
+      2. pull x, v, radius (omega only if a model reads spin)
+      3. locate particles (last cell first)
+      4. void fraction (model, optional smoothing, lower bound)
+      5. drag (implicit coefficient K) and the other forces (explicit)
+      6. exchange fields for the fluid (Ksl, Ksl*Us, explicit reaction)
+      7. push the particle forces back
+    The fluid then solves with -Ksl U implicit, so dense or fine cases stay
+    stable. Each rank sees every particle and handles those in its cells.
+
+    Reads constant/couplingProperties; keeps the figures the stability
+    checks need (raw minimum void fraction, lost and non-finite particles).
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef demCoupling_H
+#define demCoupling_H
+
+#include "fvCFD.H"
+#include "IOdictionary.H"
+#include "OFstream.H"
+#include "liggghtsBridge.H"
+#include "particleLocator.H"
+#include "couplingFields.H"
+#include "dragModel.H"
+#include "voidFractionModel.H"
+#include "forceModel.H"
+#include "fieldSmoother.H"
+
+namespace Foam
+{
+
+class demCoupling
+{
+public:
+
+    //- Wall time spent per phase of the coupling step [s]
+    struct phaseTimes
+    {
+        scalar dem = 0, locate = 0, voidfraction = 0, forces = 0, exchange = 0;
+    };
+
+private:
+
+    const fvMesh& mesh_;
+    const IOdictionary& dict_;
+    const word modelType_;
+    const bool implicitParticles_;
+    const scalar rhoF_;
+    const scalar muF_;
+    const scalar voidfractionMin_;
+    label demSteps_;
+
+    autoPtr<stirtank::LiggghtsBridge> dem_;
+    particleLocator locator_;
+    couplingFields fields_;
+    autoPtr<dragModel> drag_;
+    autoPtr<voidFractionModel> voidFraction_;
+    PtrList<forceModel> forces_;
+    List<bool> reacts_;
+    bool needsOmega_;
+    bool initialisedMPI_;
+    autoPtr<fieldSmoother> smoother_;
+
+    volScalarField& voidfraction_;
+    volScalarField Ksl_;
+    volVectorField KslUs_;
+    volVectorField fReaction_;
+
+    // Exchange arrays, [maxTag][width], owned by LIGGGHTS' allocator
+    int nAlloc_;
+    double** x_;
+    double** v_;
+    double** r_;
+    double** omega_;
+    double** fPush_;
+    double** KPush_;
+    double** ufPush_;
+    labelList cells_;
+
+    // What the checks read, refreshed every step (global values)
+    label nParticles_;
+    label nLost_;
+    label nNonFinite_;
+    scalar rawMinVoidfraction_;
+    label rawMinCell_;
+    scalar minVoidfraction_;
+    bool firstStep_;
+    vector sumForce_;
+    phaseTimes times_;
+
+    mutable autoPtr<OFstream> log_;
+
+    void allocate(int maxTag);
+    void locate(int maxTag);
+    void computeVoidfraction(int maxTag);
+    void computeForces(int maxTag);
+
+public:
+
+    demCoupling
+    (
+        const IOdictionary& dict,
+        const volVectorField& U,
+        const volScalarField& p,
+        volScalarField& voidfraction,
+        const vector& g,
+        const scalar rhoF,
+        const scalar muF
+    );
+
+    ~demCoupling();
+
+    //- Carry out one coupling step (call after ++runTime)
+    void evolve();
+
+    //- Append this step's figures (and the fluid's) to the coupling log
+    void writeLog(const scalar courant, const scalar fluidSeconds) const;
+
+    //- Write a LIGGGHTS restart file beside the fluid's time folder
+    void writeRestart(const fileName& file);
+
+    // Exchange fields for the fluid, kinematic (divided by rhoF)
+    const volScalarField& Ksl() const { return Ksl_; }
+    const volVectorField& KslUs() const { return KslUs_; }
+    const volVectorField& fReaction() const { return fReaction_; }
+
+    const word& modelType() const { return modelType_; }
+    label demSteps() const { return demSteps_; }
+    label nParticles() const { return nParticles_; }
+    label nLost() const { return nLost_; }
+    label nNonFinite() const { return nNonFinite_; }
+    scalar rawMinVoidfraction() const { return rawMinVoidfraction_; }
+    label rawMinCell() const { return rawMinCell_; }
+    scalar voidfractionMin() const { return voidfractionMin_; }
+    const phaseTimes& times() const { return times_; }
+};
+
+} // namespace Foam
+
+#endif

@@ -1,0 +1,77 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+
+Class
+    Foam::forceModel
+
+Description
+    Run-time selectable fluid-particle force other than drag (thesis
+    Table 3): each returns the explicit force on one particle and says
+    whether the fluid feels its reaction in the selected VANS form (model A
+    carries the pressure gradient in -eps grad p, model B in the sum).
+
+    Drag is not in this family: it is the implicit part (dragModel).
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef forceModel_H
+#define forceModel_H
+
+#include "dictionary.H"
+#include "autoPtr.H"
+#include "runTimeSelectionTables.H"
+#include "particleSample.H"
+#include "couplingFields.H"
+
+namespace Foam
+{
+
+class forceModel
+{
+protected:
+
+        dictionary coeffs_;
+        const couplingFields& fields_;
+
+public:
+
+    TypeName("forceModel");
+
+    declareRunTimeSelectionTable
+    (
+        autoPtr,
+        forceModel,
+        dictionary,
+        (const dictionary& coeffs, const couplingFields& fields),
+        (coeffs, fields)
+    );
+
+    forceModel(const dictionary& coeffs, const couplingFields& fields);
+
+    //- Select by name, with <name>Coeffs from the coupling dictionary
+    static autoPtr<forceModel> New
+    (
+        const word& name,
+        const dictionary& couplingDict,
+        const couplingFields& fields
+    );
+
+    virtual ~forceModel() = default;
+
+    //- Explicit force on the particle [N]
+    virtual vector force(const particleSample& s) const = 0;
+
+    //- Does the fluid take the opposite force in VANS form modelType?
+    virtual bool reactsOnFluid(const word& modelType) const = 0;
+
+    //- Does the model read the particle spin?
+    virtual bool needsOmega() const
+    {
+        return false;
+    }
+};
+
+} // namespace Foam
+
+#endif

@@ -1,0 +1,63 @@
+// Pressure with the superficial flux phi = eps_f U_f.S, so continuity reads
+// d(eps)/dt + div(phi) = 0 (thesis Eq. 10). rAUp weights grad p in U,
+// Dp = eps rAUp in the pressure Laplacian.
+
+volScalarField rAU(1.0/UEqn.A());
+const surfaceScalarField voidfractionf("voidfractionf", fvc::interpolate(voidfraction));
+volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
+surfaceScalarField phiHbyA
+(
+    "phiHbyA",
+    voidfractionf*fvc::flux(HbyA)
+  + MRF.zeroFilter
+    (
+        fvc::interpolate(voidfraction*rAU)*fvc::ddtCorr(voidfraction, U, phi)
+    )
+);
+
+MRF.makeRelative(voidfractionf, phiHbyA);
+
+if (p.needReference())
+{
+    adjustPhi(phiHbyA, U, p);
+}
+
+const volScalarField rAUp("rAUp", rAU*pressureWeight);
+const volScalarField Dp("Dp", rAUp*voidfraction);
+
+if (pimple.nCorrPISO() <= 1)
+{
+    tUEqn.clear();
+}
+
+// Update the pressure BCs to ensure flux consistency
+constrainPressure(p, voidfraction, U, phiHbyA, Dp, MRF);
+
+while (pimple.correctNonOrthogonal())
+{
+    fvScalarMatrix pEqn
+    (
+        fvm::laplacian(Dp, p) == fvc::div(phiHbyA)
+    );
+    if (ddtVoidfraction)
+    {
+        pEqn -= fvc::ddt(voidfraction);
+    }
+
+    pEqn.setReference(pRefCell, pRefValue);
+
+    pEqn.solve(mesh.solver(p.select(pimple.finalInnerIter())));
+
+    if (pimple.finalNonOrthogonalIter())
+    {
+        phi = phiHbyA - pEqn.flux();
+    }
+}
+
+#include "continuityErrs.H"
+
+p.relax();
+
+U = HbyA - rAUp*fvc::grad(p);
+U.correctBoundaryConditions();
+fvOptions.correct(U);

@@ -1,0 +1,146 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+
+Application
+    stirtankDemFoam
+
+Description
+    Transient incompressible CFD-DEM solver: volume-averaged Navier-Stokes
+    (thesis model A or B) with PIMPLE, MRF, OpenFOAM turbulence and
+    fvOptions, coupled in the same MPI job to LIGGGHTS, which runs as a
+    library. Drag is implicit in the fluid (and optionally in the particles);
+    models for drag, void fraction and other forces are chosen by name in
+    constant/couplingProperties. Without that file the solver is
+    pimpleFoam on a static mesh, operation for operation.
+
+    Every step is checked (stabilityMonitor); a failing run writes its last
+    good fluid state, divergence.json, and exits with status 3.
+
+\*---------------------------------------------------------------------------*/
+
+#include "fvCFD.H"
+#include "singlePhaseTransportModel.H"
+#include "turbulentTransportModel.H"
+#include "pimpleControl.H"
+#include "fvOptions.H"
+#include "demCoupling.H"
+#include "stabilityMonitor.H"
+
+#include <chrono>
+
+int main(int argc, char *argv[])
+{
+    argList::addNote
+    (
+        "CFD-DEM (OpenFOAM + LIGGGHTS in one job) for solid-liquid"
+        " stirred tanks; pimpleFoam when the case has no couplingProperties."
+    );
+
+    #include "postProcess.H"
+
+    #include "addCheckCaseOptions.H"
+    #include "setRootCaseLists.H"
+    #include "createTime.H"
+    #include "createMesh.H"
+    #include "createControl.H"
+    #include "createFields.H"
+    #include "initContinuityErrs.H"
+
+    turbulence->validate();
+
+    Info<< "\nStarting time loop\n" << endl;
+
+    scalar lastGoodTime = runTime.value();
+    volScalarField pGood("pGood", p);
+
+    while (runTime.run())
+    {
+        pGood = p;
+        ++runTime;
+
+        Info<< "Time = " << runTime.timeName() << nl << endl;
+
+        if (coupling.valid())
+        {
+            coupling->evolve();
+            monitor.checkParticles
+            (
+                coupling->nNonFinite(),
+                coupling->nLost(),
+                coupling->rawMinVoidfraction(),
+                runTime.value()
+            );
+            Info<< "Coupling: " << coupling->nParticles() << " particles, min raw"
+                << " void fraction " << coupling->rawMinVoidfraction() << endl;
+        }
+
+        const auto tFluid0 = std::chrono::steady_clock::now();
+        if (!monitor.failed())
+        {
+            while (pimple.loop())
+            {
+                #include "UEqn.H"
+
+                while (pimple.correct())
+                {
+                    #include "pEqn.H"
+                }
+
+                if (pimple.turbCorr())
+                {
+                    laminarTransport.correct();
+                    turbulence->correct();
+                }
+            }
+        }
+        const scalar tFluid = std::chrono::duration<double>
+        (
+            std::chrono::steady_clock::now() - tFluid0
+        ).count();
+
+        #include "courantNo.H"
+        Info<< "Courant Number max: " << CoNum << endl;
+        monitor.checkFluid(U, p, CoNum, runTime.value());
+
+        if (coupling.valid())
+        {
+            coupling->writeLog(CoNum, tFluid);
+        }
+
+        if (monitor.failed())
+        {
+            // Roll the fluid back to the start of this step and keep it
+            runTime.setTime(lastGoodTime, runTime.timeIndex() - 1);
+            U = U.oldTime();
+            phi = phi.oldTime();
+            p = pGood;
+            voidfraction = voidfraction.oldTime();
+            runTime.writeNow();
+            monitor.writeDiagnosis(runTime.path()/"divergence.json", lastGoodTime);
+            break;
+        }
+
+        if (coupling.valid() && runTime.writeTime())
+        {
+            coupling->writeRestart
+            (
+                "DEM/restart/liggghts.restart." + runTime.timeName()
+            );
+        }
+        runTime.write();
+        lastGoodTime = runTime.value();
+
+        runTime.printExecutionTime(Info);
+    }
+
+    const bool failed = monitor.failed();
+    coupling.clear();
+
+    Info<< (failed ? "Stopped by the stability checks\n" : "End\n") << endl;
+
+    return failed ? 3 : 0;
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,75 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+
+Class
+    Foam::voidFractionModel
+
+Description
+    Run-time selectable answer to "how much room does a particle take in
+    which cell": adds each particle's volume to the local cells it covers
+    and reports how much of it landed on this rank, so that volume falling
+    outside the mesh can be given back to the centre cell.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef voidFractionModel_H
+#define voidFractionModel_H
+
+#include "dictionary.H"
+#include "autoPtr.H"
+#include "runTimeSelectionTables.H"
+#include "scalarField.H"
+#include "particleLocator.H"
+
+namespace Foam
+{
+
+class voidFractionModel
+{
+protected:
+
+        dictionary coeffs_;
+        const particleLocator& locator_;
+
+public:
+
+    TypeName("voidFractionModel");
+
+    declareRunTimeSelectionTable
+    (
+        autoPtr,
+        voidFractionModel,
+        dictionary,
+        (const dictionary& coeffs, const particleLocator& locator),
+        (coeffs, locator)
+    );
+
+    voidFractionModel
+    (
+        const dictionary& coeffs,
+        const particleLocator& locator
+    );
+
+    static autoPtr<voidFractionModel> New
+    (
+        const dictionary& couplingDict,
+        const particleLocator& locator
+    );
+
+    virtual ~voidFractionModel() = default;
+
+    //- Add the particle's volume to solidVolume [m3 per cell]; the centre is
+    //  in local cell (or -1 if not on this rank). Returns the volume added.
+    virtual scalar add
+    (
+        const point& x,
+        const scalar radius,
+        const label cell,
+        scalarField& solidVolume
+    ) const = 0;
+};
+
+} // namespace Foam
+
+#endif

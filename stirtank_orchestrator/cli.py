@@ -1,0 +1,26 @@
+"""The ``stirtank`` command: one entry point, one sub-command per concern.
+
+Each sub-command lives beside the code it drives; this file only wires them together.
+"""
+
+from __future__ import annotations
+
+import click
+
+from stirtank_orchestrator import __version__
+from stirtank_orchestrator.ert.post import post_command
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="stirtank")
+def main() -> None:
+    """Open CFD-DEM for solid-liquid stirred tanks (OpenFOAM v1912 + LIGGGHTS 3.8).
+
+    Example: stirtank doctor
+    """
+
+
+main.add_command(post_command)
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,1 @@
+"""LIGGGHTS side: input scripts written from the templates in ``liggghts_inputs/``."""

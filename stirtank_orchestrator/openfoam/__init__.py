@@ -1,0 +1,1 @@
+"""OpenFOAM side: dictionaries and fields written from the templates in ``case_templates/``."""

@@ -1,0 +1,1 @@
+"""Analytic physics the verification scenes are judged against."""

@@ -1,0 +1,55 @@
+"""The thesis's drag laws (Table 2, Eqs. 16-19), as the solver must implement them.
+
+Each returns ``beta / (1 - eps)`` [kg/m^3/s], finite for a lone particle; the drag on one
+particle of volume V_p is ``f = V_p * beta/(1 - eps) * (u - v)``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+DragLaw = Callable[[float, float, float, float, float], float]
+
+
+def di_felice(eps: float, ur: float, dp: float, rho: float, mu: float) -> float:
+    """Di Felice (1994), Eq. 17: Re with eps; the eps^(1-chi) voidage function."""
+    re = max(eps * rho * dp * ur / mu, 1e-300)
+    chi = 3.7 - 0.65 * math.exp(-((1.5 - math.log10(re)) ** 2) / 2.0)
+    cd_ur = (0.63 * math.sqrt(ur) + 4.8 * math.sqrt(mu / (eps * rho * dp))) ** 2
+    return 0.75 * rho * eps / dp * eps ** (1.0 - chi) * cd_ur
+
+
+def gidaspow(eps: float, ur: float, dp: float, rho: float, mu: float) -> float:
+    """Gidaspow (1994), Eq. 18: Ergun below eps = 0.8, Wen-Yu above."""
+    if eps < 0.8:
+        return 150.0 * (1.0 - eps) / eps * mu / dp**2 + 1.75 * rho / dp * ur
+    re = eps * rho * dp * ur / mu
+    cd_ur = 24.0 * mu / (eps * rho * dp) * (1.0 + 0.15 * re**0.687) if re < 1000 else 0.44 * ur
+    return 0.75 * rho * eps / dp * eps**-2.65 * cd_ur
+
+
+def syamlal_obrien(eps: float, ur: float, dp: float, rho: float, mu: float) -> float:
+    """Syamlal-O'Brien (1989), Eq. 19: Re without eps, terminal-velocity ratio v_rs."""
+    re = rho * dp * ur / mu
+    a = eps**4.14
+    b = 0.8 * eps**1.28 if eps <= 0.85 else eps**2.65
+    vrs = 0.5 * (a - 0.06 * re + math.sqrt((0.06 * re) ** 2 + 0.12 * re * (2 * b - a) + a * a))
+    cd_ur = (0.63 * math.sqrt(ur) + 4.8 * math.sqrt(vrs * mu / (rho * dp))) ** 2 / vrs**2
+    return 0.75 * rho * eps / dp * cd_ur
+
+
+DRAG_LAWS: dict[str, DragLaw] = {
+    "DiFelice": di_felice,
+    "Gidaspow": gidaspow,
+    "SyamlalOBrien": syamlal_obrien,
+}
+
+
+def drag_coefficient(law: str, eps: float, ur: float, dp: float, rho: float, mu: float) -> float:
+    """K [kg/s] with f = K (u - v) for one particle."""
+    try:
+        fn = DRAG_LAWS[law]
+    except KeyError:
+        raise ValueError(f"drag: unknown law {law!r}; valid: {sorted(DRAG_LAWS)}") from None
+    return math.pi * dp**3 / 6.0 * fn(eps, ur, dp, rho, mu)

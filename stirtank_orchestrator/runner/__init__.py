@@ -1,0 +1,1 @@
+"""Launching OpenFOAM tools and the coupled solver (local processes; Slurm later)."""

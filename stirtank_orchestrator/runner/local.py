@@ -1,0 +1,99 @@
+"""Run OpenFOAM utilities and the coupled solver as local processes.
+
+Commands are argument lists, never shell strings. Each tool logs to ``log.<tool>`` in the
+case; a failure raises with the log's tail so the user sees OpenFOAM's own words.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from stirtank_orchestrator.templates import REPO_ROOT
+
+DEBIAN_FOAM_ETC = Path("/usr/share/openfoam")
+MPI_ROOT_FLAGS = ["--allow-run-as-root", "--oversubscribe"]
+
+
+class ToolError(RuntimeError):
+    """An OpenFOAM tool or the solver failed; the message holds its log tail."""
+
+
+class DivergenceError(ToolError):
+    """The solver's stability checks stopped the run (exit status 3)."""
+
+    def __init__(self, message: str, diagnosis: dict[str, object]):
+        super().__init__(message)
+        self.diagnosis = diagnosis
+
+
+def solver_path() -> Path:
+    """The built coupled solver (``make solver``), or ``$STIRTANK_SOLVER``."""
+    env = os.environ.get("STIRTANK_SOLVER")
+    path = Path(env) if env else REPO_ROOT / "build" / "bin" / "stirtankDemFoam"
+    if not path.is_file():
+        raise ToolError(f"coupled solver not found at {path}: run 'make solver'")
+    return path
+
+
+def foam_env() -> dict[str, str]:
+    """Environment for Debian's OpenFOAM binaries (they need ``WM_PROJECT_DIR``)."""
+    env = dict(os.environ)
+    env.setdefault("WM_PROJECT_DIR", str(DEBIAN_FOAM_ETC))
+    env.setdefault("FOAM_SIGFPE", "false")
+    env["OMPI_MCA_rmaps_base_oversubscribe"] = "1"
+    return env
+
+
+def run_tool(case: Path, args: Sequence[str], log_name: str | None = None) -> float:
+    """Run one tool in ``case``; return its wall time in seconds."""
+    exe = shutil.which(args[0]) if "/" not in args[0] else args[0]
+    if exe is None:
+        raise ToolError(f"{args[0]} not found on PATH: run 'make toolchain'")
+    log = case / f"log.{log_name or Path(args[0]).name}"
+    t0 = time.perf_counter()
+    with log.open("w") as out:
+        rc = subprocess.run(
+            [exe, *args[1:]], cwd=case, env=foam_env(), stdout=out, stderr=subprocess.STDOUT,
+            stdin=subprocess.DEVNULL, check=False,
+        ).returncode
+    wall = time.perf_counter() - t0
+    if rc != 0:
+        tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
+        diagnosis_file = case / "divergence.json"
+        if rc == 3 and diagnosis_file.is_file():
+            diagnosis = json.loads(diagnosis_file.read_text())
+            raise DivergenceError(
+                f"{args[0]} stopped by its stability checks: {diagnosis['criterion']} = "
+                f"{diagnosis['value']} (limit {diagnosis['limit']}) at t = {diagnosis['time']}; "
+                f"{diagnosis['advice']}",
+                diagnosis,
+            )
+        raise ToolError(f"{args[0]} failed with status {rc} in {case}; log {log}:\n{tail}")
+    return wall
+
+
+@dataclass(frozen=True)
+class SolverRun:
+    """What one solver run cost."""
+
+    wall_time_s: float
+    n_procs: int
+
+
+def run_solver(case: Path, n_procs: int = 1) -> SolverRun:
+    """Run stirtankDemFoam in ``case``, decomposed over ``n_procs`` MPI ranks if > 1."""
+    solver = str(solver_path())
+    if n_procs > 1:
+        run_tool(case, ["decomposePar", "-force"])
+        args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), solver, "-parallel"]
+    else:
+        args = [solver]
+    wall = run_tool(case, args, log_name="stirtankDemFoam")
+    return SolverRun(wall_time_s=wall, n_procs=n_procs)

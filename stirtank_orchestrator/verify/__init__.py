@@ -1,0 +1,1 @@
+"""Verification scenes: small coupled runs judged against analytic physics."""

@@ -1,0 +1,191 @@
+"""What every verification scene shares: parameters, case writing, the result record."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import asdict, dataclass, field, fields, replace
+from pathlib import Path
+
+import numpy as np
+
+from stirtank_orchestrator.openfoam.dictionaries import write_dict, write_field
+from stirtank_orchestrator.physics.drag import DRAG_LAWS
+
+
+@dataclass(frozen=True)
+class SceneParameters:
+    """Every physical and numerical input of a scene, by name (``--set key=value``)."""
+
+    dp: float = 0.002  # particle diameter [m]
+    rho_p: float = 2500.0  # particle density [kg/m3]
+    rho_f: float = 998.2  # fluid density [kg/m3]
+    mu: float = 0.001003  # fluid dynamic viscosity [Pa s]
+    drag: str = "DiFelice"
+    g: float = 9.81
+    dt_dem: float = 2.0e-5
+    dt_cfd: float = 1.0e-3
+    end_time: float = 0.0  # [s]; 0: the scene sizes its own run
+    youngs_modulus: float = 1.0e7
+    restitution: float = 0.9
+    sliding_friction: float = 0.3
+    rolling_friction: float = 0.1
+    model_type: str = "A"
+    void_fraction_model: str = "centre"
+    smoothing_length: float = 0.0
+    implicit_particle_drag: bool = False
+    n_procs: int = 1
+    cell_size: float = 0.01  # fluid cell edge [m]
+    extra: Mapping[str, float] = field(default_factory=dict)
+
+    def with_overrides(self, overrides: Mapping[str, str]) -> SceneParameters:
+        """Apply ``key=value`` strings, refusing unknown keys and bad values by name."""
+        known = {f.name: f for f in fields(self) if f.name != "extra"}
+        changes: dict[str, object] = {}
+        for key, raw in overrides.items():
+            if key not in known:
+                raise ValueError(f"--set {key}: unknown parameter; valid: {sorted(known)}")
+            kind = type(getattr(self, key))
+            try:
+                if kind is bool:
+                    changes[key] = raw.lower() in ("1", "true", "yes", "on")
+                else:
+                    changes[key] = kind(raw)
+            except ValueError:
+                raise ValueError(f"--set {key}={raw}: expected a {kind.__name__}") from None
+        return replace(self, **changes).validated()
+
+    def validated(self) -> SceneParameters:
+        """Refuse unphysical inputs before anything is written."""
+        positive = ("dp", "rho_p", "rho_f", "mu", "dt_dem", "dt_cfd", "cell_size",
+                    "youngs_modulus")
+        if not (self.end_time >= 0 and math.isfinite(self.end_time)):
+            raise ValueError(f"end_time = {self.end_time}: must be >= 0 (0: the scene decides)")
+        for name in positive:
+            value = getattr(self, name)
+            if not (value > 0 and math.isfinite(value)):
+                raise ValueError(f"{name} = {value}: must be a finite number > 0")
+        if self.drag not in DRAG_LAWS:
+            raise ValueError(f"drag = {self.drag!r}: valid laws are {sorted(DRAG_LAWS)}")
+        if self.model_type not in ("A", "B"):
+            raise ValueError(f"model_type = {self.model_type!r}: must be 'A' or 'B'")
+        if self.void_fraction_model not in ("centre", "divided"):
+            raise ValueError(
+                f"void_fraction_model = {self.void_fraction_model!r}: 'centre' or 'divided'"
+            )
+        ratio = self.dt_cfd / self.dt_dem
+        if abs(ratio - round(ratio)) > 1e-6 * ratio or not 10 <= round(ratio) <= 1000:
+            raise ValueError(
+                f"dt_cfd/dt_dem = {ratio:.6g}: must be a whole number in [10, 1000]; "
+                "change dt_cfd or dt_dem"
+            )
+        if not 0 < self.restitution <= 1:
+            raise ValueError(f"restitution = {self.restitution}: allowed (0, 1]")
+        if self.n_procs < 1:
+            raise ValueError(f"n_procs = {self.n_procs}: must be >= 1")
+        return self
+
+    @property
+    def nu(self) -> float:
+        return self.mu / self.rho_f
+
+    @property
+    def dem_steps(self) -> int:
+        return round(self.dt_cfd / self.dt_dem)
+
+
+@dataclass
+class SceneResult:
+    """The JSON record a scene writes (``stirtank verify ... --json``)."""
+
+    scene: str
+    parameters: dict[str, object]
+    measured: dict[str, float]
+    reference: dict[str, float]
+    relative_error: dict[str, float]
+    target: dict[str, float]
+    wall_time_s: float
+    voidfraction: dict[str, float] = field(default_factory=dict)
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def passed(self) -> bool:
+        return all(abs(self.relative_error[k]) <= self.target[k] for k in self.target)
+
+    def to_json(self) -> str:
+        record = asdict(self)
+        record["passed"] = self.passed
+        return json.dumps(record, indent=2, sort_keys=True)
+
+
+def rel_err(measured: float, reference: float) -> float:
+    return (measured - reference) / reference
+
+
+@contextmanager
+def scratch_case(keep: Path | None) -> Iterator[Path]:
+    """A case folder: ``keep`` if given (left for inspection), else a temporary one."""
+    if keep is not None:
+        if keep.exists():
+            shutil.rmtree(keep)
+        keep.mkdir(parents=True)
+        yield keep
+        return
+    tmp = Path(tempfile.mkdtemp(prefix="stirtank-verify-"))
+    try:
+        yield tmp
+    finally:
+        if not os.environ.get("STIRTANK_KEEP_CASES"):
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def write_common_dicts(case: Path, p: SceneParameters, write_every: int, functions: str = "",
+                       coupled: bool = True, force_models: str = "pressureGradient",
+                       checks: Mapping[str, float] | None = None) -> None:
+    """controlDict, schemes, solution, transport, laminar flow, g and (if coupled) coupling."""
+    write_dict(case, "system/controlDict", end_time=p.end_time, delta_t=p.dt_cfd,
+               write_every=write_every, purge_write=0, functions=functions)
+    write_dict(case, "system/fvSchemes", div_u="Gauss limitedLinearV 1")
+    write_dict(case, "system/fvSolution", p_tolerance=1e-8, u_tolerance=1e-8, n_outer=1,
+               n_correctors=2, pimple_extra="")
+    write_dict(case, "system/decomposeParDict", n_procs=p.n_procs)
+    write_dict(case, "constant/transportProperties", nu=f"[0 2 -1 0 0 0 0] {p.nu!r}")
+    write_dict(case, "constant/turbulenceProperties", simulation_type="laminar", ras_block="")
+    if not coupled:
+        return
+    write_dict(case, "constant/g", gx=0.0, gy=0.0, gz=-p.g)
+    c = {"max_courant": 1.0, "min_voidfraction_raw": 0.05, "max_lost_particles": 0}
+    c.update(checks or {})
+    write_dict(
+        case, "constant/couplingProperties",
+        liggghts_script="in.liggghts", dem_time_step=p.dt_dem, rho_fluid=p.rho_f,
+        reference_diameter=p.dp, model_type=p.model_type, ddt_voidfraction=True,
+        implicit_particle_drag=p.implicit_particle_drag, drag_model=p.drag,
+        void_fraction_model=p.void_fraction_model, voidfraction_min=0.3,
+        force_models=force_models, model_coeffs="", smoothing_length=p.smoothing_length,
+        **c,
+    )
+
+
+def write_flow_fields(case: Path, u_bc: Mapping[str, str], p_bc: Mapping[str, str],
+                      u0: str = "(0 0 0)") -> None:
+    write_field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", u0, u_bc)
+    write_field(case, "p", "volScalarField", "[0 2 -2 0 0 0 0]", "0", p_bc)
+
+
+def read_dumps(case: Path) -> list[tuple[int, dict[str, np.ndarray]]]:
+    """LIGGGHTS ``dump custom`` frames of the scene, sorted by time step."""
+    frames = []
+    for path in (case / "DEM" / "post").glob("dump*.liggghts"):
+        lines = path.read_text().splitlines()
+        step = int(lines[1])
+        n = int(lines[3])
+        header = lines[8].split()[2:]
+        data = np.loadtxt(lines[9 : 9 + n], ndmin=2) if n else np.zeros((0, len(header)))
+        frames.append((step, {name: data[:, i] for i, name in enumerate(header)}))
+    return sorted(frames, key=lambda f: f[0])
