@@ -23,6 +23,8 @@ from stirtank_orchestrator.ert.store import read_results
 N = 4000
 R, H = 0.1255, 0.251
 STEP = 2500  # DEM steps between dumps: 0.05 s at 2e-5 s
+N_FRAMES, SETTLED, WINDOW = 20, 4, 10
+OPTS = PostOptions(n_window=WINDOW)
 
 
 def write_dump(path: Path, step: int, pos: np.ndarray) -> None:
@@ -37,7 +39,9 @@ def write_dump(path: Path, step: int, pos: np.ndarray) -> None:
     )
 
 
-def make_run(tmp: Path, n_frames: int = 36, settled: int = 4, case: str | None = None) -> Path:
+def make_run(
+    tmp: Path, n_frames: int = N_FRAMES, settled: int = SETTLED, case: str | None = None
+) -> Path:
     """Frames 0..settled-1: all beads on the bottom; then uniformly suspended."""
     dem = tmp / "DEM" / "post"
     dem.mkdir(parents=True)
@@ -55,30 +59,30 @@ def make_run(tmp: Path, n_frames: int = 36, settled: int = 4, case: str | None =
 
 @pytest.fixture(scope="module")
 def run_dir(tmp_path_factory) -> Path:
-    return make_run(tmp_path_factory.mktemp("run"))
+    return make_run(tmp_path_factory.mktemp("run"), N_FRAMES, SETTLED)
 
 
 @pytest.fixture(scope="module")
 def serial(run_dir) -> dict:
-    return post_process(run_dir, PostOptions(), comm=None)
+    return post_process(run_dir, OPTS, comm=None)
 
 
 def test_post_finds_steady_state_after_settled_frames(serial):
     ss = serial["steady_state"]
-    assert ss["steady"] and ss["start"] >= 4 and ss["n_frames"] == 36 - ss["start"]
+    assert ss["steady"] and ss["start"] >= SETTLED and ss["n_frames"] == N_FRAMES - ss["start"]
     si = serial["frames"]["indexes"]["SI"]
-    assert np.all(si[:4] == 0)
+    assert np.all(si[:SETTLED] == 0)
     xt = serial["X_t"]["value"]
     assert xt == pytest.approx(N * math.pi * 0.002**3 / 6 / (math.pi * R**2 * H), rel=1e-12)
     # beads fill z in [1 mm, H - 1 mm] and r <= R - 1 mm: expected SI = H/(H - 2 mm)
-    # for slab interiors; Poisson noise on 4000 beads is ~ 2 % per frame, averaged over ~30
+    # for slab interiors; Poisson noise on 4000 beads is a few % per frame, averaged over 16
     assert serial["average"]["mean_of_indexes"]["SI"] == pytest.approx(1.0, abs=0.03)
     assert serial["average"]["n_frames"] == ss["n_frames"]
 
 
 def test_virtual_ert_sees_a_suspension_too(serial):
     v = serial["virtual_ert"]
-    assert v["tomograms"].shape == (36, 4, 316)
+    assert v["tomograms"].shape == (N_FRAMES, 4, 316)
     assert v["mean_of_indexes"]["SI"] == pytest.approx(1.0, abs=0.1)
     assert "carletti" in v["elements"]["mean_of_indexes"]
 
@@ -110,8 +114,8 @@ class FakeRoot:
 def test_frames_shared_among_ranks_give_identical_results(run_dir, serial):
     files = find_dumps(str(run_dir / "DEM/post/dump*.liggghts"))
     lay = ErtLayout.default()
-    others = [process_frames(files, lay, PostOptions(), rank, 3) for rank in (1, 2)]
-    par = post_process(run_dir, PostOptions(), comm=FakeRoot(others))
+    others = [process_frames(files, lay, OPTS, rank, 3) for rank in (1, 2)]
+    par = post_process(run_dir, OPTS, comm=FakeRoot(others))
     np.testing.assert_array_equal(par["frames"]["X"], serial["frames"]["X"])
     np.testing.assert_array_equal(par["virtual_ert"]["tomograms"],
                                   serial["virtual_ert"]["tomograms"])

@@ -179,3 +179,22 @@ def test_bad_shapes_and_diameters_are_errors():
 def test_void_fraction_outside_unit_interval_is_an_error():
     with pytest.raises(ValueError, match="voidfraction"):
         ring_concentrations_from_field(np.zeros((2, 3)), np.ones(2), np.array([0.5, 1.5]))
+
+
+def test_exact_split_agrees_with_monte_carlo_sampling_of_the_sphere():
+    # a 10 mm bead across the ring 2/3 edge and the top face of Plane 2 (z = 0.135 + 0.0127)
+    centre = np.array([LAYOUT.ring_edges[2] + 0.002, 0.001, 0.135 + 0.0127 - 0.002])
+    a = 0.005
+    vol = ring_particle_volumes([centre], 2 * a, LAYOUT, radial="exact")[1]
+    rng = np.random.default_rng(5)
+    p = rng.uniform(-a, a, (2_000_000, 3))
+    p = p[(p**2).sum(axis=1) <= a * a] + centre
+    p = p[p[:, 2] <= 0.135 + 0.0127]
+    ring = np.searchsorted(LAYOUT.ring_edges[1:-1], np.hypot(p[:, 0], p[:, 1]), side="right")
+    mc = np.bincount(ring, minlength=6) / len(p)
+    np.testing.assert_allclose(vol / vol.sum(), mc, atol=2e-3)  # MC noise ~ 5e-4
+
+
+def test_exact_split_refuses_beads_wider_than_a_ring():
+    with pytest.raises(ValueError, match="narrowest ring width"):
+        ring_concentrations([[0.05, 0, 0.135]], 0.03, LAYOUT, radial="exact")

@@ -83,9 +83,9 @@ def _cap_below(t: np.ndarray, a: np.ndarray | float) -> np.ndarray:
     return (math.pi / 3.0) * h * h * (3.0 * a - h)
 
 
-def _disc_in_circle(s: np.ndarray, d: np.ndarray, rho: float) -> np.ndarray:
+def _disc_in_circle(s: np.ndarray, d: np.ndarray, rho: np.ndarray | float) -> np.ndarray:
     """Area of a disc (radius s, centre at distance d from the axis) inside radius rho."""
-    s = np.maximum(s, 0.0)
+    s, d, rho = np.broadcast_arrays(np.maximum(s, 0.0), d, rho)
     full = np.pi * s * s
     inside = d + s <= rho
     outside = d - s >= rho
@@ -94,21 +94,25 @@ def _disc_in_circle(s: np.ndarray, d: np.ndarray, rho: float) -> np.ndarray:
     out = np.where(inside, full, 0.0)
     out = np.where(covers, np.pi * rho * rho, out)
     if lens.any():
-        sl, dl = s[lens], d[lens]
-        c1 = np.clip((dl * dl + sl * sl - rho * rho) / (2.0 * dl * sl), -1.0, 1.0)
-        c2 = np.clip((dl * dl + rho * rho - sl * sl) / (2.0 * dl * rho), -1.0, 1.0)
-        k = (-dl + sl + rho) * (dl + sl - rho) * (dl - sl + rho) * (dl + sl + rho)
+        sl, dl, rl = s[lens], d[lens], rho[lens]
+        c1 = np.clip((dl * dl + sl * sl - rl * rl) / (2.0 * dl * sl), -1.0, 1.0)
+        c2 = np.clip((dl * dl + rl * rl - sl * sl) / (2.0 * dl * rl), -1.0, 1.0)
+        k = (-dl + sl + rl) * (dl + sl - rl) * (dl - sl + rl) * (dl + sl + rl)
         out[lens] = (
-            sl * sl * np.arccos(c1) + rho * rho * np.arccos(c2) - 0.5 * np.sqrt(np.maximum(k, 0))
+            sl * sl * np.arccos(c1) + rl * rl * np.arccos(c2) - 0.5 * np.sqrt(np.maximum(k, 0))
         )
     return out
 
 
 def _exact_split(
-    zc: np.ndarray, r: np.ndarray, a: np.ndarray, z0: float, z1: float, vol: np.ndarray,
-    edges: np.ndarray, n_quad: int,
-) -> np.ndarray:
-    """(M, R) ring shares of the slab volumes ``vol`` of straddling particles."""
+    zc: np.ndarray, r: np.ndarray, a: np.ndarray, z0: np.ndarray, z1: np.ndarray,
+    vol: np.ndarray, ring: np.ndarray, edges: np.ndarray, n_quad: int,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Ring shares of the slab volumes ``vol`` of straddling beads.
+
+    Returns (ring index (M, 3), volume (M, 3)) for the rings ring-1, ring, ring+1: a bead
+    smaller than the narrowest ring (checked by the caller) can only reach those.
+    """
     lo = np.maximum(z0, zc - a)
     hi = np.minimum(z1, zc + a)
     xg, wg = np.polynomial.legendre.leggauss(n_quad)
@@ -117,16 +121,19 @@ def _exact_split(
     s = np.sqrt(np.maximum(a[:, None] ** 2 - (z - zc[:, None]) ** 2, 0.0))
     dd = np.broadcast_to(r[:, None], s.shape)
     n_r = len(edges) - 1
-    cum = np.empty((len(zc), n_r + 1))
-    cum[:, 0] = 0.0
-    for k in range(1, n_r):
-        cum[:, k] = (_disc_in_circle(s, dd, float(edges[k])) * w).sum(axis=1)
-    cum[:, n_r] = (np.pi * s * s * w).sum(axis=1)  # outer ring open to the wall and beyond
-    share = np.diff(cum, axis=1)
+    disc = (np.pi * s * s * w).sum(axis=1)
+    inner_edge = edges[ring][:, None]
+    outer_edge = edges[ring + 1][:, None]
+    below = np.where(ring > 0, (_disc_in_circle(s, dd, inner_edge) * w).sum(axis=1), 0.0)
+    within_outer = np.where(
+        ring < n_r - 1, (_disc_in_circle(s, dd, outer_edge) * w).sum(axis=1), disc
+    )
+    share = np.stack([below, within_outer - below, disc - within_outer], axis=1)
     share = np.maximum(share, 0.0)
     tot = share.sum(axis=1)
     tot = np.where(tot > 0, tot, 1.0)
-    return share * (vol / tot)[:, None]
+    idx = np.stack([ring - 1, ring, ring + 1], axis=1).clip(0, n_r - 1)
+    return idx, share * (vol / tot)[:, None]
 
 
 def ring_particle_volumes(
@@ -142,6 +149,11 @@ def ring_particle_volumes(
     """(P, R) particle volume (m³) inside each ring × slab; row 0 = Plane 1 (top)."""
     if radial not in ("centre", "exact"):
         raise ValueError(f"radial must be 'centre' or 'exact' (got {radial!r})")
+    if radial == "exact" and np.max(diameters) >= np.diff(layout.ring_edges).min():
+        raise ValueError(
+            f"radial='exact' needs particle diameters below the narrowest ring width "
+            f"{np.diff(layout.ring_edges).min():.4g} m (got {np.max(diameters):.4g} m)"
+        )
     if validate:
         pos, d = validate_particles(positions, diameters, layout, tolerance)
     else:
@@ -185,12 +197,15 @@ def ring_particle_volumes(
         out += np.bincount(
             plane[whole] * n_r + ring[whole], weights=vol[whole], minlength=n_p * n_r
         )
-        for p in np.unique(plane[straddle]):
-            m = straddle & (plane == p)
-            share = _exact_split(
-                z[m], r[m], a[m], float(bounds[p, 0]), float(bounds[p, 1]), vol[m], edges, n_quad
+        if straddle.any():
+            m = straddle
+            idx, share = _exact_split(
+                z[m], r[m], a[m], z0[m], z1[m], vol[m], ring[m], edges, n_quad
             )
-            out[p * n_r : (p + 1) * n_r] += share.sum(axis=0)
+            out += np.bincount(
+                (plane[m][:, None] * n_r + idx).ravel(), weights=share.ravel(),
+                minlength=n_p * n_r,
+            )
     return out.reshape(n_p, n_r)
 
 

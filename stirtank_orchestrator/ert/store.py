@@ -49,6 +49,9 @@ def atomic_path(path: str | os.PathLike[str]):
     os.close(fd)
     try:
         yield Path(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the usual mode
         os.replace(tmp, final)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
