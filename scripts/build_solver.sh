@@ -20,6 +20,12 @@ source "$FOAM_SRC_DIR/etc/bashrc" WM_MPLIB=SYSTEMOPENMPI >/dev/null 2>&1
 set -eu
 
 cd "$ROOT/openfoam_solver/stirtankDemFoam"
-wmake -s 2>&1 | grep -v "^    ln: " || true
-test -x "$STIRTANK_BIN/stirtankDemFoam"
+set +e
+wmake -s 2>&1 | grep -v "^    ln: "
+status=${PIPESTATUS[0]}
+set -e
+if [ "$status" -ne 0 ]; then
+  echo "[solver] wmake failed (status $status)" >&2
+  exit "$status"
+fi
 echo "[solver] built $STIRTANK_BIN/stirtankDemFoam"

@@ -9,6 +9,8 @@ import click
 
 from stirtank_orchestrator import __version__
 from stirtank_orchestrator.ert.post import post_command
+from stirtank_orchestrator.toolchain import doctor_command
+from stirtank_orchestrator.verify.command import verify_command
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -21,6 +23,8 @@ def main() -> None:
 
 
 main.add_command(post_command)
+main.add_command(verify_command)
+main.add_command(doctor_command)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

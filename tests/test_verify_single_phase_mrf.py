@@ -2,21 +2,11 @@
 
 from __future__ import annotations
 
-import shutil
 from dataclasses import replace
 
 import pytest
 
-from stirtank_orchestrator.runner.local import solver_path
 from stirtank_orchestrator.verify import single_phase_mrf as scene
-
-
-def _have_tools() -> bool:
-    try:
-        solver_path()
-    except RuntimeError:
-        return False
-    return all(shutil.which(t) for t in ("blockMesh", "topoSet", "createBaffles", "pimpleFoam"))
 
 
 def test_geometry_counts_cells_and_never_splits_the_axis():
@@ -32,7 +22,6 @@ def test_geometry_counts_cells_and_never_splits_the_axis():
 
 @pytest.mark.slow
 @pytest.mark.solver
-@pytest.mark.skipif(not _have_tools(), reason="needs stirtankDemFoam and Debian's OpenFOAM")
 @pytest.mark.parametrize("n_procs", [1, 2])
 def test_matches_pimple_foam(n_procs):
     params = replace(scene.DEFAULTS, n_procs=n_procs)

@@ -52,6 +52,7 @@ if (voidfractionIO.typeHeaderOk<volScalarField>(true))
 }
 else
 {
+    voidfractionIO.readOpt() = IOobject::NO_READ;
     voidfractionPtr.reset
     (
         new volScalarField
@@ -96,7 +97,7 @@ if (coupled)
     const scalar nuF = gAverage(laminarTransport.nu()().primitiveField());
     coupling.reset
     (
-        new demCoupling(couplingDict(), U, p, voidfraction, gravity, rhoF, rhoF*nuF)
+        new demCoupling(couplingDict(), U, phi, p, voidfraction, gravity, rhoF, rhoF*nuF)
     );
     modelType = coupling->modelType();
     ddtVoidfraction = couplingDict().getOrDefault<bool>("ddtVoidfraction", true);

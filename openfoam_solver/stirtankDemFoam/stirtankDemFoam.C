@@ -117,7 +117,7 @@ int main(int argc, char *argv[])
             p = pGood;
             voidfraction = voidfraction.oldTime();
             runTime.writeNow();
-            monitor.writeDiagnosis(runTime.path()/"divergence.json", lastGoodTime);
+            monitor.writeDiagnosis(runTime.globalPath()/"divergence.json", lastGoodTime);
             break;
         }
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.openfoam.dictionaries import write_dict, write_field
+from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, write_dict, write_field
 from stirtank_orchestrator.physics.drag import DRAG_LAWS
 
 
@@ -41,6 +41,8 @@ class SceneParameters:
     implicit_particle_drag: bool = False
     n_procs: int = 1
     cell_size: float = 0.01  # fluid cell edge [m]
+    u_over_umf: float = 2.0  # fluidized-bed: inlet superficial velocity / U_mf (< 1: Ergun)
+    particles: int = 0  # particle count; 0: the scene decides
     extra: Mapping[str, float] = field(default_factory=dict)
 
     def with_overrides(self, overrides: Mapping[str, str]) -> SceneParameters:
@@ -86,6 +88,10 @@ class SceneParameters:
             )
         if not 0 < self.restitution <= 1:
             raise ValueError(f"restitution = {self.restitution}: allowed (0, 1]")
+        if not 0 < self.u_over_umf <= 20:
+            raise ValueError(f"u_over_umf = {self.u_over_umf}: allowed (0, 20]")
+        if self.particles < 0:
+            raise ValueError(f"particles = {self.particles}: must be >= 0 (0: scene default)")
         if self.n_procs < 1:
             raise ValueError(f"n_procs = {self.n_procs}: must be >= 1")
         return self
@@ -153,7 +159,7 @@ def write_common_dicts(case: Path, p: SceneParameters, write_every: int, functio
     write_dict(case, "system/fvSchemes", div_u="Gauss limitedLinearV 1")
     write_dict(case, "system/fvSolution", p_tolerance=1e-8, u_tolerance=1e-8, n_outer=1,
                n_correctors=2, pimple_extra="")
-    write_dict(case, "system/decomposeParDict", n_procs=p.n_procs)
+    write_dict(case, "system/decomposeParDict", n_procs=p.n_procs, split=f"1 1 {p.n_procs}")
     write_dict(case, "constant/transportProperties", nu=f"[0 2 -1 0 0 0 0] {p.nu!r}")
     write_dict(case, "constant/turbulenceProperties", simulation_type="laminar", ras_block="")
     if not coupled:
@@ -189,3 +195,47 @@ def read_dumps(case: Path) -> list[tuple[int, dict[str, np.ndarray]]]:
         data = np.loadtxt(lines[9 : 9 + n], ndmin=2) if n else np.zeros((0, len(header)))
         frames.append((step, {name: data[:, i] for i, name in enumerate(header)}))
     return sorted(frames, key=lambda f: f[0])
+
+
+def periodic_column_patches(bottom: tuple[str, str], top: tuple[str, str]) -> list[Patch]:
+    """A column periodic in x and y, with given (U, p) conditions on its bottom and top."""
+    return [
+        Patch("xmin", "cyclic", "type cyclic;", "type cyclic;", BOX_FACES["xmin"],
+              "        neighbourPatch xmax;\n"),
+        Patch("xmax", "cyclic", "type cyclic;", "type cyclic;", BOX_FACES["xmax"],
+              "        neighbourPatch xmin;\n"),
+        Patch("ymin", "cyclic", "type cyclic;", "type cyclic;", BOX_FACES["ymin"],
+              "        neighbourPatch ymax;\n"),
+        Patch("ymax", "cyclic", "type cyclic;", "type cyclic;", BOX_FACES["ymax"],
+              "        neighbourPatch ymin;\n"),
+        Patch("bottom", "patch" if "fixedValue" in bottom[0] else "wall", bottom[0], bottom[1],
+              BOX_FACES["zmin"]),
+        Patch("top", "patch" if "fixedValue" in top[1] else "wall", top[0], top[1],
+              BOX_FACES["zmax"]),
+    ]
+
+
+def write_patch_fields(case: Path, patches: list[Patch]) -> None:
+    write_flow_fields(case, {pt.name: pt.u for pt in patches}, {pt.name: pt.p for pt in patches})
+
+
+def area_average_function(name: str, patch: str, every: int) -> str:
+    """controlDict function object: area-averaged p on a patch, every N steps."""
+    return (
+        f"    {name}\n    {{\n        type surfaceFieldValue;\n"
+        '        libs ("libfieldFunctionObjects.so");\n'
+        f"        writeControl timeStep;\n        writeInterval {every};\n"
+        f"        regionType patch;\n        name {patch};\n        operation areaAverage;\n"
+        "        fields (p);\n        writeFields false;\n        log false;\n    }"
+    )
+
+
+def read_function_series(case: Path, name: str) -> np.ndarray:
+    """(time, value) rows a function object wrote under postProcessing/<name>/."""
+    rows = []
+    for path in sorted((case / "postProcessing" / name).glob("*/*.dat")):
+        for line in path.read_text().splitlines():
+            if line and not line.startswith("#"):
+                t, v = line.split()[:2]
+                rows.append((float(t), float(v)))
+    return np.array(sorted(rows))

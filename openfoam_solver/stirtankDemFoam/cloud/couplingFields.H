@@ -18,6 +18,8 @@ Description
 #include "volFields.H"
 #include "uniformDimensionedFields.H"
 #include "fvcGrad.H"
+#include "fvcReconstruct.H"
+#include "surfaceFields.H"
 
 namespace Foam
 {
@@ -26,6 +28,7 @@ class couplingFields
 {
     const fvMesh& mesh_;
     const volVectorField& U_;
+    const surfaceScalarField& phi_;
     const volScalarField& p_;
     const volScalarField& voidfraction_;
     const vector g_;
@@ -33,12 +36,14 @@ class couplingFields
     const scalar muF_;
 
     mutable autoPtr<volVectorField> gradP_;
+    mutable autoPtr<volVectorField> Uflux_;
 
 public:
 
     couplingFields
     (
         const volVectorField& U,
+        const surfaceScalarField& phi,
         const volScalarField& p,
         const volScalarField& voidfraction,
         const vector& g,
@@ -48,6 +53,7 @@ public:
     :
         mesh_(U.mesh()),
         U_(U),
+        phi_(phi),
         p_(p),
         voidfraction_(voidfraction),
         g_(g),
@@ -73,10 +79,24 @@ public:
         return gradP_();
     }
 
+    //- Interstitial velocity rebuilt from the superficial face fluxes
+    const volVectorField& Uflux() const
+    {
+        if (!Uflux_.valid())
+        {
+            Uflux_.reset
+            (
+                new volVectorField("Uflux", fvc::reconstruct(phi_)/voidfraction_)
+            );
+        }
+        return Uflux_();
+    }
+
     //- Forget the derived fields: the fluid has moved on
     void clearCache() const
     {
         gradP_.clear();
+        Uflux_.clear();
     }
 };
 

@@ -46,6 +46,7 @@ Foam::demCoupling::demCoupling
 (
     const IOdictionary& dict,
     const volVectorField& U,
+    const surfaceScalarField& phi,
     const volScalarField& p,
     volScalarField& voidfraction,
     const vector& g,
@@ -63,13 +64,14 @@ Foam::demCoupling::demCoupling
     demSteps_(0),
     dem_(),
     locator_(mesh_),
-    fields_(U, p, voidfraction, g, rhoF, muF),
+    fields_(U, phi, p, voidfraction, g, rhoF, muF),
     drag_(dragModel::New(dict)),
     voidFraction_(voidFractionModel::New(dict, locator_)),
     forces_(),
     reacts_(),
     needsOmega_(false),
     initialisedMPI_(false),
+    demComm_(MPI_COMM_NULL),
     smoother_(),
     voidfraction_(voidfraction),
     Ksl_
@@ -174,7 +176,9 @@ Foam::demCoupling::demCoupling
     }
 
     // LIGGGHTS in the same MPI job
+    // LIGGGHTS gets its own communicator so its messages never meet OpenFOAM's
     initialisedMPI_ = ensureMPI();
+    MPI_Comm_dup(MPI_COMM_WORLD, &demComm_);
     const fileName script(dict.get<fileName>("liggghtsScript"));
     if (!isFile(script))
     {
@@ -187,7 +191,7 @@ Foam::demCoupling::demCoupling
     (
         new stirtank::LiggghtsBridge
         (
-            MPI_COMM_WORLD,
+            demComm_,
             script,
             dict.getOrDefault<fileName>("liggghtsLog", "log.liggghts")
         )
@@ -208,10 +212,10 @@ Foam::demCoupling::demCoupling
 
     if (Pstream::master())
     {
-        mkDir(mesh_.time().path()/"postProcessing");
+        mkDir(mesh_.time().globalPath()/"postProcessing");
         log_.reset
         (
-            new OFstream(mesh_.time().path()/"postProcessing"/"coupling.dat")
+            new OFstream(mesh_.time().globalPath()/"postProcessing"/"coupling.dat")
         );
         log_()
             << "# time nParticles nLost nNonFinite minVoidfractionRaw"
@@ -229,6 +233,7 @@ Foam::demCoupling::~demCoupling()
         stirtank::LiggghtsBridge::release(b);
     }
     dem_.clear();
+    MPI_Comm_free(&demComm_);
     if (initialisedMPI_)
     {
         MPI_Finalize();
@@ -372,9 +377,16 @@ void Foam::demCoupling::computeVoidfraction(const int maxTag)
 
 void Foam::demCoupling::computeForces(const int maxTag)
 {
-    const volVectorField& U = fields_.U();
     const scalarField& V = mesh_.V();
     fields_.clearCache();
+    // The fluid velocity the particles see: rebuilt from the face fluxes, so
+    // it carries exactly the volume that continuity moved (cell-centred U can
+    // hold odd-even modes that the fluxes do not see)
+    const volVectorField& U = fields_.Uflux();
+    forAll(forces_, fi)
+    {
+        forces_[fi].prepare();
+    }
 
     std::memset(fPush_[0], 0, sizeof(double)*3*maxTag);
     if (implicitParticles_)
@@ -465,6 +477,7 @@ void Foam::demCoupling::evolve()
 {
     auto t0 = clock_type::now();
     const label n = firstStep_ ? demSteps_ - 1 : demSteps_;
+    const bool startStep = firstStep_;
     firstStep_ = false;
     if (n > 0)
     {
@@ -493,6 +506,12 @@ void Foam::demCoupling::evolve()
 
     t0 = clock_type::now();
     computeVoidfraction(maxTag);
+    if (startStep)
+    {
+        // Particles present at the start were not "inserted" during the step:
+        // no d(eps)/dt from the initial eps = 1
+        voidfraction_.oldTime() == voidfraction_;
+    }
     times_.voidfraction = secondsSince(t0);
 
     t0 = clock_type::now();

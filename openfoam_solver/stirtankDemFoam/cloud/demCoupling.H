@@ -69,6 +69,7 @@ private:
     List<bool> reacts_;
     bool needsOmega_;
     bool initialisedMPI_;
+    MPI_Comm demComm_;
     autoPtr<fieldSmoother> smoother_;
 
     volScalarField& voidfraction_;
@@ -111,6 +112,7 @@ public:
     (
         const IOdictionary& dict,
         const volVectorField& U,
+        const surfaceScalarField& phi,
         const volScalarField& p,
         volScalarField& voidfraction,
         const vector& g,

@@ -11,6 +11,10 @@ Description
     the octree. Points outside this rank's bounding box are rejected
     without a search (every rank sees every particle).
 
+    Axes closed by cyclic patches are periodic: LIGGGHTS lets a particle
+    stray past the box between re-neighbourings, so points are wrapped
+    into the global box along those axes before the search.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef particleLocator_H
@@ -19,6 +23,7 @@ Description
 #include "fvMesh.H"
 #include "meshSearch.H"
 #include "boundBox.H"
+#include "cyclicPolyPatch.H"
 
 namespace Foam
 {
@@ -28,6 +33,23 @@ class particleLocator
     const fvMesh& mesh_;
     meshSearch search_;
     boundBox bounds_;
+    boundBox globalBounds_;
+    FixedList<bool, 3> periodic_;
+
+    point wrap(const point& p) const
+    {
+        point q(p);
+        for (direction d = 0; d < 3; ++d)
+        {
+            if (periodic_[d])
+            {
+                const scalar lo = globalBounds_.min()[d];
+                const scalar span = globalBounds_.max()[d] - lo;
+                q[d] = lo + (q[d] - lo) - span*std::floor((q[d] - lo)/span);
+            }
+        }
+        return q;
+    }
 
 public:
 
@@ -35,15 +57,33 @@ public:
     :
         mesh_(mesh),
         search_(mesh),
-        bounds_(mesh.points(), false)
+        bounds_(mesh.points(), false),
+        globalBounds_(mesh.points(), true),
+        periodic_(false)
     {
         // A little slack so points on the boundary are not rejected
         bounds_.inflate(1e-6);
+        for (const polyPatch& pp : mesh.boundaryMesh())
+        {
+            if (isA<cyclicPolyPatch>(pp) && pp.size())
+            {
+                const vector n = pp.faceNormals()[0];
+                for (direction d = 0; d < 3; ++d)
+                {
+                    periodic_[d] = periodic_[d] || mag(n[d]) > 1 - 1e-6;
+                }
+            }
+        }
+        for (direction d = 0; d < 3; ++d)
+        {
+            reduce(periodic_[d], orOp<bool>());
+        }
     }
 
     //- Local cell holding p, or -1; seed is a cell that may hold it
-    label find(const point& p, const label seed) const
+    label find(const point& x, const label seed) const
     {
+        const point p(wrap(x));
         if (!bounds_.contains(p))
         {
             return -1;

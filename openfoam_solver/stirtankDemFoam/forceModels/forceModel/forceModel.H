@@ -59,6 +59,12 @@ public:
 
     virtual ~forceModel() = default;
 
+    //- Build the derived fields the model reads (on every rank, before the
+    //  particle loop: gradients communicate across processor patches, so
+    //  they must not be built lazily by ranks that happen to hold particles)
+    virtual void prepare() const
+    {}
+
     //- Explicit force on the particle [N]
     virtual vector force(const particleSample& s) const = 0;
 

@@ -38,6 +38,11 @@ public:
 
     pressureGradient(const dictionary& coeffs, const couplingFields& fields);
 
+    virtual void prepare() const
+    {
+        fields_.gradP();
+    }
+
     virtual vector force(const particleSample& s) const;
 
     virtual bool reactsOnFluid(const word& modelType) const

@@ -1,0 +1,44 @@
+# stirtank-orchestrator: one command per job. Everything is idempotent.
+PYTHON ?= python3
+PIP    ?= $(PYTHON) -m pip
+
+.PHONY: all toolchain python solver test test-fast lint verify bench clean help
+
+help:
+	@echo "make test       install everything, build the solver, run all tests (CI does this)"
+	@echo "make verify     run every verification scene and print its verdict"
+	@echo "make toolchain  Debian packages + OpenFOAM v1912 headers (needs root or sudo)"
+	@echo "make solver     build build/bin/stirtankDemFoam"
+	@echo "make lint       ruff"
+
+all: toolchain python solver
+
+toolchain:
+	bash scripts/toolchain.sh
+
+python:
+	$(PIP) install -q -e '.[test]'
+
+solver: toolchain
+	bash scripts/build_solver.sh
+
+test: all
+	$(PYTHON) -m pytest tests -q
+	$(PYTHON) -m ruff check stirtank_orchestrator tests
+
+test-fast: python
+	$(PYTHON) -m pytest tests -q -m "not slow"
+
+lint: python
+	$(PYTHON) -m ruff check stirtank_orchestrator tests
+
+verify: all
+	stirtank verify settling
+	stirtank verify single-phase-mrf
+	stirtank verify fluidized-bed || true
+
+bench: python
+	$(PYTHON) -c "from stirtank_orchestrator.ert.bench import ring_concentration_throughput as f; print(f'ring concentrations: {f():.3g} particle-frames/s')"
+
+clean:
+	rm -rf build/bin openfoam_solver/stirtankDemFoam/Make/linux64*

@@ -1,0 +1,28 @@
+"""The verification scenes by name, as ``stirtank verify <scene>`` knows them."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from stirtank_orchestrator.verify import fluidized_bed, settling, single_phase_mrf
+from stirtank_orchestrator.verify.common import SceneParameters, SceneResult
+
+Scene = Callable[[SceneParameters, Path | None], SceneResult]
+
+SCENES: dict[str, tuple[Scene, SceneParameters, str]] = {
+    "settling": (settling.run, settling.DEFAULTS,
+                 "one particle settling in a closed column vs the drag law's ODE (1 %)"),
+    "fluidized-bed": (fluidized_bed.run, fluidized_bed.DEFAULTS,
+                      "bed pressure drop vs buoyant weight, Ergun below U_mf (2 %)"),
+    "single-phase-mrf": (single_phase_mrf.run, single_phase_mrf.DEFAULTS,
+                         "no particles: the solver vs Debian's pimpleFoam with MRF (1e-4)"),
+}
+
+
+def run_scene(name: str, overrides: dict[str, str], keep: Path | None = None) -> SceneResult:
+    try:
+        scene, defaults, _ = SCENES[name]
+    except KeyError:
+        raise ValueError(f"unknown scene {name!r}; valid: {sorted(SCENES)}") from None
+    return scene(defaults.with_overrides(overrides), keep)
