@@ -214,3 +214,34 @@ def test_void_fraction_field_of_the_cfd_case_is_used(tmp_path):
     f = res["void_fraction"]
     np.testing.assert_allclose(f["X"], 0.02, rtol=1e-12)
     assert f["average"]["mean_of_indexes"]["SI"] == pytest.approx(1.0, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_mpirun_two_ranks_gives_the_serial_results(tmp_path):
+    """Frames shared among two real MPI ranks (mpi4py) give the serial numbers exactly."""
+    import shutil
+    import subprocess
+    import sys
+
+    assert shutil.which("mpirun"), "Open MPI's mpirun is part of the toolchain"
+    serial = make_run(tmp_path / "serial", n_frames=8, settled=2)
+    parallel = make_run(tmp_path / "parallel", n_frames=8, settled=2)
+    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "post", "--xt", "0.0212"]
+    subprocess.run([*cmd, str(serial)], check=True, capture_output=True)
+    subprocess.run(["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2", *cmd,
+                    str(parallel)], check=True, capture_output=True)
+    a = read_results(serial / "post" / "results.h5")
+    b = read_results(parallel / "post" / "results.h5")
+    _assert_same(a, b)
+
+
+def _assert_same(a: object, b: object) -> None:
+    if isinstance(a, dict):
+        assert isinstance(b, dict) and sorted(a) == sorted(b)
+        for key in a:
+            if key not in ("provenance", "created", "versions"):
+                _assert_same(a[key], b[key])
+    elif isinstance(a, np.ndarray | float):
+        np.testing.assert_array_equal(a, b)  # NaN equals NaN here, bit for bit otherwise
+    else:
+        assert a == b
