@@ -33,6 +33,8 @@ if (pimple.nCorrPISO() <= 1)
 // Update the pressure BCs to ensure flux consistency
 constrainPressure(p, voidfraction, U, phiHbyA, Dp, MRF);
 
+surfaceScalarField pressureFlux("pressureFlux", 0*phiHbyA);
+
 while (pimple.correctNonOrthogonal())
 {
     fvScalarMatrix pEqn
@@ -50,7 +52,8 @@ while (pimple.correctNonOrthogonal())
 
     if (pimple.finalNonOrthogonalIter())
     {
-        phi = phiHbyA - pEqn.flux();
+        pressureFlux = pEqn.flux();
+        phi = phiHbyA - pressureFlux;
     }
 }
 
@@ -58,6 +61,17 @@ while (pimple.correctNonOrthogonal())
 
 p.relax();
 
-U = HbyA - rAUp*fvc::grad(p);
+if (coupling.valid())
+{
+    // Where eps jumps (a bed surface) the cell-centred eps grad(p) disagrees
+    // with the face fluxes that continuity used, and the cell velocity picks
+    // up odd-even modes. Rebuild the correction from those face fluxes:
+    // eps U = eps HbyA - reconstruct(pressure flux)
+    U = HbyA - fvc::reconstruct(pressureFlux)/voidfraction;
+}
+else
+{
+    U = HbyA - rAUp*fvc::grad(p);
+}
 U.correctBoundaryConditions();
 fvOptions.correct(U);

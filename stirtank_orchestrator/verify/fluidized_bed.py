@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from stirtank_orchestrator.liggghts.scripts import Contact, packed_particles, write_box_script
-from stirtank_orchestrator.openfoam.dictionaries import box_block_mesh
+from stirtank_orchestrator.openfoam.dictionaries import box_block_mesh, write_field
 from stirtank_orchestrator.physics.drag import DRAG_LAWS
 from stirtank_orchestrator.physics.references import (
     bed_weight_per_area,
@@ -77,6 +77,11 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         write_common_dicts(case, replace(p, end_time=end), write_every=round(end / p.dt_cfd),
                            functions=functions)
         write_patch_fields(case, patches)
+        # Fluid enters through a distributor: no particles at the inlet face
+        write_field(case, "voidfraction", "volScalarField", "[0 0 0 0 0 0 0]", "1",
+                    {pt.name: ("type fixedValue; value uniform 1;" if pt.name == "bottom"
+                               else pt.u if pt.mesh_type == "cyclic" else "type zeroGradient;")
+                     for pt in patches})
         region_top = min(hi[2] - cell, distributor + 2.2 * bed_height)
         write_box_script(
             case / "in.liggghts", (lo[0], lo[1], distributor), hi, periodic="xy",

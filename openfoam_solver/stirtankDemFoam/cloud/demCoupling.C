@@ -19,6 +19,22 @@ double secondsSince(const clock_type::time_point& t0)
     return std::chrono::duration<double>(clock_type::now() - t0).count();
 }
 
+//- Patch types for particle-derived fields: zero gradient (so smoothing keeps
+//  the volume integral) except where the mesh imposes a constraint
+Foam::wordList exchangeTypes(const Foam::fvMesh& mesh)
+{
+    Foam::wordList types(mesh.boundary().size(), "zeroGradient");
+    forAll(mesh.boundary(), patchi)
+    {
+        const Foam::word& t = mesh.boundary()[patchi].type();
+        if (Foam::polyPatch::constraintType(t))
+        {
+            types[patchi] = t;
+        }
+    }
+    return types;
+}
+
 bool finiteVec(const double* a)
 {
     return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]);
@@ -79,21 +95,21 @@ Foam::demCoupling::demCoupling
         IOobject("Ksl", mesh_.time().timeName(), mesh_),
         mesh_,
         dimensionedScalar(dimless/dimTime, Zero),
-        voidfraction.boundaryField().types()
+        exchangeTypes(U.mesh())
     ),
     KslUs_
     (
         IOobject("KslUs", mesh_.time().timeName(), mesh_),
         mesh_,
         dimensionedVector(dimAcceleration, Zero),
-        voidfraction.boundaryField().types()
+        exchangeTypes(U.mesh())
     ),
     fReaction_
     (
         IOobject("fReaction", mesh_.time().timeName(), mesh_),
         mesh_,
         dimensionedVector(dimAcceleration, Zero),
-        voidfraction.boundaryField().types()
+        exchangeTypes(U.mesh())
     ),
     nAlloc_(-1),
     x_(nullptr),
@@ -349,7 +365,7 @@ void Foam::demCoupling::computeVoidfraction(const int maxTag)
         IOobject("solidFraction", mesh_.time().timeName(), mesh_),
         mesh_,
         dimensionedScalar(dimless, Zero),
-        voidfraction_.boundaryField().types()
+        exchangeTypes(mesh_)
     );
     solid.primitiveFieldRef() = solidVolume/V;
     solid.correctBoundaryConditions();
@@ -468,6 +484,14 @@ void Foam::demCoupling::computeForces(const int maxTag)
     smoother_->smooth(Ksl_);
     smoother_->smooth(KslUs_);
     smoother_->smooth(fReaction_);
+
+    // Deferred correction: the fluid takes -Ksl U implicitly (stable for dense
+    // beds) plus Ksl (U - Uflux) at the current iterate, so once U settles it
+    // feels exactly -Ksl (Uflux - Us): the particles' drag, with the velocity
+    // they were given, and the cell-centred U's odd-even modes drop out
+    KslUs_.primitiveFieldRef() +=
+        Ksl_.primitiveField()*(fields_.U().primitiveField() - U.primitiveField());
+    KslUs_.correctBoundaryConditions();
 }
 
 
