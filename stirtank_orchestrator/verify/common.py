@@ -43,6 +43,7 @@ class SceneParameters:
     cell_size: float = 0.01  # fluid cell edge [m]
     u_over_umf: float = 2.0  # fluidized-bed: inlet superficial velocity / U_mf (< 1: Ergun)
     particles: int = 0  # particle count; 0: the scene decides
+    voidfraction: float = 0.9  # hindered-settling: the suspension's fluid fraction
     extra: Mapping[str, float] = field(default_factory=dict)
 
     def with_overrides(self, overrides: Mapping[str, str]) -> SceneParameters:
@@ -90,6 +91,8 @@ class SceneParameters:
             raise ValueError(f"restitution = {self.restitution}: allowed (0, 1]")
         if not 0 < self.u_over_umf <= 20:
             raise ValueError(f"u_over_umf = {self.u_over_umf}: allowed (0, 20]")
+        if not 0.5 <= self.voidfraction < 1:
+            raise ValueError(f"voidfraction = {self.voidfraction}: allowed [0.5, 1)")
         if self.particles < 0:
             raise ValueError(f"particles = {self.particles}: must be >= 0 (0: scene default)")
         if self.n_procs < 1:

@@ -5,7 +5,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
-from stirtank_orchestrator.verify import fluidized_bed, settling, single_phase_mrf
+from stirtank_orchestrator.verify import (
+    fluidized_bed,
+    hindered_settling,
+    settling,
+    single_phase_mrf,
+)
 from stirtank_orchestrator.verify.common import SceneParameters, SceneResult
 
 Scene = Callable[[SceneParameters, Path | None], SceneResult]
@@ -15,6 +20,8 @@ SCENES: dict[str, tuple[Scene, SceneParameters, str]] = {
                  "one particle settling in a closed column vs the drag law's ODE (1 %)"),
     "fluidized-bed": (fluidized_bed.run, fluidized_bed.DEFAULTS,
                       "bed pressure drop vs buoyant weight, Ergun below U_mf (2 %)"),
+    "hindered-settling": (hindered_settling.run, hindered_settling.DEFAULTS,
+                          "uniform suspension at eps 0.9 / 0.8 vs Richardson-Zaki (5 %)"),
     "single-phase-mrf": (single_phase_mrf.run, single_phase_mrf.DEFAULTS,
                          "no particles: the solver vs Debian's pimpleFoam with MRF (1e-4)"),
 }
