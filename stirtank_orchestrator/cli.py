@@ -8,6 +8,12 @@ from __future__ import annotations
 import click
 
 from stirtank_orchestrator import __version__
+from stirtank_orchestrator.case.command import (
+    check_command,
+    init_command,
+    mesh_command,
+    run_command,
+)
 from stirtank_orchestrator.ert.post import post_command
 from stirtank_orchestrator.toolchain import doctor_command
 from stirtank_orchestrator.verify.command import verify_command
@@ -25,6 +31,10 @@ def main() -> None:
 main.add_command(post_command)
 main.add_command(verify_command)
 main.add_command(doctor_command)
+main.add_command(init_command)
+main.add_command(mesh_command)
+main.add_command(check_command)
+main.add_command(run_command)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -1,0 +1,156 @@
+"""``stirtank init | mesh | check | run``: a stirred-tank case from one TOML file.
+
+Exit status: 0 done, 2 the case file (or a pre-flight check) was refused, 3 a tool or the
+solver failed. Refusals print the TOML key path, the value, the allowed range and a hint.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import click
+
+from stirtank_orchestrator.runner.local import DivergenceError, ToolError
+from stirtank_orchestrator.spec import CASE_FILE, CaseSpec, SpecError, load, plan
+from stirtank_orchestrator.spec.presets import PRESETS, preset_names
+
+DirPath = click.Path(file_okay=False, path_type=Path)
+
+
+def _load(case_dir: Path) -> CaseSpec:
+    try:
+        return load(case_dir)
+    except SpecError as err:
+        click.echo(f"error: {err}", err=True)
+        sys.exit(2)
+
+
+def _print_plan(spec: CaseSpec) -> None:
+    p = plan(spec)
+    click.echo(f"case {spec.name}: liquid volume {p.liquid_volume:.6g} m3, "
+               f"{p.n_particles} particles planned ({100 * p.weight_fraction:.3g} wt%, "
+               f"X_t = {100 * p.x_t:.4g} vol%)")
+    if spec.impeller:
+        click.echo(f"  impeller {spec.impeller.rpm:g} RPM -> omega = {p.omega:.4f} rad/s "
+                   f"({spec.impeller.rotation}), tip speed {p.tip_speed:.3g} m/s, "
+                   f"Re = {p.reynolds:.3g}")
+    click.echo(f"  dt_DEM = {p.dem_dt:.6g} s ({100 * p.rayleigh_fraction:.3g} % of the "
+               f"Rayleigh step {p.rayleigh_dt:.3g} s), dt_CFD = {p.cfd_dt:g} s "
+               f"({p.dem_steps_per_cfd:g} DEM steps per CFD step)")
+
+
+def _preflight_or_exit(spec: CaseSpec, need_solver: bool) -> None:
+    from stirtank_orchestrator.case.preflight import preflight
+
+    issues, warnings = preflight(spec, need_solver=need_solver)
+    for w in warnings:
+        click.echo(f"warning: {w}", err=True)
+    if issues:
+        click.echo(f"error: {SpecError(issues, 'pre-flight')}", err=True)
+        sys.exit(2)
+
+
+@click.command("init")
+@click.option("--preset", type=click.Choice(preset_names()), default="demo", show_default=True,
+              help="Starting point: " + "; ".join(f"{k}: {v[0].split(':')[0]}"
+                                                  for k, v in PRESETS.items()))
+@click.option("--force", is_flag=True, help="Overwrite an existing case.toml.")
+@click.argument("case_dir", type=DirPath)
+def init_command(preset: str, force: bool, case_dir: Path) -> None:
+    """Write a commented case file DIR/case.toml from a preset.
+
+    Example: stirtank init --preset demo d && stirtank run d
+    """
+    from stirtank_orchestrator.spec.io import write_preset
+
+    if (case_dir / CASE_FILE).exists() and not force:
+        click.echo(f"error: {case_dir / CASE_FILE} exists; use --force to overwrite", err=True)
+        sys.exit(2)
+    out = write_preset(preset, case_dir)
+    click.echo(f"wrote {out} (preset {preset})")
+    _print_plan(_load(case_dir))
+
+
+def _write(case_dir: Path, spec: CaseSpec, n_procs: int):
+    from stirtank_orchestrator.case.writer import write_case
+
+    try:
+        return write_case(case_dir, spec, n_procs=n_procs)
+    except (ToolError, RuntimeError) as err:
+        click.echo(f"error: {err}", err=True)
+        sys.exit(3)
+
+
+@click.command("mesh")
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True)
+@click.argument("case_dir", type=DirPath)
+def mesh_command(n_procs: int, case_dir: Path) -> None:
+    """Mesh the tank and write the whole OpenFOAM + LIGGGHTS case (atomically).
+
+    Example: stirtank mesh t
+    """
+    spec = _load(case_dir)
+    _print_plan(spec)
+    written = _write(case_dir, spec, n_procs)
+    m = written.mesh
+    click.echo(f"mesh: {m.cells} cells ({'new' if written.remeshed else 'kept'}), zones "
+               f"{m.cell_zones}, checkMesh {'OK' if m.ok else 'FAILED'} (max non-orthogonality "
+               f"{m.max_non_orthogonality:.3g}, max skewness {m.max_skewness:.3g})")
+
+
+@click.command("check")
+@click.argument("case_dir", type=DirPath)
+def check_command(case_dir: Path) -> None:
+    """Pre-flight checks alone: case file, models, toolchain, mesh if present.
+
+    Example: stirtank check d
+    """
+    spec = _load(case_dir)
+    _print_plan(spec)
+    _preflight_or_exit(spec, need_solver=True)
+    mesh = case_dir / ".stirtank" / "mesh.json"
+    if mesh.is_file():
+        check = json.loads(mesh.read_text()).get("check", {})
+        click.echo(f"mesh: {check.get('cells')} cells, checkMesh "
+                   f"{'OK' if check.get('ok') else 'FAILED'}")
+    click.echo("pre-flight: OK")
+
+
+@click.command("run")
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=2, show_default=True)
+@click.argument("case_dir", type=DirPath)
+def run_command(n_procs: int, case_dir: Path) -> None:
+    """Mesh (if needed), develop the flow, run the coupled solver with live progress.
+
+    Logs stay in DIR (log.*); DIR/run.json says what ran (initial-flow method, times).
+
+    Example: stirtank run d --np 2
+    """
+    from stirtank_orchestrator.case.run import run_case
+    from stirtank_orchestrator.case.writer import is_current
+
+    spec = _load(case_dir)
+    _print_plan(spec)
+    _preflight_or_exit(spec, need_solver=True)
+    if not is_current(case_dir, spec) or _procs_changed(case_dir, n_procs):
+        written = _write(case_dir, spec, n_procs)
+        click.echo(f"case written: {written.mesh.cells} cells")
+    try:
+        report = run_case(case_dir, spec, n_procs, echo=click.echo)
+    except DivergenceError as err:
+        click.echo(f"error: {err}", err=True)
+        sys.exit(3)
+    except (ToolError, RuntimeError) as err:
+        click.echo(f"error: {err}", err=True)
+        sys.exit(3)
+    click.echo(f"done: initial flow {report['initial_flow']['method']}, "
+               f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
+               f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / 'run.json'}")
+
+
+def _procs_changed(case_dir: Path, n_procs: int) -> bool:
+    decompose = case_dir / "system" / "decomposeParDict"
+    return not decompose.is_file() or f"numberOfSubdomains {n_procs};" not in \
+        decompose.read_text()

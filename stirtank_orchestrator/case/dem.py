@@ -1,0 +1,105 @@
+"""The LIGGGHTS script of a stirred-tank case, from ``liggghts_inputs/stirred_tank.in``.
+
+Walls are the CFD mesh's boundary triangles (``meshes/*.stl``); the impeller mesh turns
+about the same axis, with the same sense and speed as the MRF zone (``axis`` by the
+right-hand rule, ``period = 2 pi / omega``). The free surface is a flat wall for the
+particles: the liquid ends there, so a particle above it would be lost to the coupling.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
+from stirtank_orchestrator.geometry.tank import TankGeometry
+from stirtank_orchestrator.liggghts.scripts import SEEDS, WALL_MODEL
+from stirtank_orchestrator.spec.derived import Plan
+from stirtank_orchestrator.spec.model import CaseSpec
+from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
+
+MESH_DIR = "meshes"
+#: each insertion batch may fill at most this fraction of the insertion band
+BATCH_FILL = 0.05
+#: the number of insertion batches over the window (at least)
+MIN_BATCHES = 10
+
+
+def insertion_band(spec: CaseSpec, geo: TankGeometry) -> tuple[float, float, float, float]:
+    """(r_in, r_out, z0, z1) of the annular band particles are inserted in."""
+    d = spec.particles.diameter
+    r_out = (geo.baffle_inner if geo.n_baffles else geo.radius) - 1.5 * d
+    r_in = geo.shaft_radius + 1.5 * d if geo.stirred else 0.0
+    z1 = geo.liquid_height - 1.5 * d
+    return r_in, r_out, geo.liquid_height - spec.schedule.insertion_depth, z1
+
+
+def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> str:
+    p, s = spec.particles, spec.schedule
+    r_in, r_out, z0, z1 = insertion_band(spec, geo)
+    lines = [f"region ins_out cylinder z 0.0 0.0 {r_out!r} {z0!r} {z1!r} units box"]
+    if r_in > 0:
+        lines.append(f"region ins_in cylinder z 0.0 0.0 {r_in!r} {z0!r} {z1!r} side out "
+                     "units box")
+        lines.append("region ins intersect 2 ins_out ins_in")
+    else:
+        lines[0] = lines[0].replace("ins_out", "ins", 1)
+    band = math.pi * (r_out**2 - r_in**2) * (z1 - z0)
+    v_one = math.pi * p.diameter**3 / 6.0
+    steps = max(1, round(s.insertion_duration / plan.dem_dt))
+    batches = max(MIN_BATCHES, math.ceil(plan.n_particles * v_one / (BATCH_FILL * band)))
+    every = max(1, steps // batches)
+    rate = plan.n_particles / s.insertion_duration
+    # LIGGGHTS refuses a start at the current step: no keyword for "at once"
+    step = round(s.insertion_start / plan.dem_dt)
+    start = f"start {step} " if step > 1 else ""
+    lines += [
+        f"fix pts all particletemplate/sphere {SEEDS[0]} atom_type 1 density constant "
+        f"{p.density!r} radius constant {0.5 * p.diameter!r}",
+        f"fix pdd all particledistribution/discrete {SEEDS[1]} 1 pts 1.0",
+        f"fix ins all insert/rate/region seed {SEEDS[2]} distributiontemplate pdd "
+        f"nparticles {plan.n_particles} particlerate {rate!r} insert_every {every} "
+        f"{start}overlapcheck yes all_in yes vel constant 0.0 0.0 0.0 region ins",
+    ]
+    return "\n".join(lines)
+
+
+def _walls(spec: CaseSpec, geo: TankGeometry, plan: Plan, stl: list[str]) -> str:
+    lines = [f"fix {name} all mesh/surface file {MESH_DIR}/{name}.stl type 1 "
+             "curvature_tolerant yes" for name in stl]
+    if "impeller" in stl:
+        lines.append(f"fix spin all move/mesh mesh impeller rotate origin 0.0 0.0 0.0 "
+                     f"axis {vec(geo.axis)} period {omega_period(plan)!r}")
+    lines.append(f"fix walls all wall/gran {WALL_MODEL} mesh n_meshes {len(stl)} "
+                 f"meshes {' '.join(stl)}")
+    lines.append(f"fix surface all wall/gran {WALL_MODEL} primitive type 1 zplane "
+                 f"{geo.liquid_height!r}")
+    return "\n".join(lines)
+
+
+def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
+                 stl: list[str]) -> Path:
+    """``case/in.liggghts`` for the case; ``stl`` names the wall files in ``meshes/``."""
+    p, n = spec.particles, spec.numerics
+    pad = 2.0 * p.diameter
+    every = max(1, round(n.dump_interval / plan.dem_dt))
+    dump = (f"dump dmp all custom {every} DEM/post/dump*.liggghts "
+            "id type x y z vx vy vz omegax omegay omegaz radius")
+    text = render(
+        LIGGGHTS_TEMPLATES / "stirred_tank.in",
+        x0=-geo.radius - pad, x1=geo.radius + pad, y0=-geo.radius - pad, y1=geo.radius + pad,
+        z0=-pad, z1=geo.liquid_height + pad, skin=0.5 * p.diameter,
+        youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio,
+        restitution=p.restitution, sliding_friction=p.sliding_friction,
+        rolling_friction=p.rolling_friction, dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
+        walls=_walls(spec, geo, plan, stl), n_particles=plan.n_particles,
+        insertion_duration=spec.schedule.insertion_duration,
+        insertion=_insertion(spec, geo, plan),
+        force_variant="/implicit" if spec.models.implicit_particle_drag else "",
+        dump=dump,
+    )
+    out = case / "in.liggghts"
+    out.write_text(text)
+    (case / "DEM" / "post").mkdir(parents=True, exist_ok=True)
+    (case / "DEM" / "restart").mkdir(parents=True, exist_ok=True)
+    return out

@@ -1,0 +1,191 @@
+"""OpenFOAM dictionaries and initial fields of a stirred-tank case, from ``case_templates/``.
+
+Only what the scene's models use is written: MRFProperties only with an impeller,
+turbulence fields only for a RAS model, couplingProperties (and constant/g) only when
+there are particles. Sign convention (documented once, used by MRF and LIGGGHTS alike):
+the rotation vector is ``omega * axis`` by the right-hand rule; clockwise seen from above
+is ``axis (0 0 -1)`` with a positive ``omega``.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from stirtank_orchestrator.geometry.tank import (
+    BAFFLES,
+    IMPELLER,
+    SHAFT,
+    TANK,
+    TOP,
+    TankGeometry,
+)
+from stirtank_orchestrator.openfoam.dictionaries import FOAM_CLASS, write_dict, write_field
+from stirtank_orchestrator.spec.derived import Plan
+from stirtank_orchestrator.spec.model import CaseSpec
+from stirtank_orchestrator.templates import CASE_TEMPLATES, render
+
+LIGGGHTS_SCRIPT = "in.liggghts"
+#: turbulence intensity and length scale (fraction of D) of the initial k and epsilon
+INITIAL_INTENSITY = 0.05
+INITIAL_LENGTH = 0.07
+C_MU = 0.09
+GRAVITY = 9.81
+
+
+def render_to(case: Path, rel: str, template: str, **values: object) -> Path:
+    """Render ``case_templates/<template>`` into ``case/<rel>``."""
+    name = Path(rel).name
+    text = render(CASE_TEMPLATES / template, foam_class=FOAM_CLASS.get(name, "dictionary"),
+                  foam_object=name, **values)
+    out = case / rel
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    return out
+
+
+def vec(v: tuple[float, float, float]) -> str:
+    return " ".join(repr(float(c)) for c in v)
+
+
+def patches(geo: TankGeometry) -> list[str]:
+    return [TANK, TOP] + ([BAFFLES] if geo.n_baffles else []) + (
+        [SHAFT, IMPELLER] if geo.stirred else [])
+
+
+def turbulent(spec: CaseSpec) -> bool:
+    return spec.models.turbulence != "laminar"
+
+
+def transported(spec: CaseSpec) -> str:
+    return "(U|k|epsilon)" if turbulent(spec) else "U"
+
+
+def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
+                 end_time: float | None = None) -> None:
+    """controlDict, fvSchemes, fvSolution, decomposeParDict (transient or steady SIMPLE)."""
+    n = spec.numerics
+    if steady:
+        write_dict(case, "system/controlDict", end_time=spec.schedule.steady_iterations,
+                   delta_t=1, write_every=spec.schedule.steady_iterations, purge_write=0,
+                   functions="")
+    else:
+        end = spec.schedule.end_time if end_time is None else end_time
+        write_dict(case, "system/controlDict", end_time=end, delta_t=n.cfd_dt,
+                   write_every=max(1, round(n.write_interval / n.cfd_dt)), purge_write=0,
+                   functions="")
+    div_turb = ""
+    if turbulent(spec):
+        div_turb = ("    div(phi,k)      bounded Gauss upwind;\n"
+                    "    div(phi,epsilon) bounded Gauss upwind;") if steady else (
+                    "    div(phi,k)      Gauss upwind;\n    div(phi,epsilon) Gauss upwind;")
+    render_to(case, "system/fvSchemes", "system/fvSchemes.tank",
+              ddt="steadyState" if steady else "Euler",
+              div_u="bounded Gauss linearUpwind grad(U)" if steady else "Gauss limitedLinearV 1",
+              div_turbulence=div_turb)
+    t = transported(spec)
+    if steady:
+        body = ("    nNonOrthogonalCorrectors 1;\n    pRefCell        0;\n"
+                "    pRefValue       0;\n    residualControl { p 1e-4; U 1e-5; }")
+        relax = ("relaxationFactors\n{\n    fields { p 0.3; }\n"
+                 "    equations { U 0.7; \".*\" 0.7; }\n}")
+        render_to(case, "system/fvSolution", "system/fvSolution.tank", p_tolerance=1e-7,
+                  p_rel_tol=0.05, u_tolerance=1e-8, transported=t, transported_final=t + "Final",
+                  algorithm="SIMPLE", algorithm_body=body, relaxation=relax)
+    else:
+        body = (f"    momentumPredictor yes;\n    nOuterCorrectors 1;\n"
+                f"    nCorrectors     {n.n_correctors};\n    nNonOrthogonalCorrectors 1;\n"
+                "    pRefCell        0;\n    pRefValue       0;")
+        render_to(case, "system/fvSolution", "system/fvSolution.tank", p_tolerance=1e-7,
+                  p_rel_tol=0.01, u_tolerance=1e-7, transported=t,
+                  transported_final=t + "Final", algorithm="PIMPLE", algorithm_body=body,
+                  relaxation="")
+    write_dict(case, "system/decomposeParDict", n_procs=n_procs, split=f"{n_procs} 1 1")
+
+
+def write_constant(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
+                   coupled: bool) -> None:
+    """transport, turbulence, MRF (if stirred), g + coupling (if particles)."""
+    write_dict(case, "constant/transportProperties", nu=f"[0 2 -1 0 0 0 0] {spec.fluid.nu!r}")
+    if turbulent(spec):
+        ras = (f"RAS\n{{\n    RASModel        {spec.models.turbulence};\n"
+               "    turbulence      on;\n    printCoeffs     off;\n}")
+        write_dict(case, "constant/turbulenceProperties", simulation_type="RAS", ras_block=ras)
+    else:
+        write_dict(case, "constant/turbulenceProperties", simulation_type="laminar",
+                   ras_block="")
+    if geo.stirred:
+        write_dict(case, "constant/MRFProperties", zone_name="MRF1", cell_zone="rotor",
+                   non_rotating_patches="", origin="0 0 0", axis=vec(geo.axis),
+                   omega=round(plan.omega, 6))
+    if coupled:
+        write_coupling(case, spec, plan)
+
+
+def force_models(spec: CaseSpec) -> list[str]:
+    """The solver's force models, exactly the ones switched on."""
+    m = spec.models
+    names = [n for n, on in (("pressureGradient", m.pressure_gradient),
+                             ("buoyancy", m.buoyancy), ("virtualMass", m.virtual_mass),
+                             ("Saffman", m.saffman), ("Magnus", m.magnus),
+                             ("Basset", m.basset)) if on]
+    return names
+
+
+def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
+    m, n = spec.models, spec.numerics
+    write_dict(case, "constant/g", gx=0.0, gy=0.0, gz=-GRAVITY)
+    write_dict(
+        case, "constant/couplingProperties",
+        liggghts_script=LIGGGHTS_SCRIPT, dem_time_step=plan.dem_dt, rho_fluid=spec.fluid.density,
+        reference_diameter=spec.particles.diameter, model_type=m.vans_form,
+        ddt_voidfraction=True, implicit_particle_drag=m.implicit_particle_drag,
+        drag_model=m.drag, void_fraction_model=m.void_fraction,
+        voidfraction_min=m.voidfraction_min, force_models=" ".join(force_models(spec)),
+        model_coeffs="", smoothing_length=m.smoothing_length, max_courant=n.max_courant,
+        min_voidfraction_raw=0.05, max_lost_particles=max(0, plan.n_particles // 1000),
+    )
+
+
+def initial_turbulence(spec: CaseSpec, plan: Plan) -> tuple[float, float]:
+    """(k, epsilon) from an intensity of the tip speed and a length of a fraction of D."""
+    u = max(plan.tip_speed, 1e-3)
+    d = spec.impeller.diameter if spec.impeller else spec.tank.diameter
+    k = 1.5 * (INITIAL_INTENSITY * u) ** 2
+    return k, C_MU**0.75 * k**1.5 / (INITIAL_LENGTH * d)
+
+
+def write_fields(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan) -> None:
+    """0/U, 0/p and, for RAS, 0/k, 0/epsilon, 0/nut: no-slip walls, symmetry surface."""
+    names = patches(geo)
+    walls = [p for p in names if p != TOP]
+
+    def bc(wall: str, top: str = "type symmetry;", shaft: str | None = None) -> dict[str, str]:
+        out = {p: wall for p in walls}
+        if shaft is not None and SHAFT in out:
+            out[SHAFT] = shaft
+        out[TOP] = top
+        return out
+
+    shaft_u = None
+    if geo.stirred:
+        # above the MRF zone the shaft still turns; inside it MRF sets the same velocity
+        shaft_u = (f"type rotatingWallVelocity; origin (0 0 0); axis ({vec(geo.axis)}); "
+                   f"omega {round(plan.omega, 6)}; value uniform (0 0 0);")
+    write_field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "(0 0 0)",
+                bc("type noSlip;", shaft=shaft_u))
+    write_field(case, "p", "volScalarField", "[0 2 -2 0 0 0 0]", "0", bc("type zeroGradient;"))
+    if not turbulent(spec):
+        return
+    k, eps = initial_turbulence(spec, plan)
+    write_field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", repr(k),
+                bc(f"type kqRWallFunction; value uniform {k!r};"))
+    write_field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", repr(eps),
+                bc(f"type epsilonWallFunction; value uniform {eps!r};"))
+    write_field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "0",
+                bc("type nutkWallFunction; value uniform 0;"))
+
+
+def omega_period(plan: Plan) -> float:
+    """Time of one revolution [s] (LIGGGHTS move/mesh takes a period)."""
+    return 2.0 * math.pi / plan.omega

@@ -1,0 +1,299 @@
+"""The case file as typed, validated models: one class per TOML section.
+
+Why pydantic with ``extra="forbid"``: a misspelt key must be refused, not silently
+ignored (a typo in ``rolling_friction`` would otherwise run the thesis default). Every
+field states its unit, its allowed range and a hint; ``spec.errors`` turns pydantic's
+errors into messages that name the TOML key path. Checks that involve more than one
+section (impeller inside the tank, time-step ratio ...) live in ``spec.checks``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from stirtank_orchestrator.spec.units import (
+    Angle,
+    Density,
+    Length,
+    Pressure,
+    Speed,
+    Time,
+    Viscosity,
+)
+
+
+def _f(default: Any, description: str, unit: str = "", hint: str = "", **limits: Any) -> Any:
+    """A field with its unit and hint kept for messages and for the commented TOML."""
+    extra = {"unit": unit, "hint": hint}
+    return Field(default, description=description, json_schema_extra=extra, **limits)
+
+
+class Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=True)
+
+
+class Tank(Section):
+    """Flat-bottom cylindrical tank, axis = z, bottom at z = 0 (thesis §3.1)."""
+
+    diameter: Length = _f(0.251, "tank diameter T", "m", "thesis: 0.251 m", gt=0, le=20)
+    liquid_height: Length = _f(0.251, "liquid height H (free surface, symmetry plane)", "m",
+                               "thesis: H = T", gt=0, le=50)
+    bottom: Literal["flat"] = _f("flat", "bottom shape", "", "only 'flat' so far")
+
+    @property
+    def radius(self) -> float:
+        return 0.5 * self.diameter
+
+
+class Baffles(Section):
+    """Wall baffles, equally spaced, full liquid height, standing off the wall by a gap."""
+
+    count: int = _f(4, "number of baffles (0: none)", "", "thesis: 4", ge=0, le=16)
+    width: Length = _f(0.021, "radial width W", "m", "thesis: T/12", gt=0)
+    thickness: Length = _f(0.003, "thickness", "m", "thesis: T/84", gt=0)
+    wall_gap: Length = _f(0.006, "gap between baffle and tank wall", "m",
+                          "thesis: T/42", ge=0)
+
+
+class Impeller(Section):
+    """Pitched-blade turbine on a central shaft (thesis Fig. 4; unstated sizes defaulted)."""
+
+    type: Literal["PBT"] = _f("PBT", "impeller type", "", "only 'PBT' (pitched blade) so far")
+    diameter: Length = _f(0.103, "impeller diameter D (tip to tip)", "m", "thesis: T/2.4",
+                          gt=0)
+    clearance: Length = _f(0.063, "off-bottom clearance C (to the hub centre)", "m",
+                           "thesis: T/4", gt=0)
+    blades: int = _f(4, "number of blades", "", "usual: 4", ge=1, le=12)
+    pitch_angle: Angle = _f(45.0, "blade angle to the horizontal", "deg", "usual: 45", gt=0,
+                            le=90)
+    blade_width: Length = _f(0.0206, "blade width (along its chord)", "m", "usual: D/5", gt=0)
+    blade_thickness: Length = _f(0.002, "blade thickness", "m", "a few mm", gt=0)
+    hub_diameter: Length = _f(0.022, "hub diameter", "m", "about D/5", gt=0)
+    hub_height: Length = _f(0.02, "hub height", "m", "at least the blade's projected height",
+                            gt=0)
+    shaft_diameter: Length = _f(0.01, "shaft diameter (shaft runs from hub to surface)", "m",
+                                "about D/10", gt=0)
+    rotation: Literal["clockwise", "counterclockwise"] = _f(
+        "clockwise", "sense of rotation seen from above", "",
+        "thesis: clockwise (down-pumping with the blade pitch)")
+    rpm: Speed = _f(550.0, "impeller speed N", "rpm", "thesis: 250-800 RPM", gt=0, le=20000)
+
+    @property
+    def omega(self) -> float:
+        """Angular speed [rad/s] (magnitude)."""
+        return 2.0 * math.pi * self.rpm / 60.0
+
+
+class Mrf(Section):
+    """The rotating cell zone: a cylinder about the shaft, centred on the impeller."""
+
+    radius: Length = _f(0.07, "MRF zone radius", "m",
+                        "between the blade tips and the baffles' inner edges", gt=0)
+    height: Length = _f(0.05, "MRF zone height (centred on the clearance)", "m",
+                        "covers the blades with some margin", gt=0)
+
+
+class Particles(Section):
+    """Spherical particles and their Hertz-Mindlin contact (thesis Table 7).
+
+    Give exactly one of ``weight_fraction``, ``volume_fraction``, ``count``; the count
+    is then derived from the geometry's liquid volume.
+    """
+
+    diameter: Length = _f(0.002, "particle diameter d_p", "m", "thesis: 2 mm glass beads",
+                          gt=0, le=0.1)
+    density: Density = _f(2500.0, "particle density", "kg/m3", "glass: 2500", gt=0, le=25000)
+    weight_fraction: float | None = _f(
+        None, "solids mass / (solids + liquid mass)", "", "thesis: 0.05 (5 wt%)",
+        gt=0, lt=1)
+    volume_fraction: float | None = _f(
+        None, "solids volume / liquid volume (X_t)", "", "thesis: 0.0216", gt=0, lt=1)
+    count: int | None = _f(None, "particle count (0: no particles, single phase)", "",
+                           "prefer weight_fraction", ge=0, le=50_000_000)
+    youngs_modulus: Pressure = _f(1.0e7, "Young's modulus Y", "Pa",
+                                  "thesis: 10 MPa (softened for the DEM step)", gt=0, le=1e12)
+    poisson_ratio: float = _f(0.25, "Poisson's ratio", "", "thesis: 0.25", gt=0, lt=0.5)
+    restitution: float = _f(0.9, "coefficient of restitution e", "", "thesis: 0.9", gt=0,
+                            le=1)
+    sliding_friction: float = _f(0.3, "sliding friction mu_s", "", "thesis: 0.3", ge=0, le=10)
+    rolling_friction: float = _f(0.1, "rolling friction mu_r", "", "thesis: 0.1", ge=0, le=10)
+
+    @model_validator(mode="after")
+    def _one_amount(self) -> Particles:
+        given = [k for k in ("weight_fraction", "volume_fraction", "count")
+                 if getattr(self, k) is not None]
+        if len(given) != 1:
+            raise ValueError(
+                "give exactly one of weight_fraction, volume_fraction, count "
+                f"(got {given or 'none'}); hint: thesis uses weight_fraction = 0.05")
+        return self
+
+
+class Fluid(Section):
+    """Newtonian liquid."""
+
+    density: Density = _f(998.2, "liquid density rho_f", "kg/m3", "water: 998.2", gt=0,
+                          le=25000)
+    viscosity: Viscosity = _f(0.001003, "dynamic viscosity mu_f", "Pa s",
+                              "water at 20 C: 0.001003", gt=0, le=1e4)
+
+    @property
+    def nu(self) -> float:
+        return self.viscosity / self.density
+
+
+DragName = Literal["DiFelice", "Gidaspow", "SyamlalOBrien"]
+VoidFractionName = Literal["centre", "divided"]
+TurbulenceName = Literal["laminar", "kEpsilon", "realizableKE"]
+
+
+class Models(Section):
+    """Which physics the solver uses; only the named models are built."""
+
+    drag: DragName = _f("SyamlalOBrien", "drag law (thesis Table 2)", "",
+                        "DiFelice | Gidaspow | SyamlalOBrien")
+    pressure_gradient: bool = _f(True, "pressure-gradient force (includes buoyancy)", "",
+                                 "thesis base: on")
+    buoyancy: bool = _f(False, "plain buoyancy force (exclusive with pressure_gradient)", "",
+                        "use pressure_gradient instead")
+    virtual_mass: bool = _f(False, "virtual (added) mass force", "", "not implemented yet")
+    saffman: bool = _f(False, "Saffman lift", "", "not implemented yet")
+    magnus: bool = _f(False, "Magnus lift (needs particle spin)", "", "not implemented yet")
+    basset: bool = _f(False, "Basset history force (window + tail)", "",
+                      "not implemented yet")
+    vans_form: Literal["A", "B"] = _f("A", "volume-averaged NS form (thesis Eq. 10 / 13)", "",
+                                      "A | B")
+    void_fraction: VoidFractionName = _f("divided", "void-fraction model", "",
+                                         "centre | divided")
+    smoothing_length: float = _f(0.0, "void-fraction smoothing length (particle diameters)",
+                                 "d_p", "0: off; 2-3 on fine meshes", ge=0, le=20)
+    voidfraction_min: float = _f(0.3, "lower bound of the void fraction the fluid sees", "",
+                                 "random close packing is ~0.36", gt=0, lt=1)
+    implicit_particle_drag: bool = _f(False, "implicit drag in the particle update", "",
+                                      "helps stiff drag")
+    turbulence: TurbulenceName = _f("realizableKE", "turbulence model", "",
+                                    "laminar | kEpsilon | realizableKE (thesis)")
+
+
+class Numerics(Section):
+    """Time steps, mesh and output. ``dem_dt`` or ``dem_dt_rayleigh_fraction``, not both."""
+
+    dem_dt: Time | None = _f(None, "DEM time step (absolute)", "s", "thesis: 2e-5 s",
+                             gt=0, le=1e-2)
+    dem_dt_rayleigh_fraction: float | None = _f(
+        None, "DEM time step as a fraction of the Rayleigh step", "",
+        "0.1-0.4 is usual", gt=0, le=1)
+    cfd_dt: Time = _f(1.0e-3, "CFD and coupling time step", "s", "thesis: 1e-3 s", gt=0,
+                      le=1)
+    mesher: Literal["gmsh", "snappy"] = _f("gmsh", "mesher", "",
+                                           "gmsh (tetrahedra) | snappy (snappyHexMesh)")
+    mesh_level: Literal["coarse", "medium", "fine"] | None = _f(
+        None, "mesh level: the thesis's three meshes", "",
+        "coarse ~45k, medium ~263k, fine ~468k cells")
+    mesh_size: Length | None = _f(None, "bulk cell size (instead of mesh_level)", "m",
+                                  "thesis rule: > 5 d_p", gt=0)
+    write_interval: Time = _f(0.5, "fluid fields + LIGGGHTS restart every", "s", "", gt=0)
+    dump_interval: Time = _f(0.05, "particle dumps (for ERT) every", "s", "", gt=0)
+    max_courant: float = _f(2.0, "stop the run above this Courant number", "",
+                            "1-5", gt=0, le=50)
+    n_correctors: int = _f(2, "PIMPLE pressure correctors", "", "2", ge=1, le=10)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _defaults(cls, data: Any) -> Any:
+        """Thesis defaults only when the user gave neither alternative."""
+        if isinstance(data, dict):
+            data = dict(data)
+            if data.get("dem_dt") is None and data.get("dem_dt_rayleigh_fraction") is None:
+                data["dem_dt"] = 2.0e-5
+            if data.get("mesh_level") is None and data.get("mesh_size") is None:
+                data["mesh_level"] = "coarse"
+        return data
+
+    @model_validator(mode="after")
+    def _one_dem_step(self) -> Numerics:
+        given = [k for k in ("dem_dt", "dem_dt_rayleigh_fraction") if getattr(self, k)]
+        if len(given) != 1:
+            raise ValueError(f"give exactly one of dem_dt, dem_dt_rayleigh_fraction (got "
+                             f"{given or 'none'}); hint: thesis dem_dt = 2e-5")
+        given = [k for k in ("mesh_level", "mesh_size") if getattr(self, k)]
+        if len(given) != 1:
+            raise ValueError(f"give exactly one of mesh_level, mesh_size (got "
+                             f"{given or 'none'}); hint: mesh_level = 'coarse'")
+        return self
+
+
+class Schedule(Section):
+    """Times of the coupled run; t = 0 is the moment the developed liquid flow is ready."""
+
+    initial_flow: Literal["steady", "transient", "none"] = _f(
+        "steady", "how the liquid flow is developed before particles enter", "",
+        "steady (MRF simpleFoam, fast) | transient (thesis: 5 s spin-up) | none")
+    spinup_time: Time = _f(5.0, "liquid-only transient spin-up (initial_flow = transient)",
+                           "s", "thesis: 5 s", gt=0, le=1000)
+    steady_iterations: int = _f(400, "SIMPLE iterations (initial_flow = steady)", "",
+                                "200-1000", ge=10, le=100000)
+    insertion_start: Time = _f(0.0, "particles start entering at", "s", "", ge=0)
+    insertion_duration: Time = _f(1.0, "particles enter over", "s", "thesis: 1 s", gt=0)
+    insertion_depth: Length = _f(0.03, "insertion band: this deep below the surface", "m",
+                                 "a few cm", gt=0)
+    end_time: Time = _f(10.0, "end of the coupled run", "s",
+                        "thesis: 3-12 s after insertion", gt=0, le=1e5)
+
+
+class Ert(Section):
+    """ERT sensing planes and rings (read by ``stirtank post``, see ert/layout.py)."""
+
+    planes: list[Length] = _f([0.045, 0.09, 0.135, 0.18], "plane heights above the bottom",
+                              "m", "thesis: 0.045 m apart")
+    slab_thickness: Length = _f(0.0254, "slab thickness around each plane", "m",
+                                "thesis: 1 inch electrodes", gt=0)
+    rings: int = _f(6, "concentric rings per plane", "", "thesis: 6", ge=2, le=100)
+    ring_spacing: Literal["equal-width", "equal-area"] = _f(
+        "equal-width", "ring spacing", "", "equal-width | equal-area")
+
+
+class CaseSpec(BaseModel):
+    """The whole case file. ``impeller`` and ``mrf`` absent: an unstirred tank."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    name: str = Field("case", description="case name", pattern=r"^[A-Za-z0-9_.-]+$")
+    tank: Tank = Tank()
+    baffles: Baffles = Baffles()
+    impeller: Impeller | None = Impeller()
+    mrf: Mrf | None = Mrf()
+    particles: Particles = Particles(weight_fraction=0.05)
+    fluid: Fluid = Fluid()
+    models: Models = Models()
+    numerics: Numerics = Numerics.model_validate({})
+    schedule: Schedule = Schedule()
+    ert: Ert = Ert()
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_impeller(cls, data: Any) -> Any:
+        """``[impeller] type = "none"`` is how a case file says: unstirred, no MRF zone."""
+        if isinstance(data, dict):
+            imp = data.get("impeller")
+            if isinstance(imp, dict) and imp.get("type") == "none":
+                extra = sorted(set(imp) - {"type"})
+                if extra:
+                    raise ValueError(f"impeller.type = 'none' takes no other keys (got {extra})")
+                if data.get("mrf") is not None:
+                    raise ValueError("impeller.type = 'none': remove the [mrf] section")
+                data = {**data, "impeller": None, "mrf": None}
+        return data
+
+    @model_validator(mode="after")
+    def _mrf_needs_impeller(self) -> CaseSpec:
+        if (self.impeller is None) != (self.mrf is None):
+            raise ValueError("[impeller] and [mrf] go together: give both or neither")
+        return self
+
+
+SECTIONS = ("tank", "baffles", "impeller", "mrf", "particles", "fluid", "models",
+            "numerics", "schedule", "ert")

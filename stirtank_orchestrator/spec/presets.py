@@ -1,0 +1,86 @@
+"""Named starting points for ``stirtank init --preset NAME``.
+
+Each preset is the model defaults (the thesis set-up) plus a few overrides, so a preset
+never restates what the thesis already fixes and the defaults stay in one place.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+#: name -> (one-line purpose, overrides by section)
+PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
+    "thesis-550rpm": (
+        "the thesis's base case 1C at 550 RPM (Tran 2017, Tables 4, 7, 8): 5 wt% glass "
+        "beads, coarse mesh, 5 s transient spin-up; virtual mass and Saffman are on as in "
+        "the thesis and are refused by `stirtank check` until they are implemented",
+        {
+            "name": "thesis-550rpm",
+            "particles": {"weight_fraction": 0.05},
+            "models": {"drag": "SyamlalOBrien", "pressure_gradient": True,
+                       "virtual_mass": True, "saffman": True, "turbulence": "realizableKE"},
+            "schedule": {"initial_flow": "transient", "spinup_time": 5.0,
+                         "insertion_start": 0.0, "insertion_duration": 1.0,
+                         "end_time": 10.0},
+            "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 1.0e-3, "mesh_level": "coarse",
+                         "write_interval": 0.5, "dump_interval": 0.05},
+        },
+    ),
+    "demo": (
+        "the thesis tank, impeller and speed, sized to run end to end in under 15 min on "
+        "2 cores: 0.25 wt% beads (~3,000), a ~18k-cell mesh, steady MRF initial flow, "
+        "1.5 s coupled",
+        {
+            "name": "demo",
+            "particles": {"weight_fraction": 0.0025},
+            "models": {"drag": "SyamlalOBrien", "pressure_gradient": True,
+                       "turbulence": "realizableKE", "void_fraction": "divided"},
+            "schedule": {"initial_flow": "steady", "steady_iterations": 300,
+                         "insertion_start": 0.0, "insertion_duration": 0.5,
+                         "end_time": 1.5},
+            "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 1.0e-3, "mesh_size": 0.02,
+                         "write_interval": 0.5, "dump_interval": 0.1, "max_courant": 3.0},
+        },
+    ),
+    "single-phase-mrf": (
+        "verification scene: the thesis tank and impeller in water, no particles, laminar "
+        "at 60 RPM (the solver must be pimpleFoam with MRF)",
+        {
+            "name": "single-phase-mrf",
+            "impeller": {"rpm": 60.0},
+            "particles": {"count": 0},
+            "models": {"turbulence": "laminar"},
+            "schedule": {"initial_flow": "none", "end_time": 0.5},
+            "numerics": {"mesh_size": 0.015, "write_interval": 0.5, "dump_interval": 0.5},
+        },
+    ),
+    "settling": (
+        "verification scene: one bead settling in a still, unbaffled, unstirred column "
+        "(no MRF, no turbulence)",
+        {
+            "name": "settling",
+            "tank": {"diameter": 0.05, "liquid_height": 0.15},
+            "baffles": {"count": 0},
+            "impeller": {"type": "none"},
+            "particles": {"count": 1},
+            "models": {"turbulence": "laminar", "drag": "DiFelice", "void_fraction": "centre"},
+            "schedule": {"initial_flow": "none", "insertion_duration": 0.01,
+                         "insertion_depth": 0.01, "end_time": 0.3},
+            "numerics": {"mesh_size": 0.01, "write_interval": 0.3, "dump_interval": 0.01},
+            "ert": {"planes": [0.03, 0.06, 0.09, 0.12]},
+        },
+    ),
+}
+
+
+def preset_names() -> list[str]:
+    return sorted(PRESETS)
+
+
+def preset_data(name: str) -> dict[str, Any]:
+    """The overrides of preset ``name`` (a fresh copy)."""
+    try:
+        _, data = PRESETS[name]
+    except KeyError:
+        raise ValueError(f"unknown preset {name!r}; valid: {preset_names()}") from None
+    return {k: (dict(v) if isinstance(v, dict) else v) for k, v in data.items()}
