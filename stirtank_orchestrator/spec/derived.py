@@ -98,28 +98,33 @@ def plan(spec: CaseSpec) -> Plan:
     v_liq = liquid_volume(spec)
     v_one = math.pi * p.diameter**3 / 6.0
     if p.count is not None:
-        n = p.count
+        count = p.count
     elif p.volume_fraction is not None:
-        n = round(p.volume_fraction * v_liq / v_one)
+        count = round(p.volume_fraction * v_liq / v_one)
     else:
         w = p.weight_fraction or 0.0
         solids = w * f.density * v_liq / (p.density * (1.0 - w))
-        n = round(solids / v_one)
-    solids_mass = n * v_one * p.density
+        count = round(solids / v_one)
+    solids_mass = count * v_one * p.density
     liquid_mass = f.density * v_liq
     t_r = rayleigh_time_step(p)
-    dem_dt = spec.numerics.dem_dt or (spec.numerics.dem_dt_rayleigh_fraction or 0.0) * t_r
+    n = spec.numerics
+    if n.dem_dt is not None:
+        dem_dt = n.dem_dt
+    else:
+        # the largest step within the fraction that divides cfd_dt a whole number of times
+        dem_dt = n.cfd_dt / math.ceil(n.cfd_dt / ((n.dem_dt_rayleigh_fraction or 1.0) * t_r))
     imp = spec.impeller
     omega = imp.omega if imp else 0.0
     return Plan(
         liquid_volume=v_liq,
         internals_volume=sum(internals_volume(spec).values()),
         liquid_mass=liquid_mass,
-        n_particles=n,
-        particle_volume=n * v_one,
+        n_particles=count,
+        particle_volume=count * v_one,
         solids_mass=solids_mass,
         weight_fraction=solids_mass / (solids_mass + liquid_mass),
-        x_t=n * v_one / v_liq,
+        x_t=count * v_one / v_liq,
         omega=omega,
         reynolds=(imp.rpm / 60.0 * imp.diameter**2 * f.density / f.viscosity) if imp else 0.0,
         tip_speed=omega * 0.5 * imp.diameter if imp else 0.0,
@@ -128,5 +133,5 @@ def plan(spec: CaseSpec) -> Plan:
         rayleigh_fraction=dem_dt / t_r,
         cfd_dt=spec.numerics.cfd_dt,
         dem_steps_per_cfd=spec.numerics.cfd_dt / dem_dt if dem_dt > 0 else math.inf,
-        coupled=n > 0,
+        coupled=count > 0,
     )

@@ -1,0 +1,142 @@
+"""The generated case holds only what its models use, OpenFOAM itself reads every
+dictionary, MRF and LIGGGHTS agree on the rotation, and a failure writes nothing."""
+
+import math
+import re
+import subprocess
+
+import pytest
+
+from stirtank_orchestrator.case.writer import write_case
+from stirtank_orchestrator.runner.local import foam_env
+from stirtank_orchestrator.spec import SpecError, from_preset, loads, plan
+from stirtank_orchestrator.spec.io import dumps
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory):
+    case = tmp_path_factory.mktemp("demo") / "d"
+    spec = from_preset("demo")
+    write_case(case, spec, n_procs=2)
+    return case, spec
+
+
+@pytest.fixture(scope="module")
+def settling(tmp_path_factory):
+    case = tmp_path_factory.mktemp("settling") / "s"
+    spec = from_preset("settling")
+    write_case(case, spec)
+    return case, spec
+
+
+@pytest.fixture(scope="module")
+def single_phase(tmp_path_factory):
+    case = tmp_path_factory.mktemp("sp") / "s"
+    spec = from_preset("single-phase-mrf")
+    write_case(case, spec)
+    return case, spec
+
+
+def _foam_get(case, rel, entry):
+    out = subprocess.run(["foamDictionary", "-case", str(case), str(case / rel), "-entry", entry,
+                          "-value"], capture_output=True, text=True, env=foam_env(), check=True)
+    return out.stdout.strip()
+
+
+def test_openfoam_reads_every_dictionary(demo):
+    case, _ = demo
+    for rel in ["system/controlDict", "system/fvSchemes", "system/fvSolution",
+                "system/decomposeParDict", "constant/MRFProperties",
+                "constant/couplingProperties", "constant/turbulenceProperties",
+                "constant/transportProperties", "constant/g", "0/U", "0/p", "0/k",
+                "0/epsilon", "0/nut"]:
+        out = subprocess.run(["foamDictionary", "-case", str(case), str(case / rel)],
+                             capture_output=True, text=True, env=foam_env())
+        assert out.returncode == 0, f"{rel}: {out.stderr[-500:]}"
+
+
+def test_mrf_omega_from_rpm_and_time_steps(demo):
+    case, spec = demo
+    # foamDictionary prints 6 digits; the file holds 57.595865
+    assert float(_foam_get(case, "constant/MRFProperties", "MRF1/omega")) == pytest.approx(
+        2 * math.pi * 550 / 60, abs=1e-4)
+    written = re.search(r"omega\s+(\S+);", (case / "constant/MRFProperties").read_text())
+    assert float(written.group(1)) == pytest.approx(57.595865, abs=1e-6)
+    axis = _foam_get(case, "constant/MRFProperties", "MRF1/axis")
+    assert axis.split() == ["(", "0", "0", "-1", ")"]
+    assert float(_foam_get(case, "constant/couplingProperties", "demTimeStep")) == 2e-5
+    assert float(_foam_get(case, "system/controlDict", "deltaT")) == 1e-3
+
+
+def test_impeller_mesh_turns_with_the_mrf_zone(demo):
+    case, spec = demo
+    script = (case / "in.liggghts").read_text()
+    move = re.search(r"move/mesh mesh impeller rotate origin 0.0 0.0 0.0 axis (\S+) (\S+) (\S+) "
+                     r"period (\S+)", script)
+    assert move, script
+    assert tuple(float(v) for v in move.groups()[:3]) == (0.0, 0.0, -1.0)
+    assert float(move.group(4)) == pytest.approx(2 * math.pi / plan(spec).omega)
+
+
+def test_liggghts_script_is_ready_for_the_solver(demo):
+    script = (demo[0] / "in.liggghts").read_text()
+    assert re.search(r"^run\b", script, re.M) is None
+    assert "atom_modify     map array" in script
+    assert "fix cfd all couple/cfd couple_every 1 mpi" in script
+    assert "fix cfd2 all couple/cfd/force\n" in script
+    assert "meshes tank baffles impeller" in script.replace("baffles impeller tank",
+                                                            "tank baffles impeller")
+    n = plan(demo[1]).n_particles
+    assert f"nparticles {n} " in script
+    for name in ("tank", "baffles", "impeller"):
+        assert (demo[0] / "meshes" / f"{name}.stl").is_file()
+
+
+def test_no_mrf_and_no_turbulence_in_an_unstirred_laminar_scene(settling):
+    case, _ = settling
+    assert not (case / "constant" / "MRFProperties").exists()
+    for name in ("k", "epsilon", "nut"):
+        assert not (case / "0" / name).exists()
+    assert "simulationType  laminar;" in (case / "constant/turbulenceProperties").read_text()
+    assert "impeller" not in (case / "constant/polyMesh/boundary").read_text()
+    assert "move/mesh" not in (case / "in.liggghts").read_text()
+
+
+def test_no_coupling_without_particles(single_phase):
+    case, _ = single_phase
+    assert not (case / "constant" / "couplingProperties").exists()
+    assert not (case / "constant" / "g").exists()
+    assert not (case / "in.liggghts").exists()
+    assert (case / "constant" / "MRFProperties").exists()
+
+
+def test_only_the_named_forces_and_no_spin_exchange(demo):
+    text = (demo[0] / "constant" / "couplingProperties").read_text()
+    assert "forceModels         (pressureGradient);" in text
+    for absent in ("Basset", "Magnus", "virtualMass", "Saffman"):
+        assert absent not in text
+
+
+def test_a_refused_case_file_writes_nothing(tmp_path):
+    case = tmp_path / "c"
+    with pytest.raises(SpecError):
+        loads("[impeller]\ndiameter = 0.3\n")
+    assert not case.exists()
+
+
+def test_a_failing_step_leaves_the_old_case_untouched(tmp_path, monkeypatch, settling):
+    import stirtank_orchestrator.case.writer as writer
+
+    case = tmp_path / "c"
+    case.mkdir()
+    (case / "case.toml").write_text(dumps(settling[1]))
+    before = sorted(p.name for p in case.iterdir())
+
+    def boom(*_args, **_kw):
+        raise RuntimeError("mesher failed")
+
+    monkeypatch.setattr(writer, "write_fields", boom)
+    with pytest.raises(RuntimeError, match="mesher failed"):
+        write_case(case, settling[1])
+    assert sorted(p.name for p in case.iterdir()) == before
+    assert [p.name for p in tmp_path.iterdir()] == ["c"]  # no temporary folder left

@@ -1,0 +1,95 @@
+"""The case file: thesis numbers derived from the geometry, and every refusal named."""
+
+import math
+
+import pytest
+
+from stirtank_orchestrator.spec import SpecError, dumps, from_preset, loads, plan
+from stirtank_orchestrator.spec.presets import preset_names
+
+THESIS_PARTICLES = 62_904
+PARTICLE_TOLERANCE = 0.02  # the issue's +-2 %: the thesis's own volume is not stated
+
+
+def test_thesis_omega_is_2pi_550_over_60():
+    p = plan(from_preset("thesis-550rpm"))
+    assert p.omega == pytest.approx(2 * math.pi * 550 / 60, rel=1e-12)
+    assert round(p.omega, 2) == 57.60
+
+
+def test_thesis_particle_count_from_5wt_and_liquid_volume_within_2pct():
+    spec = from_preset("thesis-550rpm")
+    p = plan(spec)
+    v_one = math.pi * 0.002**3 / 6
+    expected = 0.05 * 998.2 * p.liquid_volume / (2500 * 0.95) / v_one
+    assert p.n_particles == round(expected)
+    assert abs(p.n_particles / THESIS_PARTICLES - 1) < PARTICLE_TOLERANCE
+    assert p.weight_fraction == pytest.approx(0.05, rel=1e-4)
+    assert p.x_t == pytest.approx(p.n_particles * v_one / p.liquid_volume)
+
+
+def test_thesis_time_steps_and_ratio():
+    p = plan(from_preset("thesis-550rpm"))
+    assert p.dem_dt == 2e-5 and p.cfd_dt == 1e-3 and p.dem_steps_per_cfd == pytest.approx(50)
+
+
+
+
+@pytest.mark.parametrize("name", preset_names())
+def test_every_preset_writes_a_commented_file_that_reads_back_the_same(name):
+    spec = from_preset(name)
+    text = dumps(spec, name)
+    assert loads(text) == spec
+    assert "# tank diameter T [m]" in text
+
+
+def test_units_in_strings_are_converted():
+    spec = loads('[tank]\ndiameter = "251 mm"\n[impeller]\nrpm = "550 rpm"\n')
+    assert spec.tank.diameter == pytest.approx(0.251)
+    assert plan(spec).omega == pytest.approx(57.5958653, rel=1e-8)
+
+
+REFUSALS = [
+    ("[tank]\ndiameter = -0.2\n", "tank.diameter", "(0, 20] m"),
+    ("[tank]\ndiameter = 0\n", "tank.diameter", "(0, 20] m"),
+    ("[tank]\ndiamter = 0.25\n", "tank.diamter", "unknown key"),
+    ("[tankk]\ndiameter = 0.25\n", "tankk", "unknown key"),
+    ('[tank]\ndiameter = "25 s"\n', "tank.diameter", "wrong unit"),
+    ('[tank]\ndiameter = "25 furlong"\n', "tank.diameter", "unknown unit"),
+    ("[impeller]\ndiameter = 0.3\n", "impeller.diameter", "wider than the tank"),
+    ("[impeller]\ndiameter = 0.2\n", "impeller.diameter", "overlap the baffles"),
+    ("[impeller]\nclearance = 0.3\n", "impeller.clearance", "outside the liquid"),
+    ("[mrf]\nradius = 0.11\n", "mrf.radius", "clear of the baffles"),
+    ("[particles]\nweight_fraction = 1.2\n", "particles.weight_fraction", "(0, 1)"),
+    ("[particles]\nvolume_fraction = 0\n", "particles.volume_fraction", "(0, 1)"),
+    ("[particles]\nweight_fraction = 0.05\ncount = 10\n", "particles", "exactly one"),
+    ("[models]\nvoidfraction_min = 1.0\n", "models.voidfraction_min", "(0, 1)"),
+    ("[models]\ndrag = \"Stokes\"\n", "models.drag", "unknown name"),
+    ("[models]\nturbulence = \"kOmega\"\n", "models.turbulence", "unknown name"),
+    ("[models]\nbuoyancy = true\n", "models.buoyancy", "exclude"),
+    ("[numerics]\ncfd_dt = 1e-4\n", "numerics.cfd_dt", "[10, 1000]"),
+    ("[numerics]\ncfd_dt = 0.5\n", "numerics.cfd_dt", "[10, 1000]"),
+    ("[numerics]\ndem_dt = 1e-4\ncfd_dt = 1e-2\n", "numerics.dem_dt", "Rayleigh"),
+    ("[schedule]\nend_time = 0.5\n", "schedule.insertion_duration", "ends after the run"),
+    ("[ert]\nplanes = [0.045, 0.3]\n", "ert.planes", "leaves the liquid"),
+    ("[baffles]\nwidth = 0.2\n", "baffles.width", "reach the tank axis"),
+]
+
+
+@pytest.mark.parametrize(("text", "path", "words"), REFUSALS)
+def test_bad_input_is_refused_with_key_path_value_range_and_hint(text, path, words):
+    with pytest.raises(SpecError) as err:
+        loads(text)
+    issues = [i for i in err.value.issues if i.path == path]
+    assert issues, f"no issue at {path}: {err.value}"
+    message = str(err.value)
+    assert f"{path} = " in message and words in message
+    assert all(i.allowed or "hint" in i.problem for i in issues)
+
+
+def test_rayleigh_fraction_sets_the_dem_step():
+    spec = loads("[numerics]\ndem_dt_rayleigh_fraction = 0.2\ncfd_dt = 1e-3\n")
+    p = plan(spec)
+    assert p.rayleigh_dt == pytest.approx(8.5614e-5, rel=1e-4)
+    assert p.dem_dt <= 0.2 * p.rayleigh_dt < p.dem_dt * (1 + 1 / p.dem_steps_per_cfd) * 1.01
+    assert p.dem_steps_per_cfd == pytest.approx(round(p.dem_steps_per_cfd))
