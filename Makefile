@@ -2,7 +2,7 @@
 PYTHON ?= python3
 PIP    ?= $(PYTHON) -m pip
 
-.PHONY: all toolchain python solver test test-fast lint verify bench clean help
+.PHONY: all toolchain python solver test test-fast lint verify bench clean help demo
 
 help:
 	@echo "make test       install everything, build the solver, run all tests (CI does this)"
@@ -36,6 +36,9 @@ verify: all
 	stirtank verify settling
 	stirtank verify single-phase-mrf
 	stirtank verify fluidized-bed || true
+
+demo: all
+	rm -rf demo && stirtank init --preset demo demo && stirtank run demo --np 2
 
 bench: python
 	$(PYTHON) -c "from stirtank_orchestrator.ert.bench import ring_concentration_throughput as f; print(f'ring concentrations: {f():.3g} particle-frames/s')"
