@@ -24,7 +24,9 @@ from stirtank_orchestrator.physics.references import (
     bed_weight_per_area,
     ergun_pressure_gradient,
     minimum_fluidization_velocity,
+    terminal_velocity,
 )
+from stirtank_orchestrator.preflight import check as preflight
 from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,
@@ -59,6 +61,10 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     bed_height = n * vp / ((1 - EPS_MF) * area)
     u_mf = minimum_fluidization_velocity(EPS_MF, p.dp, p.rho_p, p.rho_f, p.mu, p.g)
     u0 = p.u_over_umf * u_mf
+    # beads tumble at about their terminal speed; the slip in the bed is about u_mf
+    u_t = terminal_velocity(p.drag, 1.0, p.dp, p.rho_p, p.rho_f, p.mu, p.g)
+    checked = preflight(p, impact_speed=u_t, slip_speed=u_mf)
+    p = checked.parameters
     n_z = math.ceil((1 + 2.5 * bed_height / cell) + 4)
     lo, hi = (0.0, 0.0, 0.0), (width, width, n_z * cell)
     distributor = cell
@@ -127,6 +133,8 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
              "fixed bed: Δp vs Ergun summed over the solver's own cell layers"),
             f"U_mf = {u_mf:.5f} m/s from Ergun at eps_mf = {EPS_MF}; inlet U = {u0:.5f} m/s",
             f"Δp averaged over the last {AVERAGE_WINDOW} s; solver {solver.wall_time_s:.1f} s",
+            *checked.warnings,
+            *checked.changes,
         ],
     )
 

@@ -26,6 +26,7 @@ from stirtank_orchestrator.physics.references import (
     richardson_zaki_velocity,
     terminal_velocity,
 )
+from stirtank_orchestrator.preflight import check as preflight
 from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,
@@ -65,6 +66,9 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     n = p.particles or round((1 - eps) * width * width * height / vp)
     end = p.end_time or DEFAULTS.end_time
     lo, hi = (0.0, 0.0, 0.0), (width, width, height)
+    u_t = terminal_velocity(p.drag, 1.0, p.dp, p.rho_p, p.rho_f, p.mu, p.g)
+    checked = preflight(p, impact_speed=u_t, slip_speed=u_t)
+    p = checked.parameters
 
     t0 = time.perf_counter()
     with scratch_case(keep) as case:
@@ -94,7 +98,6 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         middle = (f["z"] > MIDDLE[0] * height) & (f["z"] < MIDDLE[1] * height)
         speeds.append(-float(np.mean(f["vz"][middle])))
     measured = float(np.mean(speeds))
-    u_t = terminal_velocity(p.drag, 1.0, p.dp, p.rho_p, p.rho_f, p.mu, p.g)
     re_t = p.rho_f * p.dp * u_t / p.mu
     n_rz = richardson_zaki_exponent(re_t)
     u_rz = richardson_zaki_velocity(eps, u_t, n_rz)
@@ -117,5 +120,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
             f"(u_t = {u_t:.5f} m/s of the {p.drag} law for a lone particle)",
             f"mean particle velocity in z/H in {MIDDLE}, t >= {WINDOW_START} s; "
             f"solver {solver.wall_time_s:.1f} s",
+            *checked.warnings,
+            *checked.changes,
         ],
     )

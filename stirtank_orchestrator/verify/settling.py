@@ -18,6 +18,7 @@ import numpy as np
 from stirtank_orchestrator.liggghts.scripts import Contact, single_particles, write_box_script
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, box_block_mesh
 from stirtank_orchestrator.physics.references import settling_history, terminal_velocity
+from stirtank_orchestrator.preflight import check as preflight
 from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,
@@ -41,6 +42,8 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     vp = math.pi * p.dp**3 / 6
     eps_seen = 1.0 - vp / cell**3
     u_t = terminal_velocity(p.drag, eps_seen, p.dp, p.rho_p, p.rho_f, p.mu, p.g)
+    checked = preflight(p, impact_speed=u_t, slip_speed=u_t)
+    p = checked.parameters
 
     # Time to within 1e-4 of terminal speed, from the ODE itself
     t_probe = np.linspace(0, 5.0, 5001)
@@ -94,6 +97,8 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
             "(one particle in its cell), from the same law's ODE",
             f"averaged over the last {AVERAGE_WINDOW} s; ODE says terminal speed is reached "
             f"by t = {t_settle:.3f} s; solver wall time {solver.wall_time_s:.1f} s",
+            *checked.warnings,
+            *checked.changes,
         ],
     )
     return result

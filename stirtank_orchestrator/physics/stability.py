@@ -1,0 +1,38 @@
+"""Time and length scales that decide whether a CFD-DEM set-up can hold (thesis §2.3, §4.2).
+
+Pure functions; the pre-flight checks (``stirtank_orchestrator.preflight``) turn them into
+refusals and warnings.
+"""
+
+from __future__ import annotations
+
+import math
+
+
+def shear_modulus(youngs_modulus: float, poisson_ratio: float) -> float:
+    return youngs_modulus / (2.0 * (1.0 + poisson_ratio))
+
+
+def rayleigh_time_step(dp: float, rho_p: float, youngs_modulus: float,
+                       poisson_ratio: float) -> float:
+    """Rayleigh time step (thesis Eq. 7): pi R sqrt(rho/G) / (0.1631 nu + 0.8766)."""
+    g = shear_modulus(youngs_modulus, poisson_ratio)
+    return math.pi * (dp / 2) * math.sqrt(rho_p / g) / (0.1631 * poisson_ratio + 0.8766)
+
+
+def hertz_contact_time(dp: float, rho_p: float, youngs_modulus: float, poisson_ratio: float,
+                       impact_speed: float) -> float:
+    """Duration of a Hertzian impact of two equal spheres at ``impact_speed`` (Johnson 1985):
+    t_c = 2.87 (m*^2 / (R* Y*^2 v))^(1/5), m* = m/2, R* = R/2, Y* = Y / (2 (1 - nu^2))."""
+    m = rho_p * math.pi * dp**3 / 6
+    m_eff, r_eff = m / 2, dp / 4
+    y_eff = youngs_modulus / (2 * (1 - poisson_ratio**2))
+    return 2.87 * (m_eff**2 / (r_eff * y_eff**2 * max(impact_speed, 1e-6))) ** 0.2
+
+
+def particle_response_time(dp: float, rho_p: float, rho_f: float, mu: float,
+                           slip_speed: float) -> float:
+    """Drag relaxation time with the Schiller-Naumann correction: how fast a particle forgets
+    its slip. rho_p d^2 / (18 mu (1 + 0.15 Re^0.687))."""
+    re = rho_f * dp * slip_speed / mu
+    return rho_p * dp**2 / (18 * mu * (1 + 0.15 * re**0.687))
