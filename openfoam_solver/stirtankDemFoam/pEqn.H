@@ -33,8 +33,6 @@ if (pimple.nCorrPISO() <= 1)
 // Update the pressure BCs to ensure flux consistency
 constrainPressure(p, voidfraction, U, phiHbyA, Dp, MRF);
 
-surfaceScalarField pressureFlux("pressureFlux", 0*phiHbyA);
-
 while (pimple.correctNonOrthogonal())
 {
     fvScalarMatrix pEqn
@@ -52,8 +50,7 @@ while (pimple.correctNonOrthogonal())
 
     if (pimple.finalNonOrthogonalIter())
     {
-        pressureFlux = pEqn.flux();
-        phi = phiHbyA - pressureFlux;
+        phi = phiHbyA - pEqn.flux();
     }
 }
 
@@ -61,17 +58,6 @@ while (pimple.correctNonOrthogonal())
 
 p.relax();
 
-if (coupling.valid())
-{
-    // Where eps jumps (a bed surface) the cell-centred eps grad(p) disagrees
-    // with the face fluxes that continuity used, and the cell velocity picks
-    // up odd-even modes. Rebuild the correction from those face fluxes:
-    // eps U = eps HbyA - reconstruct(pressure flux)
-    U = HbyA - fvc::reconstruct(pressureFlux)/voidfraction;
-}
-else
-{
-    U = HbyA - rAUp*fvc::grad(p);
-}
+U = HbyA - rAUp*fvc::grad(p);
 U.correctBoundaryConditions();
 fvOptions.correct(U);

@@ -137,9 +137,17 @@ int main(int argc, char *argv[])
     const bool failed = monitor.failed();
     coupling.clear();
 
-    Info<< (failed ? "Stopped by the stability checks\n" : "End\n") << endl;
+    if (failed)
+    {
+        // Status 3 tells the Python side to read divergence.json; exit through
+        // Pstream so a parallel run finalises MPI and mpirun passes the status on
+        Info<< "Stopped by the stability checks\n" << endl;
+        UPstream::exit(3);
+    }
 
-    return failed ? 3 : 0;
+    Info<< "End\n" << endl;
+
+    return 0;
 }
 
 
