@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stirtank_orchestrator.liggghts.scripts import Contact
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, write_dict, write_field
 from stirtank_orchestrator.physics.drag import DRAG_LAWS
 
@@ -102,6 +103,12 @@ class SceneParameters:
     @property
     def nu(self) -> float:
         return self.mu / self.rho_f
+
+    @property
+    def contact(self) -> Contact:
+        """The Hertz-Mindlin material of the scene's beads (Poisson ratio as the thesis)."""
+        return Contact(self.youngs_modulus, 0.25, self.restitution, self.sliding_friction,
+                       self.rolling_friction)
 
     @property
     def dem_steps(self) -> int:

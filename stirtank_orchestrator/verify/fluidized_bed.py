@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.liggghts.scripts import Contact, packed_particles, write_box_script
+from stirtank_orchestrator.liggghts.scripts import packed_particles, write_box_script
 from stirtank_orchestrator.openfoam.dictionaries import box_block_mesh, write_field
 from stirtank_orchestrator.physics.drag import DRAG_LAWS
 from stirtank_orchestrator.physics.references import (
@@ -94,8 +94,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
             dem_time_step=p.dt_dem,
             particles=packed_particles((lo[0], lo[1], distributor), (hi[0], hi[1], region_top),
                                        p.dp, p.rho_p, n),
-            contact=Contact(p.youngs_modulus, 0.25, p.restitution, p.sliding_friction,
-                            p.rolling_friction),
+            contact=p.contact,
             gravity=(0, 0, -p.g), dump_every=p.dem_steps * 100,
             implicit_drag=p.implicit_particle_drag,
         )

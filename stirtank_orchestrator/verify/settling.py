@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.liggghts.scripts import Contact, single_particles, write_box_script
+from stirtank_orchestrator.liggghts.scripts import single_particles, write_box_script
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, box_block_mesh
 from stirtank_orchestrator.physics.references import settling_history, terminal_velocity
 from stirtank_orchestrator.preflight import check as preflight
@@ -67,8 +67,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         write_box_script(
             case / "in.liggghts", lo, hi, periodic="", dem_time_step=p.dt_dem,
             particles=single_particles([start], p.dp, p.rho_p),
-            contact=Contact(p.youngs_modulus, 0.25, p.restitution, p.sliding_friction,
-                            p.rolling_friction),
+            contact=p.contact,
             gravity=(0, 0, -p.g), dump_every=dump_every,
             implicit_drag=p.implicit_particle_drag,
         )
