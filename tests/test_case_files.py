@@ -65,7 +65,8 @@ def test_mrf_omega_from_rpm_and_time_steps(demo):
     axis = _foam_get(case, "constant/MRFProperties", "MRF1/axis")
     assert axis.split() == ["(", "0", "0", "-1", ")"]
     assert float(_foam_get(case, "constant/couplingProperties", "demTimeStep")) == 2e-5
-    assert float(_foam_get(case, "system/controlDict", "deltaT")) == 1e-3
+    # the demo's coarse tet mesh needs 2e-4 s at the blade edges (the thesis case: 1e-3 s)
+    assert float(_foam_get(case, "system/controlDict", "deltaT")) == 2e-4
 
 
 def test_impeller_mesh_turns_with_the_mrf_zone(demo):

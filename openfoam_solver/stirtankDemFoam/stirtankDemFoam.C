@@ -121,14 +121,26 @@ int main(int argc, char *argv[])
             break;
         }
 
-        if (coupling.valid() && runTime.writeTime())
+        // Checkpoints at the write times, and always at the end, so a finished
+        // run can be continued from where it stopped
+        const bool lastStep =
+            runTime.value() > runTime.endTime().value() - 0.5*runTime.deltaTValue();
+        const bool checkpoint = runTime.writeTime() || lastStep;
+        if (coupling.valid() && checkpoint)
         {
             coupling->writeRestart
             (
                 "DEM/restart/liggghts.restart." + runTime.timeName()
             );
         }
-        runTime.write();
+        if (checkpoint && !runTime.writeTime())
+        {
+            runTime.writeNow();
+        }
+        else
+        {
+            runTime.write();
+        }
         lastGoodTime = runTime.value();
 
         runTime.printExecutionTime(Info);

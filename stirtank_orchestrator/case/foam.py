@@ -71,8 +71,10 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                    functions="")
     else:
         end = spec.schedule.end_time if end_time is None else end_time
+        # a spin-up (end_time given) is written once, at its end
+        interval = n.write_interval if end_time is None else end
         write_dict(case, "system/controlDict", end_time=end, delta_t=n.cfd_dt,
-                   write_every=max(1, round(n.write_interval / n.cfd_dt)), purge_write=0,
+                   write_every=max(1, round(interval / n.cfd_dt)), purge_write=0,
                    functions="")
     div_turb = ""
     if turbulent(spec):
@@ -95,7 +97,9 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
     else:
         body = (f"    momentumPredictor yes;\n    nOuterCorrectors 1;\n"
                 f"    nCorrectors     {n.n_correctors};\n    nNonOrthogonalCorrectors 1;\n"
-                "    pRefCell        0;\n    pRefValue       0;")
+                "    pRefCell        0;\n    pRefValue       0;\n"
+                # the solver's checks when it runs without particles (liquid spin-up)
+                f"    checks {{ maxCourant {n.max_courant!r}; }}")
         render_to(case, "system/fvSolution", "system/fvSolution.tank", p_tolerance=1e-7,
                   p_rel_tol=0.01, u_tolerance=1e-7, transported=t,
                   transported_final=t + "Final", algorithm="PIMPLE", algorithm_body=body,

@@ -28,18 +28,19 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
     ),
     "demo": (
         "the thesis tank, impeller and speed, sized to run end to end in under 15 min on "
-        "2 cores: 0.25 wt% beads (~3,000), a ~18k-cell mesh, steady MRF initial flow, "
-        "1.5 s coupled",
+        "2 cores: 0.25 wt% beads (~3,000), a ~18k-cell mesh, 0.2 s liquid spin-up, "
+        "0.6 s coupled; cfd_dt 2e-4 s keeps the Courant number near 1.3 at the blade "
+        "edges of this coarse tet mesh (1e-3 s diverges there, also in pimpleFoam)",
         {
             "name": "demo",
             "particles": {"weight_fraction": 0.0025},
             "models": {"drag": "SyamlalOBrien", "pressure_gradient": True,
                        "turbulence": "realizableKE", "void_fraction": "divided"},
-            "schedule": {"initial_flow": "steady", "steady_iterations": 300,
-                         "insertion_start": 0.0, "insertion_duration": 0.5,
-                         "end_time": 1.5},
-            "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 1.0e-3, "mesh_size": 0.02,
-                         "write_interval": 0.5, "dump_interval": 0.1, "max_courant": 3.0},
+            "schedule": {"initial_flow": "transient", "spinup_time": 0.2,
+                         "insertion_start": 0.0, "insertion_duration": 0.3,
+                         "end_time": 0.6},
+            "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 2.0e-4, "mesh_size": 0.02,
+                         "write_interval": 0.3, "dump_interval": 0.05, "max_courant": 3.0},
         },
     ),
     "single-phase-mrf": (

@@ -162,7 +162,8 @@ def scratch_case(keep: Path | None) -> Iterator[Path]:
 
 def write_common_dicts(case: Path, p: SceneParameters, write_every: int, functions: str = "",
                        coupled: bool = True, force_models: str = "pressureGradient",
-                       checks: Mapping[str, float] | None = None) -> None:
+                       checks: Mapping[str, float] | None = None,
+                       extra_coupling: str = "") -> None:
     """controlDict, schemes, solution, transport, laminar flow, g and (if coupled) coupling."""
     write_dict(case, "system/controlDict", end_time=p.end_time, delta_t=p.dt_cfd,
                write_every=write_every, purge_write=0, functions=functions)
@@ -183,7 +184,8 @@ def write_common_dicts(case: Path, p: SceneParameters, write_every: int, functio
         reference_diameter=p.dp, model_type=p.model_type, ddt_voidfraction=True,
         implicit_particle_drag=p.implicit_particle_drag, drag_model=p.drag,
         void_fraction_model=p.void_fraction_model, voidfraction_min=0.3,
-        force_models=force_models, model_coeffs="", smoothing_length=p.smoothing_length,
+        force_models=force_models, model_coeffs=extra_coupling,
+        smoothing_length=p.smoothing_length,
         **c,
     )
 

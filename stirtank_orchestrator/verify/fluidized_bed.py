@@ -80,8 +80,11 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         box_block_mesh(case, lo, hi, (CELLS_ACROSS, CELLS_ACROSS, n_z), patches)
         functions = "\n".join([area_average_function("pInlet", "bottom", every),
                                area_average_function("pOutlet", "top", every)])
+        # The bed surface is a sharp jump in eps on a hex mesh: the particles see the
+        # velocity rebuilt from the face fluxes (and the fluid the matching drag), since the
+        # cell-centred U there holds odd-even modes that no flux carries
         write_common_dicts(case, replace(p, end_time=end), write_every=round(end / p.dt_cfd),
-                           functions=functions)
+                           functions=functions, extra_coupling="dragVelocity flux;")
         write_patch_fields(case, patches)
         # Fluid enters through a distributor: no particles at the inlet face
         write_field(case, "voidfraction", "volScalarField", "[0 0 0 0 0 0 0]", "1",

@@ -74,6 +74,10 @@ Foam::demCoupling::demCoupling
     dict_(dict),
     modelType_(dict.getOrDefault<word>("modelType", "A")),
     implicitParticles_(dict.getOrDefault<bool>("implicitParticleDrag", false)),
+    fluxVelocity_
+    (
+        dict.getOrDefault<word>("dragVelocity", "cell") == "flux"
+    ),
     rhoF_(rhoF),
     muF_(muF),
     voidfractionMin_(dict.getOrDefault<scalar>("voidfractionMin", 0.3)),
@@ -130,6 +134,13 @@ Foam::demCoupling::demCoupling
     sumForce_(Zero),
     times_()
 {
+    const word dragVelocity(dict.getOrDefault<word>("dragVelocity", "cell"));
+    if (dragVelocity != "flux" && dragVelocity != "cell")
+    {
+        FatalIOErrorInFunction(dict)
+            << "dragVelocity " << dragVelocity << " is not flux or cell"
+            << exit(FatalIOError);
+    }
     if (modelType_ != "A" && modelType_ != "B")
     {
         FatalIOErrorInFunction(dict)
@@ -315,6 +326,61 @@ void Foam::demCoupling::locate(const int maxTag)
     }
     reduce(found, sumOp<label>());
     nLost_ = max(label(0), nParticles_ - nNonFinite_ - found);
+    if (nLost_ == 0)
+    {
+        return;
+    }
+
+    // Some particle is in no rank's cells: if it is within its radius of a
+    // wall (pressed into it, or between faceted walls) it belongs to the wall
+    // cell; only particles no rank found are tried, so none is counted twice
+    labelList foundAnywhere(maxTag, Zero);
+    for (int i = 0; i < maxTag; ++i)
+    {
+        foundAnywhere[i] = cells_[i] >= 0 ? 1 : 0;
+    }
+    Pstream::listCombineGather(foundAnywhere, plusEqOp<label>());
+    Pstream::listCombineScatter(foundAnywhere);
+    label snapped = 0;
+    for (int i = 0; i < maxTag; ++i)
+    {
+        if (foundAnywhere[i] || r_[i][0] <= 0 || !finiteVec(x_[i]) || !finiteVec(v_[i]))
+        {
+            continue;
+        }
+        const point x(x_[i][0], x_[i][1], x_[i][2]);
+        cells_[i] = locator_.findNearWall(x, r_[i][0]);
+        if (cells_[i] >= 0)
+        {
+            ++snapped;
+        }
+    }
+    reduce(snapped, sumOp<label>());
+    nLost_ = max(label(0), nLost_ - snapped);
+
+    // Name the lost ones, for the diagnosis (every rank knows the positions)
+    if (nLost_ > 0)
+    {
+        labelList claimed(maxTag, Zero);
+        for (int i = 0; i < maxTag; ++i)
+        {
+            claimed[i] = cells_[i] >= 0 ? 1 : 0;
+        }
+        Pstream::listCombineGather(claimed, plusEqOp<label>());
+        Pstream::listCombineScatter(claimed);
+        label named = 0;
+        for (int i = 0; i < maxTag && named < 5; ++i)
+        {
+            if (!claimed[i] && r_[i][0] > 0 && finiteVec(x_[i]))
+            {
+                Info<< "    lost particle tag " << i + 1 << " at ("
+                    << x_[i][0] << ' ' << x_[i][1] << ' ' << x_[i][2]
+                    << "), velocity (" << v_[i][0] << ' ' << v_[i][1] << ' '
+                    << v_[i][2] << ")" << endl;
+                ++named;
+            }
+        }
+    }
 }
 
 
@@ -398,7 +464,7 @@ void Foam::demCoupling::computeForces(const int maxTag)
     // The fluid velocity the particles see: rebuilt from the face fluxes, so
     // it carries exactly the volume that continuity moved (cell-centred U can
     // hold odd-even modes that the fluxes do not see)
-    const volVectorField& U = fields_.Uflux();
+    const volVectorField& U = fluxVelocity_ ? fields_.Uflux() : fields_.U();
     forAll(forces_, fi)
     {
         forces_[fi].prepare();
@@ -489,9 +555,12 @@ void Foam::demCoupling::computeForces(const int maxTag)
     // beds) plus Ksl (U - Uflux) at the current iterate, so once U settles it
     // feels exactly -Ksl (Uflux - Us): the particles' drag, with the velocity
     // they were given, and the cell-centred U's odd-even modes drop out
-    KslUs_.primitiveFieldRef() +=
-        Ksl_.primitiveField()*(fields_.U().primitiveField() - U.primitiveField());
-    KslUs_.correctBoundaryConditions();
+    if (fluxVelocity_)
+    {
+        KslUs_.primitiveFieldRef() +=
+            Ksl_.primitiveField()*(fields_.U().primitiveField() - U.primitiveField());
+        KslUs_.correctBoundaryConditions();
+    }
 }
 
 

@@ -55,6 +55,11 @@ private:
     const IOdictionary& dict_;
     const word modelType_;
     const bool implicitParticles_;
+    //- dragVelocity flux: particles see the velocity rebuilt from the face
+    //  fluxes and the fluid a deferred correction to match (sharp eps jumps
+    //  on hex meshes, e.g. a bed surface); cell (default): the cell U, the
+    //  robust choice on tetrahedral meshes
+    const bool fluxVelocity_;
     const scalar rhoF_;
     const scalar muF_;
     const scalar voidfractionMin_;

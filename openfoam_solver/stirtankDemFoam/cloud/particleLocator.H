@@ -8,7 +8,7 @@ Class
 Description
     Finds the local cell holding a point, fast for particles that moved
     little: the last known cell is tried first, then a walk from it, then
-    the octree. Points outside this rank's bounding box are rejected
+    the octree (the walk alone fails behind internal walls). Points outside this rank's bounding box are rejected
     without a search (every rank sees every particle).
 
     Axes closed by cyclic patches are periodic: LIGGGHTS lets a particle
@@ -80,6 +80,40 @@ public:
         }
     }
 
+    //- A point just outside a wall (a particle pressed into it by a contact,
+    //  or a faceted wall between DEM and fluid) belongs to the wall cell:
+    //  the owner of the nearest non-coupled boundary face whose plane lies
+    //  within tol of the point. -1 if there is none.
+    label findNearWall(const point& x, const scalar tol) const
+    {
+        const point p(wrap(x));
+        if (!bounds_.contains(p))
+        {
+            return -1;
+        }
+        const label facei = search_.findNearestBoundaryFace(p, -1, true);
+        if (facei < 0)
+        {
+            return -1;
+        }
+        const polyPatch& pp =
+            mesh_.boundaryMesh()[mesh_.boundaryMesh().whichPatch(facei)];
+        if (pp.coupled())
+        {
+            return -1;
+        }
+        const vector& Sf = mesh_.faceAreas()[facei];
+        const scalar magSf = mag(Sf);
+        const vector d = p - mesh_.faceCentres()[facei];
+        const scalar normal = mag(d & Sf)/magSf;
+        const scalar inPlane = mag(d - (d & Sf)*Sf/sqr(magSf));
+        if (normal <= tol && inPlane <= Foam::sqrt(magSf) + tol)
+        {
+            return mesh_.faceOwner()[facei];
+        }
+        return -1;
+    }
+
     //- Local cell holding p, or -1; seed is a cell that may hold it
     label find(const point& x, const label seed) const
     {
@@ -92,7 +126,10 @@ public:
         {
             return seed;
         }
-        return search_.findCell(p, seed, true);
+        // The walk from the seed stops at walls (shaft, blades, baffles are
+        // holes in the fluid): then search the octree
+        const label walked = seed >= 0 ? search_.findCell(p, seed, true) : -1;
+        return walked >= 0 ? walked : search_.findCell(p, -1, true);
     }
 };
 
