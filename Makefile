@@ -6,6 +6,7 @@ PIP    ?= $(PYTHON) -m pip
 
 help:
 	@echo "make test       install everything, build the solver, run all tests (CI does this)"
+	@echo "make demo       mesh and run the demo stirred tank (coupled, ~8 min on 2 cores)"
 	@echo "make verify     run every verification scene and print its verdict"
 	@echo "make toolchain  Debian packages + OpenFOAM v1912 headers (needs root or sudo)"
 	@echo "make solver     build build/bin/stirtankDemFoam"
@@ -34,8 +35,9 @@ lint: python
 
 verify: all
 	stirtank verify settling
+	stirtank verify fluidized-bed
+	stirtank verify hindered-settling
 	stirtank verify single-phase-mrf
-	stirtank verify fluidized-bed || true
 
 demo: all
 	rm -rf demo && stirtank init --preset demo demo && stirtank run demo --np 2
