@@ -192,8 +192,11 @@ def time_averaged_indexes(
     keys = list(per[0])
     arr = {k: np.array([p[k] for p in per]) for k in keys}
     n = f.shape[0]
-    mean = {k: float(v.mean()) for k, v in arr.items()}
-    std = {k: float(v.std(ddof=1)) if n > 1 else 0.0 for k, v in arr.items()}
+    # A frame whose rings are all empty (before insertion) has no DI, Harrison or Hosseini
+    # value: such frames are left out of that index's mean, and n_defined says how many stay
+    defined = {k: v[np.isfinite(v)] for k, v in arr.items()}
+    mean = {k: float(v.mean()) if v.size else float("nan") for k, v in defined.items()}
+    std = {k: float(v.std(ddof=1)) if v.size > 1 else 0.0 for k, v in defined.items()}
     if times is not None:
         t = np.asarray(times, dtype=float)
         if t.shape != (n,):
@@ -207,6 +210,7 @@ def time_averaged_indexes(
         "std_of_indexes": std,
         "per_frame": {k: v for k, v in arr.items()},
         "n_frames": n,
+        "n_defined": {k: int(v.size) for k, v in defined.items()},
         "window": window,
     }
 

@@ -164,3 +164,17 @@ def test_bad_concentration_matrices_are_rejected(X, msg):
 def test_relative_error_needs_nonzero_experiment():
     with pytest.raises(ValueError, match="DI_exp"):
         relative_error(0.5, 0.5, 0.9, 0.0)
+
+
+def test_empty_frames_are_left_out_of_the_frame_mean_and_counted():
+    """Before insertion every ring is empty: DI is undefined there, not zero."""
+    from stirtank_orchestrator.indexes import mixing_indexes, time_averaged_indexes
+
+    rng = np.random.default_rng(7)
+    full = [rng.uniform(0.01, 0.03, size=(4, 6)) for _ in range(3)]
+    frames = np.stack([np.zeros((4, 6)), *full])
+    out = time_averaged_indexes(frames, 0.02)
+    expected = np.mean([mixing_indexes(x, 0.02)["DI"] for x in full])
+    assert out["mean_of_indexes"]["DI"] == pytest.approx(expected, rel=1e-12)
+    assert out["n_defined"]["DI"] == 3 and out["n_defined"]["SI"] == 4
+    assert out["n_frames"] == 4
