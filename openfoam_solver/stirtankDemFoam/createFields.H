@@ -31,15 +31,7 @@ if (coupled)
 }
 
 // Fluid volume fraction: 1 unless particles say otherwise
-wordList voidfractionTypes(mesh.boundary().size(), "zeroGradient");
-forAll(mesh.boundary(), patchi)
-{
-    const word& t = mesh.boundary()[patchi].type();
-    if (polyPatch::constraintType(t))
-    {
-        voidfractionTypes[patchi] = t;
-    }
-}
+const wordList voidfractionTypes(exchangeTypes(mesh));
 IOobject voidfractionIO
 (
     "voidfraction", runTime.timeName(), mesh, IOobject::MUST_READ,

@@ -25,6 +25,7 @@ Description
 #include "pimpleControl.H"
 #include "fvOptions.H"
 #include "demCoupling.H"
+#include "couplingTools.H"
 #include "stabilityMonitor.H"
 
 #include <chrono>

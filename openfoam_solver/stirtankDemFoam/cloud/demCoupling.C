@@ -5,6 +5,7 @@
 
 #include "demCoupling.H"
 #include "Pstream.H"
+#include "couplingTools.H"
 
 #include <chrono>
 #include <cstring>
@@ -17,22 +18,6 @@ using clock_type = std::chrono::steady_clock;
 double secondsSince(const clock_type::time_point& t0)
 {
     return std::chrono::duration<double>(clock_type::now() - t0).count();
-}
-
-//- Patch types for particle-derived fields: zero gradient (so smoothing keeps
-//  the volume integral) except where the mesh imposes a constraint
-Foam::wordList exchangeTypes(const Foam::fvMesh& mesh)
-{
-    Foam::wordList types(mesh.boundary().size(), "zeroGradient");
-    forAll(mesh.boundary(), patchi)
-    {
-        const Foam::word& t = mesh.boundary()[patchi].type();
-        if (Foam::polyPatch::constraintType(t))
-        {
-            types[patchi] = t;
-        }
-    }
-    return types;
 }
 
 bool finiteVec(const double* a)
@@ -409,7 +394,7 @@ void Foam::demCoupling::computeVoidfraction(const int maxTag)
         else if (spills && cells_[i] >= 0)
         {
             solidVolume[cells_[i]] +=
-                4.0/3.0*constant::mathematical::pi*pow3(r_[i][0]) - a;
+                sphereVolume(r_[i][0]) - a;
         }
     }
     if (added.size())
@@ -421,7 +406,7 @@ void Foam::demCoupling::computeVoidfraction(const int maxTag)
             if (cells_[i] >= 0)
             {
                 solidVolume[cells_[i]] +=
-                    4.0/3.0*constant::mathematical::pi*pow3(r_[i][0]) - added[i];
+                    sphereVolume(r_[i][0]) - added[i];
             }
         }
     }

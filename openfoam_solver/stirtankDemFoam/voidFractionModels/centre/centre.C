@@ -5,7 +5,7 @@
 
 #include "centre.H"
 #include "addToRunTimeSelectionTable.H"
-#include "mathematicalConstants.H"
+#include "couplingTools.H"
 
 namespace Foam
 {
@@ -38,7 +38,7 @@ Foam::scalar Foam::voidFractionModels::centre::add
     {
         return 0;
     }
-    const scalar Vp = 4.0/3.0*constant::mathematical::pi*pow3(radius);
+    const scalar Vp = sphereVolume(radius);
     solidVolume[cell] += Vp;
     return Vp;
 }

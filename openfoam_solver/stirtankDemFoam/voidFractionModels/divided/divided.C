@@ -5,7 +5,7 @@
 
 #include "divided.H"
 #include "addToRunTimeSelectionTable.H"
-#include "mathematicalConstants.H"
+#include "couplingTools.H"
 #include "DynamicList.H"
 
 namespace Foam
@@ -65,7 +65,7 @@ Foam::scalar Foam::voidFractionModels::divided::add
     scalarField& solidVolume
 ) const
 {
-    const scalar Vp = 4.0/3.0*constant::mathematical::pi*pow3(radius);
+    const scalar Vp = sphereVolume(radius);
     const scalar dV = Vp/offsets_.size();
     scalar added = 0;
     for (const vector& o : offsets_)
