@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stirtank_orchestrator.ert.readers import foam_time_dirs, read_foam_field
 from stirtank_orchestrator.liggghts.scripts import packed_particles, write_box_script
 from stirtank_orchestrator.openfoam.dictionaries import box_block_mesh, write_field
 from stirtank_orchestrator.physics.drag import DRAG_LAWS
@@ -39,7 +40,6 @@ from stirtank_orchestrator.verify.common import (
     write_common_dicts,
     write_patch_fields,
 )
-from stirtank_orchestrator.verify.fields import read_internal_scalar
 
 DEFAULTS = SceneParameters(cell_size=0.01, end_time=1.2, particles=3000,
                            void_fraction_model="divided")
@@ -105,7 +105,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         solver = run_solver(case, p.n_procs)
         p_in = read_function_series(case, "pInlet")
         p_out = read_function_series(case, "pOutlet")
-        eps_cells = _final_voidfraction(case, end, p.n_procs)
+        eps_cells = _final_voidfraction(case, p.n_procs)
 
     fluidized = p.u_over_umf >= 1
     window = p_in[:, 0] >= end - (AVERAGE_WINDOW if fluidized else FIXED_WINDOW)
@@ -149,16 +149,7 @@ def _layer_gradient(p: SceneParameters, u0: float, eps: float) -> float:
     return beta * u0 / eps**2
 
 
-def _final_voidfraction(case: Path, end: float, n_procs: int) -> np.ndarray:
+def _final_voidfraction(case: Path, n_procs: int) -> np.ndarray:
     if n_procs > 1:
         run_tool(case, ["reconstructPar", "-latestTime", "-fields", "(voidfraction)"])
-    times = sorted((d for d in case.iterdir() if _is_time(d.name)), key=lambda d: float(d.name))
-    return read_internal_scalar(times[-1] / "voidfraction")
-
-
-def _is_time(name: str) -> bool:
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True
+    return read_foam_field(foam_time_dirs(case, "voidfraction")[-1] / "voidfraction")

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.ert.readers import read_foam_field
+from stirtank_orchestrator.ert.readers import foam_time_dirs, read_foam_field
 from stirtank_orchestrator.openfoam.dictionaries import write_dict
 from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_solver, run_tool
 from stirtank_orchestrator.templates import CASE_TEMPLATES, render
@@ -142,8 +142,8 @@ def run_pimple_foam(case: Path, n_procs: int) -> float:
 
 
 def final_velocity(case: Path, end: float, n_cells: int) -> np.ndarray:
-    times = [(float(d.name), d) for d in case.iterdir() if d.is_dir() and _is_time(d.name)]
-    t, last = max(times)
+    last = foam_time_dirs(case, "U")[-1]
+    t = float(last.name)
     if not math.isclose(t, end, rel_tol=1e-9):
         raise RuntimeError(f"{case}: last time written is {t}, expected {end}")
     u = read_foam_field(last / "U", n_cells=n_cells)
@@ -151,13 +151,6 @@ def final_velocity(case: Path, end: float, n_cells: int) -> np.ndarray:
         raise RuntimeError(f"{last / 'U'}: {u.shape[0]} cells, mesh has {n_cells}")
     return u
 
-
-def _is_time(name: str) -> bool:
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True
 
 
 def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:

@@ -284,6 +284,20 @@ void Foam::demCoupling::allocate(const int maxTag)
 }
 
 
+Foam::labelList Foam::demCoupling::heldAnywhere(const int maxTag) const
+{
+    // How many ranks hold each particle in one of their cells (0: none)
+    labelList held(maxTag, Zero);
+    for (int i = 0; i < maxTag; ++i)
+    {
+        held[i] = cells_[i] >= 0 ? 1 : 0;
+    }
+    Pstream::listCombineGather(held, plusEqOp<label>());
+    Pstream::listCombineScatter(held);
+    return held;
+}
+
+
 void Foam::demCoupling::locate(const int maxTag)
 {
     label found = 0;
@@ -319,13 +333,7 @@ void Foam::demCoupling::locate(const int maxTag)
     // Some particle is in no rank's cells: if it is within its radius of a
     // wall (pressed into it, or between faceted walls) it belongs to the wall
     // cell; only particles no rank found are tried, so none is counted twice
-    labelList foundAnywhere(maxTag, Zero);
-    for (int i = 0; i < maxTag; ++i)
-    {
-        foundAnywhere[i] = cells_[i] >= 0 ? 1 : 0;
-    }
-    Pstream::listCombineGather(foundAnywhere, plusEqOp<label>());
-    Pstream::listCombineScatter(foundAnywhere);
+    const labelList foundAnywhere(heldAnywhere(maxTag));
     label snapped = 0;
     for (int i = 0; i < maxTag; ++i)
     {
@@ -346,13 +354,7 @@ void Foam::demCoupling::locate(const int maxTag)
     // Name the lost ones, for the diagnosis (every rank knows the positions)
     if (nLost_ > 0)
     {
-        labelList claimed(maxTag, Zero);
-        for (int i = 0; i < maxTag; ++i)
-        {
-            claimed[i] = cells_[i] >= 0 ? 1 : 0;
-        }
-        Pstream::listCombineGather(claimed, plusEqOp<label>());
-        Pstream::listCombineScatter(claimed);
+        const labelList claimed(heldAnywhere(maxTag));
         label named = 0;
         for (int i = 0; i < maxTag && named < 5; ++i)
         {
@@ -376,7 +378,7 @@ void Foam::demCoupling::computeVoidfraction(const int maxTag)
 
     // Volume that a model puts outside the mesh goes back to the centre cell;
     // in parallel the pieces may sit on other ranks, so sum them first
-    const bool spills = voidFraction_->type() != "centre";
+    const bool spills = voidFraction_->spillsFromCentreCell();
     scalarList added(spills && Pstream::parRun() ? maxTag : 0, scalar(0));
 
     for (int i = 0; i < maxTag; ++i)

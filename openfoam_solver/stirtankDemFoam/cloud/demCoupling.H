@@ -107,6 +107,7 @@ private:
     mutable autoPtr<OFstream> log_;
 
     void allocate(int maxTag);
+    labelList heldAnywhere(const int maxTag) const;
     void locate(int maxTag);
     void computeVoidfraction(int maxTag);
     void computeForces(int maxTag);

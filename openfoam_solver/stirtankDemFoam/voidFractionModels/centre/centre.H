@@ -31,6 +31,11 @@ public:
 
     centre(const dictionary& coeffs, const particleLocator& locator);
 
+    virtual bool spillsFromCentreCell() const
+    {
+        return false;
+    }
+
     virtual scalar add
     (
         const point& x,

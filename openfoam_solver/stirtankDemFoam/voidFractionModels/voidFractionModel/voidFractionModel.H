@@ -59,6 +59,13 @@ public:
 
     virtual ~voidFractionModel() = default;
 
+    //- Can part of a particle land outside the cell holding its centre
+    //  (possibly outside the mesh, or on another rank)?
+    virtual bool spillsFromCentreCell() const
+    {
+        return true;
+    }
+
     //- Add the particle's volume to solidVolume [m3 per cell]; the centre is
     //  in local cell (or -1 if not on this rank). Returns the volume added.
     virtual scalar add
