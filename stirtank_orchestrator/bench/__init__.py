@@ -1,0 +1,1 @@
+"""Benchmarks (``make bench``): coupling overhead, throughput, parallel efficiency, costs."""

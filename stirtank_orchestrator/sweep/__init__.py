@@ -1,0 +1,1 @@
+"""Parameter sweeps: sweep files, member expansion, local and Slurm backends, resume."""
