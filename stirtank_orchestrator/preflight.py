@@ -1,21 +1,31 @@
-"""Pre-flight checks: refuse a set-up that cannot hold before anything is written or run.
+"""The one pre-flight: refuse a set-up that cannot hold before anything is written or run.
 
-Each refusal names the field, its value, the limit and what to change. Some problems have
-a remedy that changes nothing the user asked for physically; those are applied and said
-(explicit particle drag for particles faster than the coupling interval becomes implicit).
+Used by ``stirtank check``/``run`` (through ``case.preflight``, keys are TOML key paths)
+and by the verification scenes (``check``, keys are their ``--set`` names). Both describe
+their set-up as a :class:`Setup`; :func:`judge` applies the same limits to either.
 
 Limits (thesis §4.2, Eq. 7, Eq. 25):
-- dt_cfd/dt_dem a whole number in [10, 1000] (checked by the parameters themselves);
-- dt_dem <= 0.5 of the Rayleigh step (the thesis ran at 37 %) and <= 1/10 of the Hertz
-  contact time at the scene's impact speed (a contact must span ten steps or more);
+- dt_dem <= 0.5 of the Rayleigh step (the thesis ran 2e-5 s, 23 % of it for 2 mm glass at
+  10 MPa; the 37 % the thesis quotes uses a different Rayleigh formula);
+- a particle-particle Hertz contact at the collision speed spans >= 10 DEM steps. The
+  collision speed is the relative speed of neighbouring particles: their settling slip
+  u_t plus the turbulent velocity difference across one diameter, (eps d_p)^(1/3), with
+  eps the impeller-region dissipation (see ``physics.stability.collision_speed``). It is
+  not the impeller tip speed: particles ride with the liquid, and only the few that meet
+  a blade edge see the tip speed; those contacts are reported (``blade_contact_steps``)
+  and warned about below 5 steps, not refused;
 - cell size / d_p: warn below 5 (Eq. 25); refuse below 3 with the centre void fraction and
   below 1.5 with the divided one, unless smoothing over >= 1 diameter is on;
-- particle response time below the coupling interval with explicit particle drag: switched
-  to implicit particle drag.
+- particle response time below the coupling interval needs implicit particle drag: a
+  verification scene gets it switched on (said in its notes); a case file is refused with
+  the fix, so the file stays the record of what ran.
+
+Other pre-flight rules (force models, toolchain) add :class:`Issue` s in ``case.preflight``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -24,23 +34,149 @@ from stirtank_orchestrator.physics.stability import (
     particle_response_time,
     rayleigh_time_step,
 )
+from stirtank_orchestrator.spec.errors import Issue
 
 RAYLEIGH_FRACTION_MAX = 0.5
 STEPS_PER_CONTACT_MIN = 10
+BLADE_STEPS_WARN = 5
 CELL_RATIO_WARN = 5.0
 CELL_RATIO_MIN = {"centre": 3.0, "divided": 1.5}
+SMOOTHING_MIN = 1.0
 POISSON = 0.25
+#: a remedy's Setup field -> the value that cures it
+IMPLICIT_DRAG = "implicit_particle_drag"
+
+
+@dataclass(frozen=True)
+class Setup:
+    """The numbers pre-flight judges, SI units, and the key each came from (for messages)."""
+
+    dp: float
+    rho_p: float
+    rho_f: float
+    mu: float
+    youngs_modulus: float
+    poisson_ratio: float
+    dt_dem: float
+    dt_cfd: float
+    cell_size: float
+    void_fraction_model: str
+    smoothing_length: float  # particle diameters
+    implicit_particle_drag: bool
+    collision_speed: float  # m/s, particle-particle
+    slip_speed: float  # m/s, for the response time
+    blade_speed: float = 0.0  # m/s, impeller tip; 0 = no impeller
+    keys: Mapping[str, str] = field(default_factory=dict)
+
+    def key(self, name: str) -> str:
+        return self.keys.get(name, name)
+
+
+@dataclass
+class Judgement:
+    """Refusals, warnings, remedies (field -> value that cures it, with the reason) and
+    the figures behind them."""
+
+    issues: list[Issue] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+    remedies: dict[str, tuple[Any, Issue]] = field(default_factory=dict)
+    figures: dict[str, float] = field(default_factory=dict)
+
+    def refusals(self) -> list[Issue]:
+        """Issues plus remedies as refusals (for a case file, which is not changed)."""
+        return self.issues + [issue for _, issue in self.remedies.values()]
+
+
+def judge(s: Setup) -> Judgement:
+    """Apply every limit to ``s``."""
+    out = Judgement()
+    _contacts(s, out)
+    _cells(s, out)
+    _response(s, out)
+    return out
+
+
+def _contacts(s: Setup, out: Judgement) -> None:
+    t_r = rayleigh_time_step(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio)
+    t_c = hertz_contact_time(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
+                             s.collision_speed)
+    need = min(RAYLEIGH_FRACTION_MAX * t_r, t_c / STEPS_PER_CONTACT_MIN)
+    out.figures.update(rayleigh_time_step=t_r, rayleigh_fraction=s.dt_dem / t_r,
+                       collision_speed=s.collision_speed, hertz_contact_time=t_c,
+                       contact_steps=t_c / s.dt_dem, dt_dem_limit=need)
+    fix = (f"set {s.key('dt_dem')} <= {need:.3g} s (a whole fraction of "
+           f"{s.key('dt_cfd')}) or lower {s.key('youngs_modulus')}")
+    if s.dt_dem > RAYLEIGH_FRACTION_MAX * t_r:
+        out.issues.append(Issue(
+            s.key("dt_dem"), s.dt_dem,
+            f"DEM step is {s.dt_dem / t_r:.0%} of the Rayleigh step {t_r:.3g} s "
+            f"(Y = {s.youngs_modulus:.3g} Pa, d_p = {s.dp:.3g} m; thesis Eq. 7)",
+            f"<= {RAYLEIGH_FRACTION_MAX:.0%} of it = {RAYLEIGH_FRACTION_MAX * t_r:.3g} s", fix))
+    if t_c / s.dt_dem < STEPS_PER_CONTACT_MIN:
+        out.issues.append(Issue(
+            s.key("dt_dem"), s.dt_dem,
+            f"a Hertz contact at the collision speed {s.collision_speed:.3g} m/s lasts "
+            f"{t_c:.3g} s = {t_c / s.dt_dem:.1f} DEM steps",
+            f">= {STEPS_PER_CONTACT_MIN} steps, dt_dem <= {t_c / STEPS_PER_CONTACT_MIN:.3g} s",
+            fix))
+    if s.blade_speed > 0:
+        t_b = hertz_contact_time(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
+                                 s.blade_speed)
+        out.figures.update(blade_contact_steps=t_b / s.dt_dem)
+        if t_b / s.dt_dem < BLADE_STEPS_WARN:
+            out.warnings.append(
+                f"{s.key('dt_dem')} = {s.dt_dem:.3g} s: a blade-edge impact at the tip speed "
+                f"{s.blade_speed:.3g} m/s lasts only {t_b / s.dt_dem:.1f} DEM steps "
+                f"(< {BLADE_STEPS_WARN}): those rebounds lose accuracy")
+
+
+def _cells(s: Setup, out: Judgement) -> None:
+    ratio = s.cell_size / s.dp
+    out.figures["cell_to_particle"] = ratio
+    smoothed = s.smoothing_length >= SMOOTHING_MIN
+    floor = CELL_RATIO_MIN[s.void_fraction_model]
+    if ratio < floor and not smoothed:
+        out.issues.append(Issue(
+            s.key("cell_size"), s.cell_size,
+            f"cell size / d_p = {ratio:.2f} with the {s.void_fraction_model} void fraction "
+            "(thesis Eq. 25): void fractions leave their bounds, the coupling diverges",
+            f"cell size >= {floor} d_p = {floor * s.dp:.3g} m",
+            f"coarsen the mesh, use {s.key('void_fraction_model')} = 'divided', or set "
+            f"{s.key('smoothing_length')} >= {SMOOTHING_MIN:g} (diameters)"))
+    elif ratio < CELL_RATIO_WARN:
+        out.warnings.append(
+            f"{s.key('cell_size')}: cell size / d_p = {ratio:.2f} below {CELL_RATIO_WARN} "
+            "(Eq. 25): void fraction and drag are under-resolved per cell"
+            + ("; smoothing is on" if smoothed else ""))
+
+
+def _response(s: Setup, out: Judgement) -> None:
+    tau = particle_response_time(s.dp, s.rho_p, s.rho_f, s.mu, s.slip_speed)
+    out.figures.update(particle_response_time=tau, response_to_coupling=tau / s.dt_cfd)
+    if tau < s.dt_cfd and not s.implicit_particle_drag:
+        out.remedies[IMPLICIT_DRAG] = (True, Issue(
+            s.key(IMPLICIT_DRAG), False,
+            f"particle response time {tau:.3g} s is shorter than the coupling interval "
+            f"{s.key('dt_cfd')} = {s.dt_cfd:.3g} s: explicit particle drag overshoots",
+            f"response time >= {s.dt_cfd:.3g} s, or implicit particle drag",
+            f"set {s.key(IMPLICIT_DRAG)} = true"))
+
+
+# ---- verification scenes (``--set`` names) ---------------------------------------------
 
 
 class PreflightError(ValueError):
     """One or more refusals; the message lists each with its fix."""
 
+    def __init__(self, issues: list[Issue]):
+        self.issues = issues
+        super().__init__("pre-flight refused the set-up:\n  - "
+                         + "\n  - ".join(str(i) for i in issues))
+
 
 @dataclass
 class PreflightReport:
-    """Scene parameters (a frozen dataclass with dp, rho_p, rho_f, mu, dt_dem, dt_cfd,
-    youngs_modulus, cell_size, void_fraction_model, smoothing_length,
-    implicit_particle_drag), possibly remedied, with what was said about them."""
+    """Scene parameters, possibly remedied, with what was said about them."""
 
     parameters: Any
     warnings: list[str] = field(default_factory=list)
@@ -49,53 +185,18 @@ class PreflightReport:
 
 
 def check(p: Any, impact_speed: float, slip_speed: float) -> PreflightReport:
-    """Judge a scene; return the (possibly remedied) parameters or raise PreflightError."""
-    errors: list[str] = []
-    report = PreflightReport(parameters=p)
-
-    t_r = rayleigh_time_step(p.dp, p.rho_p, p.youngs_modulus, POISSON)
-    t_c = hertz_contact_time(p.dp, p.rho_p, p.youngs_modulus, POISSON, impact_speed)
-    report.figures.update(rayleigh_time_step=t_r, hertz_contact_time=t_c,
-                          rayleigh_fraction=p.dt_dem / t_r)
-    if p.dt_dem > RAYLEIGH_FRACTION_MAX * t_r:
-        errors.append(
-            f"dt_dem = {p.dt_dem:.3g} s is {p.dt_dem / t_r:.0%} of the Rayleigh step "
-            f"{t_r:.3g} s (limit {RAYLEIGH_FRACTION_MAX:.0%}, Eq. 7): set dt_dem <= "
-            f"{RAYLEIGH_FRACTION_MAX * t_r:.3g} s or lower youngs_modulus"
-        )
-    if p.dt_dem > t_c / STEPS_PER_CONTACT_MIN:
-        errors.append(
-            f"dt_dem = {p.dt_dem:.3g} s resolves a Hertz contact ({t_c:.3g} s at "
-            f"{impact_speed:.3g} m/s) in {t_c / p.dt_dem:.1f} steps (limit "
-            f"{STEPS_PER_CONTACT_MIN}): set dt_dem <= {t_c / STEPS_PER_CONTACT_MIN:.3g} s"
-        )
-
-    ratio = p.cell_size / p.dp
-    report.figures["cell_to_particle"] = ratio
-    smoothed = p.smoothing_length >= 1.0
-    floor = CELL_RATIO_MIN[p.void_fraction_model]
-    if ratio < floor and not smoothed:
-        errors.append(
-            f"cell_size/dp = {ratio:.2f} below {floor} for the {p.void_fraction_model} void "
-            "fraction (Eq. 25): coarsen the mesh, use void_fraction_model=divided, or set "
-            "smoothing_length >= 1 (diameters)"
-        )
-    elif ratio < CELL_RATIO_WARN:
-        report.warnings.append(
-            f"cell_size/dp = {ratio:.2f} below {CELL_RATIO_WARN} (Eq. 25): void fraction and "
-            "drag are under-resolved per cell" + ("; smoothing is on" if smoothed else "")
-        )
-
-    tau = particle_response_time(p.dp, p.rho_p, p.rho_f, p.mu, slip_speed)
-    report.figures["particle_response_time"] = tau
-    if tau < p.dt_cfd and not p.implicit_particle_drag:
-        report.parameters = replace(p, implicit_particle_drag=True)
-        report.changes.append(
-            f"particle response time {tau:.3g} s is shorter than the coupling interval "
-            f"dt_cfd = {p.dt_cfd:.3g} s: explicit particle drag would overshoot, so "
-            "implicit_particle_drag is switched on"
-        )
-
-    if errors:
-        raise PreflightError("pre-flight refused the set-up:\n  - " + "\n  - ".join(errors))
+    """Judge a verification scene (``SceneParameters``); remedy what has a remedy, raise
+    PreflightError for the rest."""
+    j = judge(Setup(
+        dp=p.dp, rho_p=p.rho_p, rho_f=p.rho_f, mu=p.mu, youngs_modulus=p.youngs_modulus,
+        poisson_ratio=POISSON, dt_dem=p.dt_dem, dt_cfd=p.dt_cfd, cell_size=p.cell_size,
+        void_fraction_model=p.void_fraction_model, smoothing_length=p.smoothing_length,
+        implicit_particle_drag=p.implicit_particle_drag, collision_speed=impact_speed,
+        slip_speed=slip_speed))
+    if j.issues:
+        raise PreflightError(j.issues)
+    report = PreflightReport(parameters=p, warnings=j.warnings, figures=j.figures)
+    for name, (value, issue) in j.remedies.items():
+        report.parameters = replace(report.parameters, **{name: value})
+        report.changes.append(f"{issue.problem}: {name} is switched to {value}")
     return report

@@ -4,23 +4,37 @@ import math
 
 import pytest
 
+from stirtank_orchestrator.case.preflight import case_setup, preflight
+from stirtank_orchestrator.physics.references import terminal_velocity
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
+    impeller_dissipation,
     particle_response_time,
     rayleigh_time_step,
 )
-from stirtank_orchestrator.preflight import PreflightError, check
+from stirtank_orchestrator.preflight import PreflightError, check, judge
+from stirtank_orchestrator.spec import from_preset, plan
 from stirtank_orchestrator.verify.common import SceneParameters
 
 BASE = SceneParameters(cell_size=0.01)
+
+
+def _thesis_physics():
+    """The thesis case without the two force models that are refused for other reasons."""
+    s = from_preset("thesis-550rpm")
+    return s.model_copy(update={"models": s.models.model_copy(
+        update={"virtual_mass": False, "saffman": False})})
 
 
 def test_rayleigh_step_by_hand_for_thesis_glass():
     # G = Y / (2 (1 + nu)) = 4 MPa; pi R sqrt(rho/G) / (0.1631 nu + 0.8766)
     expected = math.pi * 0.001 * math.sqrt(2500 / 4e6) / (0.1631 * 0.25 + 0.8766)
     assert rayleigh_time_step(0.002, 2500, 1e7, 0.25) == pytest.approx(expected, rel=1e-12)
-    # the thesis step 2e-5 s is about a quarter of it, well inside the 50 % limit
+    # the thesis step 2e-5 s is about a quarter of it, well inside the 50 % limit; its
+    # "37 %" is the same formula fed G = 10 MPa (EDEM's shear-modulus input)
     assert 0.2 < 2e-5 / expected < 0.3
+    g_as_y = math.pi * 0.001 * math.sqrt(2500 / 1e7) / (0.1631 * 0.25 + 0.8766)
+    assert 2e-5 / g_as_y == pytest.approx(0.37, abs=0.005)
 
 
 def test_hertz_contact_time_scales_as_speed_to_minus_one_fifth():
@@ -29,32 +43,69 @@ def test_hertz_contact_time_scales_as_speed_to_minus_one_fifth():
     assert t1 / t2 == pytest.approx(32 ** 0.2, rel=1e-12)
 
 
-def test_thesis_numerics_pass_without_remedy():
-    report = check(BASE, impact_speed=0.23, slip_speed=0.23)
-    assert report.changes == [] and report.warnings == []
-    assert report.parameters == BASE
+def test_thesis_collision_speed_by_hand_and_its_contact_spans_ten_steps():
+    spec = _thesis_physics()
+    pl = plan(spec)
+    # eps = 10 Po N^3 D^5 / V with Po = 1.27, N = 550/60 1/s, D = 0.103 m
+    eps = 10 * 1.27 * (550 / 60) ** 3 * 0.103**5 / pl.liquid_volume
+    assert impeller_dissipation(550, 0.103, pl.liquid_volume) == pytest.approx(eps, rel=1e-12)
+    u_t = terminal_velocity("SyamlalOBrien", 1.0, 0.002, 2500, 998.2, 0.001003)
+    v = u_t + (eps * 0.002) ** (1 / 3)
+    assert case_setup(spec).collision_speed == pytest.approx(v, rel=1e-12)
+    assert 0.4 < v < 0.6  # 0.23 m/s settling + 0.26 m/s turbulence across one bead
+    steps = hertz_contact_time(0.002, 2500, 1e7, 0.25, v) / 2e-5
+    assert steps >= 10
+    # at the tip speed (2.97 m/s) the contact would span only ~8 steps: the reason the
+    # tip speed is not the collision speed of the check
+    tip = hertz_contact_time(0.002, 2500, 1e7, 0.25, pl.tip_speed) / 2e-5
+    assert 5 < tip < 10
+    assert judge(case_setup(spec)).figures["blade_contact_steps"] == pytest.approx(tip)
 
 
-def test_stiff_glass_is_refused_with_the_step_it_needs():
-    stiff = BASE.with_overrides({"youngs_modulus": "6e10"})
-    with pytest.raises(PreflightError, match=r"dt_dem = 2e-05 s is \d+% of the Rayleigh step"):
-        check(stiff, impact_speed=0.23, slip_speed=0.23)
+def test_thesis_case_and_demo_pass_the_numerical_checks():
+    for spec in (_thesis_physics(), from_preset("demo")):
+        issues, warnings = preflight(spec, need_solver=False)
+        assert [i for i in issues if i.path != "<toolchain>"] == []
+        assert warnings == []
 
 
-def test_cells_too_small_for_centre_void_fraction_are_refused_unless_smoothed():
+def test_glass_stiffness_refused_by_toml_key_with_the_step_it_needs():
+    spec = _thesis_physics()
+    glass = spec.model_copy(update={"particles": spec.particles.model_copy(
+        update={"youngs_modulus": 6e10})})
+    issues, _ = preflight(glass, need_solver=False)
+    dem = [i for i in issues if i.path == "numerics.dem_dt"]
+    t_r = rayleigh_time_step(0.002, 2500, 6e10, 0.25)
+    assert t_r == pytest.approx(1.105e-6, rel=2e-3)
+    assert dem and "Rayleigh step" in dem[0].problem and dem[0].value == 2e-5
+    assert f"{0.5 * t_r:.3g}" in dem[0].allowed and "youngs_modulus" in dem[0].hint
+
+
+def test_fine_mesh_refused_for_centre_void_fraction_unless_smoothed():
     fine = BASE.with_overrides({"cell_size": "0.004"})
-    with pytest.raises(PreflightError, match="cell_size/dp = 2.00 below 3.0"):
+    with pytest.raises(PreflightError, match=r"cell_size = 0.004: cell size / d_p = 2.00") as e:
         check(fine, impact_speed=0.23, slip_speed=0.23)
+    assert "smoothing_length >= 1" in str(e.value) and "cell size >= 3.0 d_p" in str(e.value)
     smoothed = fine.with_overrides({"smoothing_length": "2"})
     report = check(smoothed, impact_speed=0.23, slip_speed=0.23)
     assert any("below 5.0" in w for w in report.warnings)
 
 
-def test_fast_particles_switch_to_implicit_drag_and_say_so():
+def test_fast_particles_switch_to_implicit_drag_in_scenes_and_are_refused_in_case_files():
     tiny = BASE.with_overrides({"dp": "2e-5", "cell_size": "0.001", "dt_dem": "4e-7",
                                 "dt_cfd": "1e-4"})
     tau = particle_response_time(2e-5, 2500, 998.2, 0.001003, 0.003)
+    re = 998.2 * 2e-5 * 0.003 / 0.001003  # 0.06: Stokes with Schiller-Naumann's 2 %
+    stokes = 2500 * 4e-10 / (18 * 0.001003)
+    assert tau == pytest.approx(stokes / (1 + 0.15 * re**0.687), rel=1e-12)
     assert tau < tiny.dt_cfd
     report = check(tiny, impact_speed=0.003, slip_speed=0.003)
     assert report.parameters.implicit_particle_drag is True
-    assert "implicit_particle_drag is switched on" in report.changes[0]
+    assert "implicit_particle_drag is switched to True" in report.changes[0]
+    demo = from_preset("demo")
+    small = demo.model_copy(update={"particles": demo.particles.model_copy(
+        update={"diameter": 3e-5}), "numerics": demo.numerics.model_copy(
+        update={"dem_dt": 4e-7, "mesh_size": 0.02})})
+    issues, _ = preflight(small, need_solver=False)
+    drag = [i for i in issues if i.path == "models.implicit_particle_drag"]
+    assert drag and drag[0].hint == "set models.implicit_particle_drag = true"

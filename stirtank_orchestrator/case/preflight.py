@@ -1,5 +1,8 @@
 """Pre-flight checks of a case before any process starts (``stirtank check``).
 
+The numerical limits (DEM step, contacts, cells per particle, response time) are the ones
+of ``stirtank_orchestrator.preflight``, applied to the case through :func:`case_setup`.
+
 Why separate from validation: the case file may be valid TOML and physically sane, yet
 ask for a model the solver does not have yet, or need a tool that is not installed.
 Those are refused here, with the same key-path format, before minutes of meshing.
@@ -9,6 +12,9 @@ from __future__ import annotations
 
 import shutil
 
+from stirtank_orchestrator.physics.references import terminal_velocity
+from stirtank_orchestrator.physics.stability import collision_speed, impeller_dissipation
+from stirtank_orchestrator.preflight import Setup, judge
 from stirtank_orchestrator.runner.local import ToolError, solver_path
 from stirtank_orchestrator.spec import CaseSpec, Issue, plan
 
@@ -19,8 +25,6 @@ NOT_IMPLEMENTED = {
     "models.magnus": "Magnus",
     "models.basset": "Basset",
 }
-#: thesis Eq. 25: fluid cells should be larger than this many particle diameters
-MESH_RULE = 5.0
 
 
 def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], list[str]]:
@@ -47,12 +51,45 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
             solver_path()
         except ToolError as err:
             issues.append(Issue("<toolchain>", "stirtankDemFoam", str(err), "", "make solver"))
-    pl = plan(spec)
-    if pl.coupled:
-        from stirtank_orchestrator.mesh.gmsh_tet import bulk_size
-
-        ratio = bulk_size(spec) / spec.particles.diameter
-        if ratio < MESH_RULE:
-            warnings.append(f"bulk cell size / d_p = {ratio:.2g} < {MESH_RULE} (thesis Eq. 25):"
-                            " void fractions may fall below the bound; coarsen or smooth")
+    if plan(spec).coupled:
+        judged = judge(case_setup(spec))
+        issues.extend(judged.refusals())
+        warnings.extend(judged.warnings)
     return issues, warnings
+
+
+#: Setup field -> TOML key path
+KEYS = {
+    "dp": "particles.diameter", "rho_p": "particles.density", "rho_f": "fluid.density",
+    "mu": "fluid.viscosity", "youngs_modulus": "particles.youngs_modulus",
+    "dt_dem": "numerics.dem_dt", "dt_cfd": "numerics.cfd_dt",
+    "cell_size": "numerics.mesh_size", "void_fraction_model": "models.void_fraction",
+    "smoothing_length": "models.smoothing_length",
+    "implicit_particle_drag": "models.implicit_particle_drag",
+}
+
+
+def case_setup(spec: CaseSpec) -> Setup:
+    """The numbers of ``spec`` that pre-flight judges. Slip = settling speed u_t (single
+    particle, the drag law of the case); collision speed from u_t and the impeller's
+    dissipation (``physics.stability.collision_speed``)."""
+    from stirtank_orchestrator.mesh.gmsh_tet import bulk_size
+
+    p, f, m, n = spec.particles, spec.fluid, spec.models, spec.numerics
+    pl = plan(spec)
+    rho_p = max(p.density, f.density * (1 + 1e-6))  # neutrally buoyant: no settling slip
+    u_t = terminal_velocity(m.drag, 1.0, p.diameter, rho_p, f.density, f.viscosity)
+    imp = spec.impeller
+    eps = impeller_dissipation(imp.rpm, imp.diameter, pl.liquid_volume) if imp else 0.0
+    keys = dict(KEYS)
+    if n.dem_dt is None:
+        keys["dt_dem"] = "numerics.dem_dt_rayleigh_fraction"
+    if n.mesh_size is None:
+        keys["cell_size"] = "numerics.mesh_level"
+    return Setup(
+        dp=p.diameter, rho_p=p.density, rho_f=f.density, mu=f.viscosity,
+        youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio, dt_dem=pl.dem_dt,
+        dt_cfd=n.cfd_dt, cell_size=bulk_size(spec), void_fraction_model=m.void_fraction,
+        smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
+        collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
+        blade_speed=pl.tip_speed, keys=keys)

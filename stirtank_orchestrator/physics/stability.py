@@ -36,3 +36,24 @@ def particle_response_time(dp: float, rho_p: float, rho_f: float, mu: float,
     its slip. rho_p d^2 / (18 mu (1 + 0.15 Re^0.687))."""
     re = rho_f * dp * slip_speed / mu
     return rho_p * dp**2 / (18 * mu * (1 + 0.15 * re**0.687))
+
+
+#: turbulent power number of a 4-blade 45 deg pitched-blade turbine (Chapple et al. 2002)
+POWER_NUMBER_PBT = 1.27
+#: dissipation in the impeller region over the tank mean (Wu & Patterson 1989: 5-10)
+IMPELLER_DISSIPATION_RATIO = 10.0
+
+
+def impeller_dissipation(rpm: float, diameter: float, liquid_volume: float,
+                         power_number: float = POWER_NUMBER_PBT) -> float:
+    """Turbulent dissipation rate near the impeller [W/kg]: ratio x Po N^3 D^5 / V."""
+    n = rpm / 60.0
+    return IMPELLER_DISSIPATION_RATIO * power_number * n**3 * diameter**5 / liquid_volume
+
+
+def collision_speed(settling_speed: float, dp: float, dissipation: float) -> float:
+    """Relative speed of two neighbouring particles carried by a turbulent liquid: the
+    settling slip plus the inertial-range velocity difference across one diameter,
+    (eps d)^(1/3). It sets the particle-particle Hertz contact time; the impeller tip
+    speed only applies to the few particles that meet a blade edge."""
+    return settling_speed + (max(dissipation, 0.0) * dp) ** (1.0 / 3.0)
