@@ -1,7 +1,8 @@
 """``stirtank init | mesh | check | run``: a stirred-tank case from one TOML file.
 
 Exit status: 0 done, 2 the case file (or a pre-flight check) was refused, 3 a tool or the
-solver failed. Refusals print the TOML key path, the value, the allowed range and a hint.
+solver failed, 4 the run stopped on a signal after writing a checkpoint (continue with
+--resume). Refusals print the TOML key path, the value, the allowed range and a hint.
 """
 
 from __future__ import annotations
@@ -120,31 +121,52 @@ def check_command(case_dir: Path) -> None:
 
 @click.command("run")
 @click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=2, show_default=True)
+@click.option("--resume", is_flag=True,
+              help="Continue from the last checkpoint (fluid time + LIGGGHTS restart); "
+                   "starts from the beginning when there is none, does nothing when the "
+                   "run is complete. SIGUSR1 makes a running solver checkpoint and stop.")
 @click.argument("case_dir", type=DirPath)
-def run_command(n_procs: int, case_dir: Path) -> None:
+def run_command(n_procs: int, resume: bool, case_dir: Path) -> None:
     """Mesh (if needed), develop the flow, run the coupled solver with live progress.
 
-    Logs stay in DIR (log.*); DIR/run.json says what ran (initial-flow method, times).
+    Logs stay in DIR (log.*); DIR/run.json says what ran (status, initial-flow method,
+    simulated time reached, wall and core seconds), also when the run fails or stops.
 
-    Example: stirtank run d --np 2
+    Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """
     from stirtank_orchestrator.case.run import run_case
     from stirtank_orchestrator.case.writer import is_current
+    from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
 
     spec = _load(case_dir)
     _print_plan(spec)
     _preflight_or_exit(spec, need_solver=True)
-    if not is_current(case_dir, spec) or _procs_changed(case_dir, n_procs):
+    stale = not is_current(case_dir, spec) or _procs_changed(case_dir, n_procs)
+    if resume and stale and case_dir.is_dir():
+        try:
+            checkpoint = latest_checkpoint(case_dir, n_procs)
+        except CheckpointError as err:
+            click.echo(f"error: --resume: {err}", err=True)
+            sys.exit(2)
+        if checkpoint is not None:
+            click.echo(f"error: --resume: case.toml or --np changed since the checkpoint at "
+                       f"t = {checkpoint}; hint: run without --resume to start again",
+                       err=True)
+            sys.exit(2)
+    if stale:
         written = _write(case_dir, spec, n_procs)
         click.echo(f"case written: {written.mesh.cells} cells")
     try:
-        report = run_case(case_dir, spec, n_procs, echo=click.echo)
+        report = run_case(case_dir, spec, n_procs, echo=click.echo, resume=resume)
     except DivergenceError as err:
         click.echo(f"error: {err}", err=True)
         sys.exit(3)
     except (ToolError, RuntimeError) as err:
         click.echo(f"error: {err}", err=True)
         sys.exit(3)
+    if report.get("status") == "interrupted":
+        click.echo(f"stopped: {report['error']}", err=True)
+        sys.exit(4)
     click.echo(f"done: initial flow {report['initial_flow']['method']}, "
                f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
                f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / 'run.json'}")

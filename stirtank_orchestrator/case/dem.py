@@ -34,7 +34,7 @@ def insertion_band(spec: CaseSpec, geo: TankGeometry) -> tuple[float, float, flo
     return r_in, r_out, geo.liquid_height - spec.schedule.insertion_depth, z1
 
 
-def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> str:
+def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = False) -> str:
     p, s = spec.particles, spec.schedule
     r_in, r_out, z0, z1 = insertion_band(spec, geo)
     lines = [f"region ins_out cylinder z 0.0 0.0 {r_out!r} {z0!r} {z1!r} units box"]
@@ -52,7 +52,9 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> str:
     rate = plan.n_particles / s.insertion_duration
     # LIGGGHTS refuses a start at the current step: no keyword for "at once"
     step = round(s.insertion_start / plan.dem_dt)
-    start = f"start {step} " if step > 1 else ""
+    # on resume the restart file holds the insertion's own schedule; a start step in the
+    # past would be refused
+    start = f"start {step} " if step > 1 and not resumed else ""
     lines += [
         f"fix pts all particletemplate/sphere {SEEDS[0]} atom_type 1 density constant "
         f"{p.density!r} radius constant {0.5 * p.diameter!r}",
@@ -78,27 +80,36 @@ def _walls(spec: CaseSpec, geo: TankGeometry, plan: Plan, stl: list[str]) -> str
 
 
 def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
-                 stl: list[str]) -> Path:
-    """``case/in.liggghts`` for the case; ``stl`` names the wall files in ``meshes/``."""
+                 stl: list[str], restart: str | None = None) -> Path:
+    """``case/in.liggghts`` for the case; ``stl`` names the wall files in ``meshes/``.
+
+    With ``restart`` (a LIGGGHTS restart file, relative to the case) the script reads the
+    particles back instead of creating the box, and goes to ``in.liggghts.resume``: the
+    insertion fix, defined again with the same ID, takes its state (particles inserted so
+    far) from the restart file, so insertion continues and nothing is inserted twice.
+    """
     p, n = spec.particles, spec.numerics
     pad = 2.0 * p.diameter
+    box = (f"region          domain block {-geo.radius - pad!r} {geo.radius + pad!r} "
+           f"{-geo.radius - pad!r} {geo.radius + pad!r} {-pad!r} "
+           f"{geo.liquid_height + pad!r} units box\ncreate_box      1 domain")
+    if restart is not None:
+        box = f"read_restart    {restart}\nnewton          off"
     every = max(1, round(n.dump_interval / plan.dem_dt))
     dump = (f"dump dmp all custom {every} DEM/post/dump*.liggghts "
             "id type x y z vx vy vz omegax omegay omegaz radius")
     text = render(
-        LIGGGHTS_TEMPLATES / "stirred_tank.in",
-        x0=-geo.radius - pad, x1=geo.radius + pad, y0=-geo.radius - pad, y1=geo.radius + pad,
-        z0=-pad, z1=geo.liquid_height + pad, skin=0.5 * p.diameter,
+        LIGGGHTS_TEMPLATES / "stirred_tank.in", box=box, skin=0.5 * p.diameter,
         youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio,
         restitution=p.restitution, sliding_friction=p.sliding_friction,
         rolling_friction=p.rolling_friction, dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
         walls=_walls(spec, geo, plan, stl), n_particles=plan.n_particles,
         insertion_duration=spec.schedule.insertion_duration,
-        insertion=_insertion(spec, geo, plan),
+        insertion=_insertion(spec, geo, plan, resumed=restart is not None),
         force_variant="/implicit" if spec.models.implicit_particle_drag else "",
         dump=dump,
     )
-    out = case / "in.liggghts"
+    out = case / ("in.liggghts" if restart is None else "in.liggghts.resume")
     out.write_text(text)
     (case / "DEM" / "post").mkdir(parents=True, exist_ok=True)
     (case / "DEM" / "restart").mkdir(parents=True, exist_ok=True)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -18,6 +19,14 @@ from collections.abc import Callable
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import turbulent, write_system
+from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
+from stirtank_orchestrator.runner.checkpoint import (
+    clear_results,
+    coupling_rows_until,
+    latest_checkpoint,
+    prepend_coupling_rows,
+    prune_after,
+)
 from stirtank_orchestrator.runner.local import (
     MPI_ROOT_FLAGS,
     DivergenceError,
@@ -31,6 +40,11 @@ from stirtank_orchestrator.spec import CaseSpec
 
 INIT_DIR = "initial-flow"
 PROGRESS_EVERY = 5.0  # s of wall time between progress lines
+RUN_FILE = "run.json"
+#: SIGUSR1 makes the coupled solver write a checkpoint (fluid + DEM) and stop (Slurm
+#: sends it before the time limit); OpenFOAM's own switch, set on the command line
+CHECKPOINT_SIGNAL = signal.SIGUSR1
+STOP_SWITCH = ["-opt-switch", f"stopAtWriteNowSignal={int(signal.SIGUSR1)}"]
 
 
 def _fields(spec: CaseSpec) -> list[str]:
@@ -96,26 +110,34 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int,
 
 
 def _run_logged(case: Path, app: str, n_procs: int, end: float,
-                echo: Callable[[str], None], log_name: str) -> Progress:
-    """Run ``app`` (decomposed if n_procs > 1), printing progress every few seconds."""
+                echo: Callable[[str], None], log_name: str, start: float = 0.0,
+                decompose: bool = True, extra: list[str] | None = None) -> Progress:
+    """Run ``app`` (decomposed if n_procs > 1), printing progress every few seconds.
+
+    SIGUSR1 and SIGTERM sent to this process are passed on to the solver (mpirun passes
+    them to the ranks), so a batch system's warning reaches the process that checkpoints.
+    """
+    tail_args = [*(extra or [])]
     if n_procs > 1:
-        run_tool(case, ["decomposePar", "-force"])
-        args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), app, "-parallel"]
+        if decompose:
+            run_tool(case, ["decomposePar", "-force"])
+        args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), app, "-parallel", *tail_args]
     else:
-        args = [app]
+        args = [app, *tail_args]
     log = case / f"log.{log_name}"
     (case / "divergence.json").unlink(missing_ok=True)
-    progress = Progress(start_time=0.0, end_time=end)
+    progress = Progress(start_time=start, end_time=end, sim_time=start)
     with log.open("w") as out:
         proc = subprocess.Popen(args, cwd=case, env=foam_env(), stdout=out,
                                 stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
-        last = 0.0
-        while proc.poll() is None:
-            time.sleep(0.5)
-            progress.update(log)
-            if time.perf_counter() - last >= PROGRESS_EVERY:
-                echo("  " + progress.line())
-                last = time.perf_counter()
+        with forward_signals(proc):
+            last = 0.0
+            while proc.poll() is None:
+                time.sleep(0.5)
+                progress.update(log)
+                if time.perf_counter() - last >= PROGRESS_EVERY:
+                    echo("  " + progress.line())
+                    last = time.perf_counter()
     progress.update(log)
     echo("  " + progress.line())
     diagnosis = case / "divergence.json"
@@ -132,26 +154,131 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
     return progress
 
 
+def read_run(case: Path) -> dict[str, object]:
+    """The case's run.json, or {} when it has none (or an unreadable one)."""
+    try:
+        return json.loads((case / RUN_FILE).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
 def run_case(case: Path, spec: CaseSpec, n_procs: int,
-             echo: Callable[[str], None] = print) -> dict[str, object]:
-    """Initial flow, then the coupled (or single-phase) run; returns and writes run.json."""
+             echo: Callable[[str], None] = print, resume: bool = False) -> dict[str, object]:
+    """Initial flow, then the coupled (or single-phase) run; returns and writes run.json.
+
+    ``resume``: continue from the latest checkpoint (fluid time + LIGGGHTS restart of the
+    same time) instead of starting again; without one the run starts from the beginning.
+    run.json is written also when the run fails or is interrupted, so the time reached and
+    the cost so far are never lost; wall and core seconds add up over resumed segments.
+    """
     t0 = time.perf_counter()
-    flow = develop_flow(case, spec, n_procs, echo)
-    echo(f"coupled run: {spec.schedule.end_time:g} s on {n_procs} rank(s)")
-    progress = _run_logged(case, str(solver_path()), n_procs, spec.schedule.end_time, echo,
-                           log_name="stirtankDemFoam")
-    rows = read_coupling_log(case / "postProcessing" / "coupling.dat")
-    report = {
-        "initial_flow": flow,
-        "n_procs": n_procs,
-        "end_time": progress.sim_time,
-        "steps": progress.steps,
-        "particles_final": int(rows[-1]["nParticles"]) if rows else progress.particles,
-        "lost_particles_max": max((int(r["nLost"]) for r in rows), default=0),
-        "max_courant": progress.max_courant,
-        "wall_time_s": time.perf_counter() - t0,
-        "solver_wall_time_s": progress.elapsed,
+    previous = read_run(case) if resume else {}
+    end = spec.schedule.end_time
+    if resume and previous.get("status") == "complete":
+        echo(f"already complete at t = {previous.get('simulated_time')}: nothing to resume")
+        return previous
+    start_name = latest_checkpoint(case, n_procs) if resume else None
+    if resume and start_name is None:
+        echo("no checkpoint yet: starting from the beginning")
+    report: dict[str, object] = {
+        "status": "failed", "n_procs": n_procs, "end_time": end, "simulated_time": 0.0,
+        "resumed_from": float(start_name) if start_name else None, "error": None,
         "python": sys.version.split()[0],
     }
-    (case / "run.json").write_text(json.dumps(report, indent=2))
+    history: tuple[str, list[str]] = ("", [])
+    progress: Progress | None = None
+    try:
+        if start_name is None:
+            clear_results(case)
+            prepare_fresh(case)
+            report["initial_flow"] = develop_flow(case, spec, n_procs, echo)
+            start = 0.0
+        else:
+            prune_after(case, start_name)
+            history = coupling_rows_until(case, start_name)
+            prepare_resume(case, spec, start_name)
+            report["initial_flow"] = previous.get("initial_flow", {"method": "resumed"})
+            start = float(start_name)
+            echo(f"resuming from the checkpoint at t = {start_name} s")
+        report["simulated_time"] = start
+        echo(f"coupled run: {start:g} -> {end:g} s on {n_procs} rank(s)")
+        log_name = "stirtankDemFoam"
+        if start_name is not None and (case / f"log.{log_name}").is_file():
+            shutil.move(case / f"log.{log_name}", case / f"log.{log_name}.{start_name}")
+        progress = _run_logged(case, str(solver_path()), n_procs, end, echo,
+                               log_name=log_name, start=start,
+                               decompose=start_name is None, extra=STOP_SWITCH)
+        done = progress.sim_time >= end - 0.5 * spec.numerics.cfd_dt
+        report["status"] = "complete" if done else "interrupted"
+        if not done:
+            report["error"] = (f"stopped at t = {progress.sim_time:g} s before {end:g} s "
+                               "(checkpoint written; continue with --resume)")
+    except DivergenceError as err:
+        report.update(status="diverged", error=str(err))
+        raise
+    except (ToolError, RuntimeError, OSError) as err:
+        report.update(status="failed", error=str(err))
+        raise
+    except KeyboardInterrupt:
+        report.update(status="interrupted", error="interrupted (SIGINT)")
+        raise
+    finally:
+        _finish_report(case, report, previous, progress, history, t0)
     return report
+
+
+def _num(data: dict[str, object], key: str) -> float:
+    value = data.get(key, 0.0)
+    return float(value) if isinstance(value, (int, float)) else 0.0
+
+
+def _finish_report(case: Path, report: dict[str, object], previous: dict[str, object],
+                   progress: Progress | None, history: tuple[str, list[str]],
+                   t0: float) -> None:
+    """run.json: what this segment reached; cost summed with the segments it continues."""
+    prepend_coupling_rows(case, *history)
+    rows = read_coupling_log(case / "postProcessing" / "coupling.dat")
+    wall = time.perf_counter() - t0
+    n_procs = int(_num(report, "n_procs"))
+    earlier = previous if report["resumed_from"] is not None else {}
+    if progress is not None:
+        report["simulated_time"] = max(progress.sim_time, _num(report, "simulated_time"))
+        report.update(steps=progress.steps, solver_wall_time_s=progress.elapsed,
+                      max_courant=max(progress.max_courant, _num(earlier, "max_courant")))
+    report.update(
+        particles_final=int(rows[-1]["nParticles"]) if rows else (
+            progress.particles if progress else 0),
+        lost_particles_max=max((int(r["nLost"]) for r in rows), default=0),
+        segment_wall_time_s=wall,
+        wall_time_s=wall + _num(earlier, "wall_time_s"),
+        core_seconds=wall * n_procs + _num(earlier, "core_seconds"),
+    )
+    tmp = case / (RUN_FILE + ".tmp")
+    tmp.write_text(json.dumps(report, indent=2))
+    tmp.replace(case / RUN_FILE)
+
+
+class forward_signals:  # noqa: N801 - a context manager that reads like a function
+    """While a child runs, SIGUSR1 and SIGTERM to this process go on to the child."""
+
+    SIGNALS = (signal.SIGUSR1, signal.SIGTERM)
+
+    def __init__(self, proc: subprocess.Popen[bytes]):
+        self.proc = proc
+        self.saved: dict[int, object] = {}
+
+    def _pass_on(self, signum: int, _frame: object) -> None:
+        if self.proc.poll() is None:
+            self.proc.send_signal(signum)
+
+    def __enter__(self) -> forward_signals:
+        try:
+            for s in self.SIGNALS:
+                self.saved[s] = signal.signal(s, self._pass_on)
+        except ValueError:  # not the main thread: leave the handlers alone
+            pass
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for s, handler in self.saved.items():
+            signal.signal(s, handler)  # type: ignore[arg-type]

@@ -1,0 +1,46 @@
+"""Point a written case at its start: the fresh LIGGGHTS script, or a checkpoint's.
+
+Why a second script instead of editing the first: ``in.liggghts`` stays what the case
+file says (a fresh run uses it again); ``in.liggghts.resume`` reads the restart file of
+the checkpoint. ``constant/couplingProperties`` names the one the solver reads.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from stirtank_orchestrator.case.dem import MESH_DIR, write_script
+from stirtank_orchestrator.geometry.tank import TankGeometry
+from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX, is_coupled
+from stirtank_orchestrator.spec import CaseSpec, plan
+
+FRESH_SCRIPT = "in.liggghts"
+_SCRIPT_ENTRY = re.compile(r'^(liggghtsScript\s+)"[^"]*";', re.M)
+
+
+def use_script(case: Path, script: str) -> None:
+    """Make the solver read ``script`` (relative to the case)."""
+    path = case / "constant" / "couplingProperties"
+    text = path.read_text()
+    new, n = _SCRIPT_ENTRY.subn(lambda m: f'{m.group(1)}"{script}";', text)
+    if n != 1:
+        raise RuntimeError(f"{path}: no liggghtsScript entry to point at {script}")
+    if new != text:
+        path.write_text(new)
+
+
+def prepare_fresh(case: Path) -> None:
+    if is_coupled(case):
+        use_script(case, FRESH_SCRIPT)
+
+
+def prepare_resume(case: Path, spec: CaseSpec, time_name: str) -> None:
+    """Write ``in.liggghts.resume`` reading the DEM checkpoint of ``time_name``."""
+    if not is_coupled(case):
+        return
+    restart = (RESTART_DIR / (RESTART_PREFIX + time_name)).as_posix()
+    stl = sorted(p.stem for p in (case / MESH_DIR).glob("*.stl"))
+    out = write_script(case, spec, TankGeometry.from_spec(spec), plan(spec), stl,
+                       restart=restart)
+    use_script(case, out.name)

@@ -1,0 +1,137 @@
+"""Checkpoints of a case: the fluid time folder plus the LIGGGHTS restart of the same time.
+
+Why both: the solver writes the fluid fields and ``DEM/restart/liggghts.restart.<time>`` at
+each write time, at the end, and when ``stopAtWriteNowSignal`` arrives. A job killed in
+between leaves a fluid folder without its DEM partner (or the reverse); only a time that
+has both (on every processor of a decomposed run) can be continued without losing or
+duplicating particles.
+"""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+RESTART_DIR = Path("DEM") / "restart"
+RESTART_PREFIX = "liggghts.restart."
+COUPLING_LOG = Path("postProcessing") / "coupling.dat"
+
+
+class CheckpointError(RuntimeError):
+    """The case's checkpoints cannot be continued as asked."""
+
+
+def _as_time(name: str) -> float | None:
+    try:
+        return float(name)
+    except ValueError:
+        return None
+
+
+def time_folders(folder: Path) -> dict[str, float]:
+    """Time folder name -> time, for the numeric sub-folders of ``folder``."""
+    if not folder.is_dir():
+        return {}
+    out = {}
+    for d in folder.iterdir():
+        t = _as_time(d.name)
+        if t is not None and d.is_dir():
+            out[d.name] = t
+    return out
+
+
+def processor_dirs(case: Path) -> list[Path]:
+    return sorted(p for p in case.glob("processor*") if p.is_dir())
+
+
+def dem_restarts(case: Path) -> dict[str, float]:
+    """Time name -> time of every LIGGGHTS restart file."""
+    out = {}
+    for f in (case / RESTART_DIR).glob(RESTART_PREFIX + "*"):
+        name = f.name[len(RESTART_PREFIX):]
+        t = _as_time(name)
+        if t is not None and f.stat().st_size > 0:
+            out[name] = t
+    return out
+
+
+def is_coupled(case: Path) -> bool:
+    return (case / "constant" / "couplingProperties").is_file()
+
+
+def latest_checkpoint(case: Path, n_procs: int) -> str | None:
+    """The latest time (folder name) that can be continued on ``n_procs`` ranks, or None."""
+    procs = processor_dirs(case)
+    if n_procs > 1:
+        if procs and len(procs) != n_procs:
+            raise CheckpointError(f"{case}: the checkpoint is decomposed over {len(procs)} "
+                                  f"ranks, not {n_procs}; hint: resume with --np {len(procs)}")
+        fluid = [time_folders(p) for p in procs]
+        common = set(fluid[0]).intersection(*fluid[1:]) if fluid else set()
+        times = {n: fluid[0][n] for n in common}
+    else:
+        times = time_folders(case)
+        if len(procs) > 1 and not any(t > 0 for t in times.values()):
+            raise CheckpointError(f"{case}: the checkpoint is decomposed over {len(procs)} "
+                                  f"ranks; hint: resume with --np {len(procs)}")
+    times = {n: t for n, t in times.items() if t > 0}
+    if is_coupled(case):
+        dem = dem_restarts(case)
+        times = {n: t for n, t in times.items() if n in dem}
+    return max(times, key=times.__getitem__) if times else None
+
+
+def prune_after(case: Path, name: str) -> list[Path]:
+    """Remove fluid folders and DEM restarts later than checkpoint ``name``: half-written."""
+    t0 = float(name)
+    removed = []
+    for folder in [case, *processor_dirs(case)]:
+        for n, t in time_folders(folder).items():
+            if t > t0:
+                shutil.rmtree(folder / n)
+                removed.append(folder / n)
+    for n, t in dem_restarts(case).items():
+        if t > t0:
+            (case / RESTART_DIR / (RESTART_PREFIX + n)).unlink()
+            removed.append(case / RESTART_DIR / (RESTART_PREFIX + n))
+    return removed
+
+
+def clear_results(case: Path) -> None:
+    """Before a fresh run: no earlier results may be mistaken for this run's."""
+    for n, t in time_folders(case).items():
+        if t > 0:
+            shutil.rmtree(case / n)
+    for p in processor_dirs(case):
+        shutil.rmtree(p)
+    for f in (case / RESTART_DIR).glob(RESTART_PREFIX + "*"):
+        f.unlink()
+    (case / COUPLING_LOG).unlink(missing_ok=True)
+
+
+def coupling_rows_until(case: Path, name: str) -> tuple[str, list[str]]:
+    """(header, rows up to and including time ``name``) of the coupling log."""
+    path = case / COUPLING_LOG
+    if not path.is_file():
+        return "", []
+    lines = path.read_text().splitlines()
+    header = lines[0] if lines and lines[0].startswith("#") else ""
+    t0 = float(name)
+    rows = []
+    for line in lines[1 if header else 0:]:
+        parts = line.split()
+        if parts and _as_time(parts[0]) is not None and float(parts[0]) <= t0 * (1 + 1e-12):
+            rows.append(line)
+    return header, rows
+
+
+def prepend_coupling_rows(case: Path, header: str, rows: list[str]) -> None:
+    """After a resumed run: the log holds the whole history, earlier segment first."""
+    if not rows:
+        return
+    path = case / COUPLING_LOG
+    new = path.read_text().splitlines() if path.is_file() else []
+    if new and new[0].startswith("#"):
+        header, new = new[0], new[1:]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(([header] if header else []) + rows + new) + "\n")
