@@ -30,6 +30,8 @@ class MeshCheck:
     max_skewness: float
     failed_checks: int
     cell_zones: dict[str, int]
+    total_volume: float = 0.0  # m3
+    cell_zone_volumes: dict[str, float] | None = None  # m3
 
     def to_dict(self) -> dict[str, object]:
         return dict(self.__dict__)
@@ -71,7 +73,7 @@ def _number(text: str, pattern: str, default: float = 0.0) -> float:
 
 
 def parse_check_mesh(text: str) -> MeshCheck:
-    zones = {}
+    zones, volumes = {}, {}
     block = text.split("Checking basic cellZone addressing", 1)
     if len(block) == 2:
         for line in block[1].splitlines()[2:]:
@@ -79,6 +81,8 @@ def parse_check_mesh(text: str) -> MeshCheck:
             if len(parts) < 3 or not parts[1].isdigit():
                 break
             zones[parts[0]] = int(parts[1])
+            if len(parts) > 3:
+                volumes[parts[0]] = float(parts[3])
     failed = re.search(r"Failed (\d+) mesh checks", text)
     return MeshCheck(
         ok="\nMesh OK." in text and failed is None,
@@ -89,4 +93,6 @@ def parse_check_mesh(text: str) -> MeshCheck:
         max_skewness=_number(text, r"Max skewness = ([\d.eE+-]+)"),
         failed_checks=int(failed.group(1)) if failed else 0,
         cell_zones=zones,
+        total_volume=_number(text, r"Total volume = ([\d.eE+-]+?)\.?\s"),
+        cell_zone_volumes=volumes,
     )
