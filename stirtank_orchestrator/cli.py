@@ -15,6 +15,8 @@ from stirtank_orchestrator.case.command import (
     run_command,
 )
 from stirtank_orchestrator.ert.post import post_command
+from stirtank_orchestrator.report.command import report_command
+from stirtank_orchestrator.stability.command import stability_command
 from stirtank_orchestrator.toolchain import doctor_command
 from stirtank_orchestrator.verify.command import verify_command
 
@@ -35,6 +37,8 @@ main.add_command(init_command)
 main.add_command(mesh_command)
 main.add_command(check_command)
 main.add_command(run_command)
+main.add_command(report_command)
+main.add_command(stability_command)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -1,0 +1,168 @@
+"""What a report reads: one run folder, a sweep folder, or verification records.
+
+Folder layouts are those of docs/contracts.md. Loading never raises for missing pieces: each
+piece is ``None`` plus a line in ``problems`` that says how to get it, so every report
+section can say what is missing instead of crashing.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+CASE_FILE = "case.toml"
+RUN_FILE = "run.json"
+RESULTS_FILE = "post/results.h5"
+SWEEP_FILE = "sweep.json"
+STATE_FILE = ".stirtank/state.json"
+
+
+@dataclass
+class RunData:
+    """One case folder as the report sees it."""
+
+    name: str
+    path: Path
+    case: dict[str, Any] | None = None
+    run: dict[str, Any] | None = None
+    results: dict[str, Any] | None = None
+    state: dict[str, Any] | None = None
+    settings: dict[str, Any] = field(default_factory=dict)
+    problems: list[str] = field(default_factory=list)
+
+    @property
+    def means(self) -> dict[str, float] | None:
+        """Mean of the per-frame indexes over the steady window (thesis's Table 9 choice)."""
+        if self.results is None:
+            return None
+        return dict(self.results["average"]["mean_of_indexes"])
+
+    def value(self, dotted: str) -> Any:
+        """A case-file value by dotted key (``impeller.rpm``); member settings win."""
+        if dotted in self.settings:
+            return self.settings[dotted]
+        node: Any = self.case or {}
+        for part in dotted.split("."):
+            if not isinstance(node, dict) or part not in node:
+                return None
+            node = node[part]
+        return node
+
+
+@dataclass
+class SweepData:
+    """A sweep folder: manifest plus its members."""
+
+    name: str
+    path: Path
+    manifest: dict[str, Any]
+    members: list[RunData]
+    problems: list[str] = field(default_factory=list)
+
+    @property
+    def reference(self) -> str | None:
+        return self.manifest.get("reference")
+
+    @property
+    def experiment(self) -> bool:
+        return bool(self.manifest.get("experiment"))
+
+    def member(self, name: str | None) -> RunData | None:
+        return next((m for m in self.members if m.name == name), None)
+
+
+def _read_json(path: Path, problems: list[str]) -> dict[str, Any] | None:
+    if not path.is_file():
+        return None
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        problems.append(f"{path}: unreadable JSON ({exc})")
+        return None
+    if not isinstance(data, dict):
+        problems.append(f"{path}: expected a JSON object, got {type(data).__name__}")
+        return None
+    return data
+
+
+def load_run(path: Path, name: str | None = None, settings: dict[str, Any] | None = None
+             ) -> RunData:
+    """Read case.toml, run.json, post/results.h5 and the sweep state marker if present."""
+    from stirtank_orchestrator.ert.store import read_results  # h5py: only when reporting
+
+    run = RunData(name or path.resolve().name, path, settings=dict(settings or {}))
+    case_path = path / CASE_FILE
+    if case_path.is_file():
+        try:
+            run.case = tomllib.loads(case_path.read_text())
+        except tomllib.TOMLDecodeError as exc:
+            run.problems.append(f"{case_path}: not valid TOML ({exc})")
+    else:
+        run.problems.append(f"no {CASE_FILE}: write one with `stirtank init {path}`")
+    run.run = _read_json(path / RUN_FILE, run.problems)
+    if run.run is None:
+        run.problems.append(f"no {RUN_FILE}: the case has not been run (`stirtank run {path}`)")
+    run.state = _read_json(path / STATE_FILE, run.problems)
+    res = path / RESULTS_FILE
+    if res.is_file():
+        try:
+            run.results = read_results(res)
+        except (OSError, KeyError, ValueError) as exc:
+            run.problems.append(f"{res}: unreadable ({exc}); run `stirtank post {path}` again")
+    else:
+        run.problems.append(f"no {RESULTS_FILE}: run `stirtank post {path}` first")
+    return run
+
+
+def is_sweep(path: Path) -> bool:
+    return (path / SWEEP_FILE).is_file()
+
+
+def load_sweep(path: Path) -> SweepData:
+    """Read sweep.json and each member folder it lists."""
+    problems: list[str] = []
+    manifest = _read_json(path / SWEEP_FILE, problems)
+    if manifest is None:
+        raise ValueError(f"{path / SWEEP_FILE}: {problems[0] if problems else 'missing'}")
+    members_raw = manifest.get("members")
+    if not isinstance(members_raw, list):
+        raise ValueError(f"{path / SWEEP_FILE}: 'members' must be a list (got "
+                         f"{type(members_raw).__name__}); see docs/contracts.md")
+    members = []
+    for i, m in enumerate(members_raw):
+        if not isinstance(m, dict) or "name" not in m:
+            raise ValueError(f"{path / SWEEP_FILE}: members[{i}] needs a 'name'")
+        rel = Path(str(m.get("dir", f"members/{m['name']}")))
+        if rel.is_absolute() or ".." in rel.parts:
+            raise ValueError(f"{path / SWEEP_FILE}: members[{i}].dir = {str(rel)!r} must be a "
+                             "relative path inside the sweep folder")
+        folder = path / rel
+        if folder.is_dir():
+            members.append(load_run(folder, str(m["name"]), m.get("settings") or {}))
+        else:
+            run = RunData(str(m["name"]), folder, settings=dict(m.get("settings") or {}))
+            run.problems.append(f"member folder {folder} missing: run `stirtank sweep "
+                                f"{manifest.get('file', path)}`")
+            members.append(run)
+    return SweepData(str(manifest.get("name", path.resolve().name)), path, manifest, members,
+                     problems)
+
+
+def load_verify(path: Path) -> dict[str, Any]:
+    """A `stirtank verify SCENE --json FILE` record; refused with the missing key named."""
+    problems: list[str] = []
+    data = _read_json(path, problems)
+    if data is None:
+        raise ValueError(problems[0] if problems else f"{path}: no such file")
+    for key in ("scene", "relative_error", "wall_time_s"):
+        if key not in data:
+            raise ValueError(f"{path}: verification record lacks {key!r}; write it with "
+                             "`stirtank verify SCENE --json FILE`")
+    return data

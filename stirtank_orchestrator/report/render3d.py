@@ -1,0 +1,160 @@
+"""Particle snapshot and flow-field slice, rendered off-screen with pyvista.
+
+pyvista's VTK must never share a process with LIGGGHTS (Debian VTK 9.1, see
+docs/notes), so the parent only writes a small JSON job and runs this module as a
+subprocess (``python -m stirtank_orchestrator.report.render3d JOB``). The VTK wheel renders
+without an X server (it falls back to off-screen OpenGL); ``PYVISTA_OFF_SCREEN`` is set so
+no window is ever asked for. A missing ``viz`` extra or a failed render becomes a sentence
+in the report, never a crash.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+RENDER_TIMEOUT_S = 120
+WINDOW = (800, 600)
+
+
+def _latest_dump(run: Path) -> Path | None:
+    from stirtank_orchestrator.ert.readers import find_dumps
+
+    files = find_dumps(str(run / "DEM" / "post" / "dump*.liggghts"))
+    return Path(files[-1]) if files else None
+
+
+def _flow_time(run: Path) -> tuple[Path, str] | None:
+    """(case folder, latest time with U) of the run's OpenFOAM case (root or CFD/)."""
+    from stirtank_orchestrator.ert.readers import foam_time_dirs
+
+    for case in (run, run / "CFD"):
+        if (case / "constant" / "polyMesh").is_dir():
+            dirs = foam_time_dirs(case, "U")
+            if dirs:
+                return case, dirs[-1].name
+    return None
+
+
+def render_snapshots(run: Path, out: Path) -> dict[str, Path | str]:
+    """{"particles": png or why not, "flow": png or why not}."""
+    shown: dict[str, Path | str] = {}
+    dump, flow = _latest_dump(run), _flow_time(run)
+    if dump is None:
+        shown["particles"] = "no particle dumps under DEM/post/ (the run wrote none yet)"
+    if flow is None:
+        shown["flow"] = "no OpenFOAM time folder with U (run the case first)"
+    if importlib.util.find_spec("pyvista") is None:
+        why = "pyvista is not installed: pip install 'stirtank-orchestrator[viz]'"
+        return {k: shown.get(k, why) for k in ("particles", "flow")}
+    job: dict[str, Any] = {}
+    if dump is not None:
+        job["particles"] = {"dump": str(dump), "png": str(out / "particles.png")}
+    if flow is not None:
+        job["flow"] = {"case": str(flow[0]), "time": flow[1], "png": str(out / "flow_slice.png")}
+    if not job:
+        return shown
+    with tempfile.TemporaryDirectory(prefix="stirtank-render-") as tmp:
+        job_file = Path(tmp) / "job.json"
+        job_file.write_text(json.dumps(job))
+        env = dict(os.environ, PYVISTA_OFF_SCREEN="true")
+        try:
+            proc = subprocess.run(
+                [sys.executable, "-m", "stirtank_orchestrator.report.render3d", str(job_file)],
+                capture_output=True, text=True, timeout=RENDER_TIMEOUT_S, env=env, check=False)
+            answer = json.loads(proc.stdout.strip().splitlines()[-1]) if proc.stdout else {}
+        except subprocess.TimeoutExpired:
+            proc, answer = None, {}
+        except json.JSONDecodeError:
+            answer = {}
+    for key, item in job.items():
+        png = Path(item["png"])
+        if answer.get(key) == "ok" and png.is_file() and png.stat().st_size > 0:
+            shown[key] = png
+        else:
+            tail = proc.stderr.strip().splitlines()[-1:] if proc is not None else ["timed out"]
+            shown[key] = f"render failed: {answer.get(key) or ' '.join(tail)}"
+    return shown
+
+
+# worker side (runs in the subprocess) ---------------------------------------------------------
+def _particles(item: dict[str, str]) -> None:
+    import numpy as np
+    import pyvista as pv
+
+    from stirtank_orchestrator.ert.readers import read_liggghts_dump
+
+    frame = read_liggghts_dump(item["dump"])[-1]
+    if frame.n == 0:
+        raise ValueError(f"{item['dump']}: no particles in the frame")
+    cloud = pv.PolyData(np.asarray(frame.positions, dtype=float))
+    d = frame.diameters if frame.diameters is not None else np.full(frame.n, 0.002)
+    cloud["diameter"] = np.asarray(d, dtype=float)
+    cloud["z"] = cloud.points[:, 2]
+    spheres = cloud.glyph(geom=pv.Sphere(radius=0.5, theta_resolution=8, phi_resolution=8),
+                          scale="diameter", orient=False)
+    plot = pv.Plotter(off_screen=True, window_size=WINDOW)
+    plot.add_mesh(spheres, scalars="z", cmap="viridis", scalar_bar_args={"title": "z (m)"})
+    lo, hi = cloud.points.min(axis=0), cloud.points.max(axis=0)
+    radius = float(max(np.hypot(cloud.points[:, 0], cloud.points[:, 1]).max(), 1e-3))
+    tank = pv.Cylinder(center=(0, 0, (lo[2] + hi[2]) / 2), direction=(0, 0, 1), radius=radius,
+                       height=max(hi[2] - lo[2], 1e-3), resolution=48)
+    plot.add_mesh(tank.extract_feature_edges(), color="grey")
+    plot.add_text(f"timestep {frame.timestep}: {frame.n} particles", font_size=10)
+    plot.camera_position = "xz"
+    plot.camera.elevation = 20
+    plot.screenshot(item["png"])
+    plot.close()
+
+
+def _flow(item: dict[str, str]) -> None:
+    import numpy as np
+    import pyvista as pv
+
+    case = Path(item["case"])
+    with tempfile.TemporaryDirectory(prefix="stirtank-foam-") as tmp:
+        view = Path(tmp)  # a read-only view of the case: the reader wants a .foam file
+        for name in ("constant", "system", item["time"]):
+            (view / name).symlink_to((case / name).resolve(), target_is_directory=True)
+        (view / "case.foam").touch()
+        reader = pv.OpenFOAMReader(str(view / "case.foam"))
+        reader.set_active_time_value(float(item["time"]))
+        reader.enable_all_cell_arrays()
+        mesh = reader.read()["internalMesh"]
+    if "U" not in mesh.cell_data:
+        raise ValueError(f"{case}/{item['time']}: no U field")
+    mesh.cell_data["|U|"] = np.linalg.norm(np.asarray(mesh.cell_data["U"]), axis=1)
+    cut = mesh.slice(normal=(0, 1, 0), origin=mesh.center)
+    plot = pv.Plotter(off_screen=True, window_size=WINDOW)
+    plot.add_mesh(cut, scalars="|U|", cmap="coolwarm", show_edges=False,
+                  scalar_bar_args={"title": "|U| (m/s)"})
+    plot.add_mesh(mesh.outline(), color="grey")
+    plot.add_text(f"vertical slice y = {mesh.center[1]:.3g} m, t = {item['time']} s",
+                  font_size=10)
+    plot.camera_position = "xz"
+    plot.screenshot(item["png"])
+    plot.close()
+
+
+def main(argv: list[str]) -> int:
+    job = json.loads(Path(argv[0]).read_text())
+    answer = {}
+    for key, fn in (("particles", _particles), ("flow", _flow)):
+        if key in job:
+            try:
+                fn(job[key])
+                answer[key] = "ok"
+            except Exception as exc:  # noqa: BLE001 - reported back, never raised
+                answer[key] = f"{type(exc).__name__}: {exc}"
+    print(json.dumps(answer))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,159 @@
+"""Report sections of one run. Each says plainly what is missing instead of failing."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from stirtank_orchestrator.ert.experiment import experiment_reference
+from stirtank_orchestrator.indexes import INDEX_NAMES
+from stirtank_orchestrator.report import figures
+from stirtank_orchestrator.report.html import Page
+from stirtank_orchestrator.report.inputs import RunData
+from stirtank_orchestrator.report.table9 import fmt
+
+RUN_KEYS = (
+    ("status", "status"), ("n_procs", "MPI ranks"), ("end_time", "planned end time (s)"),
+    ("simulated_time", "simulated time reached (s)"), ("wall_time_s", "wall time (s)"),
+    ("core_seconds", "core-seconds"), ("solver_wall_time_s", "solver wall time (s)"),
+    ("particles_final", "particles at the end"), ("lost_particles_max", "most particles lost"),
+    ("max_courant", "max Courant"), ("resumed_from", "resumed from (s)"), ("error", "error"),
+)
+
+
+def _text(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    if isinstance(v, Mapping):
+        return ", ".join(f"{k} = {_text(x)}" for k, x in v.items())
+    return str(v)
+
+
+def summary(page: Page, run: RunData) -> None:
+    """Case summary: initial flow method, models, numerics, run record."""
+    page.h(3, f"Case summary: {run.name}")
+    rows: list[list[str]] = []
+    if run.settings:
+        rows.append(["settings (vs sweep base)", _text(run.settings)])
+    if run.run is not None:
+        flow = run.run.get("initial_flow")
+        if isinstance(flow, Mapping):
+            rows.append(["initial flow method", str(flow.get("method", "?"))])
+            rows.append(["initial flow", _text(flow)])
+        rows += [[label, _text(run.run[k])] for k, label in RUN_KEYS if k in run.run]
+    if run.case is not None:
+        for table in ("impeller", "particles", "models", "numerics", "schedule"):
+            if isinstance(run.case.get(table), Mapping):
+                rows.append([f"[{table}]", _text(run.case[table])])
+    if rows:
+        page.table(["item", "value"], rows)
+    page.items(run.problems)
+
+
+def _experiment(run: RunData) -> dict[str, float] | None:
+    rpm = run.value("impeller.rpm")
+    try:
+        return experiment_reference(int(round(float(rpm))) if rpm is not None else 550)
+    except ValueError:
+        return None
+
+
+def time_series(page: Page, run: RunData, out: Path, tag: str) -> None:
+    page.h(3, "SI and DI against time, steady window")
+    res = run.results
+    if res is None:
+        page.missing(f"No post-processing results: run `stirtank post {run.path}` first.")
+        return
+    ss = res["steady_state"]
+    exp = _experiment(run)
+    png = figures.timeseries(res, out / f"{tag}timeseries.png", exp)
+    state = "steady" if ss["steady"] else "NOT steady (last window shown)"
+    page.figure(png, f"{run.name}: SI and DI per frame; {state} from t = {ss['t_start']:.4g} s "
+                f"to {ss['t_end']:.4g} s ({ss['n_frames']} frames; drift test over "
+                f"{ss['n_window']} frames ≤ {ss['drift_tol']:g})")
+
+
+def ring_profiles(page: Page, run: RunData, out: Path, tag: str,
+                  experiment_rings: np.ndarray | None) -> None:
+    page.h(3, "Ring concentrations per plane (Fig. 14b style)")
+    if run.results is None:
+        page.missing(f"No results: run `stirtank post {run.path}` first.")
+        return
+    xm = np.asarray(run.results["average"]["X_mean"])
+    if experiment_rings is not None and experiment_rings.shape != xm.shape:
+        page.missing(f"experiment rings have shape {experiment_rings.shape}, the run "
+                     f"{xm.shape}: not drawn")
+        experiment_rings = None
+    png = figures.rings(run.results, out / f"{tag}rings.png", experiment_rings)
+    page.figure(png, "Time-averaged X_{R,P}/X_t per ring, Plane 1 at the top"
+                + (", against the experiment's zone means" if experiment_rings is not None
+                   else ""))
+    if experiment_rings is None:
+        page.missing("No experimental ring concentrations: the thesis gives Fig. 14b only as "
+                     "an image, so none are packaged; pass tomograms with "
+                     "`stirtank report --experiment FILE.csv` (format in docs/ert.md).")
+
+
+def index_table(page: Page, run: RunData, out: Path, tag: str) -> None:
+    page.h(3, "All indexes with their frame scatter")
+    res = run.results
+    if res is None:
+        page.missing(f"No results: run `stirtank post {run.path}` first.")
+        return
+    avg = res["average"]
+    v = res.get("virtual_ert")
+    rows = []
+    for k in INDEX_NAMES:
+        row = [k, fmt(avg["mean_of_indexes"][k], 4), fmt(avg["std_of_indexes"][k], 4),
+               fmt(avg["index_of_mean"][k], 4)]
+        row.append(fmt(v["mean_of_indexes"][k], 4) if v and k in v["mean_of_indexes"] else "—")
+        rows.append(row)
+    page.table(["index", "mean of frames", "std", "index of mean", "virtual ERT mean"], rows)
+    png = figures.index_scatter(res, out / f"{tag}indexes.png")
+    page.figure(png, f"Per-frame indexes over the {avg['n_frames']}-frame window, mean ± std")
+
+
+def ert_images(page: Page, run: RunData, out: Path, tag: str) -> None:
+    page.h(3, "Virtual ERT beside the ideal rings")
+    res = run.results
+    if res is None or "virtual_ert" not in res:
+        page.missing("No virtual-ERT tomograms: run `stirtank post` without --no-virtual-ert."
+                     if res is not None else f"No results: run `stirtank post {run.path}`.")
+        return
+    from stirtank_orchestrator.ert.layout import ErtLayout
+    from stirtank_orchestrator.ert.tomogram import pixel_grid, zone_of_pixels
+
+    layout = ErtLayout.from_mapping(res["layout"])
+    tomo = np.asarray(res["virtual_ert"]["tomograms"], dtype=float)
+    grid = pixel_grid(layout.tank_radius, int(round(math.sqrt(tomo.shape[2] * 4 / math.pi))))
+    if grid.n_inside != tomo.shape[2]:
+        page.missing(f"tomograms hold {tomo.shape[2]} pixels per plane; no square grid fits")
+        return
+    ss = res["steady_state"]
+    virtual = grid.to_image(tomo[int(ss["start"]):int(ss["stop"])].mean(axis=0))
+    zones = zone_of_pixels(grid, layout)
+    ideal = grid.to_image(np.asarray(res["average"]["X_mean"])[:, zones])
+    png = figures.ert_images(ideal, virtual, float(res["X_t"]["value"]),
+                             out / f"{tag}ert.png")
+    page.figure(png, "Left: time-averaged ring concentrations painted on the tomogram grid; "
+                "right: the virtual ERT's back-projected tomogram (same window, X/X_t)")
+
+
+def snapshots(page: Page, run: RunData, out: Path, tag: str) -> None:
+    from stirtank_orchestrator.report.render3d import render_snapshots
+
+    page.h(3, "Particle snapshot and flow-field slice (pyvista, off-screen)")
+    shots = render_snapshots(run.path, out)
+    for key, caption in (("particles", "Particles of the last dump, coloured by height"),
+                         ("flow", "Vertical slice of |U| through the tank axis, latest time")):
+        got = shots[key]
+        if isinstance(got, Path):
+            final = got.with_name(f"{tag}{got.name}")
+            got.replace(final)
+            page.figure(final, caption)
+        else:
+            page.missing(f"{caption}: {got}")
