@@ -17,6 +17,7 @@ from stirtank_orchestrator.case.command import (
 from stirtank_orchestrator.ert.post import post_command
 from stirtank_orchestrator.report.command import report_command
 from stirtank_orchestrator.stability.command import stability_command
+from stirtank_orchestrator.sweep.command import status_command, sweep_command
 from stirtank_orchestrator.toolchain import doctor_command
 from stirtank_orchestrator.verify.command import verify_command
 
@@ -37,6 +38,8 @@ main.add_command(init_command)
 main.add_command(mesh_command)
 main.add_command(check_command)
 main.add_command(run_command)
+main.add_command(sweep_command)
+main.add_command(status_command)
 main.add_command(report_command)
 main.add_command(stability_command)
 

@@ -1,0 +1,167 @@
+"""``stirtank sweep`` and ``stirtank status``: expand a sweep, launch what needs a run.
+
+Exit status: 0 launched (slurm) or all members complete (local), 2 the sweep file, an
+option or a member's pre-flight check was refused (nothing written or launched), 3 a
+member failed (local) or sbatch refused the job.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import click
+
+from stirtank_orchestrator.sweep.safety import UnsafeError, check_name, check_path
+from stirtank_orchestrator.sweep.spec import Sweep, SweepError, load_sweep, shipped_names
+from stirtank_orchestrator.sweep.state import LIVE_OR_DONE, MemberStatus, sweep_status
+
+
+def _refuse(message: str) -> None:
+    click.echo(f"error: {message}", err=True)
+    sys.exit(2)
+
+
+def _preflight(sweep: Sweep) -> None:
+    """Every member's pre-flight checks, all refusals at once, before anything is written."""
+    from stirtank_orchestrator.case.preflight import preflight
+
+    problems = []
+    for m in sweep.members:
+        issues, _ = preflight(m.spec, need_solver=True)
+        problems += [f"member {m.name}: {issue}" for issue in issues]
+    if problems:
+        _refuse(f"sweep {sweep.name}: {len(problems)} pre-flight problem(s)\n"
+                + "\n".join(f"  - {p}" for p in problems))
+
+
+def _dry_run(sweep: Sweep, as_json: bool) -> None:
+    members = [{"name": m.name, "settings": m.settings} for m in sweep.members]
+    if as_json:
+        click.echo(json.dumps({"name": sweep.name, "file": sweep.source,
+                               "reference": sweep.reference, "experiment": sweep.experiment,
+                               "members": members}, indent=2))
+        return
+    click.echo(f"sweep {sweep.name}: {len(members)} member(s)"
+               + (f", reference {sweep.reference}" if sweep.reference else ""))
+    for m in members:
+        settings = ", ".join(f"{k} = {v!r}" for k, v in m["settings"].items()) or "(base)"
+        click.echo(f"  {m['name']}: {settings}")
+
+
+@click.command("sweep")
+@click.argument("sweep_file")
+@click.option("--backend", type=click.Choice(["local", "slurm"]), default="local",
+              show_default=True, help="local: a process pool (cores // np members at a "
+              "time); slurm: one sbatch --array job.")
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True,
+              help="MPI ranks per member.")
+@click.option("--partition", default=None, help="Slurm partition.")
+@click.option("--time", "time_limit", default=None, help="Slurm time limit per member, "
+              "HH:MM:SS; the solver checkpoints shortly before it.")
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Sweep folder (default: ./<sweep name>).")
+@click.option("--dry-run", is_flag=True, help="Print the members; write and launch nothing.")
+@click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
+def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | None,
+                  time_limit: str | None, out: Path | None, dry_run: bool,
+                  as_json: bool) -> None:
+    """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
+
+    Shipped: thesis-table8, thesis-rpm, cost-accuracy. Re-running on an existing sweep
+    launches only members that are missing, failed or incomplete (they resume from their
+    last checkpoint); finished members are never rerun.
+
+    Example: stirtank sweep thesis-table8 --dry-run --json;
+    stirtank sweep thesis-rpm --backend slurm --np 8 --time 12:00:00 --out rpm
+    """
+    try:
+        sweep = load_sweep(sweep_file)
+        if partition is not None:
+            check_name(partition, "--partition")
+        if time_limit is not None:
+            from stirtank_orchestrator.sweep.slurm import time_limit_seconds
+
+            time_limit_seconds(time_limit)
+        folder = check_path(out if out is not None else Path(sweep.name), "--out")
+    except (SweepError, UnsafeError, ValueError) as err:
+        _refuse(f"{err}" + ("" if Path(sweep_file).exists() or "/" in sweep_file else
+                            f" (shipped sweeps: {', '.join(shipped_names())})"))
+    if dry_run:
+        _dry_run(sweep, as_json)
+        return
+    _preflight(sweep)
+    from stirtank_orchestrator.sweep.expand import write_sweep
+
+    try:
+        folder = write_sweep(sweep, folder)
+    except (SweepError, UnsafeError) as err:
+        _refuse(str(err))
+    states = {s.name: s for s in sweep_status(folder)}
+    todo = [m.name for m in sweep.members if states[m.name].state not in LIVE_OR_DONE]
+    kept = [n for n in states if n not in todo]
+    summary: dict[str, object] = {"sweep": str(folder), "backend": backend, "launched": todo,
+                                  "kept": kept, "job_id": None}
+    if not as_json:
+        click.echo(f"sweep {sweep.name} in {folder}: {len(todo)} to run, {len(kept)} "
+                   "finished or in flight (kept)")
+    rc = 0
+    if todo and backend == "slurm":
+        from stirtank_orchestrator.sweep.slurm import SlurmError, submit
+
+        try:
+            summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition,
+                                       time_limit)
+        except SlurmError as err:
+            click.echo(f"error: {err}", err=True)
+            sys.exit(3)
+        if not as_json:
+            click.echo(f"submitted array job {summary['job_id']} ({len(todo)} element(s));"
+                       f" follow it with: stirtank status {folder}")
+    elif todo:
+        from stirtank_orchestrator.sweep.local import run_local
+
+        results = run_local(folder, todo, n_procs, echo=(lambda _: None) if as_json
+                            else click.echo)
+        rc = 0 if all(v == 0 for v in results.values()) else 3
+    if as_json:
+        summary["members"] = [s.to_dict() for s in sweep_status(folder)]
+        click.echo(json.dumps(summary, indent=2))
+    elif backend == "local" and todo:
+        _table(sweep_status(folder))
+    sys.exit(rc)
+
+
+def _fmt(value: float | None, unit: str = "") -> str:
+    return "-" if value is None else f"{value:.4g}{unit}"
+
+
+def _table(rows: list[MemberStatus]) -> None:
+    width = max([len("member")] + [len(r.name) for r in rows])
+    click.echo(f"{'member':<{width}}  {'state':<11}  {'t reached':>10}  {'wall':>9}  error")
+    for r in rows:
+        t = _fmt(r.simulated_time) + (f"/{r.end_time:g}" if r.end_time else "")
+        click.echo(f"{r.name:<{width}}  {r.state:<11}  {t:>10}  {_fmt(r.wall_time_s, ' s'):>9}"
+                   f"  {(r.error or '').splitlines()[0][:80] if r.error else ''}")
+
+
+@click.command("status")
+@click.argument("sweep_dir", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
+def status_command(sweep_dir: Path, as_json: bool) -> None:
+    """Where each member of a sweep stands: state, simulated time reached, wall time,
+    last error (from marker files, run.json and squeue).
+
+    Example: stirtank status rpm --json
+    """
+    try:
+        rows = sweep_status(sweep_dir)
+    except FileNotFoundError as err:
+        _refuse(str(err))
+    if as_json:
+        click.echo(json.dumps([r.to_dict() for r in rows], indent=2))
+        return
+    _table(rows)
+    counts = {s: sum(r.state == s for r in rows) for s in sorted({r.state for r in rows})}
+    click.echo(", ".join(f"{n} {s}" for s, n in counts.items()))

@@ -1,0 +1,76 @@
+"""Lay a sweep out on disk: ``sweep.json``, ``members/<name>/case.toml``, markers.
+
+Why refuse a changed member instead of overwriting it: a member folder may hold hours of
+results; a sweep file edited afterwards must not silently turn them into results of a
+different case. A member whose case file is unchanged is kept as it is (finished ones are
+never touched); new members are added.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from stirtank_orchestrator.spec import CASE_FILE, dumps, loads
+from stirtank_orchestrator.sweep.safety import check_name, check_path
+from stirtank_orchestrator.sweep.spec import Sweep, SweepError
+from stirtank_orchestrator.sweep.state import (
+    MANIFEST,
+    MEMBERS_DIR,
+    member_dir,
+    read_marker,
+    write_marker,
+)
+
+
+def manifest(sweep: Sweep) -> dict[str, Any]:
+    """The ``sweep.json`` of docs/contracts.md."""
+    return {
+        "name": sweep.name,
+        "description": sweep.description,
+        "file": sweep.source,
+        "base": sweep.base.model_dump(mode="json"),
+        "reference": sweep.reference,
+        "experiment": sweep.experiment,
+        "members": [{"name": m.name, "settings": m.settings,
+                     "dir": f"{MEMBERS_DIR}/{m.name}"} for m in sweep.members],
+    }
+
+
+def _check_existing(out: Path, sweep: Sweep) -> None:
+    """Refuse before writing anything when a member on disk is another case now."""
+    for m in sweep.members:
+        existing = member_dir(out, m.name) / CASE_FILE
+        if existing.is_file() and loads(existing.read_text(), str(existing)) != m.spec:
+            raise SweepError(
+                f"member {m.name}: {existing} holds a different case than the sweep file "
+                "now gives; hint: write the changed sweep to a new --out folder")
+    old = out / MANIFEST
+    if old.is_file():
+        name = json.loads(old.read_text()).get("name")
+        if name != sweep.name:
+            raise SweepError(f"{out} holds sweep {name!r}, not {sweep.name!r}; hint: "
+                             "choose another --out folder")
+
+
+def write_sweep(sweep: Sweep, out: Path) -> Path:
+    """Create or extend the sweep folder ``out``; returns its absolute path."""
+    out = check_path(out, "--out")
+    for m in sweep.members:
+        check_name(m.name, "member name")
+    _check_existing(out, sweep)
+    out.mkdir(parents=True, exist_ok=True)
+    for m in sweep.members:
+        case = member_dir(out, m.name)
+        if not (case / CASE_FILE).is_file():
+            case.mkdir(parents=True, exist_ok=True)
+            tmp = case / (CASE_FILE + ".tmp")
+            tmp.write_text(dumps(m.spec))
+            tmp.replace(case / CASE_FILE)
+        if not read_marker(out, m.name):
+            write_marker(out, m.name, "pending")
+    tmp = out / (MANIFEST + ".tmp")
+    tmp.write_text(json.dumps(manifest(sweep), indent=2))
+    tmp.replace(out / MANIFEST)
+    return out

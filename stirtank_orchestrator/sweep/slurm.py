@@ -1,0 +1,96 @@
+"""The Slurm backend: one ``sbatch --array`` job for the members that need a run.
+
+Why a fixed batch script and a list file: nothing the user typed is pasted into a shell.
+``sbatch`` gets an argv list; the script (``array.sbatch``) takes the sweep folder, the
+list file, the rank count and the Python interpreter as arguments and reads its member
+name from the list by array index. ``--requeue`` lets Slurm restart an element after a
+node failure, and ``--signal=B:USR1@s`` warns the element before its time limit so the
+solver writes a checkpoint (the next ``stirtank sweep`` resumes from it).
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from stirtank_orchestrator.sweep.safety import check_name
+from stirtank_orchestrator.sweep.state import write_marker
+
+BATCH_SCRIPT = Path(__file__).resolve().parent / "array.sbatch"
+SLURM_DIR = "slurm"
+TIME_LIMIT = re.compile(r"^(?:(\d+)-)?(\d{1,3}):([0-5]\d):([0-5]\d)$")
+#: seconds before the time limit the checkpoint signal is sent (at most)
+SIGNAL_LEAD_S = 120
+MIN_SIGNAL_LEAD_S = 10
+
+
+class SlurmError(RuntimeError):
+    """sbatch is missing or refused the job."""
+
+
+def time_limit_seconds(text: str) -> int:
+    """Seconds of a ``[D-]HH:MM:SS`` limit, or ValueError naming the option."""
+    m = TIME_LIMIT.match(text)
+    if not m:
+        raise ValueError(f"--time = {text!r}: not a time limit; allowed: HH:MM:SS or "
+                         "D-HH:MM:SS; hint: --time 02:00:00")
+    days, h, mi, s = (int(g or 0) for g in m.groups())
+    total = ((days * 24 + h) * 60 + mi) * 60 + s
+    if total <= 0:
+        raise ValueError(f"--time = {text!r}: must be longer than 0 s")
+    return total
+
+
+def signal_lead(limit_s: int | None) -> int:
+    """Warn a tenth of the limit ahead, between 10 s and 2 min."""
+    if limit_s is None:
+        return SIGNAL_LEAD_S
+    return max(MIN_SIGNAL_LEAD_S, min(SIGNAL_LEAD_S, limit_s // 10))
+
+
+def sbatch_argv(sweep: Path, sweep_name: str, list_file: Path, count: int, n_procs: int,
+                partition: str | None, time_limit: str | None) -> list[str]:
+    """The sbatch command as an argv list (nothing goes through a shell)."""
+    limit = time_limit_seconds(time_limit) if time_limit else None
+    argv = ["sbatch", "--parsable", f"--array=0-{count - 1}",
+            f"--job-name=stirtank-{check_name(sweep_name, 'sweep name')}",
+            "--nodes=1", f"--ntasks={n_procs}", "--requeue",
+            f"--signal=B:USR1@{signal_lead(limit)}",
+            f"--output={sweep / SLURM_DIR / '%A_%a.out'}", f"--chdir={sweep}"]
+    if partition:
+        argv.append(f"--partition={check_name(partition, '--partition')}")
+    if time_limit:
+        argv.append(f"--time={time_limit}")
+    return argv + [str(BATCH_SCRIPT), str(sweep), str(list_file), str(n_procs),
+                   sys.executable]
+
+
+def submit(sweep: Path, sweep_name: str, names: list[str], n_procs: int,
+           partition: str | None = None, time_limit: str | None = None) -> str:
+    """Submit one array job for ``names``; mark them queued; return the array job id."""
+    if shutil.which("sbatch") is None:
+        raise SlurmError("sbatch not found: is this a Slurm login node? hint: "
+                         "--backend local, or scripts/slurm_localhost.sh start")
+    for n in names:
+        check_name(n, "member name")
+    folder = sweep / SLURM_DIR
+    folder.mkdir(parents=True, exist_ok=True)
+    list_file = folder / f"members-{time.strftime('%Y%m%d-%H%M%S')}-{time.time_ns() % 10**6}.txt"
+    list_file.write_text("".join(f"{n}\n" for n in names))
+    argv = sbatch_argv(sweep, sweep_name, list_file, len(names), n_procs, partition,
+                       time_limit)
+    proc = subprocess.run(argv, capture_output=True, text=True, check=False)
+    if proc.returncode != 0:
+        raise SlurmError(f"sbatch refused the job (status {proc.returncode}): "
+                         f"{proc.stderr.strip() or proc.stdout.strip()}")
+    job = proc.stdout.strip().split(";")[0]
+    if not job.isdigit():
+        raise SlurmError(f"sbatch answered {proc.stdout.strip()!r}, not a job id")
+    for i, n in enumerate(names):
+        write_marker(sweep, n, "queued", job_id=f"{job}_{i}", backend="slurm",
+                     submitted=time.time())
+    return job

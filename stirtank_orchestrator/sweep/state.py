@@ -1,0 +1,175 @@
+"""Where each member of a sweep stands: marker files, run.json and the batch queue.
+
+Why markers plus run.json and no accounting database: a one-node Slurm (or a laptop)
+has none. The marker (``state/<member>.json`` in the sweep folder) says what was last
+asked (queued with a job id, running on a pid); run.json, written by ``stirtank run`` on
+every exit, says what happened; ``squeue`` says whether a queued or running job is still
+alive. A member whose job vanished without a complete run.json is failed (it can resume).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+from stirtank_orchestrator.case.run import read_run
+
+MANIFEST = "sweep.json"
+MEMBERS_DIR = "members"
+STATE_DIR = "state"
+STATES = ("pending", "queued", "running", "complete", "interrupted", "failed")
+#: states a re-run of ``stirtank sweep`` leaves alone
+LIVE_OR_DONE = ("queued", "running", "complete")
+_SLURM_STATE = {"PENDING": "queued", "CONFIGURING": "queued", "REQUEUED": "queued",
+                "RUNNING": "running", "COMPLETING": "running", "SUSPENDED": "running"}
+
+
+@dataclass(frozen=True)
+class MemberStatus:
+    """One row of ``stirtank status``."""
+
+    name: str
+    state: str
+    simulated_time: float | None
+    end_time: float | None
+    wall_time_s: float | None
+    job_id: str | None
+    error: str | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+
+def member_dir(sweep: Path, name: str) -> Path:
+    return sweep / MEMBERS_DIR / name
+
+
+def marker_path(sweep: Path, name: str) -> Path:
+    return sweep / STATE_DIR / f"{name}.json"
+
+
+def read_marker(sweep: Path, name: str) -> dict[str, Any]:
+    try:
+        return json.loads(marker_path(sweep, name).read_text())
+    except (OSError, ValueError):
+        return {}
+
+
+def write_marker(sweep: Path, name: str, state: str, **fields: Any) -> None:
+    """Replace the marker atomically (a reader never sees half a file)."""
+    if state not in STATES:
+        raise ValueError(f"marker state {state!r} not one of {STATES}")
+    path = marker_path(sweep, name)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    data = {"state": state, "job_id": None, "error": None, **fields,
+            "updated": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(data, indent=2))
+    tmp.replace(path)
+
+
+def read_manifest(sweep: Path) -> dict[str, Any]:
+    path = sweep / MANIFEST
+    if not path.is_file():
+        raise FileNotFoundError(f"{sweep}: no {MANIFEST}; hint: create the sweep with "
+                                "`stirtank sweep FILE --out DIR`")
+    return json.loads(path.read_text())
+
+
+def slurm_queue(job_ids: set[str]) -> dict[str, str] | None:
+    """Array element id ('123_4') -> our state, from squeue; None when squeue is absent."""
+    exe = shutil.which("squeue")
+    if exe is None:
+        return None
+    arrays = sorted({j.split("_")[0] for j in job_ids})
+    if not arrays:
+        return {}
+    proc = subprocess.run([exe, "-h", "-r", "-o", "%i %T", "-j", ",".join(arrays)],
+                          capture_output=True, text=True, check=False)
+    out = {}
+    for line in proc.stdout.splitlines():
+        parts = line.split()
+        if len(parts) == 2:
+            out[parts[0]] = _SLURM_STATE.get(parts[1], "failed")
+    return out
+
+
+def _pid_alive(pid: object) -> bool:
+    if not isinstance(pid, int):
+        return False
+    try:
+        os.kill(pid, 0)
+    except (ProcessLookupError, PermissionError):
+        return False
+    return True
+
+
+def _last_time(case: Path) -> float | None:
+    """The latest simulated time of a running member (last row of its coupling log)."""
+    log = case / "postProcessing" / "coupling.dat"
+    try:
+        with log.open("rb") as fh:
+            fh.seek(max(0, log.stat().st_size - 4096))
+            lines = fh.read().decode(errors="replace").splitlines()
+    except OSError:
+        return None
+    for line in reversed(lines):
+        try:
+            return float(line.split()[0])
+        except (ValueError, IndexError):
+            continue
+    return None
+
+
+def _num(value: object) -> float | None:
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+def member_status(sweep: Path, name: str, queue: dict[str, str] | None) -> MemberStatus:
+    """State of one member, reconciling its marker, its run.json and the queue."""
+    case = member_dir(sweep, name)
+    run = read_run(case)
+    marker = read_marker(sweep, name)
+    state = str(marker.get("state", "pending"))
+    job = marker.get("job_id")
+    error = marker.get("error")
+    if run.get("status") == "complete":
+        state, error = "complete", None
+    elif state in ("queued", "running"):
+        if marker.get("backend") == "slurm" and queue is not None:
+            alive = queue.get(str(job))
+            if alive is not None:
+                state = alive
+            else:
+                state = "interrupted" if run.get("status") == "interrupted" else "failed"
+                error = run.get("error") or "the job ended without a complete run " \
+                    "(cancelled, killed or out of time); re-run the sweep to resume it"
+        elif marker.get("backend") == "local" and not _pid_alive(marker.get("pid")):
+            state = "failed"
+            error = run.get("error") or "the worker process is gone"
+    elif state == "complete":  # marker says so, run.json does not: do not trust it
+        state, error = "failed", "run.json is not complete"
+    sim = _num(run.get("simulated_time"))
+    if state == "running":
+        sim = _last_time(case) or sim
+    wall = _num(run.get("wall_time_s"))
+    if state == "running" and isinstance(marker.get("started"), (int, float)):
+        wall = time.time() - float(marker["started"])
+    end = _num(run.get("end_time"))
+    return MemberStatus(name, state, sim, end, wall, str(job) if job else None,
+                        str(error) if error else None)
+
+
+def sweep_status(sweep: Path) -> list[MemberStatus]:
+    manifest = read_manifest(sweep)
+    names = [m["name"] for m in manifest["members"]]
+    jobs = {str(read_marker(sweep, n).get("job_id")) for n in names
+            if read_marker(sweep, n).get("backend") == "slurm"}
+    queue = slurm_queue(jobs - {"None"}) if jobs - {"None"} else {}
+    return [member_status(sweep, n, queue) for n in names]
