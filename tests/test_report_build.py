@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import subprocess
+from html import unescape
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -316,3 +317,59 @@ def test_cli_json_and_bad_input(sweep_dir, tmp_path):
                                               "--out", str(tmp_path / "r2")])
     assert bad.exit_code == 2 and "does not exist" in bad.output
     assert not (tmp_path / "r2").exists()
+
+
+def test_numerical_sweep_errors_are_against_the_reference_member(sweep_dir, tmp_path):
+    root = tmp_path / "numerical"
+    (root / "members").mkdir(parents=True)
+    for name in ("1C", "3A"):
+        (root / "members" / name).symlink_to(sweep_dir / "members" / name)
+    (root / "sweep.json").write_text(json.dumps({
+        "name": "cost-accuracy", "file": "c.toml", "base": {}, "reference": "3A",
+        "experiment": False, "members": [
+            {"name": "1C", "settings": {}, "dir": "members/1C"},
+            {"name": "3A", "settings": {"numerics.mesh_size": 0.01}, "dir": "members/3A"}]}))
+    rep = build_report(root, root / "report", render=False)
+    rows = {r.name: r for r in rep.cost}
+    m = read_results(sweep_dir / "members/1C/post/results.h5")["average"]["mean_of_indexes"]
+    f = read_results(sweep_dir / "members/3A/post/results.h5")["average"]["mean_of_indexes"]
+    assert rows["1C"].error == pytest.approx(
+        50 * ((f["SI"] - m["SI"]) / f["SI"] + (f["DI"] - m["DI"]) / f["DI"]), rel=1e-12)
+    assert rows["3A"].error == 0.0 and rows["1C"].measure == "Eq. 67 vs member 3A"
+    assert "reference member '3A'" in unescape(rep.html.read_text(encoding="utf-8"))
+
+
+def test_verification_records_report_error_against_analytic_references(tmp_path):
+    recs = tmp_path / "verify"
+    recs.mkdir()
+    for scene, err, wall in (("settling", 0.012, 20.0), ("fluidized-bed", -0.018, 80.0)):
+        (recs / f"{scene}.json").write_text(json.dumps({
+            "scene": scene, "relative_error": {"value": err}, "wall_time_s": wall,
+            "parameters": {"n_procs": 1}, "measured": {}, "reference": {}, "target": {}}))
+    rep = build_report(recs, render=False)
+    assert rep.html == recs / "report" / "report.html"
+    got = {r.name: (round(r.error, 6), r.core_seconds, r.pareto) for r in rep.cost}
+    assert got == {"settling": (1.2, 20.0, True), "fluidized-bed": (1.8, 80.0, True)}
+    html = parse(rep.html)
+    assert html.images == ["error_vs_cost.png"]
+    assert_valid_pngs(rep.html.parent, html.images)
+
+
+def test_experiment_tomograms_are_drawn_against_the_rings(run_dir, tmp_path):
+    from stirtank_orchestrator.ert.experiment import write_tomogram_csv
+
+    csv = tmp_path / "exp.csv"
+    write_tomogram_csv(csv, np.full((2, 4, 316), 0.0216))
+    rep = build_report(run_dir, tmp_path / "out", experiment_csv=csv, render=False)
+    assert not any("No experimental ring" in m for m in rep.missing)
+    assert "against the experiment" in rep.html.read_text(encoding="utf-8")
+    assert_valid_pngs(rep.html.parent, parse(rep.html).images)
+
+
+def test_bad_verification_record_is_refused_before_writing(run_dir, tmp_path):
+    bad = tmp_path / "v.json"
+    bad.write_text(json.dumps({"scene": "settling"}))
+    out = CliRunner().invoke(report_command, [str(run_dir), "--verify", str(bad),
+                                              "--out", str(tmp_path / "r")])
+    assert out.exit_code == 2 and "relative_error" in out.output
+    assert not (tmp_path / "r").exists()
