@@ -71,6 +71,13 @@ def packed_particles(
     )
 
 
+def force_fix_options(implicit_drag: bool, spin_coupling: bool) -> str:
+    """What follows ``couple/cfd/force`` in the fix line: the implicit variant, and the
+    spin exchange (omega out, hdtorque in) only when the fluid needs the spin."""
+    return ("/implicit" if implicit_drag else "") + (" transfer_torque yes" if spin_coupling
+                                                     else "")
+
+
 def write_box_script(
     path: Path,
     lo: Sequence[float],
@@ -83,8 +90,15 @@ def write_box_script(
     dump_every: int,
     implicit_drag: bool = False,
     skin: float | None = None,
+    spin_coupling: bool = False,
+    integrate: bool = True,
 ) -> Path:
-    """The box scene: walls on non-periodic axes, given particles, dumps every N steps."""
+    """The box scene: walls on non-periodic axes, given particles, dumps every N steps.
+
+    ``spin_coupling``: omega to the fluid, the fluid's torque back (transfer_torque);
+    ``integrate=False`` freezes the particles at their set position, velocity and spin
+    (no integrator), for scenes that prescribe the particle motion.
+    """
     g = sum(c * c for c in gravity) ** 0.5
     direction = " ".join(repr(c / g) for c in gravity) if g > 0 else "0 0 -1"
     boundary = " ".join("p" if axis in periodic else "f" for axis in "xyz")
@@ -103,7 +117,9 @@ def write_box_script(
         g_direction=direction,
         walls=walls,
         particles=particles,
-        force_variant="/implicit" if implicit_drag else "",
+        force_variant=force_fix_options(implicit_drag, spin_coupling),
+        integrator="fix integr all nve/sphere" if integrate else
+        "# particles frozen: no integrator (prescribed motion)",
         dump=dump,
         **contact.__dict__,
     )

@@ -19,6 +19,8 @@ Description
 #include "uniformDimensionedFields.H"
 #include "fvcGrad.H"
 #include "fvcReconstruct.H"
+#include "fvcCurl.H"
+#include "fvcLaplacian.H"
 #include "surfaceFields.H"
 
 namespace Foam
@@ -37,6 +39,11 @@ class couplingFields
 
     mutable autoPtr<volVectorField> gradP_;
     mutable autoPtr<volVectorField> Uflux_;
+    mutable autoPtr<volVectorField> vorticity_;
+    mutable autoPtr<volVectorField> laplacianU_;
+    mutable autoPtr<volVectorField> DUDt_;
+    //- U at the previous coupling step (kept only once DUDt is asked for)
+    mutable autoPtr<volVectorField> Uprev_;
 
 public:
 
@@ -92,11 +99,65 @@ public:
         return Uflux_();
     }
 
+    //- Fluid vorticity curl(U) [1/s] (Saffman, Magnus, spin drag)
+    const volVectorField& vorticity() const
+    {
+        if (!vorticity_.valid())
+        {
+            vorticity_.reset(new volVectorField("vorticityCoupling", fvc::curl(U_)));
+        }
+        return vorticity_();
+    }
+
+    //- laplacian(U) [1/(m s)] (Faxen term of the Basset force, Eq. 57)
+    const volVectorField& laplacianU() const
+    {
+        if (!laplacianU_.valid())
+        {
+            laplacianU_.reset
+            (
+                new volVectorField("laplacianUCoupling", fvc::laplacian(U_))
+            );
+        }
+        return laplacianU_();
+    }
+
+    //- Material derivative DU/Dt = dU/dt + (U.grad)U [m/s2]; dU/dt is the
+    //  change of U between this and the previous coupling step (zero at the
+    //  first), so ask for it every step (prepare) or the history breaks
+    const volVectorField& DUDt() const
+    {
+        if (!DUDt_.valid())
+        {
+            const dimensionedScalar dt("dt", dimTime, mesh_.time().deltaTValue());
+            tmp<volVectorField> ddt
+            (
+                Uprev_.valid()
+              ? (U_ - Uprev_())/dt
+              : tmp<volVectorField>::New
+                (
+                    IOobject("ddtU", mesh_.time().timeName(), mesh_),
+                    mesh_,
+                    dimensionedVector(dimAcceleration, Zero)
+                )
+            );
+            DUDt_.reset
+            (
+                new volVectorField("DUDtCoupling", ddt + (U_ & fvc::grad(U_)))
+            );
+            Uprev_.reset(new volVectorField("Uprev", U_));
+        }
+        return DUDt_();
+    }
+
     //- Forget the derived fields: the fluid has moved on
     void clearCache() const
     {
         gradP_.clear();
         Uflux_.clear();
+        vorticity_.clear();
+        laplacianU_.clear();
+        DUDt_.clear();
     }
 };
 

@@ -75,6 +75,9 @@ Foam::demCoupling::demCoupling
     forces_(),
     reacts_(),
     needsOmega_(false),
+    spinCoupling_(dict.getOrDefault<bool>("spinCoupling", false)),
+    needsAcceleration_(false),
+    forceLog_(dict.getOrDefault<label>("forceLog", 0)),
     initialisedMPI_(false),
     demComm_(MPI_COMM_NULL),
     smoother_(),
@@ -108,6 +111,9 @@ Foam::demCoupling::demCoupling
     fPush_(nullptr),
     KPush_(nullptr),
     ufPush_(nullptr),
+    torquePush_(nullptr),
+    vPrev_(),
+    vPrevValid_(),
     cells_(),
     nParticles_(0),
     nLost_(0),
@@ -117,6 +123,8 @@ Foam::demCoupling::demCoupling
     minVoidfraction_(1),
     firstStep_(true),
     sumForce_(Zero),
+    sumReacting_(Zero),
+    sumFluidSource_(Zero),
     times_()
 {
     const word dragVelocity(dict.getOrDefault<word>("dragVelocity", "cell"));
@@ -168,6 +176,23 @@ Foam::demCoupling::demCoupling
         forces_.set(i, forceModel::New(names[i], dict, fields_));
         reacts_[i] = forces_[i].reactsOnFluid(modelType_);
         needsOmega_ = needsOmega_ || forces_[i].needsOmega();
+        needsAcceleration_ =
+            needsAcceleration_ || forces_[i].needsParticleAcceleration();
+        if (forces_[i].needsOmega() && !spinCoupling_)
+        {
+            FatalIOErrorInFunction(dict)
+                << "force model " << names[i] << " reads the particle spin, but"
+                << " spinCoupling is off, so LIGGGHTS does not transfer omega;"
+                << " set spinCoupling true (and transfer_torque yes in the"
+                << " couple/cfd/force fix)" << exit(FatalIOError);
+        }
+    }
+    needsOmega_ = needsOmega_ || spinCoupling_;
+    if (forceLog_ < 0)
+    {
+        FatalIOErrorInFunction(dict)
+            << "forceLog " << forceLog_ << " < 0: the number of atom ids to log"
+            << exit(FatalIOError);
     }
 
     smoother_.reset
@@ -229,17 +254,40 @@ Foam::demCoupling::demCoupling
         (
             new OFstream(mesh_.time().globalPath()/"postProcessing"/"coupling.dat")
         );
+        log_().precision(12);
         log_()
             << "# time nParticles nLost nNonFinite minVoidfractionRaw"
             << " minVoidfraction sumFx sumFy sumFz courant"
-            << " tDEM tLocate tVoidfraction tForces tExchange tFluid" << nl;
+            << " tDEM tLocate tVoidfraction tForces tExchange tFluid"
+            << " sumReactingFx sumReactingFy sumReactingFz"
+            << " sumFluidSourcex sumFluidSourcey sumFluidSourcez" << nl;
+        if (forceLog_ > 0)
+        {
+            forceLogFile_.reset
+            (
+                new OFstream
+                (
+                    mesh_.time().globalPath()/"postProcessing"/"particleForces.dat"
+                )
+            );
+            forceLogFile_().precision(12);
+            OFstream& os = forceLogFile_();
+            os  << "# time id x y z Ufx Ufy Ufz vx vy vz omegax omegay omegaz"
+                << " curlUx curlUy curlUz dvdtx dvdty dvdtz"
+                << " dragx dragy dragz";
+            for (const word& n : names)
+            {
+                os  << ' ' << n << "x " << n << "y " << n << 'z';
+            }
+            os  << " torquex torquey torquez" << nl;
+        }
     }
 }
 
 
 Foam::demCoupling::~demCoupling()
 {
-    for (double** a : {x_, v_, r_, omega_, fPush_, KPush_, ufPush_})
+    for (double** a : {x_, v_, r_, omega_, fPush_, KPush_, ufPush_, torquePush_})
     {
         double** b = a;
         stirtank::LiggghtsBridge::release(b);
@@ -273,6 +321,15 @@ void Foam::demCoupling::allocate(const int maxTag)
     {
         dem_->allocate(KPush_, 1, 0);
         dem_->allocate(ufPush_, 3, 0);
+    }
+    if (spinCoupling_)
+    {
+        dem_->allocate(torquePush_, 3, 0);
+    }
+    if (needsAcceleration_)
+    {
+        vPrev_.setSize(maxTag, Zero);
+        vPrevValid_.setSize(maxTag, false);
     }
     const label old = cells_.size();
     cells_.setSize(maxTag);
@@ -456,12 +513,64 @@ void Foam::demCoupling::computeForces(const int maxTag)
     {
         forces_[fi].prepare();
     }
+    if (spinCoupling_ || forceLog_ > 0)
+    {
+        fields_.vorticity();
+    }
+    const scalar dt = mesh_.time().deltaTValue();
+
+    // The particles this rank holds, as the models see them
+    DynamicList<particleSample> held;
+    for (int i = 0; i < maxTag; ++i)
+    {
+        const label celli = cells_[i];
+        if (celli < 0)
+        {
+            continue;
+        }
+        particleSample s;
+        s.index = i;
+        s.cell = celli;
+        s.x = point(x_[i][0], x_[i][1], x_[i][2]);
+        s.v = vector(v_[i][0], v_[i][1], v_[i][2]);
+        s.omega = Zero;
+        if (needsOmega_)
+        {
+            s.omega = vector(omega_[i][0], omega_[i][1], omega_[i][2]);
+        }
+        s.dvdt = Zero;
+        if (needsAcceleration_ && vPrevValid_[i])
+        {
+            s.dvdt = (s.v - vPrev_[i])/dt;
+        }
+        s.d = 2*r_[i][0];
+        s.eps = voidfraction_[celli];
+        s.Uf = U[celli];
+        held.append(s);
+    }
+    // Velocities for next step's dv/dt: every rank knows every particle
+    if (needsAcceleration_)
+    {
+        for (int i = 0; i < maxTag; ++i)
+        {
+            vPrevValid_[i] = r_[i][0] > 0 && finiteVec(v_[i]);
+            vPrev_[i] = vector(v_[i][0], v_[i][1], v_[i][2]);
+        }
+    }
+    forAll(forces_, fi)
+    {
+        forces_[fi].update(held, maxTag);
+    }
 
     std::memset(fPush_[0], 0, sizeof(double)*3*maxTag);
     if (implicitParticles_)
     {
         std::memset(KPush_[0], 0, sizeof(double)*maxTag);
         std::memset(ufPush_[0], 0, sizeof(double)*3*maxTag);
+    }
+    if (spinCoupling_)
+    {
+        std::memset(torquePush_[0], 0, sizeof(double)*3*maxTag);
     }
 
     scalarField& Ksl = Ksl_.primitiveFieldRef();
@@ -471,28 +580,12 @@ void Foam::demCoupling::computeForces(const int maxTag)
     KslUs = Zero;
     fReaction = Zero;
     sumForce_ = Zero;
+    sumReacting_ = Zero;
 
-    particleSample s;
-    s.omega = Zero;
-    for (int i = 0; i < maxTag; ++i)
+    for (const particleSample& s : held)
     {
-        const label celli = cells_[i];
-        if (celli < 0)
-        {
-            continue;
-        }
-        s.index = i;
-        s.cell = celli;
-        s.x = point(x_[i][0], x_[i][1], x_[i][2]);
-        s.v = vector(v_[i][0], v_[i][1], v_[i][2]);
-        if (needsOmega_)
-        {
-            s.omega = vector(omega_[i][0], omega_[i][1], omega_[i][2]);
-        }
-        s.d = 2*r_[i][0];
-        s.eps = voidfraction_[celli];
-        s.Uf = U[celli];
-
+        const label i = s.index;
+        const label celli = s.cell;
         const vector Ur = s.Uf - s.v;
         const scalar K = drag_->K(s.eps, mag(Ur), s.d, rhoF_, muF_);
 
@@ -510,6 +603,7 @@ void Foam::demCoupling::computeForces(const int maxTag)
 
         const vector fParticle = K*Ur + Su;
         sumForce_ += fParticle;
+        sumReacting_ += K*Ur + SuReaction;
         const vector fPushed = implicitParticles_ ? Su : fParticle;
         for (direction d = 0; d < 3; ++d)
         {
@@ -523,6 +617,16 @@ void Foam::demCoupling::computeForces(const int maxTag)
                 ufPush_[i][d] = s.Uf[d];
             }
         }
+        if (spinCoupling_)
+        {
+            const vector T =
+                constant::mathematical::pi*muF_*pow3(s.d)
+               *(0.5*fields_.vorticity()[celli] - s.omega);
+            for (direction d = 0; d < 3; ++d)
+            {
+                torquePush_[i][d] = T[d];
+            }
+        }
 
         const scalar w = 1.0/(rhoF_*V[celli]);
         Ksl[celli] += w*K;
@@ -530,6 +634,12 @@ void Foam::demCoupling::computeForces(const int maxTag)
         fReaction[celli] -= w*SuReaction;
     }
     reduce(sumForce_, sumOp<vector>());
+    reduce(sumReacting_, sumOp<vector>());
+
+    if (forceLog_ > 0)
+    {
+        logParticleForces(held);
+    }
 
     Ksl_.correctBoundaryConditions();
     KslUs_.correctBoundaryConditions();
@@ -548,6 +658,81 @@ void Foam::demCoupling::computeForces(const int maxTag)
             Ksl_.primitiveField()*(fields_.U().primitiveField() - U.primitiveField());
         KslUs_.correctBoundaryConditions();
     }
+    sumFluidSource();
+}
+
+
+void Foam::demCoupling::sumFluidSource()
+{
+    // What the fluid equation takes, -Ksl U + KslUs + fReaction (kinematic),
+    // at the velocity U the particles saw, in newtons
+    const vectorField& Uc = fields_.U().primitiveField();
+    sumFluidSource_ = gSum
+    (
+        rhoF_*mesh_.V()
+       *(
+            KslUs_.primitiveField() + fReaction_.primitiveField()
+          - Ksl_.primitiveField()*Uc
+        )
+    );
+}
+
+
+void Foam::demCoupling::logParticleForces(const UList<particleSample>& held)
+{
+    // Gather ids 1..N from the ranks holding them: 8 + nModels vectors each
+    const label n = forceLog_;
+    const label width = 8 + forces_.size();
+    List<vector> rows(n*width, Zero);
+    labelList seen(n, Zero);
+    const volVectorField& curlU = fields_.vorticity();
+    for (const particleSample& s : held)
+    {
+        if (s.index >= n)
+        {
+            continue;
+        }
+        vector* r = &rows[s.index*width];
+        const vector Ur = s.Uf - s.v;
+        r[0] = s.x;
+        r[1] = s.Uf;
+        r[2] = s.v;
+        r[3] = s.omega;
+        r[4] = curlU[s.cell];
+        r[5] = s.dvdt;
+        r[6] = drag_->K(s.eps, mag(Ur), s.d, rhoF_, muF_)*Ur;
+        forAll(forces_, fi)
+        {
+            r[7 + fi] = forces_[fi].force(s);
+        }
+        r[width - 1] =
+            spinCoupling_
+          ? constant::mathematical::pi*muF_*pow3(s.d)*(0.5*curlU[s.cell] - s.omega)
+          : vector::zero;
+        seen[s.index] = 1;
+    }
+    Pstream::listCombineGather(rows, plusEqOp<vector>());
+    Pstream::listCombineGather(seen, plusEqOp<label>());
+    if (!forceLogFile_.valid())
+    {
+        return;
+    }
+    OFstream& os = forceLogFile_();
+    for (label i = 0; i < n; ++i)
+    {
+        if (!seen[i])
+        {
+            continue;
+        }
+        os  << mesh_.time().timeName() << ' ' << i + 1;
+        for (label k = 0; k < width; ++k)
+        {
+            const vector& v = rows[i*width + k]/seen[i];
+            os  << ' ' << v.x() << ' ' << v.y() << ' ' << v.z();
+        }
+        os  << nl;
+    }
+    os.flush();
 }
 
 
@@ -610,6 +795,10 @@ void Foam::demCoupling::evolve()
             dem_->push("Ksl", "scalar-atom", KPush_);
             dem_->push("uf", "vector-atom", ufPush_);
         }
+        if (spinCoupling_)
+        {
+            dem_->push("hdtorque", "vector-atom", torquePush_);
+        }
     }
     times_.exchange += secondsSince(t0);
 }
@@ -627,7 +816,10 @@ void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds
         << sumForce_.x() << ' ' << sumForce_.y() << ' ' << sumForce_.z() << ' '
         << courant << ' ' << times_.dem << ' ' << times_.locate << ' '
         << times_.voidfraction << ' ' << times_.forces << ' '
-        << times_.exchange << ' ' << fluidSeconds << endl;
+        << times_.exchange << ' ' << fluidSeconds << ' '
+        << sumReacting_.x() << ' ' << sumReacting_.y() << ' ' << sumReacting_.z()
+        << ' ' << sumFluidSource_.x() << ' ' << sumFluidSource_.y() << ' '
+        << sumFluidSource_.z() << endl;
 }
 
 
@@ -635,4 +827,8 @@ void Foam::demCoupling::writeRestart(const fileName& file)
 {
     mkDir(file.path());
     dem_->command("write_restart " + file);
+    forAll(forces_, fi)
+    {
+        forces_[fi].writeState(file.path(), mesh_.time().timeName());
+    }
 }

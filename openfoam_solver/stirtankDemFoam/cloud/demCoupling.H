@@ -8,17 +8,33 @@ Class
 Description
     One coupling step, CFDEM-style, in the order the physics needs it:
       1. LIGGGHTS advances N = deltaT/demTimeStep steps with last step's forces
-      2. pull x, v, radius (omega only if a model reads spin)
+      2. pull x, v, radius (omega only if a model reads spin or spin
+         coupling is on)
       3. locate particles (last cell first)
       4. void fraction (model, optional smoothing, lower bound)
-      5. drag (implicit coefficient K) and the other forces (explicit)
+      5. drag (implicit coefficient K) and the other forces (explicit);
+         with spinCoupling, the rotational drag torque pi muF dp^3
+         (0.5 curl U - omega) (Stokes; thesis section 5.2.2)
       6. exchange fields for the fluid (Ksl, Ksl*Us, explicit reaction)
-      7. push the particle forces back
+      7. push the particle forces back (and torques, with spinCoupling)
     The fluid then solves with -Ksl U implicit, so dense or fine cases stay
     stable. Each rank sees every particle and handles those in its cells.
 
     Reads constant/couplingProperties; keeps the figures the stability
     checks need (raw minimum void fraction, lost and non-finite particles).
+
+    Momentum bookkeeping: the coupling log holds, at the same fluid velocity
+    (the one the particles saw), the sum over particles of every force whose
+    reaction the VANS form gives the fluid (drag and the reacting models)
+    and the sum over cells of the fluid's source, rhoF V (KslUs - Ksl U +
+    fReaction); the two cancel to round-off (without smoothing, which
+    spreads Ksl and KslUs separately). The fluid then solves with Ksl U
+    implicit, so over a step it takes -K (U_new - v) against the particles'
+    K (U_old - v): a difference of order K dU, the price of the implicit
+    drag's stability.
+
+    forceLog N writes postProcessing/particleForces.dat: per step, for
+    atom ids 1..N, what the particle saw and each model's force.
 
 \*---------------------------------------------------------------------------*/
 
@@ -73,6 +89,11 @@ private:
     PtrList<forceModel> forces_;
     List<bool> reacts_;
     bool needsOmega_;
+    //- Rotational drag torque on the particles (LIGGGHTS transfer_torque)
+    const bool spinCoupling_;
+    bool needsAcceleration_;
+    //- Atom ids 1..forceLog_ go to particleForces.dat (0: none)
+    const label forceLog_;
     bool initialisedMPI_;
     MPI_Comm demComm_;
     autoPtr<fieldSmoother> smoother_;
@@ -91,6 +112,10 @@ private:
     double** fPush_;
     double** KPush_;
     double** ufPush_;
+    double** torquePush_;
+    // Previous coupling step's velocity per tag (only for dv/dt models)
+    List<vector> vPrev_;
+    boolList vPrevValid_;
     labelList cells_;
 
     // What the checks read, refreshed every step (global values)
@@ -102,15 +127,20 @@ private:
     scalar minVoidfraction_;
     bool firstStep_;
     vector sumForce_;
+    vector sumReacting_;
+    vector sumFluidSource_;
     phaseTimes times_;
 
     mutable autoPtr<OFstream> log_;
+    mutable autoPtr<OFstream> forceLogFile_;
 
     void allocate(int maxTag);
     labelList heldAnywhere(const int maxTag) const;
     void locate(int maxTag);
     void computeVoidfraction(int maxTag);
     void computeForces(int maxTag);
+    void logParticleForces(const UList<particleSample>& held);
+    void sumFluidSource();
 
 public:
 
@@ -134,7 +164,8 @@ public:
     //- Append this step's figures (and the fluid's) to the coupling log
     void writeLog(const scalar courant, const scalar fluidSeconds) const;
 
-    //- Write a LIGGGHTS restart file beside the fluid's time folder
+    //- Write a LIGGGHTS restart file beside the fluid's time folder, and
+    //  the force models' per-particle state (Basset history) beside it
     void writeRestart(const fileName& file);
 
     // Exchange fields for the fluid, kinematic (divided by rhoF)

@@ -25,6 +25,8 @@ struct particleSample
     point x;            //!< position [m]
     vector v;           //!< velocity [m/s]
     vector omega;       //!< angular velocity [1/s] (zero unless pulled)
+    vector dvdt;        //!< acceleration over the last coupling step [m/s2]
+                        //   (zero unless a model asks, and on first sight)
     scalar d;           //!< diameter [m]
     scalar eps;         //!< fluid volume fraction in the cell
     vector Uf;          //!< fluid (interstitial) velocity in the cell [m/s]

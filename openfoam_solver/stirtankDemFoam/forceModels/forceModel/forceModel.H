@@ -65,8 +65,24 @@ public:
     virtual void prepare() const
     {}
 
+    //- Collective, once per coupling step before force(): every rank passes
+    //  the particles it holds; models with per-particle state (history,
+    //  previous values) bring it up to date here for all particles alike
+    virtual void update(const UList<particleSample>& held, const label maxTag)
+    {}
+
     //- Explicit force on the particle [N]
     virtual vector force(const particleSample& s) const = 0;
+
+    //- Does the model read the particle acceleration dv/dt?
+    virtual bool needsParticleAcceleration() const
+    {
+        return false;
+    }
+
+    //- Write per-particle state beside the DEM restart (master writes)
+    virtual void writeState(const fileName& dir, const word& timeName) const
+    {}
 
     //- Does the fluid take the opposite force in VANS form modelType?
     virtual bool reactsOnFluid(const word& modelType) const = 0;
