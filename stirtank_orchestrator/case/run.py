@@ -19,6 +19,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import turbulent, write_system
+from stirtank_orchestrator.case.initial_flow import judge
 from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
@@ -36,7 +37,7 @@ from stirtank_orchestrator.runner.local import (
     solver_path,
 )
 from stirtank_orchestrator.runner.progress import Progress, read_coupling_log
-from stirtank_orchestrator.spec import CaseSpec
+from stirtank_orchestrator.spec import CaseSpec, plan
 
 INIT_DIR = "initial-flow"
 PROGRESS_EVERY = 5.0  # s of wall time between progress lines
@@ -103,10 +104,17 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int,
     if n_procs > 1:
         run_tool(init, ["reconstructPar", "-latestTime"])
     last = _latest_time(init)
+    verdict = judge(init / "log.simpleFoam" if steady else None, last / "U",
+                    plan(spec).tip_speed)
+    echo(f"  max |U| {verdict.max_speed:.3g} m/s (tip speed {verdict.tip_speed:.3g} m/s)"
+         + (f", residuals down {verdict.residual_drop}" if steady else ""))
+    if not verdict.ok:  # 0/ keeps its fields: nothing half-developed is copied
+        raise ToolError(f"initial flow ({method}) failed its check: {verdict.problem}; log "
+                        f"{init}; hint: schedule.initial_flow = \"transient\" or a finer mesh")
     for name in _fields(spec):
         shutil.copy2(last / name, case / "0" / name)
     return {"method": method, "seconds": time.perf_counter() - t0, "from": str(last),
-            "final_time": float(last.name)}
+            "final_time": float(last.name), "check": verdict.to_dict()}
 
 
 def _run_logged(case: Path, app: str, n_procs: int, end: float,
