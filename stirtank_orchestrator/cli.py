@@ -21,13 +21,28 @@ from stirtank_orchestrator.sweep.command import status_command, sweep_command
 from stirtank_orchestrator.toolchain import doctor_command
 from stirtank_orchestrator.verify.command import verify_command
 
+EXIT_CODES = """\b
+Exit status (docs/cli.md has each command's own meanings):
+  0  done (verify: target met)
+  1  failed: verify target missed, doctor finds a gap, stability defect,
+     post refused or failed, report failed while drawing
+  2  bad input, refused before anything is written or launched
+     (case file, pre-flight check, sweep file, options)
+  3  a tool or the solver failed, divergence included (the solver's
+     stability checks exit 3 and write divergence.json)
+  4  run interrupted after a checkpoint: stirtank run --resume DIR"""
 
-@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]}, epilog=EXIT_CODES)
 @click.version_option(__version__, prog_name="stirtank")
 def main() -> None:
     """Open CFD-DEM for solid-liquid stirred tanks (OpenFOAM v1912 + LIGGGHTS 3.8).
 
-    Example: stirtank doctor
+    A case is one TOML file: init writes it, run meshes and runs it, post computes the
+    mixing indexes, report draws them with the error against run time; sweep runs many.
+
+    Example: stirtank init --preset demo d && stirtank run d && stirtank post d &&
+    stirtank report d
     """
 
 
