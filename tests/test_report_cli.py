@@ -1,0 +1,49 @@
+"""CLI polish: every command says what it does with an example; exit statuses documented."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from stirtank_orchestrator.cli import main
+
+DOCS = Path(__file__).resolve().parents[1] / "docs" / "cli.md"
+COMMANDS = sorted(main.commands)
+
+
+def _help(*args: str) -> str:
+    out = CliRunner().invoke(main, [*args, "--help"], prog_name="stirtank")
+    assert out.exit_code == 0, out.output
+    return out.output
+
+
+def test_main_help_lists_exit_statuses_and_an_example():
+    text = _help()
+    assert "Example: stirtank" in text
+    for code in "01234":
+        assert re.search(rf"^\s+{code}\s+\S", text, re.M), f"exit status {code} not listed"
+    for name in COMMANDS:
+        assert re.search(rf"^\s+{name}\s", text, re.M)
+
+
+@pytest.mark.parametrize("name", COMMANDS)
+def test_every_subcommand_help_has_an_example_of_itself(name):
+    text = _help(name)
+    assert re.search(rf"Example: stirtank {re.escape(name)}\b", text), text
+
+
+def test_docs_cli_covers_every_command_and_status():
+    doc = DOCS.read_text(encoding="utf-8")
+    for name in COMMANDS:
+        assert f"| `{name}" in doc, f"docs/cli.md lacks a row for {name}"
+    for code in "01234":
+        assert f"\n| {code} |" in doc
+
+
+def test_bad_input_is_status_2_and_missing_target_is_named(tmp_path):
+    out = CliRunner().invoke(main, ["report", str(tmp_path / "none"), "--no-render"])
+    assert out.exit_code == 2 and "RUN_OR_SWEEP" in out.output
+    assert CliRunner().invoke(main, ["report", "--bogus"]).exit_code == 2  # click usage
