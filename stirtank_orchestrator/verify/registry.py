@@ -6,8 +6,11 @@ from collections.abc import Callable
 from pathlib import Path
 
 from stirtank_orchestrator.verify import (
+    basset,
     fluidized_bed,
     hindered_settling,
+    magnus,
+    saffman,
     settling,
     single_phase_mrf,
 )
@@ -24,6 +27,12 @@ SCENES: dict[str, tuple[Scene, SceneParameters, str]] = {
                           "uniform suspension at eps 0.9 / 0.8 vs Richardson-Zaki (5 %)"),
     "single-phase-mrf": (single_phase_mrf.run, single_phase_mrf.DEFAULTS,
                          "no particles: the solver vs Debian's pimpleFoam with MRF (1e-4)"),
+    "basset": (basset.run, basset.DEFAULTS,
+               "window + tail Basset force vs the full history integral, ramp and sine (1 %)"),
+    "saffman": (saffman.run, saffman.DEFAULTS,
+                "Saffman lift on a frozen particle in linear shear vs Eq. 23 (1e-6)"),
+    "magnus": (magnus.run, magnus.DEFAULTS,
+               "Magnus thesis form vs own-spin form, spin torque, in shear (1e-6)"),
 }
 
 

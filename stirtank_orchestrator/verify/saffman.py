@@ -89,7 +89,7 @@ def run_frozen_in_shear(case: Path, p: SceneParameters, particles: Sequence[Froz
     write_patch_fields(case, patches)
     _write_shear_field(case, h)
     lines = []
-    for n, fz in enumerate(particles, start=1):
+    for fz in particles:
         x, y, z = (float(c) for c in cell_centre(p, fz.cell))
         lines.append(f"create_atoms 1 single {x!r} {y!r} {z!r} units box")
     lines.append(f"set group all diameter {p.dp!r} density {p.rho_p!r}")

@@ -274,7 +274,7 @@ Foam::demCoupling::demCoupling
             OFstream& os = forceLogFile_();
             os  << "# time id x y z Ufx Ufy Ufz vx vy vz omegax omegay omegaz"
                 << " curlUx curlUy curlUz dvdtx dvdty dvdtz"
-                << " dragx dragy dragz";
+                << " laplacianUx laplacianUy laplacianUz dragx dragy dragz";
             for (const word& n : names)
             {
                 os  << ' ' << n << "x " << n << "y " << n << 'z';
@@ -517,6 +517,10 @@ void Foam::demCoupling::computeForces(const int maxTag)
     {
         fields_.vorticity();
     }
+    if (forceLog_ > 0)
+    {
+        fields_.laplacianU();
+    }
     const scalar dt = mesh_.time().deltaTValue();
 
     // The particles this rank holds, as the models see them
@@ -680,9 +684,9 @@ void Foam::demCoupling::sumFluidSource()
 
 void Foam::demCoupling::logParticleForces(const UList<particleSample>& held)
 {
-    // Gather ids 1..N from the ranks holding them: 8 + nModels vectors each
+    // Gather ids 1..N from the ranks holding them: 9 + nModels vectors each
     const label n = forceLog_;
-    const label width = 8 + forces_.size();
+    const label width = 9 + forces_.size();
     List<vector> rows(n*width, Zero);
     labelList seen(n, Zero);
     const volVectorField& curlU = fields_.vorticity();
@@ -700,10 +704,11 @@ void Foam::demCoupling::logParticleForces(const UList<particleSample>& held)
         r[3] = s.omega;
         r[4] = curlU[s.cell];
         r[5] = s.dvdt;
-        r[6] = drag_->K(s.eps, mag(Ur), s.d, rhoF_, muF_)*Ur;
+        r[6] = fields_.laplacianU()[s.cell];
+        r[7] = drag_->K(s.eps, mag(Ur), s.d, rhoF_, muF_)*Ur;
         forAll(forces_, fi)
         {
-            r[7 + fi] = forces_[fi].force(s);
+            r[8 + fi] = forces_[fi].force(s);
         }
         r[width - 1] =
             spinCoupling_
