@@ -1,0 +1,133 @@
+"""Resume: SIGUSR1 makes the coupled solver checkpoint (fluid + LIGGGHTS) and stop; the run
+then continues from exactly that state: same particles, same mass, insertion goes on to
+the planned count without inserting anything twice, time continues from the checkpoint."""
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import tomli_w
+
+from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
+from stirtank_orchestrator.spec.presets import preset_data
+
+N_PLANNED = 40
+END, INSERT, CFD_DT, DEM_DT = 0.4, 0.2, 1.0e-3, 2.0e-5
+RHO_P = 2500.0
+STOP_AFTER = 0.07  # s: mid-insertion (particles enter until 0.2 s), after a write time
+
+
+def _tiny_case(case: Path) -> None:
+    data = preset_data("settling")
+    data["particles"] = {"count": N_PLANNED, "density": RHO_P}
+    data["schedule"].update(end_time=END, insertion_duration=INSERT, insertion_depth=0.03)
+    # 6.25 particle diameters per cell: the pre-flight's Eq. 25 limit is 6
+    data["numerics"].update(write_interval=0.05, dump_interval=CFD_DT, cfd_dt=CFD_DT,
+                            mesh_size=0.0125, dem_dt=DEM_DT)
+    case.mkdir()
+    (case / "case.toml").write_text(tomli_w.dumps(data))
+
+
+def _dump(path: Path) -> np.ndarray:
+    """Rows of one LIGGGHTS dump, sorted by id: id type x y z ... radius."""
+    lines = path.read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
+    rows = np.array([[float(v) for v in line.split()] for line in lines[start:]])
+    return rows[np.argsort(rows[:, 0])]
+
+
+def _mass(rows: np.ndarray) -> float:
+    return float(np.sum(RHO_P * 4.0 / 3.0 * np.pi * rows[:, -1] ** 3))
+
+
+def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tmp_path):
+    (tmp_path / "constant").mkdir()
+    (tmp_path / "constant" / "couplingProperties").write_text("")
+    restart = tmp_path / "DEM" / "restart"
+    restart.mkdir(parents=True)
+    for t in ("0", "0.05", "0.1"):
+        (tmp_path / t).mkdir()
+    (restart / "liggghts.restart.0.05").write_text("x")
+    (restart / "liggghts.restart.0.15").write_text("x")  # fluid folder missing
+    assert latest_checkpoint(tmp_path, 1) == "0.05"  # 0.1 has no DEM partner
+    for p in ("processor0", "processor1"):
+        for t in ("0", "0.05", "0.15"):
+            (tmp_path / p / t).mkdir(parents=True)
+    (tmp_path / "processor1" / "0.15").rmdir()  # one rank did not finish writing
+    assert latest_checkpoint(tmp_path, 2) == "0.05"
+    with pytest.raises(CheckpointError, match="--np 2"):
+        latest_checkpoint(tmp_path, 3)
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
+    case = tmp_path / "tiny"
+    _tiny_case(case)
+    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "1"]
+    log = case / "log.stirtankDemFoam"
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 120
+    while time.time() < deadline and proc.poll() is None:
+        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
+            if log.is_file() else []
+        if times and float(times[-1]) >= STOP_AFTER:
+            os.kill(proc.pid, signal.SIGUSR1)
+            break
+        time.sleep(0.05)
+    out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 4, out  # stopped on the signal, checkpoint written
+
+    first = json.loads((case / "run.json").read_text())
+    assert first["status"] == "interrupted"
+    t_stop = first["simulated_time"]
+    name = f"{t_stop:g}"
+    assert STOP_AFTER <= t_stop < INSERT  # a checkpoint of its own, mid-insertion
+    assert (case / "DEM" / "restart" / f"liggghts.restart.{name}").is_file()
+    assert (case / name / "U").is_file()
+    rows_before = np.loadtxt(case / "postProcessing" / "coupling.dat", ndmin=2)
+    n_stop = int(rows_before[-1, 1])
+    assert rows_before[-1, 0] == pytest.approx(t_stop) and 0 < n_stop < N_PLANNED
+    step = round(t_stop / DEM_DT)
+    dump_file = case / "DEM" / "post" / f"dump{step}.liggghts"
+    before = _dump(dump_file)
+    saved = dump_file.read_text()
+    dump_file.unlink()  # the resumed run writes the dump of its first step again
+
+    done = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    report = json.loads((case / "run.json").read_text())
+    assert report["status"] == "complete" and report["resumed_from"] == pytest.approx(t_stop)
+    assert report["simulated_time"] == pytest.approx(END)
+    assert report["core_seconds"] > first["core_seconds"]
+
+    # the particles read back are the ones written: same ids, positions, sizes, mass
+    after = _dump(dump_file)
+    assert after.shape == before.shape == (n_stop, before.shape[1])
+    np.testing.assert_array_equal(after[:, 0], before[:, 0])
+    np.testing.assert_allclose(after[:, 2:5], before[:, 2:5], rtol=0, atol=1e-12)
+    assert _mass(after) == pytest.approx(_mass(before), rel=1e-12)
+    assert re.search(rf"^\s*{n_stop} atoms", (case / "log.liggghts").read_text(), re.M)
+    assert saved.count("\n") == dump_file.read_text().count("\n")
+
+    # time continues from the checkpoint, one CFD step after it, without gaps or repeats
+    assert re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M)[0] == \
+        f"{t_stop + CFD_DT:g}"
+    rows = np.loadtxt(case / "postProcessing" / "coupling.dat", ndmin=2)
+    np.testing.assert_allclose(np.diff(rows[:, 0]), CFD_DT, rtol=1e-6)
+    assert rows[0, 0] == pytest.approx(CFD_DT) and rows[-1, 0] == pytest.approx(END)
+    # insertion went on from where it stopped to the planned count, nothing twice
+    assert rows[-1, 1] == N_PLANNED and report["particles_final"] == N_PLANNED
+    final = _dump(case / "DEM" / "post" / f"dump{round(END / DEM_DT)}.liggghts")
+    assert sorted(final[:, 0]) == list(range(1, N_PLANNED + 1))
+    assert _mass(final) == pytest.approx(N_PLANNED * RHO_P * np.pi / 6 * 0.002**3, rel=1e-12)
+
+    again = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, check=False)
+    assert again.returncode == 0 and "nothing to resume" in again.stdout

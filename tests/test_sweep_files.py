@@ -1,0 +1,184 @@
+"""Sweep files: the shipped studies hold the thesis's cases, members are validated by key
+path before anything is written, hostile names and paths never reach a file or a shell."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from stirtank_orchestrator.sweep.expand import write_sweep
+from stirtank_orchestrator.sweep.local import pool_size
+from stirtank_orchestrator.sweep.slurm import BATCH_SCRIPT, sbatch_argv, signal_lead
+from stirtank_orchestrator.sweep.spec import SweepError, load_sweep
+from stirtank_orchestrator.sweep.state import sweep_status
+
+# Table 8 (REFERENCE.md): each case's change from the base 1C
+TABLE8 = {
+    "1A": {"models.drag": "DiFelice"},
+    "1B": {"models.drag": "Gidaspow"},
+    "1C": {},
+    "2A": {"models.pressure_gradient": False},
+    "2B": {"models.virtual_mass": False},
+    "2C": {"models.saffman": False},
+    "2D": {"models.magnus": True},
+    "2E": {"models.basset": True},
+    "3A": {"particles.sliding_friction": 0.15},
+    "3B": {"particles.sliding_friction": 0.9},
+    "3C": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.01},
+    "3D": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.5},
+    "3E": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 1.0},
+    "3F": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e6},
+    "3G": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e8},
+    "3H": {"particles.sliding_friction": 0.9, "particles.restitution": 0.01},
+    "3I": {"particles.sliding_friction": 0.9, "particles.restitution": 0.7},
+}
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", *args],
+                          capture_output=True, text=True, check=False, cwd=cwd)
+
+
+def test_table8_ships_the_17_thesis_cases_each_differing_from_1c_as_in_the_thesis():
+    sweep = load_sweep("thesis-table8")
+    assert [m.name for m in sweep.members] == list(TABLE8)
+    for m in sweep.members:
+        assert m.settings == TABLE8[m.name], m.name
+    b = sweep.base
+    assert (b.models.drag, b.models.pressure_gradient, b.models.virtual_mass,
+            b.models.saffman, b.models.magnus, b.models.basset) == (
+        "SyamlalOBrien", True, True, True, False, False)
+    assert (b.particles.sliding_friction, b.particles.rolling_friction,
+            b.particles.youngs_modulus, b.particles.restitution) == (0.3, 0.1, 1.0e7, 0.9)
+    assert b.impeller.rpm == 550.0
+    assert all(m.spec.impeller.rpm == 550.0 for m in sweep.members)
+    assert sweep.experiment is True
+
+
+def test_thesis_rpm_spans_450_to_800_rpm_in_50_rpm_steps():
+    sweep = load_sweep("thesis-rpm")
+    assert [m.spec.impeller.rpm for m in sweep.members] == list(range(450, 801, 50))
+    assert [m.name for m in sweep.members][2] == "rpm-550"
+    assert sweep.members[2].settings == {}  # the base speed
+
+
+def test_cost_accuracy_is_the_27_product_with_the_finest_member_as_reference():
+    sweep = load_sweep("cost-accuracy")
+    assert len(sweep.members) == 3 * 3 * 3
+    ref = next(m for m in sweep.members if m.name == sweep.reference)
+    n = ref.spec.numerics
+    assert n.mesh_level == "fine" and n.dem_dt is None
+    assert n.dem_dt_rayleigh_fraction == min(m.spec.numerics.dem_dt_rayleigh_fraction
+                                             for m in sweep.members) == 0.1
+    assert ref.spec.particles.youngs_modulus == max(m.spec.particles.youngs_modulus
+                                                    for m in sweep.members) == 1.0e8
+
+
+def test_dry_run_json_lists_members_with_their_differences_and_writes_nothing(tmp_path):
+    proc = _cli("sweep", "thesis-table8", "--dry-run", "--json", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert {m["name"]: m["settings"] for m in out["members"]} == TABLE8
+    assert list(tmp_path.iterdir()) == []
+
+
+def _sweep_file(tmp_path: Path, body: str) -> Path:
+    path = tmp_path / "s.toml"
+    path.write_text('name = "s"\n[base]\npreset = "settling"\n' + body)
+    return path
+
+
+@pytest.mark.parametrize("key, value, expected", [
+    ("models.drag", '"Stokes"', "'DiFelice', 'Gidaspow' or 'SyamlalOBrien'"),
+    ("particles.restitution", "1.5", "(0, 1]"),
+    ("models.dragg", '"DiFelice"', "unknown key"),
+])
+def test_bad_member_value_is_refused_naming_member_key_path_and_range(tmp_path, key, value,
+                                                                      expected):
+    path = _sweep_file(tmp_path, f'[[variants]]\nname = "ok"\n[[variants]]\nname = "bad"\n'
+                                 f"{key} = {value}\n")
+    with pytest.raises(SweepError) as err:
+        load_sweep(str(path))
+    text = str(err.value)
+    assert "member bad" in text and key in text and expected in text
+    proc = _cli("sweep", str(path), "--out", str(tmp_path / "out"))
+    assert proc.returncode == 2 and "member bad" in proc.stderr
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("name", ["a b", "x;touch pwned", "$(touch pwned)", "../up",
+                                  ".hidden", "-rf", "a`id`", "q'uote"])
+def test_hostile_member_names_are_refused_before_anything_is_written(tmp_path, name):
+    path = _sweep_file(tmp_path, f"[[variants]]\nname = {json.dumps(name)}\n")
+    proc = _cli("sweep", str(path), "--out", str(tmp_path / "out"), cwd=tmp_path)
+    assert proc.returncode == 2
+    assert "not a safe name" in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
+@pytest.mark.parametrize("out", ["my dir/out", "a;b", "$(touch pwned)", "x/../../esc",
+                                 "a|b"])
+def test_hostile_output_paths_are_refused_before_anything_is_written(tmp_path, out):
+    path = _sweep_file(tmp_path, '[axes]\ndrag = ["DiFelice"]\n')
+    proc = _cli("sweep", str(path), "--out", out, cwd=tmp_path)
+    assert proc.returncode == 2, proc.stdout
+    assert "--out" in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
+def test_hostile_partition_and_time_limit_are_refused(tmp_path):
+    path = _sweep_file(tmp_path, '[axes]\ndrag = ["DiFelice"]\n')
+    for option in (["--partition", "debug;id"], ["--time", "1h; id"]):
+        proc = _cli("sweep", str(path), "--backend", "slurm", *option, cwd=tmp_path)
+        assert proc.returncode == 2 and option[0] in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
+def test_sbatch_is_one_array_of_argv_items_around_the_fixed_script(tmp_path):
+    argv = sbatch_argv(tmp_path, "s", tmp_path / "list.txt", 3, 2, "debug", "01:00:00")
+    assert isinstance(argv, list) and all(isinstance(a, str) for a in argv)
+    assert argv[0] == "sbatch" and "--array=0-2" in argv and "--requeue" in argv
+    assert "--ntasks=2" in argv and "--time=01:00:00" in argv
+    assert "--signal=B:USR1@120" in argv  # a tenth of 3600 s, capped at 2 min
+    assert argv[-5:] == [str(BATCH_SCRIPT), str(tmp_path), str(tmp_path / "list.txt"), "2",
+                         sys.executable]
+    # the script reads its member by array index from the list; it pastes nothing
+    script = BATCH_SCRIPT.read_text()
+    assert 'sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" "$list_file"' in script
+    assert "eval" not in script
+    assert (signal_lead(300), signal_lead(60), signal_lead(None)) == (30, 10, 120)
+
+
+def test_local_pool_is_cores_divided_by_ranks_per_member():
+    assert pool_size(2, cores=16) == 8
+    assert pool_size(3, cores=16) == 5
+    assert pool_size(4, cores=2) == 1
+
+
+def test_expanded_sweep_has_manifest_cases_and_pending_markers_and_refuses_a_changed_member(
+        tmp_path):
+    path = _sweep_file(tmp_path, '[axes]\ndrag = ["DiFelice", "Gidaspow"]\n'
+                                 '"particles.restitution" = [0.5]\n')
+    out = write_sweep(load_sweep(str(path)), tmp_path / "out")
+    manifest = json.loads((out / "sweep.json").read_text())
+    assert [m["name"] for m in manifest["members"]] == [
+        "drag-DiFelice_restitution-0.5", "drag-Gidaspow_restitution-0.5"]
+    assert manifest["members"][1]["settings"] == {"models.drag": "Gidaspow",
+                                                  "particles.restitution": 0.5}
+    assert manifest["members"][0]["dir"] == "members/drag-DiFelice_restitution-0.5"
+    assert [s.state for s in sweep_status(out)] == ["pending", "pending"]
+    case = out / "members" / "drag-Gidaspow_restitution-0.5" / "case.toml"
+    assert 'drag = "Gidaspow"' in case.read_text()
+    before = case.read_text()
+    path.write_text(path.read_text().replace("[0.5]", "[0.5]\n").replace(
+        '"particles.restitution" = [0.5]', '"particles.restitution" = [0.5]\n'
+        '[labels]\n"particles.restitution" = "restitution"'))
+    write_sweep(load_sweep(str(path)), out)  # same cases: kept as they are
+    assert case.read_text() == before
+    changed = path.read_text().replace('"settling"\n', '"settling"\n[base.case.fluid]\n'
+                                       "density = 1100.0\n", 1)
+    path.write_text(changed)
+    with pytest.raises(SweepError, match="holds a different case"):
+        write_sweep(load_sweep(str(path)), out)
