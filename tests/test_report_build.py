@@ -373,3 +373,29 @@ def test_bad_verification_record_is_refused_before_writing(run_dir, tmp_path):
                                               "--out", str(tmp_path / "r")])
     assert out.exit_code == 2 and "relative_error" in out.output
     assert not (tmp_path / "r").exists()
+
+
+def test_report_of_the_shipped_table8_sweep_layout(tmp_path):
+    """The sweep engineer's real layout (sweep.json, member case files, state markers)."""
+    from stirtank_orchestrator.sweep.expand import write_sweep
+    from stirtank_orchestrator.sweep.spec import load_sweep
+
+    root = write_sweep(load_sweep("thesis-table8"), tmp_path / "t8")
+    for i, (name, lift) in enumerate((("1C", 0.6), ("2A", 0.5), ("3A", 0.7))):
+        folder = root / "members" / name
+        case = (folder / "case.toml").read_text()
+        make_member(folder, n=300, frames=6, lift=lift, seed=40 + i, wall_s=50.0 + i,
+                    procs=1, virtual_ert=False)
+        (folder / "case.toml").write_text(case)  # keep the member's own case file
+    rep = build_report(root, render=False)
+    html = parse(rep.html)
+    table = next(t for t in html.tables if t[0][:3] == ["case", "change from base",
+                                                         "SI thesis"])
+    filled = [r[0] for r in table[1:] if r[5] != "—"]
+    assert filled == ["1C", "2A", "3A"]
+    assert {"force_inclusion.png", "property_trends.png", "error_vs_cost.png"} <= set(
+        html.images)
+    assert_valid_pngs(rep.html.parent, html.images)
+    members = next(t for t in html.tables if t[0][0] == "member")
+    states = {r[0]: r[2] for r in members[1:]}
+    assert states["3E"] == "pending" and len(states) == 17

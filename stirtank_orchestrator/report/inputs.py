@@ -21,7 +21,8 @@ CASE_FILE = "case.toml"
 RUN_FILE = "run.json"
 RESULTS_FILE = "post/results.h5"
 SWEEP_FILE = "sweep.json"
-STATE_FILE = ".stirtank/state.json"
+STATE_FILE = ".stirtank/state.json"  # docs/contracts.md
+SWEEP_STATE_DIR = "state"  # where sweep/state.py writes them
 
 
 @dataclass
@@ -145,12 +146,14 @@ def load_sweep(path: Path) -> SweepData:
                              "relative path inside the sweep folder")
         folder = path / rel
         if folder.is_dir():
-            members.append(load_run(folder, str(m["name"]), m.get("settings") or {}))
+            run = load_run(folder, str(m["name"]), m.get("settings") or {})
         else:
             run = RunData(str(m["name"]), folder, settings=dict(m.get("settings") or {}))
             run.problems.append(f"member folder {folder} missing: run `stirtank sweep "
                                 f"{manifest.get('file', path)}`")
-            members.append(run)
+        if run.state is None:  # the sweep code keeps markers at <sweep>/state/<name>.json
+            run.state = _read_json(path / SWEEP_STATE_DIR / f"{run.name}.json", problems)
+        members.append(run)
     return SweepData(str(manifest.get("name", path.resolve().name)), path, manifest, members,
                      problems)
 

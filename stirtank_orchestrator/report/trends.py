@@ -6,6 +6,7 @@ base member is the one with no settings (or the one named ``1C``, the thesis's b
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
@@ -112,23 +113,24 @@ def property_trends(members: Sequence[RunData]) -> dict[str, list[tuple[str, lis
     are dropped."""
     out: dict[str, list[tuple[str, list[Point]]]] = {}
     for key in PROPERTY_KEYS:
-        groups: dict[frozenset, list[Point]] = {}
+        groups: dict[str, tuple[dict[str, object], list[Point]]] = {}
         for m in members:
-            if key not in m.settings:
+            if key not in m.settings or m.settings[key] is None:
                 continue
             p = _point(m, float(m.settings[key]))
             if p is not None:
-                rest = frozenset((k, v) for k, v in m.settings.items() if k != key)
-                groups.setdefault(rest, []).append(p)
+                rest = {k: v for k, v in m.settings.items() if k != key}
+                tag = json.dumps(rest, sort_keys=True, default=str)  # values may be lists
+                groups.setdefault(tag, (rest, []))[1].append(p)
         series = []
-        for rest, pts in groups.items():
-            anchor = next((m for m in members if m.settings == dict(rest)), None)
+        for rest, pts in groups.values():
+            anchor = next((m for m in members if m.settings == rest), None)
             if anchor is not None and anchor.value(key) is not None:
                 p = _point(anchor, float(anchor.value(key)))
                 if p is not None:
                     pts.append(p)
             if len(pts) >= 2:
-                series.append((_label(dict(rest)), sorted(pts, key=lambda p: (p.x, p.member))))
+                series.append((_label(rest), sorted(pts, key=lambda p: (p.x, p.member))))
         if series:
             out[key] = series
     return out
