@@ -399,3 +399,19 @@ def test_report_of_the_shipped_table8_sweep_layout(tmp_path):
     members = next(t for t in html.tables if t[0][0] == "member")
     states = {r[0]: r[2] for r in members[1:]}
     assert states["3E"] == "pending" and len(states) == 17
+
+
+def test_results_of_another_format_cost_one_section_not_the_report(run_dir, tmp_path):
+    import shutil
+
+    import h5py
+
+    run = tmp_path / "old"
+    shutil.copytree(run_dir, run, ignore=shutil.ignore_patterns("report", "0.1"))
+    with h5py.File(run / "post" / "results.h5", "a") as fh:
+        del fh["steady_state"]  # as if written by an older stirtank post
+    rep = build_report(run, tmp_path / "out", render=False)
+    assert any("time series" in m and "steady_state" in m for m in rep.missing)
+    html = parse(rep.html)
+    assert "rings.png" in html.images and "timeseries.png" not in html.images
+    assert_valid_pngs(rep.html.parent, html.images)

@@ -10,7 +10,7 @@ import math
 import os
 import shutil
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -91,17 +91,27 @@ def _cost_section(page: Page, rows: list[CostRow], out: Path, why: str) -> None:
                      "(stirtank run) and post/results.h5 (stirtank post).")
 
 
+def _safe(page: Page, run: RunData, section: Callable[..., None], *args: Any) -> None:
+    """A results file of another format version must cost one section, not the report."""
+    try:
+        section(page, run, *args)
+    except (KeyError, IndexError, TypeError, ValueError) as exc:
+        page.missing(f"{section.__name__.replace('_', ' ')} of {run.name}: cannot be drawn "
+                     f"from {run.path} ({type(exc).__name__}: {exc}); run `stirtank post "
+                     f"{run.path}` again with this version")
+
+
 def _run_body(page: Page, run: RunData, out: Path, tag: str, exp_rings: np.ndarray | None,
               render: bool, full: bool = True) -> None:
-    sections.summary(page, run)
-    sections.time_series(page, run, out, tag)
+    _safe(page, run, sections.summary)
+    _safe(page, run, sections.time_series, out, tag)
     if not full:
         return
-    sections.ring_profiles(page, run, out, tag, exp_rings)
-    sections.index_table(page, run, out, tag)
-    sections.ert_images(page, run, out, tag)
+    _safe(page, run, sections.ring_profiles, out, tag, exp_rings)
+    _safe(page, run, sections.index_table, out, tag)
+    _safe(page, run, sections.ert_images, out, tag)
     if render:
-        sections.snapshots(page, run, out, tag)
+        _safe(page, run, sections.snapshots, out, tag)
 
 
 def _run_report(page: Page, run: RunData, out: Path, exp_rings, render: bool,
