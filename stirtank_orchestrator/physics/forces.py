@@ -140,3 +140,36 @@ def basset_window_tail(f: np.ndarray, dt: float, c_b: float) -> np.ndarray:
 def basset_ramp(a: float, t: float, c_b: float) -> float:
     """Exact Basset force for u - v = a t from rest: c_B a 2 sqrt(t)."""
     return 2 * c_b * a * math.sqrt(t)
+
+
+def accelerating_fluid_response(law: str, eps: float, d: float, rho_p: float, rho: float,
+                                mu: float, a: float, t: np.ndarray, lag: float = 0.0,
+                                virtual_mass: bool = True) -> np.ndarray:
+    """Velocity of a particle released at rest in a fluid accelerating uniformly at ``a``.
+
+    m dv/dt = K (u - v) + rho V a + Cvm rho V (a - dv/dt): drag of ``law`` at ``eps``, the
+    pressure gradient that drives the fluid (-grad p = rho a) and the virtual mass of
+    Eq. 21 (Cvm from the acceleration number, solved with dv/dt by fixed point). The fluid
+    seen is u = a (t - lag) (the solver samples the fluid one step behind).
+    """
+    from stirtank_orchestrator.physics.drag import drag_coefficient
+
+    vol = sphere_volume(d)
+    m = rho_p * vol
+    v = np.zeros(len(t))
+    for n in range(1, len(t)):
+        dt = t[n] - t[n - 1]
+        # midpoint (RK2) step of the scalar ODE
+        def rate(time_: float, vel: float) -> float:
+            ur = a * max(time_ - lag, 0.0) - vel
+            k = drag_coefficient(law, eps, abs(ur), d, rho, mu)
+            acc = (k * ur + rho * vol * a) / m
+            if not virtual_mass:
+                return acc
+            for _ in range(50):
+                cvm = virtual_mass_coefficient(abs(ur), a - acc, d)
+                acc = (k * ur + rho * vol * a * (1 + cvm)) / (m + cvm * rho * vol)
+            return acc
+        half = v[n - 1] + 0.5 * dt * rate(t[n - 1], v[n - 1])
+        v[n] = v[n - 1] + dt * rate(t[n - 1] + 0.5 * dt, half)
+    return v

@@ -60,16 +60,19 @@ def duct_patches(inlet_u: str) -> list[Patch]:
 
 
 def run_duct(case: Path, p: SceneParameters, kind: str, force_models: str,
-             frozen: bool, write_every: int) -> tuple[list[str], np.ndarray]:
-    """One particle at the duct's centre in the inlet-driven flow; the force log back."""
+             frozen: bool, write_every: int, cells: tuple[int, int, int] = CELLS,
+             start_x: float | None = None) -> tuple[list[str], np.ndarray]:
+    """One particle at the duct's centre (or at ``start_x`` on its axis) in the
+    inlet-driven flow; the force log back."""
     h = p.cell_size
-    hi = tuple(n * h for n in CELLS)
+    hi = tuple(n * h for n in cells)
     patches = duct_patches(inlet_table(kind, p.end_time, p.dt_cfd))
-    box_block_mesh(case, (0.0, 0.0, 0.0), hi, CELLS, patches)
+    box_block_mesh(case, (0.0, 0.0, 0.0), hi, cells, patches)
     write_common_dicts(case, p, write_every=write_every, force_models=force_models,
                        extra_coupling="forceLog 1;\n")
     write_patch_fields(case, patches)
     x, y, z = (c / 2 for c in hi)
+    x = x if start_x is None else start_x
     particles = (f"create_atoms 1 single {x!r} {y!r} {z!r} units box\n"
                  f"set group all diameter {p.dp!r} density {p.rho_p!r}\n"
                  "velocity all set 0 0 0 units box")

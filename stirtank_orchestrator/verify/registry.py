@@ -10,9 +10,11 @@ from stirtank_orchestrator.verify import (
     fluidized_bed,
     hindered_settling,
     magnus,
+    momentum_balance,
     saffman,
     settling,
     single_phase_mrf,
+    virtual_mass,
 )
 from stirtank_orchestrator.verify.common import SceneParameters, SceneResult
 
@@ -33,6 +35,11 @@ SCENES: dict[str, tuple[Scene, SceneParameters, str]] = {
                 "Saffman lift on a frozen particle in linear shear vs Eq. 23 (1e-6)"),
     "magnus": (magnus.run, magnus.DEFAULTS,
                "Magnus thesis form vs own-spin form, spin torque, in shear (1e-6)"),
+    "virtual-mass": (virtual_mass.run, virtual_mass.DEFAULTS,
+                     "bead released in a uniformly accelerating fluid vs the ODE (2 %)"),
+    "momentum-balance": (momentum_balance.run, momentum_balance.DEFAULTS,
+                         "every force on: particle sum = - fluid source, model A and B "
+                         "(1e-9)"),
 }
 
 

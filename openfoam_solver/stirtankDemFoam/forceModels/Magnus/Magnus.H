@@ -15,6 +15,10 @@ Description
     It counts the fluid's own rotation, which Saffman already holds: a
     non-spinning particle in shear gets a Magnus force against Saffman's
     (the thesis's finding, section 5.2.2).
+    As written, CL ~ Re/ReW for slow relative rotation, so the force grows
+    like |u - v|^3/|W| as W -> 0: a particle at rest in a barely sheared
+    fluid can get a large force (no cap here: the thesis form is the thesis
+    form; use ownSpin for production runs).
 
     ownSpin (Rubinow and Keller), the particle's own spin alone:
         f = pi/8 dp^3 rhoF (omega x (v - u))
