@@ -23,6 +23,7 @@ from stirtank_orchestrator.ert.post import PostOptions, post_process, write_outp
 from stirtank_orchestrator.ert.store import read_results
 from stirtank_orchestrator.report.build import build_report
 from stirtank_orchestrator.report.command import report_command
+from stirtank_orchestrator.report.table9 import fmt
 from stirtank_orchestrator.runner.local import foam_env
 from stirtank_orchestrator.spec.io import write_preset
 
@@ -182,6 +183,9 @@ def test_run_report_states_eq67_error_against_cost(run_dir, run_report):
     text = run_report.html.read_text(encoding="utf-8")
     assert "Error against run time" in text and "Eq. 67 vs experiment 550 RPM" in text
     assert "initial flow method" in text and "transient" in text
+    first = text[text.index("</h1>"):][:400]  # the headline opens the report
+    assert f"{row.name}: {fmt(row.error, 2, '%')} (Eq. 67 vs experiment 550 RPM) at 240.0 " \
+        "core-seconds (120.0 s wall)" in first
 
 
 def test_flow_slice_shows_solid_body_rotation_speeds(run_report):

@@ -57,7 +57,9 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = Fa
     start = f"start {step} " if step > 1 and not resumed else ""
     lines += [
         f"fix pts all particletemplate/sphere {SEEDS[0]} atom_type 1 density constant "
-        f"{p.density!r} radius constant {0.5 * p.diameter!r}",
+        f"{p.density!r} radius constant {0.5 * p.diameter!r} "
+        # LIGGGHTS' default limit refuses beads below ~0.1 mm; a tenth of ours never binds
+        f"volume_limit {0.1 * v_one!r}",
         f"fix pdd all particledistribution/discrete {SEEDS[1]} 1 pts 1.0",
         f"fix ins all insert/rate/region seed {SEEDS[2]} distributiontemplate pdd "
         f"nparticles {plan.n_particles} particlerate {rate!r} insert_every {every} "

@@ -92,4 +92,17 @@ def case_setup(spec: CaseSpec) -> Setup:
         dt_cfd=n.cfd_dt, cell_size=bulk_size(spec), void_fraction_model=m.void_fraction,
         smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
         collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
-        blade_speed=pl.tip_speed, keys=keys)
+        blade_speed=pl.tip_speed, inserted=True, dem_box_volume=dem_box_volume(spec),
+        dem_skin=DEM_SKIN * p.diameter, keys=keys)
+
+
+#: the generator's neighbour skin over d_p and box padding in d_p (case/dem.py)
+DEM_SKIN = 0.5
+DEM_PAD = 2.0
+
+
+def dem_box_volume(spec: CaseSpec) -> float:
+    """Volume of the LIGGGHTS box the generator writes: the tank padded by 2 d_p."""
+    pad = DEM_PAD * spec.particles.diameter
+    side = spec.tank.diameter + 2 * pad
+    return side * side * (spec.tank.liquid_height + 2 * pad)

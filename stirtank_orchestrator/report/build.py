@@ -234,6 +234,7 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
         else:
             page = Page(f"stirtank report: verification ({len(records)} scene(s))")
             rows = _verify_report(page, records, tmp)
+        page.parts.insert(0, _headline(rows))
         (tmp / REPORT_FILE).write_text(page.render(), encoding="utf-8")
         missing = [s for s in page.parts if 'class="missing"' in s]
         out.mkdir(parents=True, exist_ok=True)
@@ -246,6 +247,24 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
         shutil.rmtree(tmp, ignore_errors=True)
     return Report(out / REPORT_FILE, [out / n for n in page.images], rows,
                   [_strip(m) for m in missing])
+
+
+def _headline(rows: Sequence[CostRow]) -> str:
+    """First line of every report: the best error and what it cost."""
+    from html import escape
+
+    finite = [r for r in rows if math.isfinite(r.error)]
+    ok = [r for r in finite if r.group == "runs"] or finite  # runs before verify scenes
+    if not ok:
+        return ('<p class="missing"><b>Error against run time:</b> no run has an error yet '
+                "(see the section below for what is missing).</p>")
+    best = min(ok, key=lambda r: (r.abs_error, r.core_seconds))
+    cost = (f"{best.core_seconds:.1f} core-seconds ({best.wall_time_s:.1f} s wall)"
+            if math.isfinite(best.core_seconds) else "unknown cost")
+    more = f" (best of {len(ok)})" if len(ok) > 1 else ""
+    return (f"<p><b>Error against run time:</b> {escape(best.name)}{escape(more)}: "
+            f"{escape(fmt(best.error, 2, '%'))} ({escape(best.measure)}) at "
+            f"{escape(cost)}.</p>")
 
 
 def _strip(fragment: str) -> str:

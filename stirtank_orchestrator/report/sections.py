@@ -26,6 +26,8 @@ RUN_KEYS = (
 
 
 def _text(v: Any) -> str:
+    if v is None:
+        return "—"
     if isinstance(v, float):
         return f"{v:.6g}"
     if isinstance(v, Mapping):

@@ -68,6 +68,7 @@ def table9_rows(members: Mapping[str, RunData]) -> list[Table9Row]:
         if means is not None:
             si, di = float(means["SI"]), float(means["DI"])
             err = relative_error(si, di, exp["SI"], exp["DI"])
-        rows.append(Table9Row(case, t["change"], t["SI"], t["DI"], t["relative_error"],
+        change = t["change"].replace("mu_s", "μ_s").replace("mu_r", "μ_r")  # as the thesis
+        rows.append(Table9Row(case, change, t["SI"], t["DI"], t["relative_error"],
                               si, di, err))
     return rows
