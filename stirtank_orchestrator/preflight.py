@@ -15,7 +15,15 @@ Limits (thesis §4.2, Eq. 7, Eq. 25):
   a blade edge see the tip speed; those contacts are reported (``blade_contact_steps``)
   and warned about below 5 steps, not refused;
 - cell size / d_p: warn below 5 (Eq. 25); refuse below 3 with the centre void fraction and
-  below 1.5 with the divided one, unless smoothing over >= 1 diameter is on;
+  below 1.5 with the divided one, unless smoothing over >= 1 diameter is on. Where
+  particles are inserted into the liquid during the run (every stirred-tank case), refuse
+  below 6 whatever the model: each new particle's volume appears in its cell within one
+  coupling step, and that volume source lifts the interstitial Courant number with the
+  particle-to-cell volume ratio (stability matrix, 12 mm cells: 2 mm beads (6) Co 2.3 and
+  stable, 2.4 mm (5) diverged after 16 steps, 3 mm 5.1, 4 mm 12, 8 mm 48; smoothing and
+  implicit drag leave it unchanged);
+- LIGGGHTS' neighbour bins (half of d_p + skin) over the DEM box: more than 5e7 bins do not
+  fit in memory (30 um beads in a 0.1 m tank: 1e11 bins, the run aborts);
 - particle response time below the coupling interval needs implicit particle drag: a
   verification scene gets it switched on (said in its notes); a case file is refused with
   the fix, so the file stays the record of what ran.
@@ -41,6 +49,8 @@ STEPS_PER_CONTACT_MIN = 10
 BLADE_STEPS_WARN = 5
 CELL_RATIO_WARN = 5.0
 CELL_RATIO_MIN = {"centre": 3.0, "divided": 1.5}
+CELL_RATIO_INSERTED = 6.0
+BINS_MAX = 5e7
 SMOOTHING_MIN = 1.0
 POISSON = 0.25
 #: a remedy's Setup field -> the value that cures it
@@ -66,6 +76,9 @@ class Setup:
     collision_speed: float  # m/s, particle-particle
     slip_speed: float  # m/s, for the response time
     blade_speed: float = 0.0  # m/s, impeller tip; 0 = no impeller
+    inserted: bool = False  # particles appear inside the liquid during the run
+    dem_box_volume: float = 0.0  # m3, the DEM domain; 0 = not checked
+    dem_skin: float = 0.0  # m, the neighbour skin
     keys: Mapping[str, str] = field(default_factory=dict)
 
     def key(self, name: str) -> str:
@@ -92,8 +105,24 @@ def judge(s: Setup) -> Judgement:
     out = Judgement()
     _contacts(s, out)
     _cells(s, out)
+    _bins(s, out)
     _response(s, out)
     return out
+
+
+def _bins(s: Setup, out: Judgement) -> None:
+    if s.dem_box_volume <= 0:
+        return
+    bins = s.dem_box_volume / (0.5 * (s.dp + s.dem_skin)) ** 3
+    out.figures["dem_neighbour_bins"] = bins
+    if bins > BINS_MAX:
+        out.issues.append(Issue(
+            s.key("dp"), s.dp,
+            f"LIGGGHTS would need {bins:.2g} neighbour bins (bin = (d_p + skin)/2) for the "
+            "DEM box: more than memory holds, the DEM aborts",
+            f"<= {BINS_MAX:.0e} bins, d_p >= "
+            f"{2 * (s.dem_box_volume / BINS_MAX) ** (1 / 3) / (1 + s.dem_skin / s.dp):.3g} m",
+            "use larger particles or a smaller tank"))
 
 
 def _contacts(s: Setup, out: Judgement) -> None:
@@ -135,7 +164,15 @@ def _cells(s: Setup, out: Judgement) -> None:
     out.figures["cell_to_particle"] = ratio
     smoothed = s.smoothing_length >= SMOOTHING_MIN
     floor = CELL_RATIO_MIN[s.void_fraction_model]
-    if ratio < floor and not smoothed:
+    if s.inserted and ratio < CELL_RATIO_INSERTED:
+        out.issues.append(Issue(
+            s.key("cell_size"), s.cell_size,
+            f"cell size / d_p = {ratio:.2f} (thesis Eq. 25): each inserted particle's volume "
+            "appears in its cell within one coupling step and drives the interstitial Courant "
+            "number over its limit (smoothing and implicit drag do not help)",
+            f"cell size >= {CELL_RATIO_INSERTED:g} d_p = {CELL_RATIO_INSERTED * s.dp:.3g} m",
+            f"coarsen the mesh ({s.key('cell_size')}) or use smaller particles"))
+    elif ratio < floor and not smoothed:
         out.issues.append(Issue(
             s.key("cell_size"), s.cell_size,
             f"cell size / d_p = {ratio:.2f} with the {s.void_fraction_model} void fraction "

@@ -1,0 +1,5 @@
+"""``python -m stirtank_orchestrator.bench`` (what ``make bench`` runs)."""
+
+from stirtank_orchestrator.bench.run import main
+
+main()

@@ -1,0 +1,47 @@
+"""The benchmark's figures from measured times: pure functions, unit-tested.
+
+Why ratios and medians: the machine is shared, so single times wander; the median of
+repeated runs and ratios of times taken side by side carry over between machines.
+"""
+
+from __future__ import annotations
+
+import statistics
+from collections.abc import Iterable, Mapping, Sequence
+
+#: coupling.dat timing columns -> phase names of the per-step split
+PHASES = {"tDEM": "dem", "tLocate": "locate", "tVoidfraction": "void_fraction",
+          "tForces": "forces", "tExchange": "exchange", "tFluid": "fluid"}
+
+
+def median(values: Iterable[float]) -> float:
+    data = list(values)
+    if not data:
+        raise ValueError("median of no values")
+    return float(statistics.median(data))
+
+
+def coupling_overhead(coupled: float, dem: float, cfd: float) -> float:
+    """coupled / (DEM alone + CFD alone) - 1: what running them together costs extra."""
+    if dem <= 0 or cfd <= 0 or coupled <= 0:
+        raise ValueError(f"times must be > 0 (coupled {coupled}, dem {dem}, cfd {cfd})")
+    return coupled / (dem + cfd) - 1.0
+
+
+def parallel_efficiency(t_serial: float, t_parallel: float, n_procs: int) -> float:
+    """Speed-up over the rank count: t1 / (n t_n); 1 is perfect scaling."""
+    return t_serial / (n_procs * t_parallel)
+
+
+def particle_steps_per_second_per_core(n_particles: int, dem_steps: int, seconds: float,
+                                       cores: int) -> float:
+    return n_particles * dem_steps / (seconds * cores)
+
+
+def phase_split(rows: Sequence[Mapping[str, float]]) -> dict[str, dict[str, float]]:
+    """Per-step mean seconds and share of each phase over the coupling-log rows."""
+    totals = {name: sum(r[col] for r in rows) for col, name in PHASES.items()}
+    whole = sum(totals.values())
+    n = max(len(rows), 1)
+    return {name: {"seconds_per_step": t / n, "share": t / whole if whole > 0 else 0.0}
+            for name, t in totals.items()}

@@ -1,0 +1,169 @@
+"""``make bench``: every benchmark figure of issue 7, into bench/results.{json,md}.
+
+Per scene: case generation (timed), then ``repeats`` times, each on a fresh copy of the
+written case: coupled np 1, coupled np 2, LIGGGHTS alone, CFD alone, over the same window.
+``BENCH_QUICK=1``: demo only, one repeat, a shorter window.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time
+from pathlib import Path
+from typing import Any
+
+from stirtank_orchestrator.bench import metrics, timing
+from stirtank_orchestrator.bench.scenes import INSERT_STEPS, QUICK_WINDOW, WINDOW, bench_spec
+from stirtank_orchestrator.runner.progress import read_coupling_log
+from stirtank_orchestrator.spec import plan
+
+NOTE = "shared by five engineers' builds and tests: times are noisy, ratios less so"
+
+
+def machine() -> dict[str, Any]:
+    cpu = platform.processor()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {"cpu": cpu or platform.machine(), "cores": os.cpu_count(),
+            "load_average": [round(x, 2) for x in os.getloadavg()], "note": NOTE}
+
+
+def bench_scene(scene: str, work: Path, repeats: int, window: int,
+                echo: Any = print) -> dict[str, Any]:
+    from stirtank_orchestrator.case.writer import write_case
+
+    spec = bench_spec(scene, window)
+    pl = plan(spec)
+    n = round(spec.numerics.cfd_dt / pl.dem_dt)
+    t_start = INSERT_STEPS * spec.numerics.cfd_dt
+    base = work / scene / "written"
+    t0 = time.perf_counter()
+    written = write_case(base, spec, n_procs=2)
+    generation = time.perf_counter() - t0
+    echo(f"{scene}: {pl.n_particles} particles, {written.mesh.cells} cells, case written in "
+         f"{generation:.1f} s; window {window} coupling steps x {n} DEM steps")
+    runs: dict[str, list[float]] = {"coupled_np1": [], "coupled_np2": [], "dem": [], "cfd": []}
+    split_rows: list[dict[str, float]] = []
+    for r in range(repeats):
+        c1 = timing.fresh_copy(base, work / scene / f"np1-{r}")
+        runs["coupled_np1"].append(timing.coupled(c1, 1, t_start))
+        rows = read_coupling_log(c1 / "postProcessing" / "coupling.dat")
+        split_rows += [row for row in rows if row["time"] > t_start + 1e-12]
+        c2 = timing.fresh_copy(base, work / scene / f"np2-{r}")
+        runs["coupled_np2"].append(timing.coupled(c2, 2, t_start))
+        dem_seconds, _ = timing.dem_alone(timing.fresh_copy(base, work / scene / f"dem-{r}"),
+                                          spec)
+        runs["dem"].append(dem_seconds)
+        runs["cfd"].append(timing.cfd_alone(
+            timing.fresh_copy(base, work / scene / f"cfd-{r}"), spec, t_start))
+        echo(f"  repeat {r + 1}: " + ", ".join(f"{k} {v[-1]:.2f} s" for k, v in runs.items()))
+    med = {k: metrics.median(v) for k, v in runs.items()}
+    dem_steps = window * n
+    return {
+        "scene": scene, "n_particles": pl.n_particles, "cells": written.mesh.cells,
+        "window_coupling_steps": window, "dem_steps_per_coupling_step": n,
+        "case_generation_s": generation, "runs_s": runs, "median_s": med,
+        "coupling_overhead": metrics.coupling_overhead(med["coupled_np1"], med["dem"],
+                                                       med["cfd"]),
+        "particle_steps_per_second_per_core": metrics.particle_steps_per_second_per_core(
+            pl.n_particles, dem_steps, med["coupled_np1"], 1),
+        "particle_steps_per_second_per_core_np2": metrics.particle_steps_per_second_per_core(
+            pl.n_particles, dem_steps, med["coupled_np2"], 2),
+        "dem_alone_particle_steps_per_second": metrics.particle_steps_per_second_per_core(
+            pl.n_particles, dem_steps, med["dem"], 1),
+        "parallel_efficiency_np2": metrics.parallel_efficiency(med["coupled_np1"],
+                                                               med["coupled_np2"], 2),
+        "phase_split": metrics.phase_split(split_rows),
+    }
+
+
+def _force_costs() -> tuple[Any, str]:
+    try:
+        from stirtank_orchestrator.bench.forces import force_cost_rows  # type: ignore
+    except ImportError as err:
+        return None, f"stirtank_orchestrator.bench.forces not importable ({err})"
+    try:
+        return force_cost_rows(), ""
+    except Exception as err:  # the forces engineer's code: record, do not stop the bench
+        return None, f"force_cost_rows() failed: {err}"
+
+
+def hot_spots(scene: dict[str, Any]) -> list[str]:
+    """Plain-words diagnosis of each missed target from the phase split."""
+    out = []
+    split = scene["phase_split"]
+    top = sorted(split.items(), key=lambda kv: -kv[1]["share"])[:3]
+    shares = ", ".join(f"{k} {v['share']:.0%}" for k, v in top)
+    name = scene["scene"]
+    if scene["coupling_overhead"] > 0.15:
+        glue = sum(split[k]["share"] for k in ("locate", "void_fraction", "forces",
+                                                 "exchange"))
+        out.append(f"{name}: coupling overhead {scene['coupling_overhead']:.0%} > 15 %; "
+                   f"coupling phases (locate + void fraction + forces + exchange) take "
+                   f"{glue:.0%} of a step; largest phases: {shares}")
+    if scene["particle_steps_per_second_per_core"] < 1e6:
+        out.append(f"{name}: {scene['particle_steps_per_second_per_core']:.3g} particle-steps"
+                   f"/s/core < 1e6; LIGGGHTS alone does "
+                   f"{scene['dem_alone_particle_steps_per_second']:.3g}; largest phases: "
+                   f"{shares}")
+    if scene["parallel_efficiency_np2"] < 0.8:
+        out.append(f"{name}: parallel efficiency {scene['parallel_efficiency_np2']:.0%} < "
+                   "80 % on a machine whose 2 cores are shared (load average above 2 "
+                   "takes the second core away)")
+    return out
+
+
+def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str, Any]:
+    from stirtank_orchestrator.ert.bench import ring_concentration_throughput
+
+    scenes = ["demo"] if quick else ["demo", "thesis"]
+    repeats = 1 if quick else 3
+    window = QUICK_WINDOW if quick else WINDOW
+    results: dict[str, Any] = {"machine": machine(), "repeats": repeats, "quick": quick,
+                               "scenes": {}, "figures": [], "phase_split": {}}
+    for scene in scenes:
+        r = bench_scene(scene, work, repeats if scene == "demo" else max(1, repeats - 1),
+                        window, echo)
+        results["scenes"][scene] = r
+        results["phase_split"][scene] = r["phase_split"]
+        for key in ("coupling_overhead", "particle_steps_per_second_per_core",
+                    "parallel_efficiency_np2", "case_generation_s"):
+            results["figures"].append({"name": key, "scene": scene, "value": r[key]})
+    post = ring_concentration_throughput(repeats=3)
+    results["postprocess_particle_frames_per_second"] = {"scene": "thesis (62,904 "
+                                                         "synthetic particles)", "value": post}
+    results["figures"].append({"name": "postprocess_particle_frames_per_second",
+                               "scene": "thesis", "value": post})
+    for key in ("coupling_overhead", "particle_steps_per_second_per_core",
+                "parallel_efficiency_np2"):
+        results[key] = {s: results["scenes"][s][key] for s in scenes}
+    rows, missing = _force_costs()
+    results["force_costs"] = rows
+    if missing:
+        results["force_costs_missing"] = missing
+    results["hot_spots"] = [h for s in scenes for h in hot_spots(results["scenes"][s])]
+    results["machine"]["load_average_end"] = [round(x, 2) for x in os.getloadavg()]
+    from stirtank_orchestrator.bench.tables import write
+
+    write(results, out)
+    return results
+
+
+def main() -> None:  # pragma: no cover - `make bench`
+    import tempfile
+
+    quick = os.environ.get("BENCH_QUICK", "") not in ("", "0")
+    with tempfile.TemporaryDirectory(prefix="stirtank-bench-") as tmp:
+        work = Path(os.environ.get("BENCH_WORK", tmp))
+        run_bench(Path("bench"), work, quick)
+    print("wrote bench/results.json and bench/results.md")
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()

@@ -1,0 +1,72 @@
+"""bench/results.json and bench/results.md from the measured figures.
+
+Why one writer: the markdown is the JSON rendered, so the two never disagree.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+#: figure -> (target, True when larger is better)
+TARGETS = {"coupling_overhead": (0.15, False),
+           "particle_steps_per_second_per_core": (1e6, True),
+           "parallel_efficiency_np2": (0.8, True),
+           "postprocess_particle_frames_per_second": (1e7, True)}
+COST_ACCURACY = ("Error against run time: `stirtank sweep cost-accuracy` (sweeps issue) "
+                 "measures the accuracy each speed lever costs.")
+
+
+def met(name: str, value: float) -> bool | None:
+    if name not in TARGETS:
+        return None
+    target, larger = TARGETS[name]
+    return value >= target if larger else value <= target
+
+
+def _fmt(v: Any) -> str:
+    if isinstance(v, float):
+        return f"{v:.3g}"
+    return str(v)
+
+
+def markdown(results: dict[str, Any]) -> str:
+    m = results["machine"]
+    lines = [
+        "# Benchmark results", "",
+        f"Machine: {m['cpu']}, {m['cores']} cores, load average {m['load_average']} at the "
+        f"start ({m['note']}). Medians of {results['repeats']} runs.", "",
+        "| figure | scene | value | target | met |", "|---|---|---|---|---|"]
+    for row in results["figures"]:
+        target = TARGETS.get(row["name"])
+        ok = met(row["name"], row["value"])
+        goal = "" if target is None else ("≥ " if target[1] else "≤ ") + _fmt(target[0])
+        lines.append(f"| `{row['name']}` | {row['scene']} | {_fmt(row['value'])} | {goal} | "
+                     f"{'' if ok is None else ('yes' if ok else 'no')} |")
+    for scene, split in results.get("phase_split", {}).items():
+        lines += ["", f"Time split per coupling step, `{scene}` (np 1, coupling log):", "",
+                  "| phase | s/step | share |", "|---|---|---|"]
+        lines += [f"| {k} | {v['seconds_per_step']:.3g} | {v['share']:.0%} |"
+                  for k, v in split.items()]
+    lines += ["", "Force costs:", ""]
+    forces = results.get("force_costs")
+    if isinstance(forces, list) and forces:
+        keys = list(forces[0])
+        lines += ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+        lines += ["| " + " | ".join(_fmt(r[k]) for k in keys) + " |" for r in forces]
+    else:
+        lines.append(f"- missing: {results.get('force_costs_missing', 'no rows')}")
+    if results.get("hot_spots"):
+        lines += ["", "Targets missed, and where the time goes:", ""]
+        lines += [f"- {h}" for h in results["hot_spots"]]
+    lines += ["", COST_ACCURACY, ""]
+    return "\n".join(lines)
+
+
+def write(results: dict[str, Any], folder: Path) -> tuple[Path, Path]:
+    folder.mkdir(parents=True, exist_ok=True)
+    js, md = folder / "results.json", folder / "results.md"
+    js.write_text(json.dumps(results, indent=2) + "\n")
+    md.write_text(markdown(results))
+    return js, md

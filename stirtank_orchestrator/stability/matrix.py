@@ -1,0 +1,97 @@
+"""The cases of the stability matrix: one parameter pushed to an extreme per case.
+
+Where a raw case is refused and a remedy exists, the remedied case follows it (suffix
+``-raw`` / the remedy's name). Cell size over d_p below the base's 6 is varied through d_p
+on the base mesh (12 mm cells), so those cases keep the seconds-long mesh of the base.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+#: numerics that let the DEM step follow the Rayleigh limit (the stiff-contact remedy)
+RAYLEIGH_STEP = {"dem_dt": None, "dem_dt_rayleigh_fraction": 0.3}
+BIG_BEADS = {"insertion_depth": 0.045}
+IMPLICIT = {"implicit_particle_drag": True}
+#: small beads whose response time is below the coupling interval: a viscous liquid
+#: (a 2 Pa s syrup) keeps them large enough for the DEM's neighbour bins; half the
+#: base's end time (their bins make every DEM step slow)
+SMALL = {"particles": {"diameter": 6e-4}, "fluid": {"viscosity": 2.0, "density": 1260.0},
+         "numerics": {**RAYLEIGH_STEP, "write_interval": 0.01},
+         "schedule": {"end_time": 0.01}}
+
+
+@dataclass(frozen=True)
+class Case:
+    """One matrix entry: overrides by section on the base scene, and what it shows."""
+
+    name: str
+    purpose: str
+    overrides: dict[str, Any] = field(default_factory=dict)
+    ci: bool = False  # run by the CI subset (tests/test_stability_matrix.py)
+
+
+def _p(**kw: Any) -> dict[str, Any]:
+    return {"particles": kw}
+
+
+CASES: tuple[Case, ...] = (
+    Case("base", "scaled thesis tank, 2 mm glass, Y 10 MPa, dt_DEM 2e-5 s", ci=True),
+    Case("youngs-1MPa", "soft contacts (Y 1 MPa)", _p(youngs_modulus=1e6)),
+    Case("youngs-100MPa-raw", "Y 100 MPa at the thesis dt_DEM", _p(youngs_modulus=1e8)),
+    Case("youngs-100MPa-rayleigh", "remedy: dt_DEM = 0.3 Rayleigh step",
+         {**_p(youngs_modulus=1e8), "numerics": RAYLEIGH_STEP}),
+    Case("youngs-1GPa-raw", "Y 1 GPa at the thesis dt_DEM", _p(youngs_modulus=1e9), ci=True),
+    Case("youngs-1GPa-rayleigh", "remedy: dt_DEM = 0.3 Rayleigh step",
+         {**_p(youngs_modulus=1e9), "numerics": RAYLEIGH_STEP}, ci=True),
+    Case("glass-60GPa-raw", "real glass (Y 60 GPa) at the thesis dt_DEM: the step it needs",
+         _p(youngs_modulus=6e10), ci=True),
+    Case("glass-60GPa-rayleigh", "remedy: dt_DEM = 0.3 Rayleigh step (607 DEM steps per "
+         "coupling step)", {**_p(youngs_modulus=6e10), "numerics": RAYLEIGH_STEP}),
+    Case("restitution-0.01", "nearly plastic contacts", _p(restitution=0.01)),
+    Case("restitution-0.99", "nearly elastic contacts", _p(restitution=0.99), ci=True),
+    Case("sliding-0.01", "low sliding friction (unstable in the thesis)",
+         _p(sliding_friction=0.01), ci=True),
+    Case("sliding-1", "high sliding friction", _p(sliding_friction=1.0)),
+    Case("rolling-0.001", "low rolling friction", _p(rolling_friction=0.001)),
+    Case("rolling-1", "high rolling friction", _p(rolling_friction=1.0)),
+    Case("cells-8", "cell / d_p = 8 (d_p 1.5 mm, dt_DEM 0.3 Rayleigh step)",
+         {**_p(diameter=0.0015), "numerics": RAYLEIGH_STEP}, ci=True),
+    Case("cells-5-raw", "cell / d_p = 5, the thesis Eq. 25 limit (d_p 2.4 mm): diverges "
+         "in the tank, refused", {**_p(diameter=0.0024), "schedule": BIG_BEADS}, ci=True),
+    Case("cells-3-centre-raw", "cell / d_p = 3, centre void fraction (d_p 4 mm)",
+         {**_p(diameter=0.004, count=40), "models": {"void_fraction": "centre"},
+          "schedule": BIG_BEADS}),
+    Case("cells-1.5-centre-raw", "cell / d_p = 1.5, centre void fraction (the thesis's "
+         "unstable fine mesh; d_p 8 mm)",
+         {**_p(diameter=0.008, count=20), "models": {"void_fraction": "centre"},
+          "schedule": BIG_BEADS}, ci=True),
+    Case("cells-1.5-smoothed-raw", "cell / d_p = 1.5, divided void fraction smoothed over "
+         "2 d_p: smoothing is no remedy for inserted particles (see README)",
+         {**_p(diameter=0.008, count=20), "models": {"smoothing_length": 2.0},
+          "schedule": BIG_BEADS}, ci=True),
+    Case("density-1.05", "nearly neutrally buoyant (rho_p/rho_f 1.05)",
+         _p(density=1.05 * 998.2)),
+    Case("density-8", "heavy particles (rho_p/rho_f 8)", _p(density=8 * 998.2)),
+    Case("dense-cloud", "3,000 beads inserted within 4 ms: a dense falling cloud",
+         _p(count=3000)),
+    Case("rpm-1000", "1000 RPM (tip speed 2.2 m/s)", {"impeller": {"rpm": 1000.0}}, ci=True),
+    Case("small-particles-30um-raw", "30 um beads in water: the DEM's neighbour bins",
+         {**_p(diameter=3e-5), "numerics": RAYLEIGH_STEP, "models": IMPLICIT}, ci=True),
+    Case("small-particles-explicit", "0.6 mm beads in a 2 Pa s liquid: response time "
+         "2.5e-5 s below the coupling interval, explicit drag", SMALL, ci=True),
+    Case("small-particles-implicit", "remedy: implicit particle drag",
+         {**SMALL, "models": IMPLICIT}, ci=True),
+)
+
+
+def by_name(names: list[str] | None = None) -> list[Case]:
+    """The cases named (all when None), refusing an unknown name with the valid ones."""
+    if not names:
+        return list(CASES)
+    index = {c.name: c for c in CASES}
+    unknown = [n for n in names if n not in index]
+    if unknown:
+        raise ValueError(f"--only {', '.join(unknown)}: unknown case; valid: {sorted(index)}")
+    return [index[n] for n in names]

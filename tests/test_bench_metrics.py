@@ -1,0 +1,62 @@
+"""Benchmark figures: the formulas by definition, and the JSON/markdown writer."""
+
+import json
+
+import pytest
+
+from stirtank_orchestrator.bench import metrics
+from stirtank_orchestrator.bench.tables import markdown, met, write
+from stirtank_orchestrator.bench.timing import window_seconds
+
+
+def test_coupling_overhead_is_coupled_over_the_sum_minus_one():
+    assert metrics.coupling_overhead(11.5, 4.0, 6.0) == pytest.approx(0.15)
+    assert metrics.coupling_overhead(10.0, 4.0, 6.0) == pytest.approx(0.0)
+    with pytest.raises(ValueError, match="must be > 0"):
+        metrics.coupling_overhead(1.0, 0.0, 1.0)
+
+
+def test_parallel_efficiency_and_throughput_by_definition():
+    assert metrics.parallel_efficiency(10.0, 6.25, 2) == pytest.approx(0.8)
+    # 62,904 beads x 1,500 DEM steps in 47.18 s on one core
+    assert metrics.particle_steps_per_second_per_core(62904, 1500, 47.178, 1) == \
+        pytest.approx(2.0e6, rel=1e-4)
+    assert metrics.median([3.0, 1.0, 2.0]) == 2.0
+
+
+def test_phase_split_means_and_shares():
+    rows = [{"tDEM": 1.0, "tLocate": 0.5, "tVoidfraction": 0.25, "tForces": 0.25,
+             "tExchange": 0.0, "tFluid": 2.0}] * 2
+    split = metrics.phase_split(rows)
+    assert split["dem"] == {"seconds_per_step": 1.0, "share": 0.25}
+    assert split["fluid"]["share"] == pytest.approx(0.5)
+    assert sum(v["share"] for v in split.values()) == pytest.approx(1.0)
+
+
+def test_window_seconds_from_execution_time(tmp_path):
+    log = tmp_path / "log"
+    log.write_text("".join(f"Time = {t}\n\nExecutionTime = {e} s  ClockTime = 1 s\n"
+                           for t, e in [(0.1, 1.0), (0.2, 1.5), (0.3, 2.5), (0.4, 4.0)]))
+    assert window_seconds(log, 0.2) == pytest.approx(2.5)
+    with pytest.raises(ValueError, match="no steps after"):
+        window_seconds(log, 0.4)
+
+
+def test_results_written_as_json_and_a_markdown_table(tmp_path):
+    results = {
+        "machine": {"cpu": "x", "cores": 2, "load_average": [3.0, 2.0, 1.0], "note": "busy"},
+        "repeats": 3,
+        "figures": [{"name": "coupling_overhead", "scene": "demo", "value": 0.4},
+                    {"name": "parallel_efficiency_np2", "scene": "demo", "value": 0.9}],
+        "phase_split": {"demo": {"dem": {"seconds_per_step": 0.01, "share": 0.5}}},
+        "force_costs": None, "force_costs_missing": "module absent",
+        "hot_spots": ["demo: locate"],
+    }
+    js, md = write(results, tmp_path / "bench")
+    assert json.loads(js.read_text())["figures"][0]["value"] == 0.4
+    text = md.read_text()
+    assert "| `coupling_overhead` | demo | 0.4 | ≤ 0.15 | no |" in text
+    assert "| `parallel_efficiency_np2` | demo | 0.9 | ≥ 0.8 | yes |" in text
+    assert "missing: module absent" in text and "cost-accuracy" in text
+    assert markdown(results) == text
+    assert met("coupling_overhead", 0.15) is True and met("other", 1.0) is None
