@@ -42,8 +42,8 @@ verify: all
 demo: all
 	rm -rf demo && stirtank init --preset demo demo && stirtank run demo --np 2
 
-bench: python
-	$(PYTHON) -c "from stirtank_orchestrator.ert.bench import ring_concentration_throughput as f; print(f'ring concentrations: {f():.3g} particle-frames/s')"
+bench: all
+	$(PYTHON) -m stirtank_orchestrator.bench  # BENCH_QUICK=1: demo only, one repeat
 
 clean:
 	rm -rf build/bin openfoam_solver/stirtankDemFoam/Make/linux64*
