@@ -13,7 +13,7 @@ from pathlib import Path
 
 from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.liggghts.scripts import SEEDS, WALL_MODEL
+from stirtank_orchestrator.liggghts.scripts import SEEDS, WALL_MODEL, force_fix_options
 from stirtank_orchestrator.spec.derived import Plan
 from stirtank_orchestrator.spec.model import CaseSpec
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
@@ -108,7 +108,8 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
         walls=_walls(spec, geo, plan, stl), n_particles=plan.n_particles,
         insertion_duration=spec.schedule.insertion_duration,
         insertion=_insertion(spec, geo, plan, resumed=restart is not None),
-        force_variant="/implicit" if spec.models.implicit_particle_drag else "",
+        force_variant=force_fix_options(spec.models.implicit_particle_drag,
+                                        spec.models.spin_coupling),
         dump=dump,
     )
     out = case / ("in.liggghts" if restart is None else "in.liggghts.resume")

@@ -136,6 +136,16 @@ def force_models(spec: CaseSpec) -> list[str]:
     return names
 
 
+def model_coeffs(spec: CaseSpec) -> str:
+    """The spin switch and the coefficients of the selected models only."""
+    m = spec.models
+    text = f"spinCoupling        {'true' if m.spin_coupling else 'false'};\n"
+    if m.magnus:
+        form = "thesis" if m.magnus_form == "thesis" else "ownSpin"
+        text += f"MagnusCoeffs\n{{\n    form            {form};\n}}\n"
+    return text
+
+
 def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
     m, n = spec.models, spec.numerics
     write_dict(case, "constant/g", gx=0.0, gy=0.0, gz=-GRAVITY)
@@ -146,7 +156,8 @@ def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
         ddt_voidfraction=True, implicit_particle_drag=m.implicit_particle_drag,
         drag_model=m.drag, void_fraction_model=m.void_fraction,
         voidfraction_min=m.voidfraction_min, force_models=" ".join(force_models(spec)),
-        model_coeffs="", smoothing_length=m.smoothing_length, max_courant=n.max_courant,
+        model_coeffs=model_coeffs(spec), smoothing_length=m.smoothing_length,
+        max_courant=n.max_courant,
         min_voidfraction_raw=0.05, max_lost_particles=max(0, plan.n_particles // 1000),
     )
 

@@ -18,12 +18,10 @@ from stirtank_orchestrator.preflight import Setup, judge
 from stirtank_orchestrator.runner.local import ToolError, solver_path
 from stirtank_orchestrator.spec import CaseSpec, Issue, plan
 
-#: spec key -> solver model that does not exist yet (a later issue adds them)
-NOT_IMPLEMENTED = {
-    "models.virtual_mass": "virtualMass",
-    "models.saffman": "Saffman",
-    "models.magnus": "Magnus",
-    "models.basset": "Basset",
+#: spec key of a force -> (spec key of what it needs, why)
+FORCE_NEEDS = {
+    "models.magnus": ("models.spin_coupling", "Magnus lift reads the particle spin, which "
+                      "LIGGGHTS hands over only with spin coupling (transfer_torque)"),
 }
 
 
@@ -31,11 +29,11 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
     """(refusals, warnings) for ``spec``."""
     issues: list[Issue] = []
     warnings: list[str] = []
-    for key, model in NOT_IMPLEMENTED.items():
-        section, name = key.split(".")
-        if getattr(getattr(spec, section), name):
-            issues.append(Issue(key, True, f"force model {model} is not implemented yet",
-                                "false", "switch it off; a later issue adds it"))
+    for key, (need, why) in FORCE_NEEDS.items():
+        on = getattr(spec.models, key.split(".")[1])
+        if on and not getattr(spec.models, need.split(".")[1]):
+            issues.append(Issue(key, True, why, f"{need} = true",
+                                f"set {need} = true, or switch {key} off"))
     if spec.numerics.mesher == "snappy":
         issues.append(Issue("numerics.mesher", "snappy", "the snappyHexMesh path is not "
                             "implemented yet", "'gmsh'", "use mesher = 'gmsh'"))

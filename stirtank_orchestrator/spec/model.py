@@ -159,11 +159,18 @@ class Models(Section):
                                  "thesis base: on")
     buoyancy: bool = _f(False, "plain buoyancy force (exclusive with pressure_gradient)", "",
                         "use pressure_gradient instead")
-    virtual_mass: bool = _f(False, "virtual (added) mass force", "", "not implemented yet")
-    saffman: bool = _f(False, "Saffman lift", "", "not implemented yet")
-    magnus: bool = _f(False, "Magnus lift (needs particle spin)", "", "not implemented yet")
-    basset: bool = _f(False, "Basset history force (window + tail)", "",
-                      "not implemented yet")
+    virtual_mass: bool = _f(False, "virtual (added) mass force (Eq. 21)", "",
+                            "thesis: on")
+    saffman: bool = _f(False, "Saffman shear lift (Eq. 23)", "", "thesis: on")
+    magnus: bool = _f(False, "Magnus spin lift (needs spin_coupling)", "",
+                      "thesis: off (Eq. 24 opposes Saffman, section 5.2.2)")
+    magnus_form: Literal["thesis", "own_spin"] = _f(
+        "own_spin", "Magnus form: Eq. 24 on 0.5 curl u - omega, or own spin only", "",
+        "own_spin (Rubinow-Keller) does not count the shear twice with Saffman")
+    spin_coupling: bool = _f(False, "fluid torque on the particles, omega to the fluid", "",
+                             "pi mu d^3 (0.5 curl u - omega); needed by magnus")
+    basset: bool = _f(False, "Basset history force (van Hinsberg window + tail)", "",
+                      "costs 57 numbers per particle")
     vans_form: Literal["A", "B"] = _f("A", "volume-averaged NS form (thesis Eq. 10 / 13)", "",
                                       "A | B")
     void_fraction: VoidFractionName = _f("divided", "void-fraction model", "",

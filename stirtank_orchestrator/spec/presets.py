@@ -12,8 +12,8 @@ from typing import Any
 PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
     "thesis-550rpm": (
         "the thesis's base case 1C at 550 RPM (Tran 2017, Tables 4, 7, 8): 5 wt% glass "
-        "beads, coarse mesh, 5 s transient spin-up; virtual mass and Saffman are on as in "
-        "the thesis and are refused by `stirtank check` until they are implemented",
+        "beads, coarse mesh, 5 s transient spin-up; pressure gradient, virtual mass and "
+        "Saffman on as in the thesis's best case (Magnus and Basset off, section 5.2.2)",
         {
             "name": "thesis-550rpm",
             "particles": {"weight_fraction": 0.05},
