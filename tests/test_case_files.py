@@ -43,16 +43,49 @@ def _foam_get(case, rel, entry):
     return out.stdout.strip()
 
 
-def test_openfoam_reads_every_dictionary(demo):
-    case, _ = demo
-    for rel in ["system/controlDict", "system/fvSchemes", "system/fvSolution",
-                "system/decomposeParDict", "constant/MRFProperties",
-                "constant/couplingProperties", "constant/turbulenceProperties",
-                "constant/transportProperties", "constant/g", "0/U", "0/p", "0/k",
-                "0/epsilon", "0/nut"]:
+def _dictionaries(case):
+    """Every OpenFOAM file the writer made: system/, constant/ (not the mesh), 0/."""
+    files = [p for d in ("system", "constant", "0") for p in sorted((case / d).glob("*"))
+             if p.is_file()]
+    return [p.relative_to(case).as_posix() for p in files]
+
+
+def _foam_reads(case, rels):
+    for rel in rels:
         out = subprocess.run(["foamDictionary", "-case", str(case), str(case / rel)],
                              capture_output=True, text=True, env=foam_env())
         assert out.returncode == 0, f"{rel}: {out.stderr[-500:]}"
+
+
+def test_openfoam_reads_every_dictionary(demo, settling, single_phase):
+    written = {name: _dictionaries(fixture[0]) for name, fixture in
+               (("demo", demo), ("settling", settling), ("single-phase", single_phase))}
+    assert {"system/controlDict", "system/fvSchemes", "system/fvSolution",
+            "system/decomposeParDict", "constant/MRFProperties", "constant/couplingProperties",
+            "constant/turbulenceProperties", "constant/transportProperties", "constant/g",
+            "0/U", "0/p", "0/k", "0/epsilon", "0/nut"} <= set(written["demo"])
+    for name, fixture in (("demo", demo), ("settling", settling),
+                          ("single-phase", single_phase)):
+        _foam_reads(fixture[0], written[name])
+    _foam_reads(demo[0], ["constant/polyMesh/boundary"])
+
+
+def test_openfoam_reads_the_steady_initial_flow_dictionaries(demo, tmp_path):
+    from foamlib import FoamFile
+
+    from stirtank_orchestrator.case.foam import write_system
+
+    case, spec = demo
+    write_system(tmp_path, spec, n_procs=1, steady=True)
+    _foam_reads(tmp_path, _dictionaries(tmp_path))
+    schemes, solution = FoamFile(tmp_path / "system/fvSchemes"), FoamFile(
+        tmp_path / "system/fvSolution")
+    assert schemes["ddtSchemes"]["default"] == "steadyState"
+    assert "bounded" in str(schemes["divSchemes"]["div(phi,U)"])
+    assert solution["relaxationFactors"]["fields"]["p"] == pytest.approx(0.3)
+    assert solution["SIMPLE"]["nNonOrthogonalCorrectors"] == 1
+    control = FoamFile(tmp_path / "system/controlDict")
+    assert control["endTime"] == spec.schedule.steady_iterations and control["deltaT"] == 1
 
 
 def test_mrf_omega_from_rpm_and_time_steps(demo):

@@ -89,3 +89,20 @@ def test_snappy_patches_match_the_gmsh_names_and_types(snappy_case):
     assert "cellZone        rotor;" in mrf or "cellZone rotor;" in mrf
     for name in ("tank", "baffles", "impeller"):  # LIGGGHTS walls
         assert (case / "meshes" / f"{name}.stl").is_file()
+
+
+def test_openfoam_reads_the_snappy_dictionaries(snappy_case):
+    import subprocess
+
+    from stirtank_orchestrator.runner.local import foam_env
+
+    case, _, _ = snappy_case
+    for rel in ("system/blockMeshDict", "system/snappyHexMeshDict",
+                "system/surfaceFeatureExtractDict", "system/createPatchDict"):
+        out = subprocess.run(["foamDictionary", "-case", str(case), str(case / rel),
+                              "-keywords"], capture_output=True, text=True, env=foam_env())
+        assert out.returncode == 0, f"{rel}: {out.stderr[-500:]}"
+    # the rim edges are an edge mesh, not a dictionary: snappyHexMesh says it read them all
+    points, edges = rim_edges(TankGeometry.from_spec(snappy_case[1]))
+    log = (case / "log.snappyHexMesh").read_text()
+    assert f'"rims.eMesh" ({len(points)} points, {len(edges)} edges)' in log

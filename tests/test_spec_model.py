@@ -93,3 +93,15 @@ def test_rayleigh_fraction_sets_the_dem_step():
     assert p.rayleigh_dt == pytest.approx(8.5614e-5, rel=1e-4)
     assert p.dem_dt <= 0.2 * p.rayleigh_dt < p.dem_dt * (1 + 1 / p.dem_steps_per_cfd) * 1.01
     assert p.dem_steps_per_cfd == pytest.approx(round(p.dem_steps_per_cfd))
+
+
+def test_hindered_settling_preset_is_a_suspension_at_eps_0_9():
+    spec = from_preset("hindered-settling")
+    p = plan(spec)
+    column = math.pi * 0.015**2 * 0.2  # unbaffled, unstirred: the whole cylinder is liquid
+    assert p.liquid_volume == pytest.approx(column, rel=1e-12)
+    assert p.n_particles == round(0.1 * column / (math.pi * 0.002**3 / 6)) == 3375
+    assert 1 - p.x_t == pytest.approx(0.9, abs=1e-4)
+    assert spec.impeller is None and spec.baffles.count == 0
+    # the insertion band spans the column: a uniform suspension, as in the verify scene
+    assert spec.schedule.insertion_depth >= 0.9 * spec.tank.liquid_height

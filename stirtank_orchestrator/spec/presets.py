@@ -71,6 +71,25 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
             "ert": {"planes": [0.03, 0.06, 0.09, 0.12]},
         },
     ),
+    "hindered-settling": (
+        "verification scene: a uniform suspension (eps = 0.9) of 2 mm beads settling in a "
+        "closed, still column; `stirtank verify hindered-settling` uses a box periodic in "
+        "x, y, this preset is the same physics in a small unbaffled cylinder (its wall "
+        "slows the suspension near it: compare the middle of the column with "
+        "Richardson-Zaki)",
+        {
+            "name": "hindered-settling",
+            "tank": {"diameter": 0.03, "liquid_height": 0.2},
+            "baffles": {"count": 0},
+            "impeller": {"type": "none"},
+            "particles": {"volume_fraction": 0.1},
+            "models": {"turbulence": "laminar", "drag": "DiFelice", "void_fraction": "centre"},
+            "schedule": {"initial_flow": "none", "insertion_duration": 0.02,
+                         "insertion_depth": 0.19, "end_time": 0.35},
+            "numerics": {"mesh_size": 0.01, "write_interval": 0.35, "dump_interval": 0.01},
+            "ert": {"planes": [0.04, 0.08, 0.12, 0.16]},
+        },
+    ),
 }
 
 
