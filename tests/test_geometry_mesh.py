@@ -77,3 +77,21 @@ def test_stl_walls_lie_on_the_tank(thesis_case):
     assert on_wall.all()
     imp = read_ascii_stl(case / "meshes" / "impeller.stl").reshape(-1, 3)
     assert np.hypot(imp[:, 0], imp[:, 1]).max() < spec.mrf.radius
+
+
+def test_thesis_case_files_carry_the_thesis_numbers(thesis_case):
+    """Done-when: omega 57.60 rad/s in MRFProperties, dt_DEM 2e-5 s, dt_CFD 1e-3 s and
+    62,904 +- 2 % particles planned, read back from the written files."""
+    import math
+    import re
+
+    from foamlib import FoamFile
+
+    case, _, _ = thesis_case
+    omega = FoamFile(case / "constant/MRFProperties")["MRF1"]["omega"]
+    assert omega == pytest.approx(2 * math.pi * 550 / 60, abs=1e-6)
+    assert round(omega, 2) == 57.60
+    assert FoamFile(case / "constant/couplingProperties")["demTimeStep"] == 2e-5
+    assert FoamFile(case / "system/controlDict")["deltaT"] == 1e-3
+    n = int(re.search(r"nparticles (\d+) ", (case / "in.liggghts").read_text()).group(1))
+    assert abs(n / 62_904 - 1) < 0.02

@@ -73,6 +73,13 @@ REFUSALS = [
     ("[schedule]\nend_time = 0.5\n", "schedule.insertion_duration", "ends after the run"),
     ("[ert]\nplanes = [0.045, 0.3]\n", "ert.planes", "leaves the liquid"),
     ("[baffles]\nwidth = 0.2\n", "baffles.width", "reach the tank axis"),
+    ("[particles]\ndiameter = -0.002\n", "particles.diameter", "(0, 0.1] m"),
+    ("[impeller]\nrpm = 0\n", "impeller.rpm", "(0, 20000] rpm"),
+    ("[baffles]\ncount = -1\n", "baffles.count", "[0, 16]"),
+    ("[numerics]\nmesh_size = 0\n", "numerics.mesh_size", "(0, inf) m"),
+    ("[mrf]\nheight = -0.01\n", "mrf.height", "(0, inf) m"),
+    ('[models]\nvoid_fraction = "gauss"\n', "models.void_fraction", "unknown name"),
+    ('[numerics]\nmesher = "cfmesh"\n', "numerics.mesher", "unknown name"),
 ]
 
 
