@@ -24,6 +24,7 @@ from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,
     SceneResult,
+    rel_err,
     scratch_case,
     write_common_dicts,
     write_patch_fields,
@@ -32,6 +33,7 @@ from stirtank_orchestrator.verify.saffman import read_force_log
 
 DEFAULTS = SceneParameters(cell_size=0.004, g=0.0, dp=0.001, end_time=0.3)
 TARGET = 0.01
+RESTART_TARGET = 1e-6  # fluid fields are written with 10 digits
 RAMP = 0.5  # a [m/s2]
 SINE = (0.05, 0.1)  # A [m/s], T [s]
 CELLS = (5, 3, 3)
@@ -61,9 +63,11 @@ def duct_patches(inlet_u: str) -> list[Patch]:
 
 def run_duct(case: Path, p: SceneParameters, kind: str, force_models: str,
              frozen: bool, write_every: int, cells: tuple[int, int, int] = CELLS,
-             start_x: float | None = None) -> tuple[list[str], np.ndarray]:
+             start_x: float | None = None,
+             stop_at: float | None = None) -> tuple[list[str], np.ndarray]:
     """One particle at the duct's centre (or at ``start_x`` on its axis) in the
-    inlet-driven flow; the force log back."""
+    inlet-driven flow, run to ``end_time`` (or stopped at ``stop_at``, then continued
+    to ``end_time`` from that checkpoint); the force log of the last run back."""
     h = p.cell_size
     hi = tuple(n * h for n in cells)
     patches = duct_patches(inlet_table(kind, p.end_time, p.dt_cfd))
@@ -81,6 +85,13 @@ def run_duct(case: Path, p: SceneParameters, kind: str, force_models: str,
                      gravity=(0, 0, -p.g), dump_every=p.dem_steps * 10,
                      integrate=not frozen)
     run_tool(case, ["blockMesh"])
+    if stop_at is not None:
+        control = case / "system" / "controlDict"
+        full = control.read_text()
+        control.write_text(full.replace(f"endTime         {p.end_time!r};",
+                                        f"endTime         {stop_at!r};"))
+        run_solver(case, p.n_procs)
+        control.write_text(full)
     run_solver(case, p.n_procs)
     return read_force_log(case)
 
@@ -129,6 +140,13 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
             exact = phys.basset_ramp(RAMP, t_end - p.dt_cfd, c_b)
             reference["ramp_exact_final"] = exact
             errors["ramp_vs_exact"] = (solver[-1, 0] - exact) / exact
+    # stop half-way and continue from the checkpoint: the history must come back
+    with scratch_case(None if keep is None else keep / "restart") as case:
+        names_r, rows_r = run_duct(case, p, "ramp", "Basset", frozen=True,
+                                   write_every=10**9, stop_at=round(p.end_time / 2, 9))
+    restarted = float(_series(names_r, rows_r, "Basset")[-1, 0])
+    measured["restart_final_basset_x"] = restarted
+    errors["restart_vs_continuous"] = rel_err(restarted, measured["ramp_final_basset_x"])
     sizes = sorted(set(memory.values()))
     measured["state_values_per_particle"] = float(sizes[0]) if sizes else 0.0
     errors["state_size_growth"] = float(len(sizes) - 1) if len(memory) >= 2 else 1.0
@@ -137,7 +155,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         parameters={**asdict(replace(p)), "ramp": RAMP, "sine": SINE, "steps": steps},
         measured=measured, reference=reference, relative_error=errors,
         target={"ramp_window_tail_vs_direct": TARGET, "sine_window_tail_vs_direct": TARGET,
-                "state_size_growth": 0.0},
+                "state_size_growth": 0.0, "restart_vs_continuous": RESTART_TARGET},
         wall_time_s=time.perf_counter() - t0,
         notes=[f"c_B = {c_b:.6g}; errors are max |solver - direct| over the history, "
                "over max |direct|",
