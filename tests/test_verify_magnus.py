@@ -27,4 +27,8 @@ def test_magnus_forms_and_spin_torque():
     assert m["thesis_p2_torque_y"] == pytest.approx(math.pi * 0.001003 * 8e-9 * (10 - 30),
                                                     rel=1e-9)
     assert m["thesis_p2_spin_omega_y"] == pytest.approx(30.0, rel=1e-9)
+    # the torque reaches LIGGGHTS: a free bead spins up towards G/2 = 10 1/s with
+    # tau = rho_p d^2 / (60 mu) = 0.166 s; after 0.099 s: 10 (1 - e^-0.596) = 4.49
+    assert r.reference["spin_up_omega_y"] == pytest.approx(4.49, abs=0.01)
+    assert abs(r.relative_error["spin_up_omega_y"]) <= magnus.SPIN_UP_TARGET
     assert r.passed

@@ -30,6 +30,8 @@ from stirtank_orchestrator.verify.saffman import (
 
 DEFAULTS = SceneParameters(cell_size=0.004, g=0.0)
 TARGET = 1e-6
+SPIN_UP_STEPS = 100
+SPIN_UP_TARGET = 0.02
 SPIN = 30.0  # [1/s] about y, the particle that spins
 PARTICLES = (Frozen(cell=(2, 2, 2), v=(0.0, 0.0, -0.05)),
              Frozen(cell=(2, 2, 3), v=(0.0, 0.0, 0.0), omega=(0.0, SPIN, 0.0)))
@@ -67,7 +69,18 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
                 saff = column(names, rows, atom, "Saffman")
                 measured[f"{key}_magnus_along_saffman"] = float(
                     np.dot(got, saff) / np.dot(saff, saff))
-    errors = {}
+    # spin-up: a free bead at rest in the shear takes the fluid's torque through LIGGGHTS
+    # (hdtorque): omega_y -> G/2 (1 - exp(-t/tau)), tau = rho_p d^2 / (60 mu)
+    with _scratch(None if keep is None else keep / "spin-up") as case:
+        names, rows = run_frozen_in_shear(case, p, [Frozen(cell=(2, 2, 2), v=(0, 0, 0))],
+                                          "", spin=True, steps=SPIN_UP_STEPS, free=True)
+    t_end = float(rows[-1, names.index("time")])
+    tau = phys.spin_decay_time(p.dp, p.rho_p, p.mu)
+    # the spin pulled at t_n is the DEM's at t_n; the torque of step 1 acts from t = dt
+    spun = 0.5 * SHEAR_RATE * -np.expm1(-(t_end - p.dt_cfd) / tau)
+    measured["spin_up_omega_y"] = float(column(names, rows, 1, "omega")[1])
+    reference["spin_up_omega_y"] = float(spun)
+    errors: dict[str, float] = {}
     for k, ref_value in reference.items():
         errors[k] = (rel_err(measured[k], ref_value) if ref_value != 0
                      else measured[k] - ref_value)
@@ -77,7 +90,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         scene="magnus",
         parameters={**asdict(p), "shear_rate": SHEAR_RATE, "spin": SPIN},
         measured=measured, reference=reference, relative_error=errors,
-        target={k: TARGET for k in errors},
+        target={k: SPIN_UP_TARGET if k == "spin_up_omega_y" else TARGET for k in errors},
         wall_time_s=time.perf_counter() - t0,
         notes=["p1: not spinning, v = (0, 0, -0.05) m/s; p2: spinning in place at "
                f"(0, {SPIN}, 0) 1/s (fix move rotate); u = ({SHEAR_RATE} z, 0, 0)",

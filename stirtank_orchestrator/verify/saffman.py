@@ -70,9 +70,10 @@ def column(names: list[str], rows: np.ndarray, atom: int, name: str) -> np.ndarr
 
 
 def run_frozen_in_shear(case: Path, p: SceneParameters, particles: Sequence[Frozen],
-                        force_models: str, coeffs: str = "",
-                        spin: bool = False) -> tuple[list[str], np.ndarray]:
-    """Write and run the shear box for one coupling step; return the force log."""
+                        force_models: str, coeffs: str = "", spin: bool = False,
+                        steps: int = 1, free: bool = False) -> tuple[list[str], np.ndarray]:
+    """Write and run the shear box for ``steps`` coupling steps (particles frozen unless
+    ``free``); return the force log."""
     h = p.cell_size
     top = CELLS * h
     lo, hi = (0.0, 0.0, 0.0), (top, top, top)
@@ -82,7 +83,8 @@ def run_frozen_in_shear(case: Path, p: SceneParameters, particles: Sequence[Froz
     )
     box_block_mesh(case, lo, hi, (CELLS, CELLS, CELLS), patches)
     write_common_dicts(
-        case, replace(p, end_time=p.dt_cfd), write_every=10**9, force_models=force_models,
+        case, replace(p, end_time=steps * p.dt_cfd), write_every=10**9,
+        force_models=force_models,
         extra_coupling=f"forceLog {len(particles)};\nspinCoupling {str(spin).lower()};\n"
         + coeffs,
     )
@@ -106,7 +108,7 @@ def run_frozen_in_shear(case: Path, p: SceneParameters, particles: Sequence[Froz
     write_box_script(
         case / "in.liggghts", lo, hi, periodic="xy", dem_time_step=p.dt_dem,
         particles="\n".join(lines), contact=p.contact, gravity=(0, 0, -p.g),
-        dump_every=p.dem_steps, spin_coupling=spin, integrate=False,
+        dump_every=p.dem_steps, spin_coupling=spin, integrate=free,
     )
     run_tool(case, ["blockMesh"])
     run_solver(case, p.n_procs)
