@@ -188,11 +188,36 @@ def test_run_report_states_eq67_error_against_cost(run_dir, run_report):
         "core-seconds (120.0 s wall)" in first
 
 
+def _slice_speed_caption() -> str:
+    # the slice y = 0 lies on the faces between the two middle rows of the 6³ box; the cells
+    # it cuts have |y| = h/2 and |x| = h/2, 3h/2, 5h/2 (h = 2R/6): |U| = Ω r runs from
+    # Ω h/2 √2 to Ω h/2 √26
+    h = 2 * R / 6
+    lo, hi = OMEGA * h / 2 * math.sqrt(2), OMEGA * h / 2 * math.sqrt(26)
+    return f"|U| from {lo:.4g} to {hi:.4g} m/s"
+
+
 def test_flow_slice_shows_solid_body_rotation_speeds(run_report):
-    # |U| = Ω r grows from the axis: the slice must show more than one colour
+    assert _slice_speed_caption() in unescape(run_report.html.read_text(encoding="utf-8"))
     with Image.open(run_report.html.parent / "flow_slice.png") as im:
         rgb = np.asarray(im.convert("RGB")).reshape(-1, 3)
-    assert len(np.unique(rgb // 32, axis=0)) > 4
+    assert len(np.unique(rgb // 32, axis=0)) > 4  # a colour map, not one flat colour
+
+
+def test_flow_slice_of_a_decomposed_run(run_dir, tmp_path):
+    import shutil
+
+    run = tmp_path / "par"
+    shutil.copytree(run_dir, run, ignore=shutil.ignore_patterns("report"))
+    (run / "system" / "decomposeParDict").write_text(
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n"
+        "numberOfSubdomains 2; method simple; coeffs { n (2 1 1); }\n")
+    subprocess.run(["decomposePar", "-time", "0.1"], cwd=run, env=foam_env(), check=True,
+                   capture_output=True)
+    shutil.rmtree(run / "0.1")  # only processor*/0.1 is left, as after `stirtank run --np 2`
+    rep = build_report(run, tmp_path / "out")
+    assert "flow_slice.png" in parse(rep.html).images
+    assert _slice_speed_caption() in unescape(rep.html.read_text(encoding="utf-8"))
 
 
 def test_run_without_results_says_run_post_first(tmp_path):

@@ -30,34 +30,55 @@ def _latest_dump(run: Path) -> Path | None:
     return Path(files[-1]) if files else None
 
 
-def _flow_time(run: Path) -> tuple[Path, str] | None:
-    """(case folder, latest time with U) of the run's OpenFOAM case (root or CFD/)."""
+def _flow_time(run: Path) -> tuple[Path, str, bool] | None:
+    """(case folder, latest time with U, decomposed?) of the run's OpenFOAM case (root or
+    CFD/; reconstructed times first, else those of processor0 from a parallel run)."""
     from stirtank_orchestrator.ert.readers import foam_time_dirs
 
     for case in (run, run / "CFD"):
         if (case / "constant" / "polyMesh").is_dir():
             dirs = foam_time_dirs(case, "U")
             if dirs:
-                return case, dirs[-1].name
+                return case, dirs[-1].name, False
+        proc = case / "processor0"
+        if (proc / "constant" / "polyMesh").is_dir():
+            dirs = foam_time_dirs(proc, "U")
+            if dirs:
+                return case, dirs[-1].name, True
     return None
 
 
-def render_snapshots(run: Path, out: Path) -> dict[str, Path | str]:
-    """{"particles": png or why not, "flow": png or why not}."""
-    shown: dict[str, Path | str] = {}
+def _tank(run: Path) -> list[float] | None:
+    """[radius, liquid height] from case.toml, for the outline in the particle picture."""
+    from stirtank_orchestrator.report.inputs import CASE_FILE, tomllib
+
+    try:
+        tank = tomllib.loads((run / CASE_FILE).read_text()).get("tank", {})
+        return [float(tank["diameter"]) / 2, float(tank["liquid_height"])]
+    except (OSError, KeyError, TypeError, ValueError, tomllib.TOMLDecodeError):
+        return None
+
+
+def render_snapshots(run: Path, out: Path) -> dict[str, Any]:
+    """{"particles": png or why not, "flow": png or why not, "flow_range": (min, max) of
+    |U| on the slice when drawn}."""
+    shown: dict[str, Any] = {}
     dump, flow = _latest_dump(run), _flow_time(run)
     if dump is None:
         shown["particles"] = "no particle dumps under DEM/post/ (the run wrote none yet)"
     if flow is None:
-        shown["flow"] = "no OpenFOAM time folder with U (run the case first)"
+        shown["flow"] = (f"no OpenFOAM time folder with U in {run}, {run / 'CFD'} or their "
+                         "processor0 (the run has written none yet)")
     if importlib.util.find_spec("pyvista") is None:
         why = "pyvista is not installed: pip install 'stirtank-orchestrator[viz]'"
         return {k: shown.get(k, why) for k in ("particles", "flow")}
     job: dict[str, Any] = {}
     if dump is not None:
-        job["particles"] = {"dump": str(dump), "png": str(out / "particles.png")}
+        job["particles"] = {"dump": str(dump), "png": str(out / "particles.png"),
+                            "tank": _tank(run)}
     if flow is not None:
-        job["flow"] = {"case": str(flow[0]), "time": flow[1], "png": str(out / "flow_slice.png")}
+        job["flow"] = {"case": str(flow[0]), "time": flow[1], "decomposed": flow[2],
+                       "png": str(out / "flow_slice.png")}
     if not job:
         return shown
     with tempfile.TemporaryDirectory(prefix="stirtank-render-") as tmp:
@@ -77,6 +98,8 @@ def render_snapshots(run: Path, out: Path) -> dict[str, Path | str]:
         png = Path(item["png"])
         if answer.get(key) == "ok" and png.is_file() and png.stat().st_size > 0:
             shown[key] = png
+            if key == "flow" and "flow_range" in answer:
+                shown["flow_range"] = tuple(answer["flow_range"])
         else:
             tail = proc.stderr.strip().splitlines()[-1:] if proc is not None else ["timed out"]
             shown[key] = f"render failed: {answer.get(key) or ' '.join(tail)}"
@@ -84,7 +107,7 @@ def render_snapshots(run: Path, out: Path) -> dict[str, Path | str]:
 
 
 # worker side (runs in the subprocess) ---------------------------------------------------------
-def _particles(item: dict[str, str]) -> None:
+def _particles(item: dict[str, Any]) -> None:
     import numpy as np
     import pyvista as pv
 
@@ -101,10 +124,13 @@ def _particles(item: dict[str, str]) -> None:
                           scale="diameter", orient=False)
     plot = pv.Plotter(off_screen=True, window_size=WINDOW)
     plot.add_mesh(spheres, scalars="z", cmap="viridis", scalar_bar_args={"title": "z (m)"})
-    lo, hi = cloud.points.min(axis=0), cloud.points.max(axis=0)
-    radius = float(max(np.hypot(cloud.points[:, 0], cloud.points[:, 1]).max(), 1e-3))
-    tank = pv.Cylinder(center=(0, 0, (lo[2] + hi[2]) / 2), direction=(0, 0, 1), radius=radius,
-                       height=max(hi[2] - lo[2], 1e-3), resolution=48)
+    if item.get("tank"):
+        radius, height = item["tank"]
+    else:  # no case file: the particles' own extent
+        radius = float(max(np.hypot(cloud.points[:, 0], cloud.points[:, 1]).max(), 1e-3))
+        height = float(max(cloud.points[:, 2].max(), 1e-3))
+    tank = pv.Cylinder(center=(0, 0, height / 2), direction=(0, 0, 1), radius=radius,
+                       height=height, resolution=48)
     plot.add_mesh(tank.extract_feature_edges(), color="grey")
     plot.add_text(f"timestep {frame.timestep}: {frame.n} particles", font_size=10)
     plot.camera_position = "xz"
@@ -113,17 +139,26 @@ def _particles(item: dict[str, str]) -> None:
     plot.close()
 
 
-def _flow(item: dict[str, str]) -> None:
+def _flow(item: dict[str, Any]) -> list[float]:
     import numpy as np
     import pyvista as pv
 
     case = Path(item["case"])
     with tempfile.TemporaryDirectory(prefix="stirtank-foam-") as tmp:
         view = Path(tmp)  # a read-only view of the case: the reader wants a .foam file
-        for name in ("constant", "system", item["time"]):
+        names = ["constant", "system"]
+        if item.get("decomposed"):
+            names += sorted(p.name for p in case.glob("processor*") if p.is_dir())
+        else:
+            names.append(item["time"])
+        for name in names:
             (view / name).symlink_to((case / name).resolve(), target_is_directory=True)
         (view / "case.foam").touch()
-        reader = pv.OpenFOAMReader(str(view / "case.foam"))
+        if item.get("decomposed"):  # processor* folders of a parallel run
+            reader = pv.POpenFOAMReader(str(view / "case.foam"))
+            reader.case_type = "decomposed"
+        else:
+            reader = pv.OpenFOAMReader(str(view / "case.foam"))
         reader.set_active_time_value(float(item["time"]))
         reader.enable_all_cell_arrays()
         mesh = reader.read()["internalMesh"]
@@ -140,16 +175,20 @@ def _flow(item: dict[str, str]) -> None:
     plot.camera_position = "xz"
     plot.screenshot(item["png"])
     plot.close()
+    speed = np.asarray(cut["|U|"], dtype=float)
+    return [float(speed.min()), float(speed.max())]
 
 
 def main(argv: list[str]) -> int:
     job = json.loads(Path(argv[0]).read_text())
-    answer = {}
+    answer: dict[str, Any] = {}
     for key, fn in (("particles", _particles), ("flow", _flow)):
         if key in job:
             try:
-                fn(job[key])
+                got = fn(job[key])
                 answer[key] = "ok"
+                if got is not None:
+                    answer[f"{key}_range"] = got
             except Exception as exc:  # noqa: BLE001 - reported back, never raised
                 answer[key] = f"{type(exc).__name__}: {exc}"
     print(json.dumps(answer))

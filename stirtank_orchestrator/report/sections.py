@@ -150,8 +150,11 @@ def snapshots(page: Page, run: RunData, out: Path, tag: str) -> None:
 
     page.h(3, "Particle snapshot and flow-field slice (pyvista, off-screen)")
     shots = render_snapshots(run.path, out)
+    speeds = shots.get("flow_range")
+    flow = "Vertical slice of |U| through the tank axis, latest time" + (
+        f": |U| from {speeds[0]:.4g} to {speeds[1]:.4g} m/s" if speeds else "")
     for key, caption in (("particles", "Particles of the last dump, coloured by height"),
-                         ("flow", "Vertical slice of |U| through the tank axis, latest time")):
+                         ("flow", flow)):
         got = shots[key]
         if isinstance(got, Path):
             final = got.with_name(f"{tag}{got.name}")
