@@ -268,6 +268,7 @@ def _headline(rows: Sequence[CostRow]) -> str:
 
 
 def _strip(fragment: str) -> str:
+    import re
     from html import unescape
 
-    return unescape(fragment.removeprefix('<p class="missing">').removesuffix("</p>"))
+    return unescape(re.sub(r"<[^>]+>", "", fragment))

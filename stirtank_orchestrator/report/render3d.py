@@ -123,7 +123,8 @@ def _particles(item: dict[str, Any]) -> None:
     spheres = cloud.glyph(geom=pv.Sphere(radius=0.5, theta_resolution=8, phi_resolution=8),
                           scale="diameter", orient=False)
     plot = pv.Plotter(off_screen=True, window_size=WINDOW)
-    plot.add_mesh(spheres, scalars="z", cmap="viridis", scalar_bar_args={"title": "z (m)"})
+    plot.add_mesh(spheres, scalars="z", cmap="viridis",
+                  scalar_bar_args={"title": "z (m)", "vertical": True})
     if item.get("tank"):
         radius, height = item["tank"]
     else:  # no case file: the particles' own extent
@@ -168,7 +169,7 @@ def _flow(item: dict[str, Any]) -> list[float]:
     cut = mesh.slice(normal=(0, 1, 0), origin=mesh.center)
     plot = pv.Plotter(off_screen=True, window_size=WINDOW)
     plot.add_mesh(cut, scalars="|U|", cmap="coolwarm", show_edges=False,
-                  scalar_bar_args={"title": "|U| (m/s)"})
+                  scalar_bar_args={"title": "|U| (m/s)", "vertical": True})
     plot.add_mesh(mesh.outline(), color="grey")
     plot.add_text(f"vertical slice y = {mesh.center[1]:.3g} m, t = {item['time']} s",
                   font_size=10)
