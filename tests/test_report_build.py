@@ -43,7 +43,7 @@ def _dump(path: Path, step: int, pos: np.ndarray) -> None:
 
 
 def make_member(folder: Path, *, n: int, frames: int, lift: float, seed: int,
-                wall_s: float, procs: int, virtual_ert: bool) -> Path:
+                wall_s: float, procs: int, virtual_ert: bool, post: bool = True) -> Path:
     """Beads on the bottom for 2 frames, then spread up to ``lift`` × H; post-processed."""
     dem = folder / "DEM" / "post"
     dem.mkdir(parents=True)
@@ -62,8 +62,9 @@ def make_member(folder: Path, *, n: int, frames: int, lift: float, seed: int,
         "core_seconds": wall_s * procs, "solver_wall_time_s": wall_s * 0.9,
         "particles_final": n, "lost_particles_max": 0, "max_courant": 0.4,
         "resumed_from": None, "error": None}))
-    res = post_process(folder, PostOptions(n_window=4, virtual_ert=virtual_ert), comm=None)
-    write_outputs(folder, res)
+    if post:
+        res = post_process(folder, PostOptions(n_window=4, virtual_ert=virtual_ert), comm=None)
+        write_outputs(folder, res)
     return folder
 
 
@@ -444,3 +445,21 @@ def test_results_of_another_format_cost_one_section_not_the_report(run_dir, tmp_
     html = parse(rep.html)
     assert "rings.png" in html.images and "timeseries.png" not in html.images
     assert_valid_pngs(rep.html.parent, html.images)
+
+
+def test_post_flag_post_processes_runs_that_have_dumps_only(tmp_path):
+    run = make_member(tmp_path / "raw", n=300, frames=4, lift=0.7, seed=7, wall_s=10.0,
+                      procs=1, virtual_ert=False, post=False)
+    before = build_report(run, tmp_path / "a", render=False)
+    assert any("stirtank post" in m for m in before.missing)
+    assert not (run / "post" / "results.h5").exists()
+    out = CliRunner().invoke(report_command, [str(run), "--out", str(tmp_path / "b"),
+                                              "--post", "--no-render", "--json"])
+    assert out.exit_code == 0, out.output
+    assert (run / "post" / "results.h5").is_file()
+    data = json.loads(out.output)
+    assert "timeseries.png" in {Path(p).name for p in data["images"]}
+    m = read_results(run / "post" / "results.h5")["average"]["mean_of_indexes"]
+    (row,) = data["error_vs_cost"]
+    assert row["error_percent"] == pytest.approx(
+        50 * ((0.947 - m["SI"]) / 0.947 + (0.693 - m["DI"]) / 0.693), rel=1e-12)

@@ -203,8 +203,10 @@ def _verify_files(target: Path) -> list[Path]:
 
 
 def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path] = (),
-                 experiment_csv: Path | None = None, render: bool = True) -> Report:
-    """Write ``out``/report.html (default ``target``/report) and its PNGs."""
+                 experiment_csv: Path | None = None, render: bool = True,
+                 post: bool = False) -> Report:
+    """Write ``out``/report.html (default ``target``/report) and its PNGs; with ``post``,
+    run `stirtank post` first on runs that have dumps but no results."""
     if not target.exists():
         raise ValueError(f"RUN_OR_SWEEP = {str(target)!r} does not exist; give a case "
                          "folder, a sweep folder or a `stirtank verify --json` file")
@@ -224,11 +226,11 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
     tmp = Path(tempfile.mkdtemp(prefix=".report-", dir=out.parent))
     try:
         if kind == "sweep":
-            sweep = load_sweep(target)
+            sweep = load_sweep(target, post=post)
             page = Page(f"stirtank report: sweep {sweep.name}")
             rows = _sweep_report(page, sweep, tmp, exp_rings, render, records)
         elif kind == "run":
-            run = load_run(target)
+            run = load_run(target, post=post)
             page = Page(f"stirtank report: run {run.name}")
             rows = _run_report(page, run, tmp, exp_rings, render, records)
         else:

@@ -19,12 +19,16 @@ import click
                    "run-time table (repeatable).")
 @click.option("--experiment", "experiment_csv", type=click.Path(dir_okay=False, path_type=Path),
               default=None, help="Experimental tomograms (CSV, docs/ert.md) for the ring plot.")
+@click.option("--post", "post", is_flag=True,
+              help="Run `stirtank post` (default options) first where a run has particle "
+                   "dumps but no post/results.h5.")
 @click.option("--no-render", is_flag=True,
               help="Skip the pyvista particle snapshot and flow slice.")
 @click.option("--json", "as_json", is_flag=True,
               help="Print report path, images, missing sections and error-vs-cost rows as JSON.")
 def report_command(target: Path, out: Path | None, verify: tuple[Path, ...],
-                   experiment_csv: Path | None, no_render: bool, as_json: bool) -> None:
+                   experiment_csv: Path | None, post: bool, no_render: bool,
+                   as_json: bool) -> None:
     """Write report.html (+ PNGs beside it) for a run, a sweep or verification records.
 
     Case summary, SI/DI with the steady window, rings per plane, all indexes, virtual ERT,
@@ -39,7 +43,7 @@ def report_command(target: Path, out: Path | None, verify: tuple[Path, ...],
 
     try:
         rep = build_report(target, out, verify=verify, experiment_csv=experiment_csv,
-                           render=not no_render)
+                           render=not no_render, post=post)
     except ValueError as err:
         click.echo(f"error: {err}", err=True)
         sys.exit(2)

@@ -93,12 +93,31 @@ def _read_json(path: Path, problems: list[str]) -> dict[str, Any] | None:
     return data
 
 
-def load_run(path: Path, name: str | None = None, settings: dict[str, Any] | None = None
-             ) -> RunData:
-    """Read case.toml, run.json, post/results.h5 and the sweep state marker if present."""
+def post_if_missing(path: Path) -> str | None:
+    """Run `stirtank post` (serial, default options) on a run with dumps and no results;
+    returns why it could not, or None."""
+    from stirtank_orchestrator.ert.post import post_process, read_case, write_outputs
+
+    if (path / RESULTS_FILE).is_file() or not any((path / "DEM" / "post").glob("dump*")):
+        return None
+    try:
+        results = post_process(path, comm=None)
+        if results is not None:
+            write_outputs(path, results, read_case(path)[1])
+    except ValueError as exc:
+        return f"`stirtank post {path}` refused: {exc}"
+    return None
+
+
+def load_run(path: Path, name: str | None = None, settings: dict[str, Any] | None = None,
+             post: bool = False) -> RunData:
+    """Read case.toml, run.json, post/results.h5 and the sweep state marker if present;
+    with ``post``, post-process first where dumps exist and results do not."""
     from stirtank_orchestrator.ert.store import read_results  # h5py: only when reporting
 
     run = RunData(name or path.resolve().name, path, settings=dict(settings or {}))
+    if post and (why := post_if_missing(path)):
+        run.problems.append(why)
     case_path = path / CASE_FILE
     if case_path.is_file():
         try:
@@ -126,7 +145,7 @@ def is_sweep(path: Path) -> bool:
     return (path / SWEEP_FILE).is_file()
 
 
-def load_sweep(path: Path) -> SweepData:
+def load_sweep(path: Path, post: bool = False) -> SweepData:
     """Read sweep.json and each member folder it lists."""
     problems: list[str] = []
     manifest = _read_json(path / SWEEP_FILE, problems)
@@ -146,7 +165,7 @@ def load_sweep(path: Path) -> SweepData:
                              "relative path inside the sweep folder")
         folder = path / rel
         if folder.is_dir():
-            run = load_run(folder, str(m["name"]), m.get("settings") or {})
+            run = load_run(folder, str(m["name"]), m.get("settings") or {}, post=post)
         else:
             run = RunData(str(m["name"]), folder, settings=dict(m.get("settings") or {}))
             run.problems.append(f"member folder {folder} missing: run `stirtank sweep "
