@@ -7,6 +7,7 @@ every step, so the rows are read from it, not timed around the process.
 
 from __future__ import annotations
 
+import shutil
 from dataclasses import replace
 from pathlib import Path
 
@@ -37,7 +38,9 @@ def force_cost_rows(work_dir: Path, n_procs: int = 1,
     rows = []
     for name, (models, spin) in FORCE_RUNS.items():
         case = Path(work_dir) / f"forces-{name}"
-        case.mkdir(parents=True, exist_ok=True)
+        if case.exists():
+            shutil.rmtree(case)  # a fresh case: an old one would resume at its end
+        case.mkdir(parents=True)
         coeffs = "MagnusCoeffs\n{\n    form ownSpin;\n}\n" if name == "Magnus" else ""
         log = momentum_balance.run_box(case, p, models, extra=coeffs, spin=spin)
         kept = log[SKIP_STEPS:] or log

@@ -68,6 +68,22 @@ Foam::forceModels::Basset::Basset
     history_()
 {
     const Time& runTime = fields.mesh().time();
+    const scalar dt = runTime.deltaTValue();
+    const scalar tWin = nWindow*dt;
+    for (label n = 0; n <= nWindow; ++n)
+    {
+        windowW_[n] = windowWeight(n, nWindow)*std::sqrt(dt);
+    }
+    for (label i = 0; i < nTail; ++i)
+    {
+        const scalar ti = tTilde[i]*tWin;
+        const scalar z = dt/(2*ti);
+        const scalar c =
+            aTail[i]*2*std::sqrt(constant::mathematical::e*ti)*std::exp(-tWin/(2*ti));
+        tailGN_[i] = c*(1 - phi(-z));
+        tailGN1_[i] = c*std::exp(-z)*(phi(z) - 1);
+        tailDecay_[i] = std::exp(-z);
+    }
     const fileName file
     (
         runTime.globalPath()/"DEM"/"restart"/("basset." + runTime.timeName())
@@ -89,7 +105,6 @@ void Foam::forceModels::Basset::advance
 ) const
 {
     const scalar dt = fields_.mesh().time().deltaTValue();
-    const scalar tWin = nWindow*dt;
 
     // Shift the window: g_k(t) = g_k-1(t - dt), then the new slope
     for (label k = nWindow + 1; k > 0; --k)
@@ -102,25 +117,20 @@ void Foam::forceModels::Basset::advance
     vector Fwin(Zero);
     for (label n = 0; n <= nWindow; ++n)
     {
-        Fwin += windowWeight(n, nWindow)*h[slotG + n];
+        Fwin += windowW_[n]*h[slotG + n];
     }
-    Fwin *= cB*std::sqrt(dt);
 
+    // Tail terms are kept pre-multiplied by their weight a_i (and over cB)
     const vector& gN = h[slotG + nWindow];
     const vector& gN1 = h[slotG + nWindow + 1];
     vector Ftail(Zero);
     for (label i = 0; i < nTail; ++i)
     {
-        const scalar ti = tTilde[i]*tWin;
-        const scalar z = dt/(2*ti);
-        const vector Fdi =
-            2*cB*std::sqrt(constant::mathematical::e*ti)*std::exp(-tWin/(2*ti))
-           *(gN*(1 - phi(-z)) + gN1*std::exp(-z)*(phi(z) - 1));
         vector& Fi = h[slotTail + i];
-        Fi = Fdi + std::exp(-z)*Fi;
-        Ftail += aTail[i]*Fi;
+        Fi = tailGN_[i]*gN + tailGN1_[i]*gN1 + tailDecay_[i]*Fi;
+        Ftail += Fi;
     }
-    h[slotForce] = Fwin + Ftail;
+    h[slotForce] = cB*(Fwin + Ftail);
 }
 
 

@@ -36,6 +36,7 @@ Description
 
 #include "forceModel.H"
 #include "Map.H"
+#include "FixedList.H"
 
 namespace Foam
 {
@@ -61,6 +62,14 @@ public:
 private:
 
     Map<List<vector>> history_;
+
+    //- Step constants (the coupling step is fixed): window weights times
+    //  sqrt(dt), and per tail term the weights of g_N, g_N+1 (over cB) and
+    //  the decay exp(-dt/(2 t_i))
+    FixedList<scalar, nWindow + 1> windowW_;
+    FixedList<scalar, nTail> tailGN_;
+    FixedList<scalar, nTail> tailGN1_;
+    FixedList<scalar, nTail> tailDecay_;
 
     //- Advance one particle's state by one step with the new sample f
     void advance(List<vector>& h, const vector& f, const scalar cB) const;
