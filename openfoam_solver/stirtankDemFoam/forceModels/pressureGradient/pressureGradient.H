@@ -13,8 +13,15 @@ Description
     acceleration and the suspension's weight carried by the fluid: buoyancy
     is counted here and nowhere else (do not select "buoyancy" with it).
 
-    Model A: the fluid carries the pressure as -eps grad p, so no reaction.
-    Model B: the reaction enters the fluid through the particle sum (Eq. 14).
+    Eq. 20 writes it as -Vp rhoF (g + u du/dx): for the undisturbed fluid
+    -grad p_total = rhoF (Du/Dt - g), so the two agree; the solved pressure
+    is used here, which also holds the viscous and particle parts.
+
+    Model A (Eq. 10-12): the fluid carries the pressure as -eps grad p, so
+    the fluid takes no reaction (it would count the pressure twice).
+    Model B (Eq. 13-14): the fluid carries the whole -grad p, and the
+    particles' share comes back through the particle sum: the reaction is
+    in fReaction (checked in the momentum-balance scene).
 
 \*---------------------------------------------------------------------------*/
 
