@@ -38,6 +38,11 @@ verify: all
 	stirtank verify fluidized-bed
 	stirtank verify hindered-settling
 	stirtank verify single-phase-mrf
+	stirtank verify basset
+	stirtank verify virtual-mass
+	stirtank verify saffman
+	stirtank verify magnus
+	stirtank verify momentum-balance
 
 demo: all
 	rm -rf demo && stirtank init --preset demo demo && stirtank run demo --np 2
