@@ -140,7 +140,7 @@ def _sweep_report(page: Page, sweep: SweepData, out: Path, exp_rings, render: bo
                   verify: Sequence[dict[str, Any]]) -> list[CostRow]:
     page.h(2, "Members")
     page.table(["member", "settings", "state", "run status", "results"],
-               [[m.name, sections._text(m.settings) or "(base)",
+               [[m.name, sections.as_text(m.settings) or "(base)",
                  str((m.state or {}).get("state", "—")), str((m.run or {}).get("status", "—")),
                  "yes" if m.results is not None else "no"] for m in sweep.members])
     page.items(sweep.problems)

@@ -25,13 +25,13 @@ RUN_KEYS = (
 )
 
 
-def _text(v: Any) -> str:
+def as_text(v: Any) -> str:
     if v is None:
         return "—"
     if isinstance(v, float):
         return f"{v:.6g}"
     if isinstance(v, Mapping):
-        return ", ".join(f"{k} = {_text(x)}" for k, x in v.items())
+        return ", ".join(f"{k} = {as_text(x)}" for k, x in v.items())
     return str(v)
 
 
@@ -40,17 +40,17 @@ def summary(page: Page, run: RunData) -> None:
     page.h(3, f"Case summary: {run.name}")
     rows: list[list[str]] = []
     if run.settings:
-        rows.append(["settings (vs sweep base)", _text(run.settings)])
+        rows.append(["settings (vs sweep base)", as_text(run.settings)])
     if run.run is not None:
         flow = run.run.get("initial_flow")
         if isinstance(flow, Mapping):
             rows.append(["initial flow method", str(flow.get("method", "?"))])
-            rows.append(["initial flow", _text(flow)])
-        rows += [[label, _text(run.run[k])] for k, label in RUN_KEYS if k in run.run]
+            rows.append(["initial flow", as_text(flow)])
+        rows += [[label, as_text(run.run[k])] for k, label in RUN_KEYS if k in run.run]
     if run.case is not None:
         for table in ("impeller", "particles", "models", "numerics", "schedule"):
             if isinstance(run.case.get(table), Mapping):
-                rows.append([f"[{table}]", _text(run.case[table])])
+                rows.append([f"[{table}]", as_text(run.case[table])])
     if rows:
         page.table(["item", "value"], rows)
     page.items(run.problems)
