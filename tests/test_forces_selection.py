@@ -56,3 +56,16 @@ def test_solver_refuses_magnus_without_spin_coupling(tmp_path):
         saffman.run_frozen_in_shear(tmp_path, saffman.DEFAULTS,
                                     [saffman.Frozen((2, 2, 2), (0.0, 0.0, 0.0))], "Magnus")
     assert "spinCoupling is off" in (tmp_path / "log.stirtankDemFoam").read_text()
+
+
+def test_unknown_force_key_and_form_list_the_valid_ones():
+    from stirtank_orchestrator.spec import SpecError, loads
+
+    with pytest.raises(SpecError) as err:
+        loads("[models]\nlift = true\n")
+    for key in ("basset", "magnus", "magnus_form", "saffman", "spin_coupling",
+                "virtual_mass"):
+        assert f"'{key}'" in str(err.value)
+    with pytest.raises(SpecError) as err:
+        loads('[models]\nmagnus_form = "spin"\n')
+    assert "'thesis' or 'own_spin'" in str(err.value)
