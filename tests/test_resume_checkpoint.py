@@ -131,3 +131,15 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
 
     again = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, check=False)
     assert again.returncode == 0 and "nothing to resume" in again.stdout
+
+    # a checkpoint after the insertion ended: the resume script defines no insertion
+    # (LIGGGHTS 3.8 refuses a finished one read back from a restart at its next write)
+    from stirtank_orchestrator.case.resume import prepare_resume
+    from stirtank_orchestrator.spec import load
+
+    prepare_resume(case, load(case), "0.4", particles=N_PLANNED)
+    script = (case / "in.liggghts.resume").read_text()
+    assert "read_restart    DEM/restart/liggghts.restart.0.4" in script
+    assert "create_box" not in script and "insert/rate/region" not in script
+    prepare_resume(case, load(case), name, particles=n_stop)
+    assert "insert/rate/region" in (case / "in.liggghts.resume").read_text()

@@ -82,13 +82,16 @@ def _walls(spec: CaseSpec, geo: TankGeometry, plan: Plan, stl: list[str]) -> str
 
 
 def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
-                 stl: list[str], restart: str | None = None) -> Path:
+                 stl: list[str], restart: str | None = None, insert: bool = True) -> Path:
     """``case/in.liggghts`` for the case; ``stl`` names the wall files in ``meshes/``.
 
     With ``restart`` (a LIGGGHTS restart file, relative to the case) the script reads the
     particles back instead of creating the box, and goes to ``in.liggghts.resume``: the
     insertion fix, defined again with the same ID, takes its state (particles inserted so
     far) from the restart file, so insertion continues and nothing is inserted twice.
+    ``insert=False`` (every particle was in before the checkpoint) leaves the fix out:
+    LIGGGHTS 3.8 refuses a finished insertion read back from a restart at the next
+    ``write_restart`` ("'start' step can not be before current step").
     """
     p, n = spec.particles, spec.numerics
     pad = 2.0 * p.diameter
@@ -107,7 +110,8 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
         rolling_friction=p.rolling_friction, dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
         walls=_walls(spec, geo, plan, stl), n_particles=plan.n_particles,
         insertion_duration=spec.schedule.insertion_duration,
-        insertion=_insertion(spec, geo, plan, resumed=restart is not None),
+        insertion=(_insertion(spec, geo, plan, resumed=restart is not None) if insert else
+                   "# every particle was inserted before the checkpoint"),
         force_variant=force_fix_options(spec.models.implicit_particle_drag,
                                         spec.models.spin_coupling),
         dump=dump,

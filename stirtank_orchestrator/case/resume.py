@@ -35,12 +35,19 @@ def prepare_fresh(case: Path) -> None:
         use_script(case, FRESH_SCRIPT)
 
 
-def prepare_resume(case: Path, spec: CaseSpec, time_name: str) -> None:
-    """Write ``in.liggghts.resume`` reading the DEM checkpoint of ``time_name``."""
+def prepare_resume(case: Path, spec: CaseSpec, time_name: str,
+                   particles: int | None = None) -> None:
+    """Write ``in.liggghts.resume`` reading the DEM checkpoint of ``time_name``.
+
+    ``particles``: how many the checkpoint holds (from the coupling log); when that is the
+    planned count, insertion is over and the script defines no insertion.
+    """
     if not is_coupled(case):
         return
     restart = (RESTART_DIR / (RESTART_PREFIX + time_name)).as_posix()
     stl = sorted(p.stem for p in (case / MESH_DIR).glob("*.stl"))
-    out = write_script(case, spec, TankGeometry.from_spec(spec), plan(spec), stl,
-                       restart=restart)
+    pl = plan(spec)
+    done = particles is not None and particles >= pl.n_particles
+    out = write_script(case, spec, TankGeometry.from_spec(spec), pl, stl, restart=restart,
+                       insert=not done)
     use_script(case, out.name)

@@ -119,7 +119,8 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int,
 
 def _run_logged(case: Path, app: str, n_procs: int, end: float,
                 echo: Callable[[str], None], log_name: str, start: float = 0.0,
-                decompose: bool = True, extra: list[str] | None = None) -> Progress:
+                decompose: bool = True, extra: list[str] | None = None,
+                progress: Progress | None = None) -> Progress:
     """Run ``app`` (decomposed if n_procs > 1), printing progress every few seconds.
 
     SIGUSR1 and SIGTERM sent to this process are passed on to the solver (mpirun passes
@@ -134,7 +135,8 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
         args = [app, *tail_args]
     log = case / f"log.{log_name}"
     (case / "divergence.json").unlink(missing_ok=True)
-    progress = Progress(start_time=start, end_time=end, sim_time=start)
+    # the caller may hold the progress: it then knows the time reached also on a failure
+    progress = progress or Progress(start_time=start, end_time=end, sim_time=start)
     with log.open("w") as out:
         proc = subprocess.Popen(args, cwd=case, env=foam_env(), stdout=out,
                                 stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
@@ -204,7 +206,9 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
         else:
             prune_after(case, start_name)
             history = coupling_rows_until(case, start_name)
-            prepare_resume(case, spec, start_name)
+            last = history[1][-1].split() if history[1] else []
+            prepare_resume(case, spec, start_name,
+                           particles=int(float(last[1])) if len(last) > 1 else None)
             report["initial_flow"] = previous.get("initial_flow", {"method": "resumed"})
             start = float(start_name)
             echo(f"resuming from the checkpoint at t = {start_name} s")
@@ -213,9 +217,10 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
         log_name = "stirtankDemFoam"
         if start_name is not None and (case / f"log.{log_name}").is_file():
             shutil.move(case / f"log.{log_name}", case / f"log.{log_name}.{start_name}")
-        progress = _run_logged(case, str(solver_path()), n_procs, end, echo,
-                               log_name=log_name, start=start,
-                               decompose=start_name is None, extra=STOP_SWITCH)
+        progress = Progress(start_time=start, end_time=end, sim_time=start)
+        _run_logged(case, str(solver_path()), n_procs, end, echo, log_name=log_name,
+                    start=start, decompose=start_name is None, extra=STOP_SWITCH,
+                    progress=progress)
         done = progress.sim_time >= end - 0.5 * spec.numerics.cfd_dt
         report["status"] = "complete" if done else "interrupted"
         if not done:

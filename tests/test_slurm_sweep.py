@@ -1,0 +1,187 @@
+"""A real one-node Slurm (scripts/slurm_localhost.sh): a sweep of 3 tiny coupled members runs
+as one sbatch array; one member is cancelled mid-run and the re-run sweep resumes only it,
+from its checkpoint, without touching the two finished ones; the local backend gives the
+same results."""
+
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = [pytest.mark.slow, pytest.mark.solver]
+
+ROOT = Path(__file__).resolve().parents[1]
+SCRIPT = ROOT / "scripts" / "slurm_localhost.sh"
+SLURM_DIR = ROOT / "build" / "slurm"
+END, WRITE, CFD_DT = 0.5, 0.05, 1.0e-3
+CANCEL_AFTER = 0.12  # s simulated: past the checkpoints at 0.05 and 0.1
+MEMBERS = ["drag-DiFelice", "drag-Gidaspow", "drag-SyamlalOBrien"]
+CANCELLED = MEMBERS[1]
+#: the columns of coupling.dat that are physics (the rest are timings)
+PHYSICS_COLUMNS = slice(0, 10)
+SWEEP = f"""name = "tiny"
+[base]
+preset = "settling"
+[base.case.particles]
+count = 40
+[base.case.schedule]
+end_time = {END}
+insertion_duration = 0.1
+insertion_depth = 0.03
+[base.case.numerics]
+mesh_size = 0.0125
+write_interval = {WRITE}
+dump_interval = {WRITE}
+[axes]
+drag = ["DiFelice", "Gidaspow", "SyamlalOBrien"]
+"""
+
+
+def _alive(pid_file: Path) -> bool:
+    try:
+        os.kill(int(pid_file.read_text()), 0)
+    except (OSError, ValueError):
+        return False
+    return True
+
+
+@pytest.fixture(scope="module")
+def slurm():
+    was_up = _alive(SLURM_DIR / "slurmctld.pid")
+    proc = subprocess.run(["bash", str(SCRIPT), "start"], capture_output=True, text=True,
+                          check=False)
+    assert proc.returncode == 0, proc.stderr  # slurm-wlm + munge: scripts/toolchain.sh
+    old = os.environ.get("SLURM_CONF")
+    os.environ["SLURM_CONF"] = str(SLURM_DIR / "slurm.conf")
+    yield
+    if old is None:
+        os.environ.pop("SLURM_CONF")
+    else:
+        os.environ["SLURM_CONF"] = old
+    if not was_up:
+        subprocess.run(["bash", str(SCRIPT), "stop"], capture_output=True, check=False)
+
+
+def _cli(*args):
+    proc = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", *args],
+                          capture_output=True, text=True, check=False)
+    return proc
+
+
+def _status(out: Path) -> dict[str, dict]:
+    proc = _cli("status", str(out), "--json")
+    assert proc.returncode == 0, proc.stderr
+    return {row["name"]: row for row in json.loads(proc.stdout)}
+
+
+def _wait(out: Path, done, timeout: float = 240.0) -> dict[str, dict]:
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        rows = _status(out)
+        if done(rows):
+            return rows
+        time.sleep(0.5)
+    raise AssertionError(f"timed out; status: {json.dumps(rows, indent=1)}")
+
+
+def _settled(rows: dict[str, dict]) -> bool:
+    return all(r["state"] not in ("queued", "running", "pending") for r in rows.values())
+
+
+def _drain(job: str, timeout: float = 60.0) -> None:
+    """Wait until no element of array ``job`` is left in the queue (markers final)."""
+    deadline = time.time() + timeout
+    while subprocess.run(["squeue", "-h", "-j", job], capture_output=True, text=True,
+                         check=False).stdout.strip():
+        assert time.time() < deadline, f"job {job} still queued"
+        time.sleep(0.3)
+
+
+def _last_time(case: Path) -> float:
+    log = case / "postProcessing" / "coupling.dat"
+    if not log.is_file():
+        return 0.0
+    lines = log.read_text().splitlines()
+    return float(lines[-1].split()[0]) if len(lines) > 1 else 0.0
+
+
+def _mtimes(folder: Path) -> dict[str, int]:
+    return {str(p.relative_to(folder)): p.stat().st_mtime_ns for p in folder.rglob("*")
+            if p.is_file()}
+
+
+def _coupling(case: Path) -> np.ndarray:
+    return np.loadtxt(case / "postProcessing" / "coupling.dat", ndmin=2)[:, PHYSICS_COLUMNS]
+
+
+def test_slurm_sweep_survives_scancel_and_matches_the_local_backend(slurm, tmp_path):
+    sweep_file = tmp_path / "tiny.toml"
+    sweep_file.write_text(SWEEP)
+    out = tmp_path / "sl"
+    first = _cli("sweep", str(sweep_file), "--backend", "slurm", "--np", "1", "--out",
+                 str(out), "--time", "00:10:00", "--json")
+    assert first.returncode == 0, first.stderr
+    summary = json.loads(first.stdout)
+    assert summary["launched"] == MEMBERS and summary["job_id"].isdigit()
+    job = summary["job_id"]
+
+    # cancel one member mid-run, once it has written a checkpoint
+    victim = out / "members" / CANCELLED
+    deadline = time.time() + 180
+    while _last_time(victim) < CANCEL_AFTER:
+        assert time.time() < deadline, _status(out)
+        assert _last_time(victim) < END, "finished before it could be cancelled"
+        time.sleep(0.05)
+    subprocess.run(["scancel", f"{job}_1"], check=True)
+    rows = _wait(out, _settled)
+    assert [rows[m]["state"] for m in MEMBERS] == ["complete", "failed", "complete"]
+    assert rows[CANCELLED]["job_id"] == f"{job}_1"
+    _drain(job)
+    stopped_at = json.loads((victim / "run.json").read_text())["simulated_time"]
+    assert CANCEL_AFTER <= stopped_at < END and rows[CANCELLED]["error"]
+
+    finished = {m: _mtimes(out / "members" / m) for m in (MEMBERS[0], MEMBERS[2])}
+    markers = {m: (out / "state" / f"{m}.json").read_text() for m in finished}
+    again = _cli("sweep", str(sweep_file), "--backend", "slurm", "--np", "1", "--out",
+                 str(out), "--json")
+    assert again.returncode == 0, again.stderr
+    resumed = json.loads(again.stdout)
+    assert resumed["launched"] == [CANCELLED]
+    assert sorted(resumed["kept"]) == sorted(finished)
+    rows = _wait(out, lambda r: _settled(r) and r[CANCELLED]["state"] != "failed")
+    assert all(rows[m]["state"] == "complete" for m in MEMBERS)
+
+    # the cancelled member continued from its last checkpoint before the cancel
+    run = json.loads((victim / "run.json").read_text())
+    assert run["status"] == "complete" and run["simulated_time"] == pytest.approx(END)
+    checkpoints = [k * WRITE for k in range(1, round(END / WRITE))]
+    assert any(run["resumed_from"] == pytest.approx(t) for t in checkpoints)
+    assert CANCEL_AFTER - WRITE - 1e-9 <= run["resumed_from"] <= stopped_at
+    t = _coupling(victim)[:, 0]
+    np.testing.assert_allclose(np.diff(t), CFD_DT, rtol=1e-6)  # one history, no repeats
+    # ... and the two finished members were not rerun: every file as it was
+    for m, before in finished.items():
+        assert _mtimes(out / "members" / m) == before, m
+        assert (out / "state" / f"{m}.json").read_text() == markers[m]
+
+    # the local backend: the same three members, the same results
+    local = tmp_path / "lo"
+    proc = _cli("sweep", str(sweep_file), "--backend", "local", "--np", "1", "--out",
+                str(local), "--json")
+    assert proc.returncode == 0, proc.stderr
+    assert [r["state"] for r in json.loads(proc.stdout)["members"]] == ["complete"] * 3
+    for m in MEMBERS:
+        a, b = _coupling(out / "members" / m), _coupling(local / "members" / m)
+        assert a.shape == b.shape and a.shape[0] == round(END / CFD_DT)
+        np.testing.assert_array_equal(a[:, :4], b[:, :4])  # time, particles, lost, non-finite
+        if m != CANCELLED:  # same binary, same input, serial: the same numbers
+            np.testing.assert_array_equal(a, b)
+    # the resumed member restarted from fluid fields written with 10 digits: the same
+    # drag on the bed to far better than the 1 % the verification scenes accept
+    fz_s, fz_l = _coupling(victim)[-50:, 8], _coupling(local / "members" / CANCELLED)[-50:, 8]
+    assert np.mean(fz_s) == pytest.approx(np.mean(fz_l), rel=1e-3)
