@@ -6,7 +6,7 @@ PIP    ?= $(PYTHON) -m pip
 
 help:
 	@echo "make test       install everything, build the solver, run all tests (CI does this)"
-	@echo "make demo       mesh and run the demo stirred tank (coupled, ~8 min on 2 cores)"
+	@echo "make demo       mesh and run the demo stirred tank (coupled, ~8 min on 2 cores), then demo/report/report.html"
 	@echo "make verify     run every verification scene and print its verdict"
 	@echo "make toolchain  Debian packages + OpenFOAM v1912 headers (needs root or sudo)"
 	@echo "make solver     build build/bin/stirtankDemFoam"
@@ -45,7 +45,7 @@ verify: all
 	stirtank verify momentum-balance
 
 demo: all
-	rm -rf demo && stirtank init --preset demo demo && stirtank run demo --np 2
+	rm -rf demo && stirtank init --preset demo demo && stirtank run demo --np 2 && stirtank report demo --post
 
 bench: all
 	$(PYTHON) -m stirtank_orchestrator.bench  # BENCH_QUICK=1: demo only, one repeat

@@ -20,7 +20,7 @@ import click
 @click.option("--experiment", "experiment_csv", type=click.Path(dir_okay=False, path_type=Path),
               default=None, help="Experimental tomograms (CSV, docs/ert.md) for the ring plot.")
 @click.option("--post", "post", is_flag=True,
-              help="Run `stirtank post` (default options) first where a run has particle "
+              help="Run `stirtank post --skip-empty` first where a run has particle "
                    "dumps but no post/results.h5.")
 @click.option("--no-render", is_flag=True,
               help="Skip the pyvista particle snapshot and flow slice.")

@@ -94,14 +94,20 @@ def _read_json(path: Path, problems: list[str]) -> dict[str, Any] | None:
 
 
 def post_if_missing(path: Path) -> str | None:
-    """Run `stirtank post` (serial, default options) on a run with dumps and no results;
-    returns why it could not, or None."""
-    from stirtank_orchestrator.ert.post import post_process, read_case, write_outputs
+    """Run `stirtank post --skip-empty` (serial, otherwise default options) on a run with
+    dumps and no results: a run's first dumps come before the insertion and hold no
+    particles. Returns why it could not, or None."""
+    from stirtank_orchestrator.ert.post import (
+        PostOptions,
+        post_process,
+        read_case,
+        write_outputs,
+    )
 
     if (path / RESULTS_FILE).is_file() or not any((path / "DEM" / "post").glob("dump*")):
         return None
     try:
-        results = post_process(path, comm=None)
+        results = post_process(path, PostOptions(skip_empty=True), comm=None)
         if results is not None:
             write_outputs(path, results, read_case(path)[1])
     except ValueError as exc:
