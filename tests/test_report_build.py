@@ -450,6 +450,7 @@ def test_results_of_another_format_cost_one_section_not_the_report(run_dir, tmp_
 def test_post_flag_post_processes_runs_that_have_dumps_only(tmp_path):
     run = make_member(tmp_path / "raw", n=300, frames=4, lift=0.7, seed=7, wall_s=10.0,
                       procs=1, virtual_ert=False, post=False)
+    _dump(run / "DEM" / "post" / "dump0.liggghts", 0, np.zeros((0, 3)))  # before insertion
     before = build_report(run, tmp_path / "a", render=False)
     assert any("stirtank post" in m for m in before.missing)
     assert not (run / "post" / "results.h5").exists()
