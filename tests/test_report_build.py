@@ -464,3 +464,15 @@ def test_post_flag_post_processes_runs_that_have_dumps_only(tmp_path):
     (row,) = data["error_vs_cost"]
     assert row["error_percent"] == pytest.approx(
         50 * ((0.947 - m["SI"]) / 0.947 + (0.693 - m["DI"]) / 0.693), rel=1e-12)
+
+
+def test_without_pyvista_the_renders_say_how_to_get_them(run_dir, tmp_path, monkeypatch):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "pyvista" else real(name, *a))
+    rep = build_report(run_dir, tmp_path / "out")
+    images = parse(rep.html).images
+    assert "particles.png" not in images and "flow_slice.png" not in images
+    assert sum("[viz]" in m for m in rep.missing) == 2
