@@ -185,3 +185,37 @@ def test_slurm_sweep_survives_scancel_and_matches_the_local_backend(slurm, tmp_p
     # drag on the bed to far better than the 1 % the verification scenes accept
     fz_s, fz_l = _coupling(victim)[-50:, 8], _coupling(local / "members" / CANCELLED)[-50:, 8]
     assert np.mean(fz_s) == pytest.approx(np.mean(fz_l), rel=1e-3)
+
+
+def test_slurm_warning_signal_checkpoints_the_member_and_the_sweep_resumes_it(slurm,
+                                                                              tmp_path):
+    """Slurm's pre-time-limit signal (--signal=B:USR1@s, here sent at once with
+    ``scancel --signal=USR1 --batch``) reaches the solver through the batch script: it
+    writes a checkpoint at the time it got it, not at a write time, and stops."""
+    sweep_file = tmp_path / "one.toml"
+    sweep_file.write_text(SWEEP.replace('["DiFelice", "Gidaspow", "SyamlalOBrien"]',
+                                        '["DiFelice"]'))
+    out = tmp_path / "one"
+    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--out", str(out), "--json")
+    assert proc.returncode == 0, proc.stderr
+    job = json.loads(proc.stdout)["job_id"]
+    case = out / "members" / MEMBERS[0]
+    deadline = time.time() + 180
+    while _last_time(case) < CANCEL_AFTER:
+        assert time.time() < deadline and _last_time(case) < END, _status(out)
+        time.sleep(0.05)
+    subprocess.run(["scancel", "--signal=USR1", "--batch", f"{job}_0"], check=True)
+    _drain(job)
+    row = _status(out)[MEMBERS[0]]
+    run = json.loads((case / "run.json").read_text())
+    assert row["state"] == "interrupted" and run["status"] == "interrupted"
+    stop = run["simulated_time"]
+    assert CANCEL_AFTER <= stop < END
+    assert (case / "DEM" / "restart" / f"liggghts.restart.{stop:g}").is_file()
+
+    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--out", str(out), "--json")
+    assert json.loads(proc.stdout)["launched"] == [MEMBERS[0]]
+    _drain(json.loads(proc.stdout)["job_id"])
+    run = json.loads((case / "run.json").read_text())
+    assert run["status"] == "complete" and run["resumed_from"] == pytest.approx(stop)
+    assert _status(out)[MEMBERS[0]]["state"] == "complete"
