@@ -57,6 +57,10 @@ def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tm
     (restart / "liggghts.restart.0.05").write_text("x")
     (restart / "liggghts.restart.0.15").write_text("x")  # fluid folder missing
     assert latest_checkpoint(tmp_path, 1) == "0.05"  # 0.1 has no DEM partner
+    (restart / "liggghts.restart.0.1").write_text("x")
+    assert latest_checkpoint(tmp_path, 1) == "0.1"
+    (restart / "basset.0.05").write_text("x")  # Basset on: its histories are needed too
+    assert latest_checkpoint(tmp_path, 1) == "0.05"
     for p in ("processor0", "processor1"):
         for t in ("0", "0.05", "0.15"):
             (tmp_path / p / t).mkdir(parents=True)

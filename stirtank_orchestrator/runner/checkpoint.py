@@ -14,6 +14,8 @@ from pathlib import Path
 
 RESTART_DIR = Path("DEM") / "restart"
 RESTART_PREFIX = "liggghts.restart."
+#: the Basset force's particle histories, written beside the LIGGGHTS restart
+BASSET_PREFIX = "basset."
 COUPLING_LOG = Path("postProcessing") / "coupling.dat"
 
 
@@ -44,11 +46,11 @@ def processor_dirs(case: Path) -> list[Path]:
     return sorted(p for p in case.glob("processor*") if p.is_dir())
 
 
-def dem_restarts(case: Path) -> dict[str, float]:
-    """Time name -> time of every LIGGGHTS restart file."""
+def dem_restarts(case: Path, prefix: str = RESTART_PREFIX) -> dict[str, float]:
+    """Time name -> time of every LIGGGHTS restart file (or Basset history file)."""
     out = {}
-    for f in (case / RESTART_DIR).glob(RESTART_PREFIX + "*"):
-        name = f.name[len(RESTART_PREFIX):]
+    for f in (case / RESTART_DIR).glob(prefix + "*"):
+        name = f.name[len(prefix):]
         t = _as_time(name)
         if t is not None and f.stat().st_size > 0:
             out[name] = t
@@ -78,6 +80,9 @@ def latest_checkpoint(case: Path, n_procs: int) -> str | None:
     if is_coupled(case):
         dem = dem_restarts(case)
         times = {n: t for n, t in times.items() if n in dem}
+        basset = dem_restarts(case, BASSET_PREFIX)
+        if basset:  # the Basset force is on: its histories belong to the checkpoint
+            times = {n: t for n, t in times.items() if n in basset}
     return max(times, key=times.__getitem__) if times else None
 
 
@@ -90,10 +95,11 @@ def prune_after(case: Path, name: str) -> list[Path]:
             if t > t0:
                 shutil.rmtree(folder / n)
                 removed.append(folder / n)
-    for n, t in dem_restarts(case).items():
-        if t > t0:
-            (case / RESTART_DIR / (RESTART_PREFIX + n)).unlink()
-            removed.append(case / RESTART_DIR / (RESTART_PREFIX + n))
+    for prefix in (RESTART_PREFIX, BASSET_PREFIX):
+        for n, t in dem_restarts(case, prefix).items():
+            if t > t0:
+                (case / RESTART_DIR / (prefix + n)).unlink()
+                removed.append(case / RESTART_DIR / (prefix + n))
     return removed
 
 
@@ -104,8 +110,9 @@ def clear_results(case: Path) -> None:
             shutil.rmtree(case / n)
     for p in processor_dirs(case):
         shutil.rmtree(p)
-    for f in (case / RESTART_DIR).glob(RESTART_PREFIX + "*"):
-        f.unlink()
+    for prefix in (RESTART_PREFIX, BASSET_PREFIX):
+        for f in (case / RESTART_DIR).glob(prefix + "*"):
+            f.unlink()
     (case / COUPLING_LOG).unlink(missing_ok=True)
 
 
