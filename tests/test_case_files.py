@@ -5,6 +5,7 @@ import math
 import re
 import subprocess
 
+import numpy as np
 import pytest
 
 from stirtank_orchestrator.case.writer import write_case
@@ -37,6 +38,14 @@ def single_phase(tmp_path_factory):
     return case, spec
 
 
+@pytest.fixture(scope="module")
+def fluidized(tmp_path_factory):
+    case = tmp_path_factory.mktemp("fb") / "f"
+    spec = from_preset("fluidized-bed")
+    write_case(case, spec)
+    return case, spec
+
+
 def _foam_get(case, rel, entry):
     out = subprocess.run(["foamDictionary", "-case", str(case), str(case / rel), "-entry", entry,
                           "-value"], capture_output=True, text=True, env=foam_env(), check=True)
@@ -57,15 +66,15 @@ def _foam_reads(case, rels):
         assert out.returncode == 0, f"{rel}: {out.stderr[-500:]}"
 
 
-def test_openfoam_reads_every_dictionary(demo, settling, single_phase):
-    written = {name: _dictionaries(fixture[0]) for name, fixture in
-               (("demo", demo), ("settling", settling), ("single-phase", single_phase))}
+def test_openfoam_reads_every_dictionary(demo, settling, single_phase, fluidized):
+    cases = (("demo", demo), ("settling", settling), ("single-phase", single_phase),
+             ("fluidized-bed", fluidized))
+    written = {name: _dictionaries(fixture[0]) for name, fixture in cases}
     assert {"system/controlDict", "system/fvSchemes", "system/fvSolution",
             "system/decomposeParDict", "constant/MRFProperties", "constant/couplingProperties",
             "constant/turbulenceProperties", "constant/transportProperties", "constant/g",
             "0/U", "0/p", "0/k", "0/epsilon", "0/nut"} <= set(written["demo"])
-    for name, fixture in (("demo", demo), ("settling", settling),
-                          ("single-phase", single_phase)):
+    for name, fixture in cases:
         _foam_reads(fixture[0], written[name])
     _foam_reads(demo[0], ["constant/polyMesh/boundary"])
 
@@ -174,3 +183,38 @@ def test_a_failing_step_leaves_the_old_case_untouched(tmp_path, monkeypatch, set
         write_case(case, settling[1])
     assert sorted(p.name for p in case.iterdir()) == before
     assert [p.name for p in tmp_path.iterdir()] == ["c"]  # no temporary folder left
+
+
+def test_an_inflow_makes_the_bottom_an_inlet_and_the_surface_an_outlet(fluidized, demo):
+    from foamlib import FoamFile
+
+    from stirtank_orchestrator.geometry.stl import read_ascii_stl
+
+    case, spec = fluidized
+    types = {n: d["type"] for n, d in FoamFile(case / "constant/polyMesh/boundary")[None]}
+    assert types == {"tank": "wall", "bottom": "patch", "top": "patch"}
+    u = FoamFile(case / "0/U")["boundaryField"]
+    assert u["bottom"]["type"] == "fixedValue"
+    assert list(u["bottom"]["value"]) == [0.0, 0.0, spec.tank.inflow] == [0.0, 0.0, 0.05]
+    assert u["top"]["type"] == "inletOutlet"
+    p = FoamFile(case / "0/p")["boundaryField"]
+    assert p["top"]["type"] == "fixedValue" and p["top"]["value"] == 0
+    assert p["bottom"]["type"] == "zeroGradient"
+    assert FoamFile(case / "constant/couplingProperties")["dragVelocity"] == "flux"
+    # the distributor holds the particles: the LIGGGHTS tank wall covers the whole bottom
+    tri = read_ascii_stl(case / "meshes" / "tank.stl")
+    flat = tri[np.all(np.abs(tri[:, :, 2]) < 1e-12, axis=1)]
+    area = 0.5 * np.linalg.norm(np.cross(flat[:, 1] - flat[:, 0], flat[:, 2] - flat[:, 0]),
+                                axis=1).sum()
+    assert 0.9 * math.pi * spec.tank.radius**2 < area <= math.pi * spec.tank.radius**2
+    # no holes: every edge that only one flat triangle has lies on the tank wall
+    edges: dict[tuple, int] = {}
+    for t in np.round(flat, 12):
+        for a, b in ((0, 1), (1, 2), (2, 0)):
+            key = tuple(sorted((tuple(t[a]), tuple(t[b]))))
+            edges[key] = edges.get(key, 0) + 1
+    rim = np.array([pt for key, n in edges.items() if n == 1 for pt in key])
+    assert np.allclose(np.hypot(rim[:, 0], rim[:, 1]), spec.tank.radius, rtol=1e-6)
+    # a closed tank has neither
+    assert "bottom" not in (demo[0] / "constant/polyMesh/boundary").read_text()
+    assert "dragVelocity" not in (demo[0] / "constant/couplingProperties").read_text()

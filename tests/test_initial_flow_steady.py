@@ -13,8 +13,7 @@ from stirtank_orchestrator.case.initial_flow import (
     judge,
     residual_history,
 )
-from stirtank_orchestrator.spec import from_preset, loads, plan
-from stirtank_orchestrator.spec.io import dumps
+from stirtank_orchestrator.spec import from_preset, plan
 
 #: flow number Q / (N D^3) of a 4-blade 45-degree PBT is ~0.7-0.8 in the literature; a
 #: coarse MRF tet mesh under-resolves the discharge, so the band is wide but excludes a
@@ -68,10 +67,8 @@ def steady_flow(tmp_path_factory):
     from stirtank_orchestrator.case.writer import write_case
     from stirtank_orchestrator.runner.local import run_tool
 
-    text = dumps(from_preset("demo")).replace('initial_flow = "transient"',
-                                              'initial_flow = "steady"')
-    spec = loads(text)
-    assert spec.schedule.initial_flow == "steady"
+    spec = from_preset("demo")
+    assert spec.schedule.initial_flow == "steady"  # the demo's default
     case = tmp_path_factory.mktemp("steady") / "d"
     write_case(case, spec)
     record = develop_flow(case, spec, 1, echo=lambda _line: None)

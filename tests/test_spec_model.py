@@ -105,9 +105,9 @@ def test_rayleigh_fraction_sets_the_dem_step():
 def test_hindered_settling_preset_is_a_suspension_at_eps_0_9():
     spec = from_preset("hindered-settling")
     p = plan(spec)
-    column = math.pi * 0.015**2 * 0.2  # unbaffled, unstirred: the whole cylinder is liquid
+    column = math.pi * 0.018**2 * 0.24  # unbaffled, unstirred: the whole cylinder is liquid
     assert p.liquid_volume == pytest.approx(column, rel=1e-12)
-    assert p.n_particles == round(0.1 * column / (math.pi * 0.002**3 / 6)) == 3375
+    assert p.n_particles == round(0.1 * column / (math.pi * 0.002**3 / 6)) == 5832
     assert 1 - p.x_t == pytest.approx(0.9, abs=1e-4)
     assert spec.impeller is None and spec.baffles.count == 0
     # the insertion band spans the column: a uniform suspension, as in the verify scene

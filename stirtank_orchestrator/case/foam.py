@@ -14,6 +14,7 @@ from pathlib import Path
 
 from stirtank_orchestrator.geometry.tank import (
     BAFFLES,
+    BOTTOM,
     IMPELLER,
     SHAFT,
     TANK,
@@ -49,8 +50,8 @@ def vec(v: tuple[float, float, float]) -> str:
 
 
 def patches(geo: TankGeometry) -> list[str]:
-    return [TANK, TOP] + ([BAFFLES] if geo.n_baffles else []) + (
-        [SHAFT, IMPELLER] if geo.stirred else [])
+    return [TANK, TOP] + ([BOTTOM] if geo.inflow else []) + (
+        [BAFFLES] if geo.n_baffles else []) + ([SHAFT, IMPELLER] if geo.stirred else [])
 
 
 def turbulent(spec: CaseSpec) -> bool:
@@ -156,7 +157,10 @@ def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
         ddt_voidfraction=True, implicit_particle_drag=m.implicit_particle_drag,
         drag_model=m.drag, void_fraction_model=m.void_fraction,
         voidfraction_min=m.voidfraction_min, force_models=" ".join(force_models(spec)),
-        model_coeffs=model_coeffs(spec), smoothing_length=m.smoothing_length,
+        # a bed with liquid flowing through it needs the flux-consistent drag velocity
+        model_coeffs=model_coeffs(spec) + ("\ndragVelocity        flux;" if spec.tank.inflow
+                                           else ""),
+        smoothing_length=m.smoothing_length,
         max_courant=n.max_courant,
         min_voidfraction_raw=0.05, max_lost_particles=max(0, plan.n_particles // 1000),
     )
@@ -173,13 +177,19 @@ def initial_turbulence(spec: CaseSpec, plan: Plan) -> tuple[float, float]:
 def write_fields(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan) -> None:
     """0/U, 0/p and, for RAS, 0/k, 0/epsilon, 0/nut: no-slip walls, symmetry surface."""
     names = patches(geo)
-    walls = [p for p in names if p != TOP]
+    walls = [p for p in names if p not in (TOP, BOTTOM)]
+    u_in = spec.tank.inflow
 
-    def bc(wall: str, top: str = "type symmetry;", shaft: str | None = None) -> dict[str, str]:
+    def bc(wall: str, top: str = "type symmetry;", shaft: str | None = None,
+           inlet: str = "type zeroGradient;", outlet: str = "type zeroGradient;"
+           ) -> dict[str, str]:
+        """With an inflow the bottom is the inlet and the surface an outlet, else symmetry."""
         out = {p: wall for p in walls}
         if shaft is not None and SHAFT in out:
             out[SHAFT] = shaft
-        out[TOP] = top
+        out[TOP] = outlet if geo.inflow else top
+        if geo.inflow:
+            out[BOTTOM] = inlet
         return out
 
     shaft_u = None
@@ -188,17 +198,24 @@ def write_fields(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan) -> N
         shaft_u = (f"type rotatingWallVelocity; origin (0 0 0); axis ({vec(geo.axis)}); "
                    f"omega {round(plan.omega, 6)}; value uniform (0 0 0);")
     write_field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", "(0 0 0)",
-                bc("type noSlip;", shaft=shaft_u))
-    write_field(case, "p", "volScalarField", "[0 2 -2 0 0 0 0]", "0", bc("type zeroGradient;"))
+                bc("type noSlip;", shaft=shaft_u,
+                   inlet=f"type fixedValue; value uniform (0 0 {u_in!r});",
+                   outlet="type inletOutlet; inletValue uniform (0 0 0); "
+                          "value uniform (0 0 0);"))
+    write_field(case, "p", "volScalarField", "[0 2 -2 0 0 0 0]", "0",
+                bc("type zeroGradient;", outlet="type fixedValue; value uniform 0;"))
     if not turbulent(spec):
         return
     k, eps = initial_turbulence(spec, plan)
     write_field(case, "k", "volScalarField", "[0 2 -2 0 0 0 0]", repr(k),
-                bc(f"type kqRWallFunction; value uniform {k!r};"))
+                bc(f"type kqRWallFunction; value uniform {k!r};",
+                   inlet=f"type fixedValue; value uniform {k!r};"))
     write_field(case, "epsilon", "volScalarField", "[0 2 -3 0 0 0 0]", repr(eps),
-                bc(f"type epsilonWallFunction; value uniform {eps!r};"))
+                bc(f"type epsilonWallFunction; value uniform {eps!r};",
+                   inlet=f"type fixedValue; value uniform {eps!r};"))
     write_field(case, "nut", "volScalarField", "[0 2 -1 0 0 0 0]", "0",
-                bc("type nutkWallFunction; value uniform 0;"))
+                bc("type nutkWallFunction; value uniform 0;", inlet="type calculated; value "
+                   "uniform 0;", outlet="type calculated; value uniform 0;"))
 
 
 def omega_period(plan: Plan) -> float:

@@ -123,7 +123,7 @@ def _mesh(tmp: Path, spec: CaseSpec) -> dict[str, object]:
     from stirtank_orchestrator.mesh.gmsh_tet import generate
 
     result = generate(spec, tmp / MESH_DIR)
-    gmsh_to_foam(tmp, result.msh)
+    gmsh_to_foam(tmp, result.msh, inflow=spec.tank.inflow > 0)
     result.msh.unlink()  # the polyMesh holds it now; the STL files stay for LIGGGHTS
     return {"mesher": "gmsh", "tets": result.n_tets, "bulk_size": result.bulk_size,
             "liquid_volume_occ": result.liquid_volume, "seconds": result.seconds}

@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 from stirtank_orchestrator.geometry.tank import (
     BAFFLES,
+    BOTTOM,
     IMPELLER,
     ROTOR,
     SHAFT,
@@ -119,6 +120,8 @@ def _classify_surfaces(gmsh, g: TankGeometry, volumes: list[tuple[int, int]]
         r_in = max(abs(x0), abs(x1), abs(y0), abs(y1))
         if z0 > g.liquid_height - eps:
             name = TOP
+        elif g.inflow and z1 < eps:
+            name = BOTTOM  # the distributor: one patch under the whole liquid
         elif r_in > g.radius - eps or (z1 < eps and r_max > g.baffle_outer):
             name = TANK
         elif g.stirred and r_in <= g.shaft_radius + eps and z0 >= g.hub_top - eps:

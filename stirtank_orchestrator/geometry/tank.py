@@ -15,6 +15,8 @@ from stirtank_orchestrator.spec.model import CaseSpec
 
 #: patch names shared by the CFD mesh, the fields and the LIGGGHTS walls
 TANK, BAFFLES, IMPELLER, SHAFT, TOP = "tank", "baffles", "impeller", "shaft", "top"
+#: the bottom as its own patch: only with an inflow (tank.inflow > 0), else part of TANK
+BOTTOM = "bottom"
 ROTOR, STATOR = "rotor", "stator"
 
 
@@ -38,6 +40,8 @@ class TankGeometry:
     baffle_outer: float  # radius of their outer edges (wall - gap)
     baffle_thickness: float
     stirred: bool
+    #: liquid enters through the bottom (patch BOTTOM) and leaves through the top
+    inflow: bool = False
     clearance: float = 0.0
     n_blades: int = 0
     blade: Blade | None = None
@@ -57,7 +61,7 @@ class TankGeometry:
         common = dict(
             radius=t.radius, liquid_height=t.liquid_height, n_baffles=b.count,
             baffle_inner=t.radius - b.wall_gap - b.width, baffle_outer=t.radius - b.wall_gap,
-            baffle_thickness=b.thickness,
+            baffle_thickness=b.thickness, inflow=t.inflow > 0,
         )
         imp, mrf = spec.impeller, spec.mrf
         if imp is None or mrf is None:

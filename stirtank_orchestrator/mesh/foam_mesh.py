@@ -11,11 +11,13 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from stirtank_orchestrator.geometry.tank import TOP
+from stirtank_orchestrator.geometry.tank import BOTTOM, TOP
 from stirtank_orchestrator.runner.local import run_tool
 
 #: patch -> mesh type; every other patch is a wall
 PATCH_TYPES = {TOP: "symmetry"}
+#: with an inflow the bottom is the inlet and the free surface the outlet
+INFLOW_PATCH_TYPES = {TOP: "patch", BOTTOM: "patch"}
 
 
 @dataclass(frozen=True)
@@ -37,13 +39,13 @@ class MeshCheck:
         return dict(self.__dict__)
 
 
-def gmsh_to_foam(case: Path, msh: Path) -> None:
+def gmsh_to_foam(case: Path, msh: Path, inflow: bool = False) -> None:
     """Convert ``msh`` into ``case/constant/polyMesh`` and set wall/symmetry types."""
     run_tool(case, ["gmshToFoam", str(msh.resolve())])
-    set_patch_types(case)
+    set_patch_types(case, inflow)
 
 
-def set_patch_types(case: Path) -> dict[str, str]:
+def set_patch_types(case: Path, inflow: bool = False) -> dict[str, str]:
     from foamlib import FoamFile
 
     boundary = FoamFile(case / "constant" / "polyMesh" / "boundary")
@@ -51,7 +53,7 @@ def set_patch_types(case: Path) -> dict[str, str]:
     new, types = [], {}
     for name, entry in entries:
         d = dict(entry)
-        kind = PATCH_TYPES.get(name, "wall")
+        kind = (INFLOW_PATCH_TYPES if inflow else PATCH_TYPES).get(name, "wall")
         d["type"] = kind
         d.pop("physicalType", None)
         d["inGroups"] = [kind]

@@ -18,6 +18,7 @@ from stirtank_orchestrator.geometry.occ import build
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.tank import (
     BAFFLES,
+    BOTTOM,
     IMPELLER,
     ROTOR,
     SHAFT,
@@ -33,7 +34,7 @@ LEVELS = {"coarse": 0.0142 / 0.251, "medium": 0.0076 / 0.251, "fine": 0.0062 / 0
 #: near the impeller the cells are this fraction of the bulk size
 IMPELLER_REFINEMENT = 0.4
 #: the LIGGGHTS wall files, by patch names they hold
-STL_WALLS = {"tank": (TANK,), "baffles": (BAFFLES,), "impeller": (IMPELLER, SHAFT)}
+STL_WALLS = {"tank": (TANK, BOTTOM), "baffles": (BAFFLES,), "impeller": (IMPELLER, SHAFT)}
 
 
 @dataclass(frozen=True)

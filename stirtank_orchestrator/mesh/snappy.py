@@ -25,14 +25,22 @@ from stirtank_orchestrator.geometry.surfaces import (
     rim_edges,
     snappy_surfaces,
 )
-from stirtank_orchestrator.geometry.tank import IMPELLER, ROTOR, SHAFT, TANK, TOP, TankGeometry
+from stirtank_orchestrator.geometry.tank import (
+    BOTTOM,
+    IMPELLER,
+    ROTOR,
+    SHAFT,
+    TANK,
+    TOP,
+    TankGeometry,
+)
 from stirtank_orchestrator.mesh.foam_mesh import set_patch_types
 from stirtank_orchestrator.mesh.gmsh_tet import bulk_size
 from stirtank_orchestrator.runner.local import run_tool
 from stirtank_orchestrator.spec.model import CaseSpec
 
 MRF_SURFACE = "mrf"
-BOTTOM = "bottom"  # the box's bottom (and its sides, cut away); merged into the tank wall
+BOX = "box"  # the box's bottom (and its sides, cut away); merged into the tank wall
 RIMS = "rims"  # feature edges where solids meet the bottom and the free surface
 #: refinement level (cell = bulk / 2**level) of each surface: the blades are a few mm thin
 LEVELS = {TANK: 0, "baffles": 2, SHAFT: 1, IMPELLER: 2, MRF_SURFACE: 1}
@@ -63,8 +71,9 @@ def write_dictionaries(case: Path, geo: TankGeometry, h: float) -> list[str]:
     half = geo.radius + MARGIN * h
     n_xy, _, n_z = _block_cells(geo, h)
     render_to(case, "system/blockMeshDict", "system/blockMeshDict.snappy", x0=f"{-half:.9g}",
-              x1=f"{half:.9g}", h=f"{geo.liquid_height:.9g}", n_xy=n_xy, n_z=n_z, tank=BOTTOM,
-              top=TOP)
+              x1=f"{half:.9g}", h=f"{geo.liquid_height:.9g}", n_xy=n_xy, n_z=n_z,
+              bottom=BOTTOM if geo.inflow else BOX, bottom_type="patch" if geo.inflow else "wall",
+              top=TOP, top_type="patch" if geo.inflow else "symmetry")
     render_to(case, "system/surfaceFeatureExtractDict", "system/surfaceFeatureExtractDict",
               entries="".join(f"{n}.stl\n{{\n    extractionMethod    extractFromSurface;\n"
                               "    includedAngle       150;\n    writeObj            no;\n}\n"
@@ -110,11 +119,12 @@ def snappy_mesh(case: Path, spec: CaseSpec) -> dict[str, object]:
     run_tool(case, ["blockMesh"])
     run_tool(case, ["surfaceFeatureExtract"])
     run_tool(case, ["snappyHexMesh", "-overwrite"])
-    render_to(case, "system/createPatchDict", "system/createPatchDict", target=TANK,
-              sources=BOTTOM)
-    run_tool(case, ["createPatch", "-overwrite"])
+    if not geo.inflow:  # a closed tank: the bottom is tank wall, as in the gmsh mesh
+        render_to(case, "system/createPatchDict", "system/createPatchDict", target=TANK,
+                  sources=BOX)
+        run_tool(case, ["createPatch", "-overwrite"])
     _drop_refinement_history(case)
-    set_patch_types(case)
+    set_patch_types(case, geo.inflow)
     for name, triangles in liggghts_walls(geo).items():
         write_ascii_stl(case / MESH_DIR / f"{name}.stl", name, triangles)
     shutil.rmtree(case / "constant" / "extendedFeatureEdgeMesh", ignore_errors=True)

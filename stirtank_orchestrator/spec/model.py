@@ -21,6 +21,7 @@ from stirtank_orchestrator.spec.units import (
     Pressure,
     Speed,
     Time,
+    Velocity,
     Viscosity,
 )
 
@@ -42,6 +43,10 @@ class Tank(Section):
     liquid_height: Length = _f(0.251, "liquid height H (free surface, symmetry plane)", "m",
                                "thesis: H = T", gt=0, le=50)
     bottom: Literal["flat"] = _f("flat", "bottom shape", "", "only 'flat' so far")
+    inflow: Velocity = _f(0.0, "superficial liquid velocity up through the bottom "
+                          "(a distributor: liquid passes, particles do not); the free "
+                          "surface becomes the outlet", "m/s",
+                          "0: closed tank; fluidized beds: 1-10 x U_mf", ge=0, le=10)
 
     @property
     def radius(self) -> float:

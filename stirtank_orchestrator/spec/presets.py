@@ -28,17 +28,19 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
     ),
     "demo": (
         "the thesis tank, impeller and speed, sized to run end to end in under 15 min on "
-        "2 cores: 0.25 wt% beads (~3,000), a ~18k-cell mesh, 0.2 s liquid spin-up, "
-        "0.6 s coupled; cfd_dt 2e-4 s keeps the Courant number near 1.3 at the blade "
-        "edges of this coarse tet mesh (1e-3 s diverges there, also in pimpleFoam)",
+        "2 cores: 0.25 wt% beads (~3,000), a ~19k-cell mesh, the liquid flow developed by "
+        "a steady MRF solve (400 SIMPLE iterations, ~20 s serial; it replaces a 0.2 s "
+        "transient spin-up of ~1 min that is still far from developed), then 0.6 s "
+        "coupled; cfd_dt 2e-4 s keeps the Courant number near 1.4 at the blade edges of "
+        "this coarse tet mesh (1e-3 s diverges there, also in pimpleFoam)",
         {
             "name": "demo",
             "particles": {"weight_fraction": 0.0025},
             "models": {"drag": "SyamlalOBrien", "pressure_gradient": True,
                        "turbulence": "realizableKE", "void_fraction": "divided"},
-            "schedule": {"initial_flow": "transient", "spinup_time": 0.2,
-                         "insertion_start": 0.0, "insertion_duration": 0.3,
-                         "end_time": 0.6},
+            "schedule": {"initial_flow": "steady", "steady_iterations": 400,
+                         "spinup_time": 0.2, "insertion_start": 0.0,
+                         "insertion_duration": 0.3, "end_time": 0.6},
             "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 2.0e-4, "mesh_size": 0.02,
                          "write_interval": 0.3, "dump_interval": 0.05, "max_courant": 3.0},
         },
@@ -79,15 +81,38 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
         "Richardson-Zaki)",
         {
             "name": "hindered-settling",
-            "tank": {"diameter": 0.03, "liquid_height": 0.2},
+            "tank": {"diameter": 0.036, "liquid_height": 0.24},
             "baffles": {"count": 0},
             "impeller": {"type": "none"},
             "particles": {"volume_fraction": 0.1},
             "models": {"turbulence": "laminar", "drag": "DiFelice", "void_fraction": "centre"},
             "schedule": {"initial_flow": "none", "insertion_duration": 0.02,
-                         "insertion_depth": 0.19, "end_time": 0.35},
-            "numerics": {"mesh_size": 0.01, "write_interval": 0.35, "dump_interval": 0.01},
-            "ert": {"planes": [0.04, 0.08, 0.12, 0.16]},
+                         "insertion_depth": 0.23, "end_time": 0.35},
+            # 3 cells across, 20 high, as the verify scene; 6 d_p (Eq. 25 on tets)
+            "numerics": {"mesh_size": 0.012, "write_interval": 0.35, "dump_interval": 0.01},
+            "ert": {"planes": [0.05, 0.1, 0.15, 0.2]},
+        },
+    ),
+    "fluidized-bed": (
+        "verification scene: 3,000 beads of 2 mm fluidized by water flowing up through the "
+        "bottom at 2 U_mf (U_mf = 0.025 m/s from Ergun at eps_mf = 0.42); `stirtank verify "
+        "fluidized-bed` uses a box periodic in x, y, this preset is the same physics in a "
+        "small unbaffled cylinder whose bottom is the distributor (tank.inflow): the bed's "
+        "pressure drop should carry its buoyant weight. Known problem: the coupled run "
+        "stops on its Courant check within 2 ms once the first particles are inserted "
+        "below the open outlet (a closed tank takes the same insertion); until that is "
+        "fixed in the solver use `stirtank verify fluidized-bed`",
+        {
+            "name": "fluidized-bed",
+            "tank": {"diameter": 0.036, "liquid_height": 0.12, "inflow": 0.05},
+            "baffles": {"count": 0},
+            "impeller": {"type": "none"},
+            "particles": {"count": 3000},
+            "models": {"turbulence": "laminar", "drag": "DiFelice", "void_fraction": "divided"},
+            "schedule": {"initial_flow": "none", "insertion_duration": 0.2,
+                         "insertion_depth": 0.03, "end_time": 1.2},
+            "numerics": {"mesh_size": 0.012, "write_interval": 0.6, "dump_interval": 0.05},
+            "ert": {"planes": [0.02, 0.05, 0.08], "slab_thickness": 0.01},
         },
     ),
 }

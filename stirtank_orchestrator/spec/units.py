@@ -42,12 +42,16 @@ UNITS: dict[str, tuple[str, float]] = {
     "1/min": ("speed", 1.0),
     "rad/s": ("speed", 60.0 / (2.0 * math.pi)),
     "1/s": ("speed", 60.0),
+    "m/s": ("velocity", 1.0),
+    "cm/s": ("velocity", 1e-2),
+    "mm/s": ("velocity", 1e-3),
 }
 
 #: the unit a bare number is read in, per dimension (SI, except angles and speeds)
 BASE_UNIT = {
     "length": "m", "time": "s", "density": "kg/m3", "viscosity": "Pa s",
     "pressure": "Pa", "angle": "deg", "speed": "rpm",
+    "velocity": "m/s",
 }
 
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
@@ -92,3 +96,4 @@ Viscosity = Annotated[float, BeforeValidator(_quantity("viscosity"))]
 Pressure = Annotated[float, BeforeValidator(_quantity("pressure"))]
 Angle = Annotated[float, BeforeValidator(_quantity("angle"))]
 Speed = Annotated[float, BeforeValidator(_quantity("speed"))]
+Velocity = Annotated[float, BeforeValidator(_quantity("velocity"))]
