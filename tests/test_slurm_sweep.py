@@ -18,7 +18,7 @@ pytestmark = [pytest.mark.slow, pytest.mark.solver]
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "slurm_localhost.sh"
 SLURM_DIR = ROOT / "build" / "slurm"
-END, WRITE, CFD_DT = 0.5, 0.05, 1.0e-3
+END, WRITE, CFD_DT, DP = 0.5, 0.05, 1.0e-3, 0.002
 CANCEL_AFTER = 0.12  # s simulated: past the checkpoints at 0.05 and 0.1
 MEMBERS = ["drag-DiFelice", "drag-Gidaspow", "drag-SyamlalOBrien"]
 CANCELLED = MEMBERS[1]
@@ -115,6 +115,13 @@ def _mtimes(folder: Path) -> dict[str, int]:
             if p.is_file()}
 
 
+def _dump_heights(path: Path) -> np.ndarray:
+    """z of every bead in one LIGGGHTS dump (columns: id type x y z ...)."""
+    lines = path.read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
+    return np.array([float(line.split()[4]) for line in lines[start:]])
+
+
 def _coupling(case: Path) -> np.ndarray:
     return np.loadtxt(case / "postProcessing" / "coupling.dat", ndmin=2)[:, PHYSICS_COLUMNS]
 
@@ -181,10 +188,19 @@ def test_slurm_sweep_survives_scancel_and_matches_the_local_backend(slurm, tmp_p
         np.testing.assert_array_equal(a[:, :4], b[:, :4])  # time, particles, lost, non-finite
         if m != CANCELLED:  # same binary, same input, serial: the same numbers
             np.testing.assert_array_equal(a, b)
-    # the resumed member restarted from fluid fields written with 10 digits: the same
-    # drag on the bed to far better than the 1 % the verification scenes accept
-    fz_s, fz_l = _coupling(victim)[-50:, 8], _coupling(local / "members" / CANCELLED)[-50:, 8]
-    assert np.mean(fz_s) == pytest.approx(np.mean(fz_l), rel=1e-3)
+    # the resumed member restarted from fluid fields written with 10 digits and without the
+    # void fraction's old time (dε/dt = 0 in its first step): individual collisions differ
+    # a little, the physics does not. Mean fluid force on the particles after the restart
+    # within 0.1 % (measured: 1e-4), mean bead height at the end within 5 % of a diameter
+    # (measured: 0.2 %); the verification scenes accept 1-2 %.
+    a, b = _coupling(victim), _coupling(local / "members" / CANCELLED)
+    after = a[:, 0] > run["resumed_from"] + 0.5 * CFD_DT
+    assert np.mean(a[after, 8]) == pytest.approx(np.mean(b[after, 8]), rel=1e-3)
+    last = f"dump{round(END / 2.0e-5)}.liggghts"
+    z_s = _dump_heights(victim / "DEM" / "post" / last)
+    z_l = _dump_heights(local / "members" / CANCELLED / "DEM" / "post" / last)
+    assert len(z_s) == len(z_l) == 40
+    assert abs(np.mean(z_s) - np.mean(z_l)) < 0.05 * DP
 
 
 def test_slurm_warning_signal_checkpoints_the_member_and_the_sweep_resumes_it(slurm,
