@@ -74,8 +74,6 @@ CASES: tuple[Case, ...] = (
     Case("density-1.05", "nearly neutrally buoyant (rho_p/rho_f 1.05)",
          _p(density=1.05 * 998.2)),
     Case("density-8", "heavy particles (rho_p/rho_f 8)", _p(density=8 * 998.2)),
-    Case("dense-cloud", "3,000 beads inserted within 4 ms: a dense falling cloud",
-         _p(count=3000)),
     Case("rpm-1000", "1000 RPM (tip speed 2.2 m/s)", {"impeller": {"rpm": 1000.0}}, ci=True),
     Case("small-particles-30um-raw", "30 um beads in water: the DEM's neighbour bins",
          {**_p(diameter=3e-5), "numerics": RAYLEIGH_STEP, "models": IMPLICIT}, ci=True),

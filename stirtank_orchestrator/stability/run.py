@@ -30,7 +30,8 @@ VERDICTS = ("stable", "refused")
 def _figures(spec: CaseSpec) -> dict[str, float]:
     pl = plan(spec)
     figures = {"dem_dt": pl.dem_dt, "cfd_dt": spec.numerics.cfd_dt,
-               "tip_speed": pl.tip_speed, "n_particles": float(pl.n_particles)}
+               "tip_speed": pl.tip_speed, "n_particles": float(pl.n_particles),
+               "liquid_volume": pl.liquid_volume}
     return figures | judge(case_setup(spec)).figures
 
 
