@@ -12,7 +12,7 @@ from stirtank_orchestrator.sweep.expand import write_sweep
 from stirtank_orchestrator.sweep.local import pool_size
 from stirtank_orchestrator.sweep.slurm import BATCH_SCRIPT, sbatch_argv, signal_lead
 from stirtank_orchestrator.sweep.spec import SweepError, load_sweep
-from stirtank_orchestrator.sweep.state import sweep_status
+from stirtank_orchestrator.sweep.state import sweep_status, to_launch, write_marker
 
 # Table 8 (REFERENCE.md): each case's change from the base 1C
 TABLE8 = {
@@ -182,3 +182,38 @@ def test_expanded_sweep_has_manifest_cases_and_pending_markers_and_refuses_a_cha
     path.write_text(changed)
     with pytest.raises(SweepError, match="holds a different case"):
         write_sweep(load_sweep(str(path)), out)
+
+
+def test_rerun_launches_missing_failed_and_interrupted_members_never_complete_ones(tmp_path):
+    path = _sweep_file(tmp_path, '[axes]\ndrag = ["DiFelice", "Gidaspow", "SyamlalOBrien"]\n')
+    out = write_sweep(load_sweep(str(path)), tmp_path / "out")
+    members = out / "members"
+    # what `stirtank run` and the member runner leave behind (docs/contracts.md)
+    (members / "drag-DiFelice" / "run.json").write_text(json.dumps(
+        {"status": "complete", "simulated_time": 0.3, "end_time": 0.3, "wall_time_s": 4.0}))
+    write_marker(out, "drag-DiFelice", "complete", job_id="7_0", backend="slurm")
+    (members / "drag-Gidaspow" / "run.json").write_text(json.dumps(
+        {"status": "interrupted", "simulated_time": 0.121, "end_time": 0.3,
+         "error": "stopped at t = 0.121 s"}))
+    write_marker(out, "drag-Gidaspow", "interrupted", job_id="7_1", backend="slurm",
+                 error="stopped at t = 0.121 s")
+    write_marker(out, "drag-SyamlalOBrien", "failed", job_id="7_2", backend="slurm",
+                 error="exit 3")
+    rows = sweep_status(out)
+    assert [(r.state, r.simulated_time) for r in rows] == [
+        ("complete", 0.3), ("interrupted", 0.121), ("failed", None)]
+    assert to_launch(rows) == ["drag-Gidaspow", "drag-SyamlalOBrien"]
+    # a marker that says complete without a complete run.json is not trusted
+    write_marker(out, "drag-SyamlalOBrien", "complete", job_id="7_2", backend="slurm")
+    assert to_launch(sweep_status(out)) == ["drag-Gidaspow", "drag-SyamlalOBrien"]
+
+
+def test_a_variant_added_to_the_sweep_file_later_is_launched_the_finished_one_kept(tmp_path):
+    path = _sweep_file(tmp_path, '[[variants]]\nname = "a"\n')
+    out = write_sweep(load_sweep(str(path)), tmp_path / "out")
+    (out / "members" / "a" / "run.json").write_text(json.dumps({"status": "complete"}))
+    path.write_text(path.read_text() + '[[variants]]\nname = "b"\nmodels.drag = "Gidaspow"\n')
+    write_sweep(load_sweep(str(path)), out)
+    assert to_launch(sweep_status(out)) == ["b"]
+    assert [m["name"] for m in json.loads((out / "sweep.json").read_text())["members"]] == [
+        "a", "b"]

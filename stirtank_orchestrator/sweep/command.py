@@ -15,7 +15,7 @@ import click
 
 from stirtank_orchestrator.sweep.safety import UnsafeError, check_name, check_path
 from stirtank_orchestrator.sweep.spec import Sweep, SweepError, load_sweep, shipped_names
-from stirtank_orchestrator.sweep.state import LIVE_OR_DONE, MemberStatus, sweep_status
+from stirtank_orchestrator.sweep.state import MemberStatus, sweep_status, to_launch
 
 
 def _refuse(message: str) -> None:
@@ -98,9 +98,9 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
         folder = write_sweep(sweep, folder)
     except (SweepError, UnsafeError) as err:
         _refuse(str(err))
-    states = {s.name: s for s in sweep_status(folder)}
-    todo = [m.name for m in sweep.members if states[m.name].state not in LIVE_OR_DONE]
-    kept = [n for n in states if n not in todo]
+    rows = sweep_status(folder)
+    todo = to_launch(rows)
+    kept = [r.name for r in rows if r.name not in todo]
     summary: dict[str, object] = {"sweep": str(folder), "backend": backend, "launched": todo,
                                   "kept": kept, "job_id": None}
     if not as_json:

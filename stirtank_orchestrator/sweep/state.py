@@ -166,6 +166,11 @@ def member_status(sweep: Path, name: str, queue: dict[str, str] | None) -> Membe
                         str(error) if error else None)
 
 
+def to_launch(rows: list[MemberStatus]) -> list[str]:
+    """Members a (re-)run of the sweep starts: missing, pending, failed or interrupted."""
+    return [r.name for r in rows if r.state not in LIVE_OR_DONE]
+
+
 def sweep_status(sweep: Path) -> list[MemberStatus]:
     manifest = read_manifest(sweep)
     names = [m["name"] for m in manifest["members"]]
