@@ -22,7 +22,7 @@ TABLE8 = {
     "2A": {"models.pressure_gradient": False},
     "2B": {"models.virtual_mass": False},
     "2C": {"models.saffman": False},
-    "2D": {"models.magnus": True},
+    "2D": {"models.magnus": True, "models.spin_coupling": True},  # Magnus reads the spin
     "2E": {"models.basset": True},
     "3A": {"particles.sliding_friction": 0.15},
     "3B": {"particles.sliding_friction": 0.9},
@@ -30,7 +30,9 @@ TABLE8 = {
     "3D": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.5},
     "3E": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 1.0},
     "3F": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e6},
-    "3G": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e8},
+    # 100 MPa: a 2.5x shorter DEM step (the thesis: 3B ran 60.4 % shorter than 3G)
+    "3G": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e8,
+           "numerics.dem_dt": 8.0e-6},
     "3H": {"particles.sliding_friction": 0.9, "particles.restitution": 0.01},
     "3I": {"particles.sliding_friction": 0.9, "particles.restitution": 0.7},
 }
@@ -69,11 +71,24 @@ def test_cost_accuracy_is_the_27_product_with_the_finest_member_as_reference():
     assert len(sweep.members) == 3 * 3 * 3
     ref = next(m for m in sweep.members if m.name == sweep.reference)
     n = ref.spec.numerics
-    assert n.mesh_level == "fine" and n.dem_dt is None
+    assert n.mesh_level is None and n.dem_dt is None
+    assert n.mesh_size == min(m.spec.numerics.mesh_size for m in sweep.members) == 0.0125
     assert n.dem_dt_rayleigh_fraction == min(m.spec.numerics.dem_dt_rayleigh_fraction
-                                             for m in sweep.members) == 0.1
+                                             for m in sweep.members) == 0.05
     assert ref.spec.particles.youngs_modulus == max(m.spec.particles.youngs_modulus
                                                     for m in sweep.members) == 1.0e8
+    # the thesis's coarse mesh is one of the cell sizes
+    assert 0.0142 in {m.spec.numerics.mesh_size for m in sweep.members}
+
+
+@pytest.mark.parametrize("name", ["thesis-table8", "thesis-rpm", "cost-accuracy"])
+def test_every_shipped_member_passes_the_pre_flight_checks(name):
+    """`stirtank sweep` refuses a sweep with any member the pre-flight refuses."""
+    from stirtank_orchestrator.case.preflight import preflight
+
+    refused = {m.name: [str(i) for i in preflight(m.spec, need_solver=False)[0]]
+               for m in load_sweep(name).members}
+    assert {k: v for k, v in refused.items() if v} == {}
 
 
 def test_dry_run_json_lists_members_with_their_differences_and_writes_nothing(tmp_path):
