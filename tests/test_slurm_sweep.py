@@ -93,7 +93,7 @@ def _settled(rows: dict[str, dict]) -> bool:
     return all(r["state"] not in ("queued", "running", "pending") for r in rows.values())
 
 
-def _drain(job: str, timeout: float = 60.0) -> None:
+def _drain(job: str, timeout: float = 300.0) -> None:
     """Wait until no element of array ``job`` is left in the queue (markers final)."""
     deadline = time.time() + timeout
     while subprocess.run(["squeue", "-h", "-j", job], capture_output=True, text=True,
@@ -206,13 +206,15 @@ def test_slurm_sweep_survives_scancel_and_matches_the_local_backend(slurm, tmp_p
 def test_slurm_warning_signal_checkpoints_the_member_and_the_sweep_resumes_it(slurm,
                                                                               tmp_path):
     """Slurm's pre-time-limit signal (--signal=B:USR1@s, here sent at once with
-    ``scancel --signal=USR1 --batch``) reaches the solver through the batch script: it
-    writes a checkpoint at the time it got it, not at a write time, and stops."""
+    ``scancel --signal=USR1 --batch``) reaches the solver through the batch script and
+    mpirun (2 ranks in the allocation): it writes a checkpoint at the time it got it, not
+    at a write time, and stops; the re-run resumes the decomposed case."""
     sweep_file = tmp_path / "one.toml"
     sweep_file.write_text(SWEEP.replace('["DiFelice", "Gidaspow", "SyamlalOBrien"]',
                                         '["DiFelice"]'))
     out = tmp_path / "one"
-    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--out", str(out), "--json")
+    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--np", "2", "--out", str(out),
+                "--json")
     assert proc.returncode == 0, proc.stderr
     job = json.loads(proc.stdout)["job_id"]
     case = out / "members" / MEMBERS[0]
@@ -228,10 +230,13 @@ def test_slurm_warning_signal_checkpoints_the_member_and_the_sweep_resumes_it(sl
     stop = run["simulated_time"]
     assert CANCEL_AFTER <= stop < END
     assert (case / "DEM" / "restart" / f"liggghts.restart.{stop:g}").is_file()
+    assert all((case / f"processor{r}" / f"{stop:g}" / "U").is_file() for r in (0, 1))
 
-    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--out", str(out), "--json")
+    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--np", "2", "--out", str(out),
+                "--json")
     assert json.loads(proc.stdout)["launched"] == [MEMBERS[0]]
     _drain(json.loads(proc.stdout)["job_id"])
     run = json.loads((case / "run.json").read_text())
     assert run["status"] == "complete" and run["resumed_from"] == pytest.approx(stop)
+    assert run["n_procs"] == 2 and run["particles_final"] == 40
     assert _status(out)[MEMBERS[0]]["state"] == "complete"
