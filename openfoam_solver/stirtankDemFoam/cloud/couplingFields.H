@@ -44,6 +44,7 @@ class couplingFields
     mutable autoPtr<volVectorField> DUDt_;
     //- U at the previous coupling step (kept only once DUDt is asked for)
     mutable autoPtr<volVectorField> Uprev_;
+    mutable scalar tPrev_ = 0;
 
 public:
 
@@ -123,13 +124,17 @@ public:
     }
 
     //- Material derivative DU/Dt = dU/dt + (U.grad)U [m/s2]; dU/dt is the
-    //  change of U between this and the previous coupling step (zero at the
-    //  first), so ask for it every step (prepare) or the history breaks
+    //  change of U since the last coupling step that asked (zero at the
+    //  first), over the time between them (steps without particles skip it)
     const volVectorField& DUDt() const
     {
         if (!DUDt_.valid())
         {
-            const dimensionedScalar dt("dt", dimTime, mesh_.time().deltaTValue());
+            const scalar tNow = mesh_.time().value();
+            const dimensionedScalar dt
+            (
+                "dt", dimTime, max(tNow - tPrev_, mesh_.time().deltaTValue())
+            );
             tmp<volVectorField> ddt
             (
                 Uprev_.valid()
@@ -146,6 +151,7 @@ public:
                 new volVectorField("DUDtCoupling", ddt + (U_ & fvc::grad(U_)))
             );
             Uprev_.reset(new volVectorField("Uprev", U_));
+            tPrev_ = tNow;
         }
         return DUDt_();
     }

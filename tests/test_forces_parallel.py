@@ -1,0 +1,52 @@
+"""Basset history follows its particle across ranks: np 1 and np 2 agree while it moves."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from stirtank_orchestrator.liggghts.scripts import single_particles, write_box_script
+from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, box_block_mesh
+from stirtank_orchestrator.runner.local import run_solver, run_tool
+from stirtank_orchestrator.verify.common import (
+    SceneParameters,
+    write_common_dicts,
+    write_flow_fields,
+)
+from stirtank_orchestrator.verify.saffman import read_force_log
+
+pytestmark = [pytest.mark.solver]
+
+P = SceneParameters(cell_size=0.01, end_time=0.2)
+CELLS = (3, 3, 6)
+
+
+def _settle(case, n_procs):
+    p = replace(P, n_procs=n_procs)
+    hi = tuple(n * p.cell_size for n in CELLS)
+    walls = [Patch("walls", "wall", "type noSlip;", "type zeroGradient;",
+                   " ".join(BOX_FACES.values()))]
+    box_block_mesh(case, (0.0, 0.0, 0.0), hi, CELLS, walls)
+    write_common_dicts(case, p, write_every=10**9, force_models="pressureGradient Basset",
+                       extra_coupling="forceLog 1;\n")
+    write_flow_fields(case, {"walls": "type noSlip;"}, {"walls": "type zeroGradient;"})
+    write_box_script(case / "in.liggghts", (0.0, 0.0, 0.0), hi, periodic="",
+                     dem_time_step=p.dt_dem,
+                     particles=single_particles([(0.015, 0.015, 0.055)], p.dp, p.rho_p),
+                     contact=p.contact, gravity=(0, 0, -p.g), dump_every=10**6)
+    run_tool(case, ["blockMesh"])
+    run_solver(case, n_procs)
+    names, rows = read_force_log(case)
+    i, z = names.index("Bassetz"), names.index("z")
+    return rows[:, z], rows[:, i]
+
+
+def test_basset_history_is_the_same_on_one_and_two_ranks(tmp_path):
+    z1, f1 = _settle(tmp_path / "np1", 1)
+    z2, f2 = _settle(tmp_path / "np2", 2)
+    # the bead starts in the upper rank's half (z > 3 cm) and ends in the lower one
+    assert z1[0] > 0.035 and z1[-1] < 0.025
+    assert len(f1) == len(f2) == 200
+    # the force is real (settling from rest: it peaks near 1.5e-5 N) and the same on both
+    assert np.abs(f1).max() > 5e-6
+    assert np.abs(f1 - f2).max() <= 1e-5 * np.abs(f1).max()
