@@ -54,17 +54,27 @@ def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tm
     restart.mkdir(parents=True)
     for t in ("0", "0.05", "0.1"):
         (tmp_path / t).mkdir()
+        (tmp_path / t / "U").write_text("field")
     (restart / "liggghts.restart.0.05").write_text("x")
     (restart / "liggghts.restart.0.15").write_text("x")  # fluid folder missing
     assert latest_checkpoint(tmp_path, 1) == "0.05"  # 0.1 has no DEM partner
     (restart / "liggghts.restart.0.1").write_text("x")
+    assert latest_checkpoint(tmp_path, 1) == "0.1"
+    for t in ("0", "0.05"):
+        (tmp_path / t / "p").write_text("field")
+    assert latest_checkpoint(tmp_path, 1) == "0.05"  # 0.1 lacks p: killed while writing
+    (tmp_path / "0.05" / "p").write_text("")  # ... and an empty file is no field either
+    assert latest_checkpoint(tmp_path, 1) is None
+    for t in ("0.05", "0.1"):
+        (tmp_path / t / "p").write_text("field")
     assert latest_checkpoint(tmp_path, 1) == "0.1"
     (restart / "basset.0.05").write_text("x")  # Basset on: its histories are needed too
     assert latest_checkpoint(tmp_path, 1) == "0.05"
     for p in ("processor0", "processor1"):
         for t in ("0", "0.05", "0.15"):
             (tmp_path / p / t).mkdir(parents=True)
-    (tmp_path / "processor1" / "0.15").rmdir()  # one rank did not finish writing
+            (tmp_path / p / t / "U").write_text("field")
+    (tmp_path / "processor1" / "0.15" / "U").unlink()  # one rank did not finish writing
     assert latest_checkpoint(tmp_path, 2) == "0.05"
     with pytest.raises(CheckpointError, match="--np 2"):
         latest_checkpoint(tmp_path, 3)

@@ -61,6 +61,17 @@ def is_coupled(case: Path) -> bool:
     return (case / "constant" / "couplingProperties").is_file()
 
 
+def _complete(folder: Path, name: str) -> bool:
+    """The time folder ``name`` holds every field of the initial one, none of them empty
+    (a job killed while the solver wrote it leaves some out)."""
+    first = min(time_folders(folder).items(), key=lambda kv: kv[1], default=None)
+    if first is None:
+        return False
+    fields = [f.name for f in (folder / first[0]).iterdir() if f.is_file()]
+    return all((folder / name / f).is_file() and (folder / name / f).stat().st_size > 0
+               for f in fields)
+
+
 def latest_checkpoint(case: Path, n_procs: int) -> str | None:
     """The latest time (folder name) that can be continued on ``n_procs`` ranks, or None."""
     procs = processor_dirs(case)
@@ -76,7 +87,9 @@ def latest_checkpoint(case: Path, n_procs: int) -> str | None:
         if len(procs) > 1 and not any(t > 0 for t in times.values()):
             raise CheckpointError(f"{case}: the checkpoint is decomposed over {len(procs)} "
                                   f"ranks; hint: resume with --np {len(procs)}")
-    times = {n: t for n, t in times.items() if t > 0}
+    folders = procs if n_procs > 1 else [case]
+    times = {n: t for n, t in times.items()
+             if t > 0 and all(_complete(f, n) for f in folders)}
     if is_coupled(case):
         dem = dem_restarts(case)
         times = {n: t for n, t in times.items() if n in dem}
