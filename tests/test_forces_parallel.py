@@ -1,4 +1,4 @@
-"""Basset history follows its particle across ranks: np 1 and np 2 agree while it moves."""
+"""Basset history follows its particle: across ranks (np 1 = np 2), and away when it leaves."""
 
 from dataclasses import replace
 
@@ -50,3 +50,26 @@ def test_basset_history_is_the_same_on_one_and_two_ranks(tmp_path):
     # the force is real (settling from rest: it peaks near 1.5e-5 N) and the same on both
     assert np.abs(f1).max() > 5e-6
     assert np.abs(f1 - f2).max() <= 1e-5 * np.abs(f1).max()
+
+
+def test_basset_history_dropped_when_the_particle_leaves(tmp_path):
+    # the bead falls out through an open bottom: LIGGGHTS deletes it, its history goes
+    p = replace(P, end_time=0.4)
+    hi = tuple(n * p.cell_size for n in CELLS)
+    patches = [Patch("walls", "wall", "type noSlip;", "type zeroGradient;",
+                     " ".join(BOX_FACES.values()))]
+    box_block_mesh(tmp_path, (0.0, 0.0, 0.0), hi, CELLS, patches)
+    write_common_dicts(tmp_path, p, write_every=100, force_models="pressureGradient Basset",
+                       checks={"max_lost_particles": 1})
+    write_flow_fields(tmp_path, {"walls": "type noSlip;"}, {"walls": "type zeroGradient;"})
+    particles = (single_particles([(0.015, 0.015, 0.055)], p.dp, p.rho_p)
+                 + "\nunfix wallzlo\nthermo_modify lost ignore")
+    write_box_script(tmp_path / "in.liggghts", (0.0, 0.0, 0.0), hi, periodic="",
+                     dem_time_step=p.dt_dem, particles=particles, contact=p.contact,
+                     gravity=(0, 0, -p.g), dump_every=10**6)
+    run_tool(tmp_path, ["blockMesh"])
+    run_solver(tmp_path, 1)
+    counts = {f.name: int(f.read_text().splitlines()[1])
+              for f in (tmp_path / "DEM" / "restart").glob("basset.*")}
+    assert counts["basset.0.1"] == 1
+    assert counts["basset.0.4"] == 0
