@@ -22,6 +22,7 @@ Limits (thesis §4.2, Eq. 7, Eq. 25):
   particle-to-cell volume ratio (stability matrix, 12 mm cells: 2 mm beads (6) Co 2.3 and
   stable, 2.4 mm (5) diverged after 16 steps, 3 mm 5.1, 4 mm 12, 8 mm 48; smoothing and
   implicit drag leave it unchanged);
+- Y >= 5 MPa: LIGGGHTS 3.8 stops below that in SI units (its soft-particle guard);
 - LIGGGHTS' neighbour bins (half of d_p + skin) over the DEM box: more than 5e7 bins do not
   fit in memory (30 um beads in a 0.1 m tank: 1e11 bins, the run aborts);
 - particle response time below the coupling interval needs implicit particle drag: a
@@ -51,6 +52,7 @@ CELL_RATIO_WARN = 5.0
 CELL_RATIO_MIN = {"centre": 3.0, "divided": 1.5}
 CELL_RATIO_INSERTED = 6.0
 BINS_MAX = 5e7
+LIGGGHTS_Y_MIN = 5e6
 SMOOTHING_MIN = 1.0
 POISSON = 0.25
 #: a remedy's Setup field -> the value that cures it
@@ -126,6 +128,12 @@ def _bins(s: Setup, out: Judgement) -> None:
 
 
 def _contacts(s: Setup, out: Judgement) -> None:
+    if s.youngs_modulus < LIGGGHTS_Y_MIN:
+        out.issues.append(Issue(
+            s.key("youngs_modulus"), s.youngs_modulus,
+            "LIGGGHTS 3.8 stops on Young's moduli below 5 MPa in SI units (its guard "
+            "against over-softened contacts; the scripts do not set soft_particles)",
+            f">= {LIGGGHTS_Y_MIN:.0e} Pa", "use 5-10 MPa (thesis: 10 MPa)"))
     t_r = rayleigh_time_step(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio)
     t_c = hertz_contact_time(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
                              s.collision_speed)

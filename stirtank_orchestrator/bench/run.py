@@ -34,8 +34,9 @@ def machine() -> dict[str, Any]:
             "load_average": [round(x, 2) for x in os.getloadavg()], "note": NOTE}
 
 
-def bench_scene(scene: str, work: Path, repeats: int, window: int,
+def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = True,
                 echo: Any = print) -> dict[str, Any]:
+    from stirtank_orchestrator.case.run import develop_flow
     from stirtank_orchestrator.case.writer import write_case
 
     spec = bench_spec(scene, window)
@@ -46,6 +47,7 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int,
     t0 = time.perf_counter()
     written = write_case(base, spec, n_procs=2)
     generation = time.perf_counter() - t0
+    develop_flow(base, spec, 2, echo=lambda line: None)  # into base/0, shared by the copies
     echo(f"{scene}: {pl.n_particles} particles, {written.mesh.cells} cells, case written in "
          f"{generation:.1f} s; window {window} coupling steps x {n} DEM steps")
     runs: dict[str, list[float]] = {"coupled_np1": [], "coupled_np2": [], "dem": [], "cfd": []}
@@ -55,15 +57,22 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int,
         runs["coupled_np1"].append(timing.coupled(c1, 1, t_start))
         rows = read_coupling_log(c1 / "postProcessing" / "coupling.dat")
         split_rows += [row for row in rows if row["time"] > t_start + 1e-12]
-        c2 = timing.fresh_copy(base, work / scene / f"np2-{r}")
-        runs["coupled_np2"].append(timing.coupled(c2, 2, t_start))
+        if np2:
+            c2 = timing.fresh_copy(base, work / scene / f"np2-{r}")
+            runs["coupled_np2"].append(timing.coupled(c2, 2, t_start))
         dem_seconds, _ = timing.dem_alone(timing.fresh_copy(base, work / scene / f"dem-{r}"),
                                           spec)
         runs["dem"].append(dem_seconds)
         runs["cfd"].append(timing.cfd_alone(
             timing.fresh_copy(base, work / scene / f"cfd-{r}"), spec, t_start))
-        echo(f"  repeat {r + 1}: " + ", ".join(f"{k} {v[-1]:.2f} s" for k, v in runs.items()))
-    med = {k: metrics.median(v) for k, v in runs.items()}
+        echo(f"  repeat {r + 1}: " + ", ".join(f"{k} {v[-1]:.2f} s" for k, v in runs.items()
+                                                if v))
+    med = {k: metrics.median(v) for k, v in runs.items() if v}
+    np2_figures = {} if not np2 else {
+        "particle_steps_per_second_per_core_np2": metrics.particle_steps_per_second_per_core(
+            pl.n_particles, window * n, med["coupled_np2"], 2),
+        "parallel_efficiency_np2": metrics.parallel_efficiency(med["coupled_np1"],
+                                                               med["coupled_np2"], 2)}
     dem_steps = window * n
     return {
         "scene": scene, "n_particles": pl.n_particles, "cells": written.mesh.cells,
@@ -73,13 +82,10 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int,
                                                        med["cfd"]),
         "particle_steps_per_second_per_core": metrics.particle_steps_per_second_per_core(
             pl.n_particles, dem_steps, med["coupled_np1"], 1),
-        "particle_steps_per_second_per_core_np2": metrics.particle_steps_per_second_per_core(
-            pl.n_particles, dem_steps, med["coupled_np2"], 2),
         "dem_alone_particle_steps_per_second": metrics.particle_steps_per_second_per_core(
             pl.n_particles, dem_steps, med["dem"], 1),
-        "parallel_efficiency_np2": metrics.parallel_efficiency(med["coupled_np1"],
-                                                               med["coupled_np2"], 2),
         "phase_split": metrics.phase_split(split_rows),
+        **np2_figures,
     }
 
 
@@ -112,7 +118,7 @@ def hot_spots(scene: dict[str, Any]) -> list[str]:
                    f"/s/core < 1e6; LIGGGHTS alone does "
                    f"{scene['dem_alone_particle_steps_per_second']:.3g}; largest phases: "
                    f"{shares}")
-    if scene["parallel_efficiency_np2"] < 0.8:
+    if scene.get("parallel_efficiency_np2", 1.0) < 0.8:
         out.append(f"{name}: parallel efficiency {scene['parallel_efficiency_np2']:.0%} < "
                    "80 % on a machine whose 2 cores are shared (load average above 2 "
                    "takes the second core away)")
@@ -128,13 +134,21 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
     results: dict[str, Any] = {"machine": machine(), "repeats": repeats, "quick": quick,
                                "scenes": {}, "figures": [], "phase_split": {}}
     for scene in scenes:
-        r = bench_scene(scene, work, repeats if scene == "demo" else max(1, repeats - 1),
-                        window, echo)
+        # the thesis-size scene: one repeat, np 1 only (it takes minutes on this machine)
+        big = scene == "thesis"
+        try:
+            r = bench_scene(scene, work, 1 if big else repeats, window, np2=not big,
+                            echo=echo)
+        except Exception as err:  # record the scene as missing, keep the others
+            results.setdefault("failed", {})[scene] = str(err)[-1000:]
+            echo(f"{scene}: failed: {err}")
+            continue
         results["scenes"][scene] = r
         results["phase_split"][scene] = r["phase_split"]
         for key in ("coupling_overhead", "particle_steps_per_second_per_core",
                     "parallel_efficiency_np2", "case_generation_s"):
-            results["figures"].append({"name": key, "scene": scene, "value": r[key]})
+            if key in r:
+                results["figures"].append({"name": key, "scene": scene, "value": r[key]})
     post = ring_concentration_throughput(repeats=3)
     results["postprocess_particle_frames_per_second"] = {"scene": "thesis (62,904 "
                                                          "synthetic particles)", "value": post}
@@ -142,12 +156,12 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
                                "scene": "thesis", "value": post})
     for key in ("coupling_overhead", "particle_steps_per_second_per_core",
                 "parallel_efficiency_np2"):
-        results[key] = {s: results["scenes"][s][key] for s in scenes}
+        results[key] = {s: r[key] for s, r in results["scenes"].items() if key in r}
     rows, missing = _force_costs()
     results["force_costs"] = rows
     if missing:
         results["force_costs_missing"] = missing
-    results["hot_spots"] = [h for s in scenes for h in hot_spots(results["scenes"][s])]
+    results["hot_spots"] = [h for r in results["scenes"].values() for h in hot_spots(r)]
     results["machine"]["load_average_end"] = [round(x, 2) for x in os.getloadavg()]
     from stirtank_orchestrator.bench.tables import write
 

@@ -70,3 +70,18 @@ def write(results: dict[str, Any], folder: Path) -> tuple[Path, Path]:
     js.write_text(json.dumps(results, indent=2) + "\n")
     md.write_text(markdown(results))
     return js, md
+
+
+BEGIN, END = "<!-- bench-table:begin -->", "<!-- bench-table:end -->"
+
+
+def fill_readme(readme: Path, results: dict[str, Any]) -> bool:
+    """The figures table of ``results`` between the bench markers of ``readme``."""
+    text = readme.read_text()
+    if BEGIN not in text or END not in text:
+        return False
+    body = markdown(results).split("\n", 2)[2]  # without the page title
+    head, rest = text.split(BEGIN, 1)
+    readme.write_text(f"{head}{BEGIN}\n{body.rstrip()}\n\nFull results: `bench/results.md`.\n"
+                      f"{END}{rest.split(END, 1)[1]}")
+    return True

@@ -1,14 +1,16 @@
 """Time one scene three ways over the same window: coupled, LIGGGHTS alone, CFD alone.
 
-Window times come from the codes' own logs, so start-up (mesh reading, LIGGGHTS set-up)
-is left out of all three alike: OpenFOAM's ``ExecutionTime`` at the window's first and
-last step (coupled and CFD alone; CPU seconds of rank 0, which equal wall seconds on an
-otherwise busy-polling MPI rank), LIGGGHTS' ``Loop time`` of the window's ``run``.
+All three are CPU seconds of the window only, start-up left out alike: on a machine shared
+with other jobs wall time would measure their load. Coupled and CFD alone: OpenFOAM's
+``ExecutionTime`` (CPU of rank 0; a waiting MPI rank busy-polls, so at np 2 it is close to
+that rank's wall time) at the window's first and last step. LIGGGHTS alone: the CPU time
+of a run through the window minus that of a run that stops where the window starts.
 """
 
 from __future__ import annotations
 
 import re
+import resource
 import shutil
 import subprocess
 from pathlib import Path
@@ -72,8 +74,25 @@ def cfd_alone(case: Path, spec: CaseSpec, t_start: float) -> float:
     return window_seconds(case / "log.cfd", t_start)
 
 
+def _child_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _liggghts(case: Path, script: list[str], name: str) -> float:
+    """CPU seconds of Debian's ``liggghts`` running ``script`` in ``case``."""
+    (case / f"in.{name}").write_text("\n".join(script) + "\n")
+    exe = shutil.which("liggghts") or shutil.which("lmp") or "liggghts"
+    before = _child_cpu()
+    subprocess.run([exe, "-in", f"in.{name}", "-log", f"log.{name}", "-screen",
+                    f"log.{name}.screen", "-echo", "none"], cwd=case, check=True,
+                   stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.STDOUT)
+    return _child_cpu() - before
+
+
 def dem_alone(case: Path, spec: CaseSpec) -> tuple[float, int]:
-    """(Loop seconds, steps) of the window in Debian's ``liggghts``, serial: the case's own
+    """(CPU seconds, DEM steps) of the window in LIGGGHTS alone, serial: the case's own
     script (particles, walls, turning impeller) without the two coupling fixes."""
     pl = plan(spec)
     n = round(spec.numerics.cfd_dt / pl.dem_dt)
@@ -82,14 +101,8 @@ def dem_alone(case: Path, spec: CaseSpec) -> tuple[float, int]:
     window = round(spec.schedule.end_time / spec.numerics.cfd_dt) * n - insert
     script = [ln for ln in (case / "in.liggghts").read_text().splitlines()
               if not ln.startswith("fix cfd")]
-    script += [f"run {insert}", f"run {window}"]
-    (case / "in.dem").write_text("\n".join(script) + "\n")
-    exe = shutil.which("liggghts") or shutil.which("lmp") or "liggghts"
-    subprocess.run([exe, "-in", "in.dem", "-log", "log.dem", "-screen", "log.dem.screen",
-                    "-echo", "none"], cwd=case, check=True, stdin=subprocess.DEVNULL,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
-    loops = _LOOP.findall((case / "log.dem").read_text())
-    if not loops:
+    head = _liggghts(case, [*script, f"run {insert}"], "dem-insert")
+    whole = _liggghts(case, [*script, f"run {insert}", f"run {window}"], "dem")
+    if not _LOOP.findall((case / "log.dem").read_text()):
         raise RuntimeError(f"{case / 'log.dem'}: no 'Loop time' line")
-    seconds, _, steps = loops[-1]
-    return float(seconds), int(steps)
+    return max(whole - head, 1e-9), window

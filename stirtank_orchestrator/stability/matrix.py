@@ -38,7 +38,10 @@ def _p(**kw: Any) -> dict[str, Any]:
 
 CASES: tuple[Case, ...] = (
     Case("base", "scaled thesis tank, 2 mm glass, Y 10 MPa, dt_DEM 2e-5 s", ci=True),
-    Case("youngs-1MPa", "soft contacts (Y 1 MPa)", _p(youngs_modulus=1e6)),
+    Case("youngs-1MPa-raw", "soft contacts (Y 1 MPa): below LIGGGHTS' floor",
+         _p(youngs_modulus=1e6)),
+    Case("youngs-5MPa", "the softest contacts LIGGGHTS takes (Y 5 MPa)",
+         _p(youngs_modulus=5e6)),
     Case("youngs-100MPa-raw", "Y 100 MPa at the thesis dt_DEM", _p(youngs_modulus=1e8)),
     Case("youngs-100MPa-rayleigh", "remedy: dt_DEM = 0.3 Rayleigh step",
          {**_p(youngs_modulus=1e8), "numerics": RAYLEIGH_STEP}),
