@@ -72,6 +72,17 @@ def imbalance(rows: list[dict[str, float]]) -> tuple[float, float]:
     return worst, size
 
 
+def implicit_lag(rows: list[dict[str, float]]) -> float:
+    """Worst |source at U_new - source at the U the particles saw| / |particle sum|."""
+    worst = 0.0
+    for r in rows:
+        fp = np.linalg.norm([r[f"sumReactingF{c}"] for c in "xyz"])
+        d = np.linalg.norm([r[f"sumFluidSolved{c}"] - r[f"sumFluidSource{c}"] for c in "xyz"])
+        if fp > 0:
+            worst = max(worst, float(d / fp))
+    return worst
+
+
 def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     p = params.validated()
     t0 = time.perf_counter()
@@ -85,6 +96,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         worst, size = imbalance(rows)
         measured[f"{name}_max_particle_sum_N"] = size
         measured[f"{name}_steps"] = float(len(rows))
+        measured[f"{name}_implicit_lag"] = implicit_lag(rows)
         errors[f"{name}_imbalance"] = worst
     # control: smoothing spreads Ksl and Ksl v separately, so at a non-uniform U the
     # fluid's sum no longer matches: shows the check can see a mismatch (not judged)
@@ -102,5 +114,6 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
                "source| / |sum particle reacting forces|, both at the velocity the "
                "particles saw (postProcessing/coupling.dat)",
                "the fluid then solves with Ksl U implicit: over a step it takes "
-               "-K (U_new - v), the particles K (U_old - v)"],
+               "-K (U_new - v), the particles K (U_old - v); <variant>_implicit_lag is "
+               "that difference over the particle sum (sumFluidSolved, not judged)"],
     )

@@ -260,7 +260,8 @@ Foam::demCoupling::demCoupling
             << " minVoidfraction sumFx sumFy sumFz courant"
             << " tDEM tLocate tVoidfraction tForces tExchange tFluid"
             << " sumReactingFx sumReactingFy sumReactingFz"
-            << " sumFluidSourcex sumFluidSourcey sumFluidSourcez" << nl;
+            << " sumFluidSourcex sumFluidSourcey sumFluidSourcez"
+            << " sumFluidSolvedx sumFluidSolvedy sumFluidSolvedz" << nl;
         if (forceLog_ > 0)
         {
             forceLogFile_.reset
@@ -811,6 +812,16 @@ void Foam::demCoupling::evolve()
 
 void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds) const
 {
+    // The source the fluid took at the end of its solve (implicit Ksl U_new):
+    // the difference to sumFluidSource is the implicit drag's lag, order K dU
+    const vector solved = gSum
+    (
+        rhoF_*mesh_.V()
+       *(
+            KslUs_.primitiveField() + fReaction_.primitiveField()
+          - Ksl_.primitiveField()*fields_.U().primitiveField()
+        )
+    );
     if (!log_.valid())
     {
         return;
@@ -824,7 +835,8 @@ void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds
         << times_.exchange << ' ' << fluidSeconds << ' '
         << sumReacting_.x() << ' ' << sumReacting_.y() << ' ' << sumReacting_.z()
         << ' ' << sumFluidSource_.x() << ' ' << sumFluidSource_.y() << ' '
-        << sumFluidSource_.z() << endl;
+        << sumFluidSource_.z() << ' ' << solved.x() << ' ' << solved.y() << ' '
+        << solved.z() << endl;
 }
 
 

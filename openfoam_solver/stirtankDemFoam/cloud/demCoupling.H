@@ -31,7 +31,7 @@ Description
     spreads Ksl and KslUs separately). The fluid then solves with Ksl U
     implicit, so over a step it takes -K (U_new - v) against the particles'
     K (U_old - v): a difference of order K dU, the price of the implicit
-    drag's stability.
+    drag's stability, logged as sumFluidSolved (the source at U_new).
 
     forceLog N writes postProcessing/particleForces.dat: per step, for
     atom ids 1..N, what the particle saw and each model's force.
