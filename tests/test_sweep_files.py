@@ -81,14 +81,43 @@ def test_cost_accuracy_is_the_27_product_with_the_finest_member_as_reference():
     assert 0.0142 in {m.spec.numerics.mesh_size for m in sweep.members}
 
 
-@pytest.mark.parametrize("name", ["thesis-table8", "thesis-rpm", "cost-accuracy"])
-def test_every_shipped_member_passes_the_pre_flight_checks(name):
-    """`stirtank sweep` refuses a sweep with any member the pre-flight refuses."""
+@pytest.mark.parametrize("name, refused", [
+    ("thesis-table8", {"3F"}),  # Y = 1 MPa: under LIGGGHTS 3.8's floor without soft_particles
+    ("thesis-rpm", set()),
+    ("cost-accuracy", set()),
+])
+def test_shipped_members_pass_the_pre_flight_but_3f_below_the_liggghts_modulus_floor(
+        name, refused):
+    """`stirtank sweep` refuses a sweep with a member the pre-flight refuses (or, with
+    --skip-refused, launches the others)."""
     from stirtank_orchestrator.case.preflight import preflight
 
-    refused = {m.name: [str(i) for i in preflight(m.spec, need_solver=False)[0]]
-               for m in load_sweep(name).members}
-    assert {k: v for k, v in refused.items() if v} == {}
+    found = {m.name: [str(i) for i in preflight(m.spec, need_solver=False)[0]]
+             for m in load_sweep(name).members}
+    found = {k: v for k, v in found.items() if v}
+    assert set(found) == refused
+    assert all("5 MPa" in " ".join(v) for v in found.values())
+
+
+@pytest.mark.solver
+def test_pre_flight_refusal_stops_the_sweep_or_with_skip_refused_only_that_member(tmp_path):
+    path = _sweep_file(tmp_path, '[base.case.schedule]\nend_time = 0.01\n'
+                                 '[base.case.numerics]\nmesh_size = 0.0125\n'
+                                 '[[variants]]\nname = "ok"\n[[variants]]\nname = "soft"\n'
+                                 "particles.youngs_modulus = 1.0e6\n")
+    out = tmp_path / "out"
+    proc = _cli("sweep", str(path), "--out", str(out))
+    assert proc.returncode == 2 and "member soft" in proc.stderr
+    assert "particles.youngs_modulus" in proc.stderr and "--skip-refused" in proc.stderr
+    assert not out.exists()
+    proc = _cli("sweep", str(path), "--out", str(out), "--np", "1", "--skip-refused", "--json")
+    assert proc.returncode == 0, proc.stderr
+    summary = json.loads(proc.stdout)
+    assert summary["launched"] == ["ok"] and summary["refused"] == ["soft"]
+    rows = {r["name"]: r for r in summary["members"]}
+    assert rows["ok"]["state"] == "complete" and rows["ok"]["simulated_time"] == 0.01
+    assert rows["soft"]["state"] == "failed" and "5 MPa" in rows["soft"]["error"]
+    assert not (out / "members" / "soft" / "run.json").exists()
 
 
 def test_dry_run_json_lists_members_with_their_differences_and_writes_nothing(tmp_path):

@@ -15,7 +15,12 @@ import click
 
 from stirtank_orchestrator.sweep.safety import UnsafeError, check_name, check_path
 from stirtank_orchestrator.sweep.spec import Sweep, SweepError, load_sweep, shipped_names
-from stirtank_orchestrator.sweep.state import MemberStatus, sweep_status, to_launch
+from stirtank_orchestrator.sweep.state import (
+    MemberStatus,
+    sweep_status,
+    to_launch,
+    write_marker,
+)
 
 
 def _refuse(message: str) -> None:
@@ -23,17 +28,22 @@ def _refuse(message: str) -> None:
     sys.exit(2)
 
 
-def _preflight(sweep: Sweep) -> None:
-    """Every member's pre-flight checks, all refusals at once, before anything is written."""
+def _preflight(sweep: Sweep, skip_refused: bool) -> dict[str, str]:
+    """Every member's pre-flight checks, all refusals at once, before anything is written.
+
+    Returns member -> refusal for the members left out (only with ``skip_refused``)."""
     from stirtank_orchestrator.case.preflight import preflight
 
-    problems = []
+    refused = {}
     for m in sweep.members:
         issues, _ = preflight(m.spec, need_solver=True)
-        problems += [f"member {m.name}: {issue}" for issue in issues]
-    if problems:
-        _refuse(f"sweep {sweep.name}: {len(problems)} pre-flight problem(s)\n"
-                + "\n".join(f"  - {p}" for p in problems))
+        if issues:
+            refused[m.name] = "pre-flight: " + "; ".join(str(i) for i in issues)
+    if refused and (not skip_refused or len(refused) == len(sweep.members)):
+        _refuse(f"sweep {sweep.name}: {len(refused)} member(s) refused by the pre-flight\n"
+                + "\n".join(f"  - member {n}: {p}" for n, p in refused.items())
+                + ("\nhint: --skip-refused launches the others" if not skip_refused else ""))
+    return refused
 
 
 def _dry_run(sweep: Sweep, as_json: bool) -> None:
@@ -63,10 +73,12 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Sweep folder (default: ./<sweep name>).")
 @click.option("--dry-run", is_flag=True, help="Print the members; write and launch nothing.")
+@click.option("--skip-refused", is_flag=True, help="Launch the members the pre-flight "
+              "accepts; mark the others failed with the refusal (stirtank status shows it).")
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
 def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | None,
                   time_limit: str | None, out: Path | None, dry_run: bool,
-                  as_json: bool) -> None:
+                  skip_refused: bool, as_json: bool) -> None:
     """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
 
     Shipped: thesis-table8, thesis-rpm, cost-accuracy. Re-running on an existing sweep
@@ -91,7 +103,7 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
     if dry_run:
         _dry_run(sweep, as_json)
         return
-    _preflight(sweep)
+    refused = _preflight(sweep, skip_refused)
     from stirtank_orchestrator.sweep.expand import write_sweep
 
     try:
@@ -99,13 +111,17 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
     except (SweepError, UnsafeError) as err:
         _refuse(str(err))
     rows = sweep_status(folder)
-    todo = to_launch(rows)
-    kept = [r.name for r in rows if r.name not in todo]
+    todo = [n for n in to_launch(rows) if n not in refused]
+    for name in to_launch(rows):  # a finished or running member keeps its marker
+        if name in refused:
+            write_marker(folder, name, "failed", error=refused[name])
+    kept = [r.name for r in rows if r.name not in todo and r.name not in refused]
     summary: dict[str, object] = {"sweep": str(folder), "backend": backend, "launched": todo,
-                                  "kept": kept, "job_id": None}
+                                  "kept": kept, "refused": sorted(refused), "job_id": None}
     if not as_json:
         click.echo(f"sweep {sweep.name} in {folder}: {len(todo)} to run, {len(kept)} "
-                   "finished or in flight (kept)")
+                   "finished or in flight (kept)"
+                   + (f", {len(refused)} refused: {', '.join(refused)}" if refused else ""))
     rc = 0
     if todo and backend == "slurm":
         from stirtank_orchestrator.sweep.slurm import SlurmError, submit
