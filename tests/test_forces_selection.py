@@ -69,3 +69,19 @@ def test_unknown_force_key_and_form_list_the_valid_ones():
     with pytest.raises(SpecError) as err:
         loads('[models]\nmagnus_form = "spin"\n')
     assert "'thesis' or 'own_spin'" in str(err.value)
+
+
+def test_spin_coupling_with_implicit_particle_drag_is_refused():
+    spec = _with_models(spin_coupling=True, implicit_particle_drag=True)
+    issues, _ = preflight(spec, need_solver=False)
+    (issue,) = [i for i in issues if i.path == "models.spin_coupling"]
+    assert "torque" in issue.problem and "implicit_particle_drag = false" in issue.hint
+
+
+@pytest.mark.solver
+def test_solver_refuses_spin_coupling_with_implicit_particle_drag(tmp_path):
+    p = saffman.DEFAULTS.with_overrides({"implicit_particle_drag": "true"})
+    with pytest.raises(ToolError):
+        saffman.run_frozen_in_shear(tmp_path, p, [saffman.Frozen((2, 2, 2), (0.0, 0.0, 0.0))],
+                                    "", spin=True)
+    assert "does not apply the pushed torque" in (tmp_path / "log.stirtankDemFoam").read_text()

@@ -34,6 +34,11 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
         if on and not getattr(spec.models, need.split(".")[1]):
             issues.append(Issue(key, True, why, f"{need} = true",
                                 f"set {need} = true, or switch {key} off"))
+    if spec.models.spin_coupling and spec.models.implicit_particle_drag:
+        issues.append(Issue("models.spin_coupling", True, "LIGGGHTS 3.8's implicit "
+                            "couple/cfd/force ignores the fluid's torque",
+                            "false with implicit_particle_drag = true",
+                            "set implicit_particle_drag = false for spin coupling"))
     if spec.numerics.mesher == "snappy":
         issues.append(Issue("numerics.mesher", "snappy", "the snappyHexMesh path is not "
                             "implemented yet", "'gmsh'", "use mesher = 'gmsh'"))

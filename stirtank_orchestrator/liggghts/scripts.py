@@ -73,7 +73,13 @@ def packed_particles(
 
 def force_fix_options(implicit_drag: bool, spin_coupling: bool) -> str:
     """What follows ``couple/cfd/force`` in the fix line: the implicit variant, and the
-    spin exchange (omega out, hdtorque in) only when the fluid needs the spin."""
+    spin exchange (omega out, hdtorque in) asked for by name when the fluid needs it.
+
+    LIGGGHTS 3.8 registers omega and hdtorque by default; without spin coupling the solver
+    never pulls omega nor pushes a torque, so the default line is kept (hdtorque stays 0).
+    Its ``/implicit`` variant ignores the pushed torque: spin coupling needs the explicit
+    particle drag (refused at pre-flight and by the solver otherwise).
+    """
     return ("/implicit" if implicit_drag else "") + (" transfer_torque yes" if spin_coupling
                                                      else "")
 

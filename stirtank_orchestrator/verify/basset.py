@@ -83,7 +83,7 @@ def run_duct(case: Path, p: SceneParameters, kind: str, force_models: str,
     write_box_script(case / "in.liggghts", (0.0, 0.0, 0.0), hi, periodic="yz",
                      dem_time_step=p.dt_dem, particles=particles, contact=p.contact,
                      gravity=(0, 0, -p.g), dump_every=p.dem_steps * 10,
-                     integrate=not frozen)
+                     integrate=not frozen, implicit_drag=p.implicit_particle_drag)
     run_tool(case, ["blockMesh"])
     if stop_at is not None:
         control = case / "system" / "controlDict"

@@ -53,7 +53,8 @@ def run_box(case: Path, p: SceneParameters, force_models: str, extra: str = "",
                                                  hi[2] - margin), p.dp, p.rho_p, p.particles)
     write_box_script(case / "in.liggghts", (0.0, 0.0, 0.0), hi, periodic="",
                      dem_time_step=p.dt_dem, particles=particles, contact=p.contact,
-                     gravity=(0, 0, -p.g), dump_every=p.dem_steps * 10, spin_coupling=spin)
+                     gravity=(0, 0, -p.g), dump_every=p.dem_steps * 10, spin_coupling=spin,
+                     implicit_drag=p.implicit_particle_drag)
     run_tool(case, ["blockMesh"])
     run_solver(case, p.n_procs)
     return read_coupling_log(case / "postProcessing" / "coupling.dat")

@@ -98,17 +98,18 @@ def run_frozen_in_shear(case: Path, p: SceneParameters, particles: Sequence[Froz
     for n, fz in enumerate(particles, start=1):
         lines.append(f"group p{n} id {n}")
         lines.append(f"velocity p{n} set {fz.v[0]!r} {fz.v[1]!r} {fz.v[2]!r} units box")
-        spin = float(np.linalg.norm(fz.omega))
-        if spin > 0:
+        rate = float(np.linalg.norm(fz.omega))
+        if rate > 0:
             # fix move rotate about the particle's own centre: it spins in place (v = 0)
             x, y, z = (float(c) for c in cell_centre(p, fz.cell))
-            axis = " ".join(repr(float(c) / spin) for c in fz.omega)
+            axis = " ".join(repr(float(c) / rate) for c in fz.omega)
             lines.append(f"fix spin{n} p{n} move rotate {x!r} {y!r} {z!r} {axis} "
-                         f"{2 * math.pi / spin!r} units box")
+                         f"{2 * math.pi / rate!r} units box")
     write_box_script(
         case / "in.liggghts", lo, hi, periodic="xy", dem_time_step=p.dt_dem,
         particles="\n".join(lines), contact=p.contact, gravity=(0, 0, -p.g),
         dump_every=p.dem_steps, spin_coupling=spin, integrate=free,
+        implicit_drag=p.implicit_particle_drag,
     )
     run_tool(case, ["blockMesh"])
     run_solver(case, p.n_procs)

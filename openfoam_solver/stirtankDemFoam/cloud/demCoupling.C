@@ -188,6 +188,14 @@ Foam::demCoupling::demCoupling
         }
     }
     needsOmega_ = needsOmega_ || spinCoupling_;
+    if (spinCoupling_ && implicitParticles_)
+    {
+        FatalIOErrorInFunction(dict)
+            << "spinCoupling with implicitParticleDrag: LIGGGHTS 3.8's"
+            << " couple/cfd/force/implicit does not apply the pushed torque"
+            << " (hdtorque); use the explicit particle drag for spin coupling"
+            << exit(FatalIOError);
+    }
     if (forceLog_ < 0)
     {
         FatalIOErrorInFunction(dict)
