@@ -22,7 +22,8 @@ Limits (thesis §4.2, Eq. 7, Eq. 25):
   particle-to-cell volume ratio (stability matrix, 12 mm cells: 2 mm beads (6) Co 2.3 and
   stable, 2.4 mm (5) diverged after 16 steps, 3 mm 5.1, 4 mm 12, 8 mm 48; smoothing and
   implicit drag leave it unchanged);
-- Y >= 5 MPa: LIGGGHTS 3.8 stops below that in SI units (its soft-particle guard);
+- 5 MPa <= Y <= 1 GPa and restitution > 0.05: LIGGGHTS 3.8 stops outside these in SI
+  units (its soft/hard-particle guards; the scripts set neither override);
 - LIGGGHTS' neighbour bins (half of d_p + skin) over the DEM box: more than 5e7 bins do not
   fit in memory (30 um beads in a 0.1 m tank: 1e11 bins, the run aborts);
 - particle response time below the coupling interval needs implicit particle drag: a
@@ -53,6 +54,8 @@ CELL_RATIO_MIN = {"centre": 3.0, "divided": 1.5}
 CELL_RATIO_INSERTED = 6.0
 BINS_MAX = 5e7
 LIGGGHTS_Y_MIN = 5e6
+LIGGGHTS_Y_MAX = 1e9
+LIGGGHTS_RESTITUTION_MIN = 0.05
 SMOOTHING_MIN = 1.0
 POISSON = 0.25
 #: a remedy's Setup field -> the value that cures it
@@ -81,6 +84,7 @@ class Setup:
     inserted: bool = False  # particles appear inside the liquid during the run
     dem_box_volume: float = 0.0  # m3, the DEM domain; 0 = not checked
     dem_skin: float = 0.0  # m, the neighbour skin
+    restitution: float | None = None  # None = not checked
     keys: Mapping[str, str] = field(default_factory=dict)
 
     def key(self, name: str) -> str:
@@ -128,12 +132,18 @@ def _bins(s: Setup, out: Judgement) -> None:
 
 
 def _contacts(s: Setup, out: Judgement) -> None:
-    if s.youngs_modulus < LIGGGHTS_Y_MIN:
+    if not LIGGGHTS_Y_MIN <= s.youngs_modulus <= LIGGGHTS_Y_MAX:
         out.issues.append(Issue(
             s.key("youngs_modulus"), s.youngs_modulus,
-            "LIGGGHTS 3.8 stops on Young's moduli below 5 MPa in SI units (its guard "
-            "against over-softened contacts; the scripts do not set soft_particles)",
-            f">= {LIGGGHTS_Y_MIN:.0e} Pa", "use 5-10 MPa (thesis: 10 MPa)"))
+            "LIGGGHTS 3.8 stops on Young's moduli outside 5 MPa - 1 GPa in SI units (its "
+            "guards against over-softened and over-stiff contacts)",
+            f"[{LIGGGHTS_Y_MIN:.0e}, {LIGGGHTS_Y_MAX:.0e}] Pa",
+            "use 5-10 MPa (thesis: 10 MPa); stiffer contacts change little (thesis §5)"))
+    if s.restitution is not None and s.restitution <= LIGGGHTS_RESTITUTION_MIN:
+        out.issues.append(Issue(
+            s.key("restitution"), s.restitution,
+            "LIGGGHTS 3.8 stops on restitution coefficients of 0.05 or less",
+            f"({LIGGGHTS_RESTITUTION_MIN}, 1]", "use 0.1 for nearly plastic contacts"))
     t_r = rayleigh_time_step(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio)
     t_c = hertz_contact_time(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
                              s.collision_speed)
@@ -237,7 +247,7 @@ def check(p: Any, impact_speed: float, slip_speed: float) -> PreflightReport:
         poisson_ratio=POISSON, dt_dem=p.dt_dem, dt_cfd=p.dt_cfd, cell_size=p.cell_size,
         void_fraction_model=p.void_fraction_model, smoothing_length=p.smoothing_length,
         implicit_particle_drag=p.implicit_particle_drag, collision_speed=impact_speed,
-        slip_speed=slip_speed))
+        slip_speed=slip_speed, restitution=p.restitution))
     if j.issues:
         raise PreflightError(j.issues)
     report = PreflightReport(parameters=p, warnings=j.warnings, figures=j.figures)

@@ -111,9 +111,11 @@ def test_fast_particles_switch_to_implicit_drag_in_scenes_and_are_refused_in_cas
     assert drag and drag[0].hint == "set models.implicit_particle_drag = true"
 
 
-def test_contacts_softer_than_liggghts_accepts_are_refused_by_key():
+def test_contacts_outside_what_liggghts_accepts_are_refused_by_key():
     soft = BASE.with_overrides({"youngs_modulus": "1e6"})
     with pytest.raises(PreflightError, match=r"youngs_modulus = 1000000.0: LIGGGHTS 3.8 "
-                       r"stops .* allowed: >= 5e\+06 Pa"):
+                       r"stops .* allowed: \[5e\+06, 1e\+09\] Pa"):
         check(soft, impact_speed=0.23, slip_speed=0.23)
+    with pytest.raises(PreflightError, match=r"restitution = 0.01: .* allowed: \(0.05, 1\]"):
+        check(BASE.with_overrides({"restitution": "0.01"}), 0.23, 0.23)
     assert check(BASE.with_overrides({"youngs_modulus": "5e6"}), 0.23, 0.23).changes == []

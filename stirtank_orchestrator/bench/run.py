@@ -48,7 +48,7 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
     written = write_case(base, spec, n_procs=2)
     generation = time.perf_counter() - t0
     develop_flow(base, spec, 2, echo=lambda line: None)  # into base/0, shared by the copies
-    echo(f"{scene}: {pl.n_particles} particles, {written.mesh.cells} cells, case written in "
+    echo(f"{scene}: {pl.n_particles} particles planned, {written.mesh.cells} cells, written in "
          f"{generation:.1f} s; window {window} coupling steps x {n} DEM steps")
     runs: dict[str, list[float]] = {"coupled_np1": [], "coupled_np2": [], "dem": [], "cfd": []}
     split_rows: list[dict[str, float]] = []
@@ -68,22 +68,25 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         echo(f"  repeat {r + 1}: " + ", ".join(f"{k} {v[-1]:.2f} s" for k, v in runs.items()
                                                 if v))
     med = {k: metrics.median(v) for k, v in runs.items() if v}
+    # particle-steps: the count the coupling log holds for each timed coupling step
+    particles = metrics.median([r["nParticles"] for r in split_rows])
     np2_figures = {} if not np2 else {
         "particle_steps_per_second_per_core_np2": metrics.particle_steps_per_second_per_core(
-            pl.n_particles, window * n, med["coupled_np2"], 2),
+            particles, window * n, med["coupled_np2"], 2),
         "parallel_efficiency_np2": metrics.parallel_efficiency(med["coupled_np1"],
                                                                med["coupled_np2"], 2)}
     dem_steps = window * n
     return {
-        "scene": scene, "n_particles": pl.n_particles, "cells": written.mesh.cells,
+        "scene": scene, "n_particles_planned": pl.n_particles,
+        "n_particles_in_window": particles, "cells": written.mesh.cells,
         "window_coupling_steps": window, "dem_steps_per_coupling_step": n,
         "case_generation_s": generation, "runs_s": runs, "median_s": med,
         "coupling_overhead": metrics.coupling_overhead(med["coupled_np1"], med["dem"],
                                                        med["cfd"]),
         "particle_steps_per_second_per_core": metrics.particle_steps_per_second_per_core(
-            pl.n_particles, dem_steps, med["coupled_np1"], 1),
+            particles, dem_steps, med["coupled_np1"], 1),
         "dem_alone_particle_steps_per_second": metrics.particle_steps_per_second_per_core(
-            pl.n_particles, dem_steps, med["dem"], 1),
+            particles, dem_steps, med["dem"], 1),
         "phase_split": metrics.phase_split(split_rows),
         **np2_figures,
     }

@@ -1,9 +1,11 @@
 """The benchmark scenes: ``demo`` and the thesis-size tank, timed over a short window.
 
-Why a variant: the presets insert particles over 0.3-1 s and spin the liquid up first;
-for timing, the liquid spins up for ``SPINUP`` (not timed), the whole charge enters within
-100 coupling steps and the next ``WINDOW`` steps are timed, so the count is the full one
-for every timed step.
+Why fewer beads than the presets: inserting the demo's 2,945 beads within a short window
+(294 per batch, a batch every 2-10 coupling steps) made it diverge on the Courant check
+(each batch's volume makes the Courant number jump, see README); a batch of 60 (demo) or
+300 (thesis mesh) every 4 coupling steps holds. The liquid spins up for ``SPINUP`` (not
+timed), the beads enter over the window, and the window is every coupling step after the
+first. Throughput uses the particle count the coupling log records for each step.
 """
 
 from __future__ import annotations
@@ -15,12 +17,13 @@ from stirtank_orchestrator.spec.io import validate
 from stirtank_orchestrator.spec.presets import preset_data
 
 CFD_DT = 2.0e-4  # the demo's step (1e-3 s diverges at the blade edges of the tet mesh)
-#: insertion over 100 coupling steps: one batch every 10 (a batch every 2 diverged)
-INSERT_STEPS = 100
-WINDOW = 20  # coupling steps timed after insertion
-QUICK_WINDOW = 10
-#: liquid spin-up before the particles (not timed): from rest the MRF start diverged at
-#: the 16th coupling step of the demo variant while the beads were entering
+#: the window starts after this many coupling steps (the first one holds the set-up)
+INSERT_STEPS = 1
+WINDOW = 40  # coupling steps timed
+QUICK_WINDOW = 15
+DEMO_COUNT = 600
+THESIS_COUNT = 3000
+#: liquid spin-up before the particles (not timed)
 SPINUP = 0.02
 
 
@@ -36,21 +39,21 @@ def bench_spec(scene: str, window: int = WINDOW) -> CaseSpec:
     end = (INSERT_STEPS + window) * CFD_DT
     timing = {
         "schedule": {"initial_flow": "transient", "spinup_time": SPINUP,
-                     "insertion_start": 0.0,
-                     "insertion_duration": INSERT_STEPS * CFD_DT, "end_time": end},
+                     "insertion_start": 0.0, "insertion_duration": end, "end_time": end},
         "numerics": {"cfd_dt": CFD_DT, "write_interval": end, "dump_interval": end,
                      "max_courant": 5.0},
     }
     if scene == "demo":
         data = _merge(preset_data("demo"), timing)
+        data = _merge(data, {"particles": {"weight_fraction": None, "count": DEMO_COUNT}})
     elif scene == "thesis":
         data = _merge(preset_data("thesis-550rpm"), timing)
         # the two force models the solver lacks are off; a deep band holds the charge
-        # each of the 10 insertion batches drops ~6,200 beads at once: the Courant number
-        # jumps for one step as their volume appears (see README, stability)
+        # the first batch drops ~6,200 beads at once: the Courant number jumps for a
+        # step as their volume appears (README, stability matrix)
         data = _merge(data, {"name": "thesis-bench",
                              "models": {"virtual_mass": False, "saffman": False},
-                             "schedule": {"insertion_depth": 0.15},
+                             "particles": {"weight_fraction": None, "count": THESIS_COUNT},
                              "numerics": {"max_courant": 50.0}})
     else:
         raise ValueError(f"bench scene {scene!r}: valid are 'demo', 'thesis'")

@@ -96,8 +96,7 @@ def dem_alone(case: Path, spec: CaseSpec) -> tuple[float, int]:
     script (particles, walls, turning impeller) without the two coupling fixes."""
     pl = plan(spec)
     n = round(spec.numerics.cfd_dt / pl.dem_dt)
-    t_ins = spec.schedule.insertion_start + spec.schedule.insertion_duration
-    insert = round(t_ins / spec.numerics.cfd_dt) * n
+    insert = n  # the first coupling step, as in the coupled window (bench.scenes)
     window = round(spec.schedule.end_time / spec.numerics.cfd_dt) * n - insert
     script = [ln for ln in (case / "in.liggghts").read_text().splitlines()
               if not ln.startswith("fix cfd")]

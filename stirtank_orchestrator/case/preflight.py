@@ -65,6 +65,7 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
 KEYS = {
     "dp": "particles.diameter", "rho_p": "particles.density", "rho_f": "fluid.density",
     "mu": "fluid.viscosity", "youngs_modulus": "particles.youngs_modulus",
+    "restitution": "particles.restitution",
     "dt_dem": "numerics.dem_dt", "dt_cfd": "numerics.cfd_dt",
     "cell_size": "numerics.mesh_size", "void_fraction_model": "models.void_fraction",
     "smoothing_length": "models.smoothing_length",
@@ -96,7 +97,7 @@ def case_setup(spec: CaseSpec) -> Setup:
         smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
         collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
         blade_speed=pl.tip_speed, inserted=True, dem_box_volume=dem_box_volume(spec),
-        dem_skin=DEM_SKIN * p.diameter, keys=keys)
+        dem_skin=DEM_SKIN * p.diameter, restitution=p.restitution, keys=keys)
 
 
 #: the generator's neighbour skin over d_p and box padding in d_p (case/dem.py)

@@ -50,9 +50,12 @@ CASES: tuple[Case, ...] = (
          {**_p(youngs_modulus=1e9), "numerics": RAYLEIGH_STEP}, ci=True),
     Case("glass-60GPa-raw", "real glass (Y 60 GPa) at the thesis dt_DEM: the step it needs",
          _p(youngs_modulus=6e10), ci=True),
-    Case("glass-60GPa-rayleigh", "remedy: dt_DEM = 0.3 Rayleigh step (607 DEM steps per "
-         "coupling step)", {**_p(youngs_modulus=6e10), "numerics": RAYLEIGH_STEP}),
-    Case("restitution-0.01", "nearly plastic contacts", _p(restitution=0.01)),
+    Case("glass-60GPa-rayleigh-raw", "dt_DEM = 0.3 Rayleigh step (604 DEM steps per "
+         "coupling step): still above LIGGGHTS' 1 GPa cap",
+         {**_p(youngs_modulus=6e10), "numerics": RAYLEIGH_STEP}),
+    Case("restitution-0.01-raw", "nearly plastic contacts: below LIGGGHTS' floor",
+         _p(restitution=0.01)),
+    Case("restitution-0.1", "nearly plastic contacts LIGGGHTS takes", _p(restitution=0.1)),
     Case("restitution-0.99", "nearly elastic contacts", _p(restitution=0.99), ci=True),
     Case("sliding-0.01", "low sliding friction (unstable in the thesis)",
          _p(sliding_friction=0.01), ci=True),
