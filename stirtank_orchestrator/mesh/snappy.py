@@ -26,6 +26,7 @@ from stirtank_orchestrator.geometry.surfaces import (
     snappy_surfaces,
 )
 from stirtank_orchestrator.geometry.tank import (
+    BAFFLES,
     BOTTOM,
     IMPELLER,
     ROTOR,
@@ -43,7 +44,7 @@ MRF_SURFACE = "mrf"
 BOX = "box"  # the box's bottom (and its sides, cut away); merged into the tank wall
 RIMS = "rims"  # feature edges where solids meet the bottom and the free surface
 #: refinement level (cell = bulk / 2**level) of each surface: the blades are a few mm thin
-LEVELS = {TANK: 0, "baffles": 2, SHAFT: 1, IMPELLER: 2, MRF_SURFACE: 1}
+LEVELS = {TANK: 0, BAFFLES: 2, SHAFT: 1, IMPELLER: 2, MRF_SURFACE: 1}
 #: the background box reaches this fraction of the bulk size beyond the tank wall
 MARGIN = 1.5
 MESH_DIR = "meshes"  # LIGGGHTS wall files, as case.dem expects
