@@ -112,3 +112,4 @@ def test_hindered_settling_preset_is_a_suspension_at_eps_0_9():
     assert spec.impeller is None and spec.baffles.count == 0
     # the insertion band spans the column: a uniform suspension, as in the verify scene
     assert spec.schedule.insertion_depth >= 0.9 * spec.tank.liquid_height
+    assert spec.numerics.mesh_size >= 6 * spec.particles.diameter  # thesis Eq. 25 on tets

@@ -88,8 +88,11 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
             "models": {"turbulence": "laminar", "drag": "DiFelice", "void_fraction": "centre"},
             "schedule": {"initial_flow": "none", "insertion_duration": 0.02,
                          "insertion_depth": 0.23, "end_time": 0.35},
-            # 3 cells across, 20 high, as the verify scene; 6 d_p (Eq. 25 on tets)
-            "numerics": {"mesh_size": 0.012, "write_interval": 0.35, "dump_interval": 0.01},
+            # 3 cells across, 20 high, as the verify scene; 6 d_p (Eq. 25 on tets). Each
+            # insertion batch spikes the interstitial Courant number to ~3.4 for one step
+            # (measured); it falls to ~0.3 once the suspension is in
+            "numerics": {"mesh_size": 0.012, "write_interval": 0.35, "dump_interval": 0.01,
+                         "max_courant": 5.0},
             "ert": {"planes": [0.05, 0.1, 0.15, 0.2]},
         },
     ),
