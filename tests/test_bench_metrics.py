@@ -60,3 +60,19 @@ def test_results_written_as_json_and_a_markdown_table(tmp_path):
     assert "missing: module absent" in text and "cost-accuracy" in text
     assert markdown(results) == text
     assert met("coupling_overhead", 0.15) is True and met("other", 1.0) is None
+
+
+def test_mean_iterations_per_field_from_a_log(tmp_path):
+    from stirtank_orchestrator.bench.profile import iteration_note, mean_iterations
+
+    line = ("smoothSolver:  Solving for {f}, Initial residual = 0.01, Final residual = "
+            "1e-09, No Iterations {n}\n")
+    coupled, alone = tmp_path / "c", tmp_path / "a"
+    coupled.write_text(line.format(f="Ux", n=3) + line.format(f="Ux", n=457)
+                       + line.format(f="p", n=8))
+    alone.write_text(line.format(f="Ux", n=2) + line.format(f="Ux", n=3)
+                     + line.format(f="p", n=4))
+    assert mean_iterations(coupled) == {"Ux": 230.0, "p": 8.0}
+    data, note = iteration_note("demo", coupled, alone)
+    assert data["cfd_alone"]["Ux"] == 2.5
+    assert note.endswith("Ux 230.0 vs 2.5, p 8.0 vs 4.0")

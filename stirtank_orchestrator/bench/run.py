@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from stirtank_orchestrator.bench import metrics, timing
+from stirtank_orchestrator.bench.profile import iteration_note
 from stirtank_orchestrator.bench.scenes import INSERT_STEPS, QUICK_WINDOW, WINDOW, bench_spec
 from stirtank_orchestrator.runner.progress import read_coupling_log
 from stirtank_orchestrator.spec import plan
@@ -63,11 +64,12 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         dem_seconds, _ = timing.dem_alone(timing.fresh_copy(base, work / scene / f"dem-{r}"),
                                           spec)
         runs["dem"].append(dem_seconds)
-        runs["cfd"].append(timing.cfd_alone(
-            timing.fresh_copy(base, work / scene / f"cfd-{r}"), spec, t_start))
+        cfd_case = timing.fresh_copy(base, work / scene / f"cfd-{r}")
+        runs["cfd"].append(timing.cfd_alone(cfd_case, spec, t_start))
         echo(f"  repeat {r + 1}: " + ", ".join(f"{k} {v[-1]:.2f} s" for k, v in runs.items()
                                                 if v))
     med = {k: metrics.median(v) for k, v in runs.items() if v}
+    iterations, note = iteration_note(scene, c1 / "log.stirtankDemFoam", cfd_case / "log.cfd")
     # particle-steps: the count the coupling log holds for each timed coupling step
     particles = metrics.median([r["nParticles"] for r in split_rows])
     np2_figures = {} if not np2 else {
@@ -88,6 +90,7 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         "dem_alone_particle_steps_per_second": metrics.particle_steps_per_second_per_core(
             particles, dem_steps, med["dem"], 1),
         "phase_split": metrics.phase_split(split_rows),
+        "iterations": iterations, "iteration_note": note,
         **np2_figures,
     }
 
@@ -105,7 +108,7 @@ def _force_costs() -> tuple[Any, str]:
 
 def hot_spots(scene: dict[str, Any]) -> list[str]:
     """Plain-words diagnosis of each missed target from the phase split."""
-    out = []
+    out = [scene["iteration_note"]] if scene.get("iteration_note") else []
     split = scene["phase_split"]
     top = sorted(split.items(), key=lambda kv: -kv[1]["share"])[:3]
     shares = ", ".join(f"{k} {v['share']:.0%}" for k, v in top)
