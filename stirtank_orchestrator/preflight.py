@@ -138,7 +138,7 @@ def _contacts(s: Setup, out: Judgement) -> None:
             "LIGGGHTS 3.8 stops on Young's moduli outside 5 MPa - 1 GPa in SI units (its "
             "guards against over-softened and over-stiff contacts)",
             f"[{LIGGGHTS_Y_MIN:.0e}, {LIGGGHTS_Y_MAX:.0e}] Pa",
-            "use 5-10 MPa (thesis: 10 MPa); stiffer contacts change little (thesis §5)"))
+            "use 5-10 MPa (thesis: 10 MPa; it found Y changes the mixing indexes little)"))
     if s.restitution is not None and s.restitution <= LIGGGHTS_RESTITUTION_MIN:
         out.issues.append(Issue(
             s.key("restitution"), s.restitution,
