@@ -95,13 +95,13 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
     }
 
 
-def _force_costs() -> tuple[Any, str]:
+def _force_costs(work: Path) -> tuple[Any, str]:
     try:
         from stirtank_orchestrator.bench.forces import force_cost_rows  # type: ignore
     except ImportError as err:
         return None, f"stirtank_orchestrator.bench.forces not importable ({err})"
     try:
-        return force_cost_rows(), ""
+        return force_cost_rows(work / "forces"), ""
     except Exception as err:  # the forces engineer's code: record, do not stop the bench
         return None, f"force_cost_rows() failed: {err}"
 
@@ -163,7 +163,7 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
     for key in ("coupling_overhead", "particle_steps_per_second_per_core",
                 "parallel_efficiency_np2"):
         results[key] = {s: r[key] for s, r in results["scenes"].items() if key in r}
-    rows, missing = _force_costs()
+    rows, missing = _force_costs(work)
     results["force_costs"] = rows
     if missing:
         results["force_costs_missing"] = missing

@@ -22,7 +22,7 @@ INSERT_STEPS = 1
 WINDOW = 40  # coupling steps timed
 QUICK_WINDOW = 15
 DEMO_COUNT = 600
-THESIS_COUNT = 3000
+THESIS_COUNT = 300
 #: liquid spin-up before the particles (not timed)
 SPINUP = 0.02
 
