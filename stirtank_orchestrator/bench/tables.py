@@ -60,6 +60,10 @@ def markdown(results: dict[str, Any]) -> str:
     if results.get("hot_spots"):
         lines += ["", "Targets missed, and where the time goes:", ""]
         lines += [f"- {h}" for h in results["hot_spots"]]
+    notes = [results[k] for k in ("timing_note", "force_costs_note") if results.get(k)]
+    notes += [f"`{s}`: {n}" for s, n in results.get("scene_notes", {}).items()]
+    if notes:
+        lines += ["", "Notes:", ""] + [f"- {n}" for n in notes]
     lines += ["", COST_ACCURACY, ""]
     return "\n".join(lines)
 
