@@ -66,7 +66,7 @@ def checks() -> list[Check]:
 def doctor_command(as_json: bool) -> None:
     """Report the toolchain: OpenFOAM, headers, LIGGGHTS, MPI, the solver, Slurm.
 
-    Exit status 0 when everything a coupled run needs is there (Slurm is optional).
+    Exit status: 0 everything a coupled run needs is there (Slurm is optional), 1 a gap.
 
     Example: stirtank doctor
     """

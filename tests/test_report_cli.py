@@ -33,6 +33,7 @@ def test_main_help_lists_exit_statuses_and_an_example():
 def test_every_subcommand_help_has_an_example_of_itself(name):
     text = _help(name)
     assert re.search(rf"Example: stirtank {re.escape(name)}\b", text), text
+    assert re.search(r"Exit status: 0 \w", text), f"{name} --help lacks its exit statuses"
 
 
 def test_docs_cli_covers_every_command_and_status():

@@ -62,6 +62,8 @@ def _preflight_or_exit(spec: CaseSpec, need_solver: bool) -> None:
 def init_command(preset: str, force: bool, case_dir: Path) -> None:
     """Write a commented case file DIR/case.toml from a preset.
 
+    Exit status: 0 written, 2 case.toml exists (use --force) or is refused.
+
     Example: stirtank init --preset demo d && stirtank run d
     """
     from stirtank_orchestrator.spec.io import write_preset
@@ -85,10 +87,13 @@ def _write(case_dir: Path, spec: CaseSpec, n_procs: int):
 
 
 @click.command("mesh")
-@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True)
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True,
+              help="MPI ranks to decompose the case for.")
 @click.argument("case_dir", type=DirPath)
 def mesh_command(n_procs: int, case_dir: Path) -> None:
     """Mesh the tank and write the whole OpenFOAM + LIGGGHTS case (atomically).
+
+    Exit status: 0 written, 2 case file refused, 3 gmsh or an OpenFOAM tool failed.
 
     Example: stirtank mesh t
     """
@@ -106,6 +111,8 @@ def mesh_command(n_procs: int, case_dir: Path) -> None:
 def check_command(case_dir: Path) -> None:
     """Pre-flight checks alone: case file, models, toolchain, mesh if present.
 
+    Exit status: 0 every check passes, 2 the case file or a check refused it.
+
     Example: stirtank check d
     """
     spec = _load(case_dir)
@@ -120,7 +127,8 @@ def check_command(case_dir: Path) -> None:
 
 
 @click.command("run")
-@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=2, show_default=True)
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=2, show_default=True,
+              help="MPI ranks for the solver.")
 @click.option("--resume", is_flag=True,
               help="Continue from the last checkpoint (fluid time + LIGGGHTS restart); "
                    "starts from the beginning when there is none, does nothing when the "
@@ -131,6 +139,9 @@ def run_command(n_procs: int, resume: bool, case_dir: Path) -> None:
 
     Logs stay in DIR (log.*); DIR/run.json says what ran (status, initial-flow method,
     simulated time reached, wall and core seconds), also when the run fails or stops.
+
+    Exit status: 0 complete, 2 case file, pre-flight or --resume refused, 3 a tool or the
+    solver failed (divergence: DIR/divergence.json), 4 stopped after a checkpoint.
 
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """

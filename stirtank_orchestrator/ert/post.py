@@ -370,6 +370,9 @@ def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: st
 def post_command(run_dir: Path, **kw: Any) -> None:
     """Mixing indexes, steady state and virtual ERT for one run.
 
+    Writes RUN_DIR/post/results.h5 and summary.txt (nothing when anything fails).
+    Exit status: 0 written, 1 refused or failed.
+
     Example: stirtank post runs/550rpm --xt 0.0216
     """
     opts = PostOptions(

@@ -29,6 +29,8 @@ def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: in
                       keep: Path | None, readme: Path | None) -> None:
     """Stiff and extreme cases: each is stable or refused at pre-flight, never garbage.
 
+    Exit status: 0 every case stable or refused, 1 a defect, 2 bad input.
+
     Example: stirtank stability --only base --only youngs-1GPa-raw --json s.json
     """
     from stirtank_orchestrator.stability.run import run_matrix

@@ -85,6 +85,9 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
     launches only members that are missing, failed or incomplete (they resume from their
     last checkpoint); finished members are never rerun.
 
+    Exit status: 0 launched (slurm) or all complete (local), 2 refused before anything is
+    written or launched, 3 a member failed (local) or sbatch refused the job.
+
     Example: stirtank sweep thesis-table8 --dry-run --json;
     stirtank sweep thesis-rpm --backend slurm --np 8 --time 12:00:00 --out rpm
     """
@@ -168,6 +171,8 @@ def _table(rows: list[MemberStatus]) -> None:
 def status_command(sweep_dir: Path, as_json: bool) -> None:
     """Where each member of a sweep stands: state, simulated time reached, wall time,
     last error (from marker files, run.json and squeue).
+
+    Exit status: 0 shown, 2 not a sweep folder.
 
     Example: stirtank status rpm --json
     """
