@@ -22,8 +22,11 @@ Limits (thesis §4.2, Eq. 7, Eq. 25):
   particle-to-cell volume ratio (stability matrix, 12 mm cells: 2 mm beads (6) Co 2.3 and
   stable, 2.4 mm (5) diverged after 16 steps, 3 mm 5.1, 4 mm 12, 8 mm 48; smoothing and
   implicit drag leave it unchanged);
-- 5 MPa <= Y <= 1 GPa and restitution > 0.05: LIGGGHTS 3.8 stops outside these in SI
-  units (its soft/hard-particle guards; the scripts set neither override);
+- Young's modulus: LIGGGHTS 3.8 guards 5 MPa - 1 GPa against unit mistakes; the scripts
+  write its ``soft_particles``/``hard_particles`` override outside that range, and the
+  pre-flight judges what softness really costs: the Hertz overlap at the collision speed
+  must stay <= 10 % of d_p (so the void fraction and the contact law keep their meaning);
+- restitution > 0.05: LIGGGHTS 3.8 stops at or below it, with no override;
 - LIGGGHTS' neighbour bins (half of d_p + skin) over the DEM box: more than 5e7 bins do not
   fit in memory (30 um beads in a 0.1 m tank: 1e11 bins, the run aborts);
 - particle response time below the coupling interval needs implicit particle drag: a
@@ -41,6 +44,7 @@ from typing import Any
 
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
+    hertz_max_overlap,
     particle_response_time,
     rayleigh_time_step,
 )
@@ -53,8 +57,7 @@ CELL_RATIO_WARN = 5.0
 CELL_RATIO_MIN = {"centre": 3.0, "divided": 1.5}
 CELL_RATIO_INSERTED = 6.0
 BINS_MAX = 5e7
-LIGGGHTS_Y_MIN = 5e6
-LIGGGHTS_Y_MAX = 1e9
+OVERLAP_MAX = 0.10  # of d_p, at the collision speed
 LIGGGHTS_RESTITUTION_MIN = 0.05
 SMOOTHING_MIN = 1.0
 POISSON = 0.25
@@ -132,13 +135,18 @@ def _bins(s: Setup, out: Judgement) -> None:
 
 
 def _contacts(s: Setup, out: Judgement) -> None:
-    if not LIGGGHTS_Y_MIN <= s.youngs_modulus <= LIGGGHTS_Y_MAX:
+    overlap = hertz_max_overlap(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
+                                s.collision_speed) / s.dp
+    out.figures["hertz_overlap_fraction"] = overlap
+    if overlap > OVERLAP_MAX:
+        y_min = s.youngs_modulus * (overlap / OVERLAP_MAX) ** 2.5
         out.issues.append(Issue(
             s.key("youngs_modulus"), s.youngs_modulus,
-            "LIGGGHTS 3.8 stops on Young's moduli outside 5 MPa - 1 GPa in SI units (its "
-            "guards against over-softened and over-stiff contacts)",
-            f"[{LIGGGHTS_Y_MIN:.0e}, {LIGGGHTS_Y_MAX:.0e}] Pa",
-            "use 5-10 MPa (thesis: 10 MPa; it found Y changes the mixing indexes little)"))
+            f"contacts this soft overlap by {overlap:.0%} of d_p at the collision speed "
+            f"{s.collision_speed:.3g} m/s (Hertz): the contact law and the void fraction "
+            "lose their meaning",
+            f">= {y_min:.3g} Pa (overlap <= {OVERLAP_MAX:.0%} of d_p)",
+            "use 1-10 MPa (thesis: 10 MPa; it found Y changes the mixing indexes little)"))
     if s.restitution is not None and s.restitution <= LIGGGHTS_RESTITUTION_MIN:
         out.issues.append(Issue(
             s.key("restitution"), s.restitution,

@@ -5,6 +5,7 @@ import math
 import pytest
 
 from stirtank_orchestrator.case.preflight import case_setup, preflight
+from stirtank_orchestrator.liggghts.scripts import contact_range_command
 from stirtank_orchestrator.physics.references import terminal_velocity
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
@@ -111,11 +112,19 @@ def test_fast_particles_switch_to_implicit_drag_in_scenes_and_are_refused_in_cas
     assert drag and drag[0].hint == "set models.implicit_particle_drag = true"
 
 
-def test_contacts_outside_what_liggghts_accepts_are_refused_by_key():
-    soft = BASE.with_overrides({"youngs_modulus": "1e6"})
-    with pytest.raises(PreflightError, match=r"youngs_modulus = 1000000.0: LIGGGHTS 3.8 "
-                       r"stops .* allowed: \[5e\+06, 1e\+09\] Pa"):
-        check(soft, impact_speed=0.23, slip_speed=0.23)
+def test_soft_and_hard_moduli_get_liggghts_override_and_overlap_decides():
+    """1 MPa (thesis 3F) runs with soft_particles; only an overlap > 10 % of d_p refuses."""
+    soft = check(BASE.with_overrides({"youngs_modulus": "1e6"}), 0.23, 0.23)
+    m_eff = 2500 * math.pi * 0.002**3 / 12  # BASE: 2 mm, 2500 kg/m3, nu 0.25
+    delta = (15 * m_eff * 0.23**2 / (16 * (1e6 / 1.875) * math.sqrt(0.0005))) ** 0.4
+    assert soft.figures["hertz_overlap_fraction"] == pytest.approx(delta / 0.002, rel=1e-12)
+    assert 0.02 < delta / 0.002 < 0.04
+    assert contact_range_command(1e6).startswith("soft_particles  yes")
+    assert contact_range_command(6e10).startswith("hard_particles  yes")
+    assert contact_range_command(1e7).startswith("#")
+    # overlap ~ Y^(-2/5): 10 % is crossed near 1e6 * (0.1 / 0.03)^(-2.5) ~ 5e4 Pa
+    with pytest.raises(PreflightError, match=r"youngs_modulus = 1000.0: contacts this soft "
+                       r"overlap by .* allowed: >= .* Pa \(overlap <= 10% of d_p\)"):
+        check(BASE.with_overrides({"youngs_modulus": "1e3"}), 0.23, 0.23)
     with pytest.raises(PreflightError, match=r"restitution = 0.01: .* allowed: \(0.05, 1\]"):
         check(BASE.with_overrides({"restitution": "0.01"}), 0.23, 0.23)
-    assert check(BASE.with_overrides({"youngs_modulus": "5e6"}), 0.23, 0.23).changes == []

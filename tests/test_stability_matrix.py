@@ -9,6 +9,7 @@ from stirtank_orchestrator.physics.references import terminal_velocity
 from stirtank_orchestrator.physics.stability import (
     collision_speed,
     hertz_contact_time,
+    hertz_max_overlap,
     impeller_dissipation,
     particle_response_time,
     rayleigh_time_step,
@@ -77,6 +78,18 @@ def test_stiff_contacts_refused_then_stable_on_the_rayleigh_step(records):
     t_c = hertz_contact_time(0.002, 2500, 1e9, 0.25, collision_speed(u_t, 0.002, eps))
     assert fixed["figures"]["contact_steps"] == pytest.approx(t_c / dt, rel=1e-9)
     assert t_c / dt >= 10
+
+
+def test_thesis_soft_contacts_run_with_liggghts_soft_particles(records):
+    """3F's Y = 1 MPa: the script overrides LIGGGHTS' 5 MPa guard; the overlap at the
+    collision speed stays far below the 10 % of d_p the pre-flight allows."""
+    rec = records["youngs-1MPa"]
+    _assert_stable(rec)
+    u_t = terminal_velocity("SyamlalOBrien", 1.0, 0.002, 2500, 998.2, 0.001003)
+    eps = impeller_dissipation(550, SCALE * 0.103, rec["figures"]["liquid_volume"])
+    delta = hertz_max_overlap(0.002, 2500, 1e6, 0.25, collision_speed(u_t, 0.002, eps))
+    assert rec["figures"]["hertz_overlap_fraction"] == pytest.approx(delta / 0.002, rel=1e-9)
+    assert delta / 0.002 < 0.1
 
 
 def test_real_glass_refused_with_the_step_it_needs(records):

@@ -82,9 +82,9 @@ def test_cost_accuracy_is_the_27_product_with_the_finest_member_as_reference():
 
 
 @pytest.mark.parametrize("name, may_refuse", [
-    # thesis values beyond LIGGGHTS 3.8's own guards: 3F's Y = 1 MPa (< 5 MPa without
-    # soft_particles), 3H's e = 0.01 (<= 0.05)
-    ("thesis-table8", {"3F", "3H"}),
+    # thesis values beyond LIGGGHTS 3.8's own guards: 3H's e = 0.01 (<= 0.05, no override;
+    # 3F's Y = 1 MPa runs with soft_particles)
+    ("thesis-table8", {"3H"}),
     ("thesis-rpm", set()),
     ("cost-accuracy", set()),
 ])
@@ -107,11 +107,11 @@ def test_pre_flight_refusal_stops_the_sweep_or_with_skip_refused_only_that_membe
     path = _sweep_file(tmp_path, '[base.case.schedule]\nend_time = 0.01\n'
                                  '[base.case.numerics]\nmesh_size = 0.0125\n'
                                  '[[variants]]\nname = "ok"\n[[variants]]\nname = "soft"\n'
-                                 "particles.youngs_modulus = 1.0e6\n")
+                                 "particles.restitution = 0.01\n")
     out = tmp_path / "out"
     proc = _cli("sweep", str(path), "--out", str(out))
     assert proc.returncode == 2 and "member soft" in proc.stderr
-    assert "particles.youngs_modulus" in proc.stderr and "--skip-refused" in proc.stderr
+    assert "particles.restitution" in proc.stderr and "--skip-refused" in proc.stderr
     assert not out.exists()
     proc = _cli("sweep", str(path), "--out", str(out), "--np", "1", "--skip-refused", "--json")
     assert proc.returncode == 0, proc.stderr
@@ -119,7 +119,7 @@ def test_pre_flight_refusal_stops_the_sweep_or_with_skip_refused_only_that_membe
     assert summary["launched"] == ["ok"] and summary["refused"] == ["soft"]
     rows = {r["name"]: r for r in summary["members"]}
     assert rows["ok"]["state"] == "complete" and rows["ok"]["simulated_time"] == 0.01
-    assert rows["soft"]["state"] == "failed" and "5 MPa" in rows["soft"]["error"]
+    assert rows["soft"]["state"] == "failed" and "0.05" in rows["soft"]["error"]
     assert not (out / "members" / "soft" / "run.json").exists()
 
 

@@ -13,7 +13,12 @@ from pathlib import Path
 
 from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.liggghts.scripts import SEEDS, WALL_MODEL, force_fix_options
+from stirtank_orchestrator.liggghts.scripts import (
+    SEEDS,
+    WALL_MODEL,
+    contact_range_command,
+    force_fix_options,
+)
 from stirtank_orchestrator.spec.derived import Plan
 from stirtank_orchestrator.spec.model import CaseSpec
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
@@ -106,6 +111,7 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
     text = render(
         LIGGGHTS_TEMPLATES / "stirred_tank.in", box=box, skin=0.5 * p.diameter,
         youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio,
+        contact_range=contact_range_command(p.youngs_modulus),
         restitution=p.restitution, sliding_friction=p.sliding_friction,
         rolling_friction=p.rolling_friction, dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
         walls=_walls(spec, geo, plan, stl), n_particles=plan.n_particles,

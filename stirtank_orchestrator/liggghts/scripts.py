@@ -84,6 +84,26 @@ def force_fix_options(implicit_drag: bool, spin_coupling: bool) -> str:
                                                      else "")
 
 
+#: LIGGGHTS 3.8's own bounds on Young's modulus in SI units; outside them the run stops
+#: unless the script says it means it (``soft_particles yes`` / ``hard_particles yes``)
+LIGGGHTS_Y_SOFT = 5e6
+LIGGGHTS_Y_HARD = 1e9
+
+
+def contact_range_command(youngs_modulus: float) -> str:
+    """The override LIGGGHTS needs for a modulus outside 5 MPa - 1 GPa, else a comment.
+
+    Why: the guard exists to catch unit mistakes; our moduli are validated SI values, and
+    the thesis itself runs 1 MPa (case 3F). The pre-flight judges the step and the
+    overlap instead (Rayleigh, Hertz contact time, Hertz overlap).
+    """
+    if youngs_modulus < LIGGGHTS_Y_SOFT:
+        return "soft_particles  yes  # Y below LIGGGHTS' 5 MPa guard, on purpose"
+    if youngs_modulus > LIGGGHTS_Y_HARD:
+        return "hard_particles  yes  # Y above LIGGGHTS' 1 GPa guard, on purpose"
+    return "# Y inside LIGGGHTS' 5 MPa - 1 GPa guard: no override"
+
+
 def write_box_script(
     path: Path,
     lo: Sequence[float],
@@ -127,6 +147,7 @@ def write_box_script(
         integrator="fix integr all nve/sphere" if integrate else
         "# particles frozen: no integrator (prescribed motion)",
         dump=dump,
+        contact_range=contact_range_command(contact.youngs_modulus),
         **contact.__dict__,
     )
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -30,6 +30,18 @@ def hertz_contact_time(dp: float, rho_p: float, youngs_modulus: float, poisson_r
     return 2.87 * (m_eff**2 / (r_eff * y_eff**2 * max(impact_speed, 1e-6))) ** 0.2
 
 
+def hertz_max_overlap(dp: float, rho_p: float, youngs_modulus: float, poisson_ratio: float,
+                      impact_speed: float) -> float:
+    """Deepest overlap of a Hertzian impact of two equal spheres (Johnson 1985):
+    delta = (15 m* v^2 / (16 Y* sqrt(R*)))^(2/5), same m*, R*, Y* as the contact time.
+    Soft contacts are cheap (long steps) until the spheres overlap so much that the
+    void fraction and the contact law stop meaning anything."""
+    m = rho_p * math.pi * dp**3 / 6
+    m_eff, r_eff = m / 2, dp / 4
+    y_eff = youngs_modulus / (2 * (1 - poisson_ratio**2))
+    return (15 * m_eff * impact_speed**2 / (16 * y_eff * math.sqrt(r_eff))) ** 0.4
+
+
 def particle_response_time(dp: float, rho_p: float, rho_f: float, mu: float,
                            slip_speed: float) -> float:
     """Drag relaxation time with the Schiller-Naumann correction: how fast a particle forgets

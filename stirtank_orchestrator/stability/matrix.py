@@ -38,9 +38,9 @@ def _p(**kw: Any) -> dict[str, Any]:
 
 CASES: tuple[Case, ...] = (
     Case("base", "scaled thesis tank, 2 mm glass, Y 10 MPa, dt_DEM 2e-5 s", ci=True),
-    Case("youngs-1MPa-raw", "soft contacts (Y 1 MPa): below LIGGGHTS' floor",
-         _p(youngs_modulus=1e6)),
-    Case("youngs-5MPa", "the softest contacts LIGGGHTS takes (Y 5 MPa)",
+    Case("youngs-1MPa", "soft contacts (thesis 3F, Y 1 MPa): LIGGGHTS' soft_particles",
+         _p(youngs_modulus=1e6), ci=True),
+    Case("youngs-5MPa", "the softest contacts LIGGGHTS takes without override (Y 5 MPa)",
          _p(youngs_modulus=5e6)),
     Case("youngs-100MPa-raw", "Y 100 MPa at the thesis dt_DEM", _p(youngs_modulus=1e8)),
     Case("youngs-100MPa-rayleigh", "remedy: dt_DEM = 0.3 Rayleigh step",
@@ -50,8 +50,8 @@ CASES: tuple[Case, ...] = (
          {**_p(youngs_modulus=1e9), "numerics": RAYLEIGH_STEP}, ci=True),
     Case("glass-60GPa-raw", "real glass (Y 60 GPa) at the thesis dt_DEM: the step it needs",
          _p(youngs_modulus=6e10), ci=True),
-    Case("glass-60GPa-rayleigh-raw", "dt_DEM = 0.3 Rayleigh step (604 DEM steps per "
-         "coupling step): still above LIGGGHTS' 1 GPa cap",
+    Case("glass-60GPa-rayleigh", "remedy: dt_DEM = 0.3 Rayleigh step (604 DEM steps per "
+         "coupling step), LIGGGHTS' hard_particles",
          {**_p(youngs_modulus=6e10), "numerics": RAYLEIGH_STEP}),
     Case("restitution-0.01-raw", "nearly plastic contacts: below LIGGGHTS' floor",
          _p(restitution=0.01)),
