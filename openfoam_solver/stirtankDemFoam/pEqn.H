@@ -47,11 +47,21 @@ while (pimple.correctNonOrthogonal())
     pEqn.setReference(pRefCell, pRefValue);
 
     pEqn.solve(mesh.solver(p.select(pimple.finalInnerIter())));
+    if (!monitor.checkFinite(p, runTime.value()))
+    {
+        break;
+    }
 
     if (pimple.finalNonOrthogonalIter())
     {
         phi = phiHbyA - pEqn.flux();
     }
+}
+
+if (monitor.failed())
+{
+    // NaN pressure: leave U and phi as they are; the step is rolled back
+    break;
 }
 
 #include "continuityErrs.H"

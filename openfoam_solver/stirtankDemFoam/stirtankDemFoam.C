@@ -27,6 +27,7 @@ Description
 #include "demCoupling.H"
 #include "couplingTools.H"
 #include "stabilityMonitor.H"
+#include "sigFpe.H"
 
 #include <chrono>
 
@@ -49,6 +50,11 @@ int main(int argc, char *argv[])
     #include "initContinuityErrs.H"
 
     turbulence->validate();
+
+    // Non-finite values are the stability monitor's to catch (it keeps the
+    // last good state and writes the diagnosis); OpenFOAM's floating-point
+    // trap would kill the job at the first NaN with neither
+    sigFpe::unset();
 
     Info<< "\nStarting time loop\n" << endl;
 
@@ -86,6 +92,10 @@ int main(int argc, char *argv[])
                 while (pimple.correct())
                 {
                     #include "pEqn.H"
+                }
+                if (monitor.failed())
+                {
+                    break;
                 }
 
                 if (pimple.turbCorr())

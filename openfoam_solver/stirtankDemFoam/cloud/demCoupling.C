@@ -115,6 +115,12 @@ Foam::demCoupling::demCoupling
     vPrev_(),
     vPrevValid_(),
     cells_(),
+    present_(),
+    xPrev_(),
+    rPrev_(),
+    cellsPrev_(),
+    nInserted_(0),
+    nRemoved_(0),
     nParticles_(0),
     nLost_(0),
     nNonFinite_(0),
@@ -437,48 +443,62 @@ void Foam::demCoupling::locate(const int maxTag)
 }
 
 
-void Foam::demCoupling::computeVoidfraction(const int maxTag)
+Foam::tmp<Foam::scalarField> Foam::demCoupling::solidVolume
+(
+    const boolList& use,
+    const UList<point>& x,
+    const UList<scalar>& r,
+    const labelList& cells
+) const
 {
-    const scalarField& V = mesh_.V();
-    scalarField solidVolume(mesh_.nCells(), 0);
+    // Solid volume per cell of the particles picked by use
+    const label n = use.size();
+    tmp<scalarField> tsolid(new scalarField(mesh_.nCells(), Zero));
+    scalarField& solid = tsolid.ref();
 
     // Volume that a model puts outside the mesh goes back to the centre cell;
     // in parallel the pieces may sit on other ranks, so sum them first
     const bool spills = voidFraction_->spillsFromCentreCell();
-    scalarList added(spills && Pstream::parRun() ? maxTag : 0, scalar(0));
+    scalarList added(spills && Pstream::parRun() ? n : 0, scalar(0));
 
-    for (int i = 0; i < maxTag; ++i)
+    for (label i = 0; i < n; ++i)
     {
-        if (r_[i][0] <= 0 || !finiteVec(x_[i]))
+        if (!use[i])
         {
             continue;
         }
-        const point x(x_[i][0], x_[i][1], x_[i][2]);
-        const scalar a = voidFraction_->add(x, r_[i][0], cells_[i], solidVolume);
+        const scalar a = voidFraction_->add(x[i], r[i], cells[i], solid);
         if (added.size())
         {
             added[i] = a;
         }
-        else if (spills && cells_[i] >= 0)
+        else if (spills && cells[i] >= 0)
         {
-            solidVolume[cells_[i]] +=
-                sphereVolume(r_[i][0]) - a;
+            solid[cells[i]] += sphereVolume(r[i]) - a;
         }
     }
     if (added.size())
     {
         Pstream::listCombineGather(added, plusEqOp<scalar>());
         Pstream::listCombineScatter(added);
-        for (int i = 0; i < maxTag; ++i)
+        for (label i = 0; i < n; ++i)
         {
-            if (cells_[i] >= 0)
+            if (use[i] && cells[i] >= 0)
             {
-                solidVolume[cells_[i]] +=
-                    sphereVolume(r_[i][0]) - added[i];
+                solid[cells[i]] += sphereVolume(r[i]) - added[i];
             }
         }
     }
+    return tsolid;
+}
 
+
+Foam::tmp<Foam::scalarField> Foam::demCoupling::voidfractionOf
+(
+    const scalarField& solidVolume
+) const
+{
+    // Smoothed and bounded, exactly as the fluid sees it
     volScalarField solid
     (
         IOobject("solidFraction", mesh_.time().timeName(), mesh_),
@@ -486,27 +506,101 @@ void Foam::demCoupling::computeVoidfraction(const int maxTag)
         dimensionedScalar(dimless, Zero),
         exchangeTypes(mesh_)
     );
-    solid.primitiveFieldRef() = solidVolume/V;
+    solid.primitiveFieldRef() = solidVolume/mesh_.V();
     solid.correctBoundaryConditions();
+    smoother_->smooth(solid);
+    return max(1 - solid.primitiveField(), voidfractionMin_);
+}
+
+
+void Foam::demCoupling::computeVoidfraction(const int maxTag, const bool shiftOldTime)
+{
+    List<point> x(maxTag);
+    scalarList r(maxTag);
+    boolList here(maxTag, false);
+    for (int i = 0; i < maxTag; ++i)
+    {
+        x[i] = point(x_[i][0], x_[i][1], x_[i][2]);
+        r[i] = r_[i][0];
+        here[i] = r_[i][0] > 0 && finiteVec(x_[i]);
+    }
+    const scalarField solidAll(solidVolume(here, x, r, cells_));
 
     // The raw figure is what the stability check judges
+    const scalarField& V = mesh_.V();
     rawMinVoidfraction_ = 1;
     rawMinCell_ = -1;
-    forAll(solid, celli)
+    forAll(solidAll, celli)
     {
-        if (1 - solid[celli] < rawMinVoidfraction_)
+        if (1 - solidAll[celli]/V[celli] < rawMinVoidfraction_)
         {
-            rawMinVoidfraction_ = 1 - solid[celli];
+            rawMinVoidfraction_ = 1 - solidAll[celli]/V[celli];
             rawMinCell_ = celli;
         }
     }
     reduce(rawMinVoidfraction_, minOp<scalar>());
 
-    smoother_->smooth(solid);
-
-    voidfraction_.primitiveFieldRef() = max(1 - solid.primitiveField(), voidfractionMin_);
+    voidfraction_.primitiveFieldRef() = voidfractionOf(solidAll);
     voidfraction_.correctBoundaryConditions();
     minVoidfraction_ = gMin(voidfraction_.primitiveField());
+
+    // Particles new this step (tag absent last step) and those gone since
+    const label nPrev = present_.size();
+    boolList isNew(maxTag, false);
+    boolList isGone(nPrev, false);
+    nInserted_ = 0;
+    nRemoved_ = 0;
+    for (label i = 0; i < max(label(maxTag), nPrev); ++i)
+    {
+        const bool was = i < nPrev && present_[i];
+        const bool is = i < maxTag && here[i];
+        if (is && !was)
+        {
+            isNew[i] = true;
+            ++nInserted_;
+        }
+        else if (was && !is)
+        {
+            isGone[i] = true;
+            ++nRemoved_;
+        }
+    }
+    if (shiftOldTime && (nInserted_ > 0 || nRemoved_ > 0))
+    {
+        // d(eps)/dt without them: the old eps gets the new particles' share
+        // of this step's eps and loses the removed ones' share of last step's
+        // (taken against this step's other particles, the nearest available)
+        scalarField shift(mesh_.nCells(), Zero);
+        if (nInserted_ > 0)
+        {
+            shift +=
+                voidfraction_.primitiveField()
+              - voidfractionOf(solidAll - solidVolume(isNew, x, r, cells_));
+        }
+        if (nRemoved_ > 0)
+        {
+            const scalarField solidGone(solidVolume(isGone, xPrev_, rPrev_, cellsPrev_));
+            shift += voidfraction_.primitiveField() - voidfractionOf(solidAll + solidGone);
+        }
+        volScalarField& eps0 = voidfraction_.oldTime();
+        eps0.primitiveFieldRef() =
+            min(max(eps0.primitiveField() + shift, voidfractionMin_), scalar(1));
+        eps0.correctBoundaryConditions();
+        if (voidfraction_.nOldTimes() > 1)
+        {
+            // Second-order time schemes read eps two steps back as well
+            volScalarField& eps00 = eps0.oldTime();
+            eps00.primitiveFieldRef() =
+                min(max(eps00.primitiveField() + shift, voidfractionMin_), scalar(1));
+            eps00.correctBoundaryConditions();
+        }
+    }
+
+    present_ = here;
+    xPrev_ = x;
+    rPrev_ = r;
+    cellsPrev_ = cells_;
+    cellsPrev_.setSize(maxTag);
 }
 
 
@@ -784,7 +878,8 @@ void Foam::demCoupling::evolve()
     times_.locate = secondsSince(t0);
 
     t0 = clock_type::now();
-    computeVoidfraction(maxTag);
+    // Particles present at the start were not inserted during the step
+    computeVoidfraction(maxTag, !startStep);
     if (startStep)
     {
         // Particles present at the start were not "inserted" during the step:

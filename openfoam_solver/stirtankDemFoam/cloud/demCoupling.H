@@ -36,6 +36,19 @@ Description
     forceLog N writes postProcessing/particleForces.dat: per step, for
     atom ids 1..N, what the particle saw and each model's force.
 
+    Inserted and removed particles: a particle LIGGGHTS inserts during a
+    coupling step did not move in from anywhere, so it displaces no fluid;
+    one deleted (an outlet, a region) did not move away. Their volume must
+    not enter continuity's d(eps)/dt, else one batch is a volume source of
+    its whole solid volume in one step (Courant spikes, pressure blow-up).
+    So the old-time eps is shifted by exactly the new (removed) particles'
+    share of eps: d(eps)/dt then carries only the motion of particles that
+    were there at both ends of the step. Chosen over ramping a new
+    particle's volume in over a few steps because it is exact in one step,
+    has no tuning and leaves the drag and eps of the new particle right at
+    once. Particles are told apart by atom id (tag), present or not at the
+    previous coupling step.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef demCoupling_H
@@ -117,6 +130,13 @@ private:
     List<vector> vPrev_;
     boolList vPrevValid_;
     labelList cells_;
+    // Last coupling step's particles by tag, for insertion/removal
+    boolList present_;
+    List<point> xPrev_;
+    scalarList rPrev_;
+    labelList cellsPrev_;
+    label nInserted_;
+    label nRemoved_;
 
     // What the checks read, refreshed every step (global values)
     label nParticles_;
@@ -137,7 +157,15 @@ private:
     void allocate(int maxTag);
     labelList heldAnywhere(const int maxTag) const;
     void locate(int maxTag);
-    void computeVoidfraction(int maxTag);
+    tmp<scalarField> solidVolume
+    (
+        const boolList& use,
+        const UList<point>& x,
+        const UList<scalar>& r,
+        const labelList& cells
+    ) const;
+    tmp<scalarField> voidfractionOf(const scalarField& solidVolume) const;
+    void computeVoidfraction(int maxTag, bool shiftOldTime);
     void computeForces(int maxTag);
     void logParticleForces(const UList<particleSample>& held);
     void sumFluidSource();
@@ -178,6 +206,9 @@ public:
     label nParticles() const { return nParticles_; }
     label nLost() const { return nLost_; }
     label nNonFinite() const { return nNonFinite_; }
+    //- Particles that appeared (disappeared) in this coupling step
+    label nInserted() const { return nInserted_; }
+    label nRemoved() const { return nRemoved_; }
     scalar rawMinVoidfraction() const { return rawMinVoidfraction_; }
     label rawMinCell() const { return rawMinCell_; }
     scalar voidfractionMin() const { return voidfractionMin_; }

@@ -131,6 +131,31 @@ public:
         }
     }
 
+    //- Judge a field inside the fluid step (after each pressure solve):
+    //  true if finite; else the run stops before NaN reaches anything else
+    template<class Type>
+    bool checkFinite
+    (
+        const GeometricField<Type, fvPatchField, volMesh>& f,
+        const scalar t
+    )
+    {
+        const scalar s = gSum(mag(f.primitiveField()));
+        if (std::isfinite(s))
+        {
+            return true;
+        }
+        fail
+        (
+            "fluidNotFinite", 1, 0,
+            "the " + f.name() + " solve gave NaN/Inf: reduce deltaT (a Courant"
+            " number above 1 in the step before is the usual cause), enable"
+            " implicit particle drag, or smooth the void fraction",
+            t
+        );
+        return false;
+    }
+
     //- Judge the fluid after its step
     void checkFluid
     (
