@@ -135,3 +135,39 @@ def test_insertion_moves_no_fluid_and_volumes_fill_the_box(box: Path) -> None:
             moved = 0.5 * float(np.sum(np.abs(div))) * P.dt_cfd
             # the beads moved < 1e-5 m in the step: their own displacement flow is tiny
             assert moved < 1e-3 * N_BEADS * v_bead, (moved, N_BEADS * v_bead)
+
+
+@pytest.mark.parametrize(("predictor", "field"), [("no", "p"), ("yes", "U")])
+def test_nan_fluid_stops_through_the_monitor(box: Path, tmp_path: Path, predictor: str,
+                                             field: str) -> None:
+    """A fluid that overflows (U = 1e200 m/s: its convection flux is inf) makes the first
+    solve NaN (the pressure without momentum predictor, else U); the run must stop right
+    after that solve with divergence.json, status 3 and the last good state kept."""
+    import shutil
+
+    from stirtank_orchestrator.runner.local import DivergenceError
+
+    case = tmp_path / "nan"
+    case.mkdir()
+    for name in ("constant", "system", "in.liggghts", "DEM"):
+        src = box / name
+        (shutil.copytree if src.is_dir() else shutil.copy)(src, case / name)
+    shutil.copytree(box / "0", case / "0")
+    u_file = case / "0" / "U"
+    u_file.write_text(re.sub(r"internalField\s+[^;]+;", "internalField uniform (1e200 0 0);",
+                             u_file.read_text()))
+    solution = case / "system" / "fvSolution"
+    solution.write_text(re.sub(r"momentumPredictor\s+\w+;", f"momentumPredictor {predictor};",
+                               solution.read_text()))
+    with pytest.raises(DivergenceError) as failure:
+        run_solver(case)
+    diagnosis = failure.value.diagnosis
+    assert diagnosis["criterion"] == "fluidNotFinite"
+    assert f"the {field} solve gave NaN" in diagnosis["advice"]  # caught right after it
+    assert diagnosis["time"] == pytest.approx(P.dt_cfd)
+    assert diagnosis["last_good_time"] == pytest.approx(0.0)
+    rows = _coupling_rows(case)
+    assert rows.shape[0] == 1  # stopped within the first coupling step
+    assert not (case / "0.001").exists()  # nothing written past the last good time
+    kept = read_foam_field(case / "0" / "U", math.prod(CELLS))
+    assert np.all(np.isfinite(kept)) and float(kept[0, 0]) == pytest.approx(1e200)

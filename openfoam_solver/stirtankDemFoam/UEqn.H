@@ -33,4 +33,5 @@ if (pimple.momentumPredictor())
     solve(UEqn == -pressureWeight*fvc::grad(p));
 
     fvOptions.correct(U);
+    monitor.checkFinite(U, runTime.value());
 }

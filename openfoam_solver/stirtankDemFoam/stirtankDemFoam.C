@@ -89,7 +89,7 @@ int main(int argc, char *argv[])
             {
                 #include "UEqn.H"
 
-                while (pimple.correct())
+                while (!monitor.failed() && pimple.correct())
                 {
                     #include "pEqn.H"
                 }
@@ -121,12 +121,14 @@ int main(int argc, char *argv[])
 
         if (monitor.failed())
         {
-            // Roll the fluid back to the start of this step and keep it
-            runTime.setTime(lastGoodTime, runTime.timeIndex() - 1);
+            // Roll the fluid back to the start of this step and keep it. The
+            // fields first: once the time index moves back, assigning a field
+            // would first store its failed values as its old time
             U = U.oldTime();
             phi = phi.oldTime();
             p = pGood;
             voidfraction = voidfraction.oldTime();
+            runTime.setTime(lastGoodTime, runTime.timeIndex() - 1);
             runTime.writeNow();
             monitor.writeDiagnosis(runTime.globalPath()/"divergence.json", lastGoodTime);
             break;
