@@ -102,9 +102,9 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
         "fluidized-bed` uses a box periodic in x, y, this preset is the same physics in a "
         "small unbaffled cylinder whose bottom is the distributor (tank.inflow): the bed's "
         "pressure drop should carry its buoyant weight. Known problem: the coupled run "
-        "stops on its Courant check within 2 ms once the first particles are inserted "
-        "below the open outlet (a closed tank takes the same insertion); until that is "
-        "fixed in the solver use `stirtank verify fluidized-bed`",
+        "stops on its Courant check at its second step: the case writer gives inflow "
+        "cases dragVelocity flux, unstable on these tetrahedra (with dragVelocity cell it "
+        "runs, Courant <= 0.07); until that changes use `stirtank verify fluidized-bed`",
         {
             "name": "fluidized-bed",
             "tank": {"diameter": 0.036, "liquid_height": 0.12, "inflow": 0.05},
