@@ -1,9 +1,10 @@
 """The benchmark scenes: ``demo`` and the thesis-size tank, timed over a short window.
 
-Why fewer beads than the presets: inserting the demo's 2,945 beads within a short window
-(294 per batch, a batch every 2-10 coupling steps) made it diverge on the Courant check
-(each batch's volume makes the Courant number jump, see README); a batch of 60 (demo) or
-300 (thesis mesh) every 4 coupling steps holds. The liquid spins up for ``SPINUP`` (not
+Bead counts: before the solver left inserted particles out of d(eps)/dt, each batch's
+volume made the Courant number jump and the demo's 2,945 beads (294 per batch) diverged, so
+the charges were cut to 600 and 300. Since the fix the demo's full charge runs (quick window,
+294 per batch: Courant 1.18-1.19 throughout, 3 Ux iterations per solve); the thesis-size
+mesh keeps 300 until 3,000 is re-run there. The liquid spins up for ``SPINUP`` (not
 timed), the beads enter over the window, and the window is every coupling step after the
 first. Throughput uses the particle count the coupling log records for each step.
 """
@@ -21,7 +22,7 @@ CFD_DT = 2.0e-4  # the demo's step (1e-3 s diverges at the blade edges of the te
 INSERT_STEPS = 1
 WINDOW = 40  # coupling steps timed
 QUICK_WINDOW = 15
-DEMO_COUNT = 600
+DEMO_COUNT = 2945  # the demo preset's own charge
 THESIS_COUNT = 300
 #: liquid spin-up before the particles (not timed)
 SPINUP = 0.02
