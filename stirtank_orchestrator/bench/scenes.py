@@ -3,8 +3,9 @@
 Bead counts: before the solver left inserted particles out of d(eps)/dt, each batch's
 volume made the Courant number jump and the demo's 2,945 beads (294 per batch) diverged, so
 the charges were cut to 600 and 300. Since the fix the demo's full charge runs (quick window,
-294 per batch: Courant 1.18-1.19 throughout, 3 Ux iterations per solve); the thesis-size
-mesh keeps 300 until 3,000 is re-run there. The liquid spins up for ``SPINUP`` (not
+294 per batch: Courant 1.18-1.19 throughout, 3 Ux iterations per solve), and so do 3,000
+on the thesis-size mesh (300 per batch, 40 steps: Courant 1.12-1.15, 3 Ux iterations; before:
+NaN at step 13). The liquid spins up for ``SPINUP`` (not
 timed), the beads enter over the window, and the window is every coupling step after the
 first. Throughput uses the particle count the coupling log records for each step.
 """
@@ -23,7 +24,7 @@ INSERT_STEPS = 1
 WINDOW = 40  # coupling steps timed
 QUICK_WINDOW = 15
 DEMO_COUNT = 2945  # the demo preset's own charge
-THESIS_COUNT = 300
+THESIS_COUNT = 3000
 #: liquid spin-up before the particles (not timed)
 SPINUP = 0.02
 
