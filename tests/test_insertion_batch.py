@@ -51,9 +51,8 @@ def _foam_list(path: Path) -> np.ndarray:
     return values
 
 
-@pytest.fixture(scope="module")
-def box(tmp_path_factory) -> Path:
-    case = tmp_path_factory.mktemp("insertion") / "case"
+def _build(tmp_path_factory, n_procs: int) -> Path:
+    case = tmp_path_factory.mktemp(f"insertion-np{n_procs}") / "case"
     case.mkdir()
     hi = tuple(n * P.cell_size for n in CELLS)
     lo = (0.0, 0.0, 0.0)
@@ -61,7 +60,8 @@ def box(tmp_path_factory) -> Path:
                      " ".join(BOX_FACES.values()))]
     box_block_mesh(case, lo, hi, CELLS, patches)
     # Courant limit off: this test measures the insertion's kick instead of stopping on it
-    write_common_dicts(case, replace(P), write_every=1, checks={"max_courant": 1e6})
+    write_common_dicts(case, replace(P, n_procs=n_procs), write_every=1,
+                       checks={"max_courant": 1e6})
     write_flow_fields(case, {"walls": "type noSlip;"}, {"walls": "type zeroGradient;"})
     beads = packed_particles((0.005, 0.005, 0.045), (hi[0] - 0.005, hi[1] - 0.005, 0.075),
                              P.dp, P.rho_p, N_BEADS)
@@ -70,8 +70,21 @@ def box(tmp_path_factory) -> Path:
                      particles=beads, contact=P.contact, gravity=(0, 0, -P.g),
                      dump_every=P.dem_steps)
     run_tool(case, ["blockMesh"])
-    run_solver(case)
+    run_solver(case, n_procs)
+    if n_procs > 1:
+        run_tool(case, ["reconstructPar"])
     return case
+
+
+@pytest.fixture(scope="module", params=[1, 2], ids=["np1", "np2"])
+def box(request, tmp_path_factory) -> Path:
+    """The scene on one rank and on two (each rank sees every particle)."""
+    return _build(tmp_path_factory, request.param)
+
+
+@pytest.fixture(scope="module")
+def serial_box(tmp_path_factory) -> Path:
+    return _build(tmp_path_factory, 1)
 
 
 def _times(case: Path) -> list[tuple[float, Path]]:
@@ -138,7 +151,7 @@ def test_insertion_moves_no_fluid_and_volumes_fill_the_box(box: Path) -> None:
 
 
 @pytest.mark.parametrize(("predictor", "field"), [("no", "p"), ("yes", "U")])
-def test_nan_fluid_stops_through_the_monitor(box: Path, tmp_path: Path, predictor: str,
+def test_nan_fluid_stops_through_the_monitor(serial_box: Path, tmp_path: Path, predictor: str,
                                              field: str) -> None:
     """A fluid that overflows (U = 1e200 m/s: its convection flux is inf) makes the first
     solve NaN (the pressure without momentum predictor, else U); the run must stop right
@@ -150,9 +163,9 @@ def test_nan_fluid_stops_through_the_monitor(box: Path, tmp_path: Path, predicto
     case = tmp_path / "nan"
     case.mkdir()
     for name in ("constant", "system", "in.liggghts", "DEM"):
-        src = box / name
+        src = serial_box / name
         (shutil.copytree if src.is_dir() else shutil.copy)(src, case / name)
-    shutil.copytree(box / "0", case / "0")
+    shutil.copytree(serial_box / "0", case / "0")
     u_file = case / "0" / "U"
     u_file.write_text(re.sub(r"internalField\s+[^;]+;", "internalField uniform (1e200 0 0);",
                              u_file.read_text()))
