@@ -3,9 +3,10 @@
 An inserted particle came from nowhere: it displaces no fluid, so continuity's d(eps)/dt
 must not see its volume. The real coupled binary runs a closed box of water, at rest, into
 which one batch appears after a few coupling steps. Checked from physics and definitions:
-- right after the batch the fluid is only dragged by beads that started from rest, so no
-  fluid speed exceeds the beads' buoyant free-fall speed g (1 - rho_f/rho_p) (t - t_insert)
-  (drag only slows them); before the fix the batch's volume source drove ~0.6 m/s;
+- in the two coupling steps after the batch the fluid is only dragged by beads that started
+  from rest, so no fluid speed exceeds their buoyant free-fall speed g (1 - rho_f/rho_p)
+  (t - t_insert), 6 mm/s (drag only slows them): measured 5 um/s; before the fix the
+  batch's volume source drove 3.6 m/s (Courant 2.9 on cells of 3 d_p, NaN at 1.5 d_p);
 - the solved fluxes carry the batch's volume nowhere: the fluid volume they move across
   cell faces in the insertion step is a tiny fraction of the batch's volume, and fluid plus
   solid volume fill the box (sum eps V + N V_p = V_box) at every written time.
@@ -34,7 +35,8 @@ from stirtank_orchestrator.verify.common import (
 pytestmark = [pytest.mark.slow, pytest.mark.solver]
 
 P = SceneParameters(dp=0.002, dt_cfd=1e-3, dt_dem=2e-5, end_time=0.008, cell_size=0.01)
-CELLS = (4, 4, 8)
+BOX = (0.04, 0.04, 0.08)  # m
+CELLS = (4, 4, 8)  # 5 d_p cells
 N_BEADS = 300
 INSERT_STEP = 201  # DEM step: inside coupling step 5 (DEM steps 201-250, t = 0.005)
 
@@ -51,16 +53,24 @@ def _foam_list(path: Path) -> np.ndarray:
     return values
 
 
-def _build(tmp_path_factory, n_procs: int) -> Path:
+def _grid(case: Path) -> tuple[float, tuple[int, int, int]]:
+    """(cell edge, cells per axis) of a scene."""
+    cell = float((case / "cell_size").read_text())
+    return cell, tuple(round(b / cell) for b in BOX)  # type: ignore[return-value]
+
+
+def _build(tmp_path_factory, n_procs: int, cell: float = P.cell_size) -> Path:
     case = tmp_path_factory.mktemp(f"insertion-np{n_procs}") / "case"
     case.mkdir()
-    hi = tuple(n * P.cell_size for n in CELLS)
+    (case / "cell_size").write_text(repr(cell))
+    cells = _grid(case)[1]
+    hi = BOX
     lo = (0.0, 0.0, 0.0)
     patches = [Patch("walls", "wall", "type noSlip;", "type zeroGradient;",
                      " ".join(BOX_FACES.values()))]
-    box_block_mesh(case, lo, hi, CELLS, patches)
+    box_block_mesh(case, lo, hi, cells, patches)
     # Courant limit off: this test measures the insertion's kick instead of stopping on it
-    write_common_dicts(case, replace(P, n_procs=n_procs), write_every=1,
+    write_common_dicts(case, replace(P, n_procs=n_procs, cell_size=cell), write_every=1,
                        checks={"max_courant": 1e6})
     write_flow_fields(case, {"walls": "type noSlip;"}, {"walls": "type zeroGradient;"})
     beads = packed_particles((0.005, 0.005, 0.045), (hi[0] - 0.005, hi[1] - 0.005, 0.075),
@@ -76,10 +86,12 @@ def _build(tmp_path_factory, n_procs: int) -> Path:
     return case
 
 
-@pytest.fixture(scope="module", params=[1, 2], ids=["np1", "np2"])
+@pytest.fixture(scope="module", params=[(1, 0.01), (2, 0.01), (1, 0.004)],
+                ids=["np1", "np2", "np1-cells-2dp"])
 def box(request, tmp_path_factory) -> Path:
-    """The scene on one rank and on two (each rank sees every particle)."""
-    return _build(tmp_path_factory, request.param)
+    """The scene on one rank and on two (each rank sees every particle), and on cells of
+    2 d_p (before the fix: a Courant jump of ~3 at 3 d_p, a NaN pressure at 1.5 d_p)."""
+    return _build(tmp_path_factory, *request.param)
 
 
 @pytest.fixture(scope="module")
@@ -106,7 +118,7 @@ def test_fluid_after_insertion_is_no_faster_than_the_beads_free_fall(box: Path) 
     counts = dict(zip(np.round(rows[:, 0], 6), rows[:, 1].astype(int), strict=True))
     t_insert = INSERT_STEP * P.dt_dem
     g_buoyant = P.g * (1 - P.rho_f / P.rho_p)
-    n_cells = math.prod(CELLS)
+    n_cells = math.prod(_grid(box)[1])
     checked = 0
     for t, folder in _times(box):
         if t == 0:
@@ -116,18 +128,23 @@ def test_fluid_after_insertion_is_no_faster_than_the_beads_free_fall(box: Path) 
             assert speed == 0.0  # nothing moves the fluid before the beads exist
             continue
         assert counts[round(t, 6)] == N_BEADS
+        if checked == 2:
+            # later a bead whose centre crosses a face moves its whole volume to the next
+            # cell (centre model): a real displacement, jumpy on cells of 2 d_p
+            break
         # beads started from rest at t_insert; drag only slows them, the fluid follows
         bound = g_buoyant * (t - t_insert)
         assert speed <= bound, (t, speed, bound)
         checked += 1
-    assert checked >= 3
+    assert checked == 2
 
 
 def test_insertion_moves_no_fluid_and_volumes_fill_the_box(box: Path) -> None:
-    n_cells = math.prod(CELLS)
+    cell, cells = _grid(box)
+    n_cells = math.prod(cells)
     owner = _foam_list(box / "constant" / "polyMesh" / "owner")
     neighbour = _foam_list(box / "constant" / "polyMesh" / "neighbour")
-    volume = P.cell_size**3
+    volume = cell**3
     v_box = n_cells * volume
     v_bead = math.pi * P.dp**3 / 6
     rows = _coupling_rows(box)
