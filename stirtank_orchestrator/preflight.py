@@ -15,13 +15,9 @@ Limits (thesis §4.2, Eq. 7, Eq. 25):
   a blade edge see the tip speed; those contacts are reported (``blade_contact_steps``)
   and warned about below 5 steps, not refused;
 - cell size / d_p: warn below 5 (Eq. 25); refuse below 3 with the centre void fraction and
-  below 1.5 with the divided one, unless smoothing over >= 1 diameter is on. Where
-  particles are inserted into the liquid during the run (every stirred-tank case), refuse
-  below 6 whatever the model: each new particle's volume appears in its cell within one
-  coupling step, and that volume source lifts the interstitial Courant number with the
-  particle-to-cell volume ratio (stability matrix, 12 mm cells: 2 mm beads (6) Co 2.3 and
-  stable, 2.4 mm (5) diverged after 16 steps, 3 mm 5.1, 4 mm 12, 8 mm 48; smoothing and
-  implicit drag leave it unchanged);
+  below 1.5 with the divided one, unless smoothing over >= 1 diameter is on. (Inserted
+  particles used to need >= 6: their volume entered continuity's d(eps)/dt in one step;
+  the solver now leaves insertions out of d(eps)/dt, tests/test_insertion_batch.py);
 - Young's modulus: LIGGGHTS 3.8 guards 5 MPa - 1 GPa against unit mistakes; the scripts
   write its ``soft_particles``/``hard_particles`` override outside that range, and the
   pre-flight judges what softness really costs: the Hertz overlap at the collision speed
@@ -55,7 +51,6 @@ STEPS_PER_CONTACT_MIN = 10
 BLADE_STEPS_WARN = 5
 CELL_RATIO_WARN = 5.0
 CELL_RATIO_MIN = {"centre": 3.0, "divided": 1.5}
-CELL_RATIO_INSERTED = 6.0
 BINS_MAX = 5e7
 OVERLAP_MAX = 0.10  # of d_p, at the collision speed
 LIGGGHTS_RESTITUTION_MIN = 0.05
@@ -84,7 +79,6 @@ class Setup:
     collision_speed: float  # m/s, particle-particle
     slip_speed: float  # m/s, for the response time
     blade_speed: float = 0.0  # m/s, impeller tip; 0 = no impeller
-    inserted: bool = False  # particles appear inside the liquid during the run
     dem_box_volume: float = 0.0  # m3, the DEM domain; 0 = not checked
     dem_skin: float = 0.0  # m, the neighbour skin
     restitution: float | None = None  # None = not checked
@@ -190,15 +184,7 @@ def _cells(s: Setup, out: Judgement) -> None:
     out.figures["cell_to_particle"] = ratio
     smoothed = s.smoothing_length >= SMOOTHING_MIN
     floor = CELL_RATIO_MIN[s.void_fraction_model]
-    if s.inserted and ratio < CELL_RATIO_INSERTED:
-        out.issues.append(Issue(
-            s.key("cell_size"), s.cell_size,
-            f"cell size / d_p = {ratio:.2f} (thesis Eq. 25): each inserted particle's volume "
-            "appears in its cell within one coupling step and drives the interstitial Courant "
-            "number over its limit (smoothing and implicit drag do not help)",
-            f"cell size >= {CELL_RATIO_INSERTED:g} d_p = {CELL_RATIO_INSERTED * s.dp:.3g} m",
-            f"coarsen the mesh ({s.key('cell_size')}) or use smaller particles"))
-    elif ratio < floor and not smoothed:
+    if ratio < floor and not smoothed:
         out.issues.append(Issue(
             s.key("cell_size"), s.cell_size,
             f"cell size / d_p = {ratio:.2f} with the {s.void_fraction_model} void fraction "

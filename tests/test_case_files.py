@@ -200,7 +200,8 @@ def test_an_inflow_makes_the_bottom_an_inlet_and_the_surface_an_outlet(fluidized
     p = FoamFile(case / "0/p")["boundaryField"]
     assert p["top"]["type"] == "fixedValue" and p["top"]["value"] == 0
     assert p["bottom"]["type"] == "zeroGradient"
-    assert FoamFile(case / "constant/couplingProperties")["dragVelocity"] == "flux"
+    # cell-centred drag velocity (the default): the flux variant diverges on tetrahedra
+    assert "dragVelocity" not in FoamFile(case / "constant/couplingProperties")
     # the distributor holds the particles: the LIGGGHTS tank wall covers the whole bottom
     tri = read_ascii_stl(case / "meshes" / "tank.stl")
     flat = tri[np.all(np.abs(tri[:, :, 2]) < 1e-12, axis=1)]

@@ -106,15 +106,17 @@ def test_elastic_and_slippery_contacts_stay_bounded(records, name, e):
     _assert_stable(records[name], e=e)
 
 
-def test_fine_meshes_refused_by_cell_size_and_coarse_one_stable(records):
-    for name, dp in (("cells-5-raw", 0.0024), ("cells-1.5-centre-raw", 0.008),
-                     ("cells-1.5-smoothed-raw", 0.008)):
+def test_fine_meshes_stable_with_smoothing_refused_without(records):
+    """Eq. 25 with inserted beads: since insertions leave d(eps)/dt, 5 d_p cells and the
+    thesis's unstable 1.5 d_p (smoothed over 2 d_p) run; 1.5 d_p with the centre model is
+    refused by its floor of 3 d_p."""
+    raw = records["cells-1.5-centre-raw"]
+    assert raw["verdict"] == "refused" and raw["criterion"] == "numerics.mesh_size"
+    assert raw["figures"]["cell_to_particle"] == pytest.approx(BASE_CELL / 0.008, rel=1e-9)
+    for name, dp in (("cells-8", 0.0015), ("cells-5", 0.0024), ("cells-1.5-smoothed", 0.008)):
         rec = records[name]
-        assert rec["verdict"] == "refused" and rec["criterion"] == "numerics.mesh_size", name
+        _assert_stable(rec)
         assert rec["figures"]["cell_to_particle"] == pytest.approx(BASE_CELL / dp, rel=1e-9)
-    fine = records["cells-8"]
-    _assert_stable(fine)
-    assert fine["figures"]["cell_to_particle"] == pytest.approx(BASE_CELL / 0.0015)
 
 
 def test_1000_rpm_stays_within_the_courant_limit(records):

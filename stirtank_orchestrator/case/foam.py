@@ -157,9 +157,10 @@ def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
         ddt_voidfraction=True, implicit_particle_drag=m.implicit_particle_drag,
         drag_model=m.drag, void_fraction_model=m.void_fraction,
         voidfraction_min=m.voidfraction_min, force_models=" ".join(force_models(spec)),
-        # a bed with liquid flowing through it needs the flux-consistent drag velocity
-        model_coeffs=model_coeffs(spec) + ("\ndragVelocity        flux;" if spec.tank.inflow
-                                           else ""),
+        # the cell-centred drag velocity also for beds with liquid flowing through: the
+        # flux-rebuilt one (dragVelocity flux, the box fluidized-bed scene's choice on hexes)
+        # diverged on the generator's tetrahedra (fluidized-bed preset: Co 160 at step 2)
+        model_coeffs=model_coeffs(spec),
         smoothing_length=m.smoothing_length,
         max_courant=n.max_courant,
         min_voidfraction_raw=0.05, max_lost_particles=max(0, plan.n_particles // 1000),

@@ -96,7 +96,7 @@ def case_setup(spec: CaseSpec) -> Setup:
         dt_cfd=n.cfd_dt, cell_size=bulk_size(spec), void_fraction_model=m.void_fraction,
         smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
         collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
-        blade_speed=pl.tip_speed, inserted=True, dem_box_volume=dem_box_volume(spec),
+        blade_speed=pl.tip_speed, dem_box_volume=dem_box_volume(spec),
         dem_skin=DEM_SKIN * p.diameter, restitution=p.restitution, keys=keys)
 
 

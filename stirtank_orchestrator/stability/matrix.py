@@ -64,17 +64,17 @@ CASES: tuple[Case, ...] = (
     Case("rolling-1", "high rolling friction", _p(rolling_friction=1.0)),
     Case("cells-8", "cell / d_p = 8 (d_p 1.5 mm, dt_DEM 0.3 Rayleigh step)",
          {**_p(diameter=0.0015), "numerics": RAYLEIGH_STEP}, ci=True),
-    Case("cells-5-raw", "cell / d_p = 5, the thesis Eq. 25 limit (d_p 2.4 mm): diverges "
-         "in the tank, refused", {**_p(diameter=0.0024), "schedule": BIG_BEADS}, ci=True),
-    Case("cells-3-centre-raw", "cell / d_p = 3, centre void fraction (d_p 4 mm)",
+    Case("cells-5", "cell / d_p = 5, the thesis Eq. 25 limit (d_p 2.4 mm)",
+         {**_p(diameter=0.0024), "schedule": BIG_BEADS}, ci=True),
+    Case("cells-3-centre", "cell / d_p = 3, centre void fraction (d_p 4 mm)",
          {**_p(diameter=0.004, count=40), "models": {"void_fraction": "centre"},
           "schedule": BIG_BEADS}),
     Case("cells-1.5-centre-raw", "cell / d_p = 1.5, centre void fraction (the thesis's "
          "unstable fine mesh; d_p 8 mm)",
          {**_p(diameter=0.008, count=20), "models": {"void_fraction": "centre"},
           "schedule": BIG_BEADS}, ci=True),
-    Case("cells-1.5-smoothed-raw", "cell / d_p = 1.5, divided void fraction smoothed over "
-         "2 d_p: smoothing is no remedy for inserted particles (see README)",
+    Case("cells-1.5-smoothed", "remedy: cell / d_p = 1.5 (the thesis's unstable fine "
+         "mesh), divided void fraction smoothed over 2 d_p",
          {**_p(diameter=0.008, count=20), "models": {"smoothing_length": 2.0},
           "schedule": BIG_BEADS}, ci=True),
     Case("density-1.05", "nearly neutrally buoyant (rho_p/rho_f 1.05)",
