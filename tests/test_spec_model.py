@@ -80,6 +80,7 @@ REFUSALS = [
     ("[mrf]\nheight = -0.01\n", "mrf.height", "(0, inf) m"),
     ('[models]\nvoid_fraction = "gauss"\n', "models.void_fraction", "unknown name"),
     ('[numerics]\nmesher = "cfmesh"\n', "numerics.mesher", "unknown name"),
+    ("[schedule]\ninitial_bed_fraction = 0.5\n", "schedule.initial_bed_fraction", "[0, 0.3]"),
 ]
 
 

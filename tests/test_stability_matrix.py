@@ -141,3 +141,18 @@ def test_small_particles_need_implicit_drag_and_bins_that_fit(records):
     assert raw["figures"]["particle_response_time"] == pytest.approx(tau, rel=1e-9)
     assert tau < CFD_DT  # Stokes: 2500 (6e-4)^2 / (18 x 2) = 2.5e-5 s
     _assert_stable(records["small-particles-implicit"])
+
+
+def test_dense_bed_packed_at_start_is_stable(records):
+    """4,000 beads packed at t = 0 at a solids fraction of 0.28: every bead is in at the
+    first step, the bed's cells hold more solid than its mean (void 1 - 0.28 = 0.72)
+    and the run stays within every limit."""
+    rec = records["dense-bed"]
+    _assert_stable(rec)
+    assert rec["figures"]["n_particles"] == 4000
+    checks = _checks(rec)
+    assert checks["min_voidfraction_raw"]["value"] < 1 - 0.28
+    # far from the well-mixed charge: 4000 beads in the liquid would leave eps ~ 0.98
+    well_mixed = 1 - 4000 * math.pi * 0.002**3 / 6 / rec["figures"]["liquid_volume"]
+    assert well_mixed > 0.97
+    assert checks["max_courant"]["value"] <= 5.0

@@ -39,8 +39,39 @@ def insertion_band(spec: CaseSpec, geo: TankGeometry) -> tuple[float, float, flo
     return r_in, r_out, geo.liquid_height - spec.schedule.insertion_depth, z1
 
 
+def bed_height(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> float:
+    """Height [m] of the bed packed at t = 0: the charge at ``initial_bed_fraction`` over
+    the bottom annulus the band spans (0 without a bed)."""
+    f = spec.schedule.initial_bed_fraction
+    if f <= 0:
+        return 0.0
+    r_in, r_out, _, _ = insertion_band(spec, geo)
+    r_in = 0.0 if geo.stirred else r_in  # the shaft ends at the hub, above the bed
+    solids = plan.n_particles * math.pi * spec.particles.diameter**3 / 6.0
+    return solids / (f * math.pi * (r_out**2 - r_in**2))
+
+
+def _bed(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
+    """The whole charge packed once in a bottom cylinder, in before the first step.
+
+    ``particles_in_region`` rather than ``volumefraction_region``: the count stays the
+    plan's exactly, and the region's height (``bed_height``) makes it the asked fraction.
+    """
+    _, r_out, _, _ = insertion_band(spec, geo)
+    top = bed_height(spec, geo, plan)
+    return [
+        f"region ins cylinder z 0.0 0.0 {r_out!r} 0.0 {top!r} units box",
+        f"fix ins all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
+        "maxattempt 1000 insert_every once overlapcheck yes all_in yes "
+        f"vel constant 0.0 0.0 0.0 particles_in_region {plan.n_particles} region ins",
+    ]
+
+
 def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = False) -> str:
     p, s = spec.particles, spec.schedule
+    if s.initial_bed_fraction > 0 and resumed:
+        # the bed was complete at t = 0: a restart holds it, packing again would double it
+        return "# the bed packed at t = 0 is in the restart file"
     r_in, r_out, z0, z1 = insertion_band(spec, geo)
     lines = [f"region ins_out cylinder z 0.0 0.0 {r_out!r} {z0!r} {z1!r} units box"]
     if r_in > 0:
@@ -60,12 +91,16 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = Fa
     # on resume the restart file holds the insertion's own schedule; a start step in the
     # past would be refused
     start = f"start {step} " if step > 1 and not resumed else ""
-    lines += [
+    template = [
         f"fix pts all particletemplate/sphere {SEEDS[0]} atom_type 1 density constant "
         f"{p.density!r} radius constant {0.5 * p.diameter!r} "
         # LIGGGHTS' default limit refuses beads below ~0.1 mm; a tenth of ours never binds
         f"volume_limit {0.1 * v_one!r}",
         f"fix pdd all particledistribution/discrete {SEEDS[1]} 1 pts 1.0",
+    ]
+    if s.initial_bed_fraction > 0:
+        return "\n".join(template + _bed(spec, geo, plan))
+    lines += template + [
         f"fix ins all insert/rate/region seed {SEEDS[2]} distributiontemplate pdd "
         f"nparticles {plan.n_particles} particlerate {rate!r} insert_every {every} "
         f"{start}overlapcheck yes all_in yes vel constant 0.0 0.0 0.0 region ins",

@@ -254,6 +254,11 @@ class Schedule(Section):
                                  "a few cm", gt=0)
     end_time: Time = _f(10.0, "end of the coupled run", "s",
                         "thesis: 3-12 s after insertion", gt=0, le=1e5)
+    initial_bed_fraction: float = _f(
+        0.0, "solids fraction of a bed packed on the bottom at t = 0 (0: insert through "
+        "the band instead; the bed's height follows from the charge)", "",
+        "0 | 0.1-0.3 (LIGGGHTS packs by random trial: it places no more than ~0.32)",
+        ge=0, le=0.3)
 
 
 class Ert(Section):

@@ -21,6 +21,9 @@ SMALL = {"particles": {"diameter": 6e-4}, "fluid": {"viscosity": 2.0, "density":
          "numerics": {**RAYLEIGH_STEP, "write_interval": 0.01},
          "schedule": {"end_time": 0.01}}
 
+#: a settled bed at t = 0: the charge packed on the bottom, below the blades
+DENSE_BED = {"particles": {"count": 4000}, "schedule": {"initial_bed_fraction": 0.28}}
+
 
 @dataclass(frozen=True)
 class Case:
@@ -80,6 +83,9 @@ CASES: tuple[Case, ...] = (
     Case("density-1.05", "nearly neutrally buoyant (rho_p/rho_f 1.05)",
          _p(density=1.05 * 998.2)),
     Case("density-8", "heavy particles (rho_p/rho_f 8)", _p(density=8 * 998.2)),
+    Case("dense-bed", "dense packing: 4,000 beads packed on the bottom at t = 0 "
+         "(solids fraction 0.28: a bed 14.4 mm = 7.2 d_p high, below the blades)",
+         DENSE_BED, ci=True),
     Case("rpm-1000", "1000 RPM (tip speed 2.2 m/s)", {"impeller": {"rpm": 1000.0}}, ci=True),
     Case("small-particles-30um-raw", "30 um beads in water: the DEM's neighbour bins",
          {**_p(diameter=3e-5), "numerics": RAYLEIGH_STEP, "models": IMPLICIT}, ci=True),

@@ -1,0 +1,39 @@
+"""The bed packed at t = 0 (``schedule.initial_bed_fraction``): its LIGGGHTS script
+holds the plan's count in a region whose height gives the asked solids fraction, and a
+resume never packs it again."""
+
+import math
+
+import pytest
+
+from stirtank_orchestrator.case.dem import bed_height, insertion_band, write_script
+from stirtank_orchestrator.geometry.tank import TankGeometry
+from stirtank_orchestrator.spec import plan
+from stirtank_orchestrator.stability.matrix import DENSE_BED
+from stirtank_orchestrator.stability.scene import scene_spec
+
+
+@pytest.fixture
+def bed():
+    spec = scene_spec("bed", DENSE_BED)
+    return spec, TankGeometry.from_spec(spec), plan(spec)
+
+
+def test_bed_height_gives_the_asked_fraction(bed):
+    spec, geo, pl = bed
+    _, r_out, _, _ = insertion_band(spec, geo)
+    h = bed_height(spec, geo, pl)
+    solids = 4000 * math.pi * 0.002**3 / 6
+    assert solids / (math.pi * r_out**2 * h) == pytest.approx(0.28, rel=1e-12)
+    # below the blades: the impeller does not cut into the bed at t = 0
+    assert h < geo.clearance - geo.blade_half_height
+
+
+def test_fresh_script_packs_the_whole_charge_once_and_resume_does_not(bed, tmp_path):
+    spec, geo, pl = bed
+    fresh = write_script(tmp_path, spec, geo, pl, ["tank"]).read_text()
+    pack = [ln for ln in fresh.splitlines() if "insert/pack" in ln]
+    assert len(pack) == 1 and "insert_every once" in pack[0]
+    assert "particles_in_region 4000 " in pack[0] and "insert/rate" not in fresh
+    resumed = write_script(tmp_path, spec, geo, pl, ["tank"], restart="DEM/restart/r").read_text()
+    assert "insert/" not in resumed and "read_restart" in resumed
