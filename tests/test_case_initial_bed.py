@@ -1,6 +1,6 @@
 """The bed packed at t = 0 (``schedule.initial_bed_fraction``): its LIGGGHTS script
-holds the plan's count in a region whose height gives the asked solids fraction, and a
-resume never packs it again."""
+holds the plan's count in a region whose height gives the asked solids fraction, settles
+it dry before t = 0 when asked, and a resume never packs or settles it again."""
 
 import math
 
@@ -35,5 +35,11 @@ def test_fresh_script_packs_the_whole_charge_once_and_resume_does_not(bed, tmp_p
     pack = [ln for ln in fresh.splitlines() if "insert/pack" in ln]
     assert len(pack) == 1 and "insert_every once" in pack[0]
     assert "particles_in_region 4000 " in pack[0] and "insert/rate" not in fresh
+    # settled dry for 0.08 s = 4000 steps of 2e-5 s, then the counter restarts at 0
+    lines = fresh.splitlines()
+    at = lines.index("run 4000")
+    assert lines[at - 1] == "fix settle all nve/sphere" and "reset_timestep 0" in lines[at:]
+    assert "unfix ins" in lines[at:]
     resumed = write_script(tmp_path, spec, geo, pl, ["tank"], restart="DEM/restart/r").read_text()
     assert "insert/" not in resumed and "read_restart" in resumed
+    assert "run 4000" not in resumed

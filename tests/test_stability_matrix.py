@@ -144,14 +144,15 @@ def test_small_particles_need_implicit_drag_and_bins_that_fit(records):
 
 
 def test_dense_bed_packed_at_start_is_stable(records):
-    """4,000 beads packed at t = 0 at a solids fraction of 0.28: every bead is in at the
-    first step, the bed's cells hold more solid than its mean (void 1 - 0.28 = 0.72)
-    and the run stays within every limit."""
+    """4,000 beads packed at a solids fraction of 0.28 and settled dry before t = 0:
+    every bead is in at the first step, the bed's cells hold at least the solids of a
+    random loose packing (0.55, Onoda & Liniger), far above the asked 0.28, and the run
+    stays within every limit."""
     rec = records["dense-bed"]
     _assert_stable(rec)
     assert rec["figures"]["n_particles"] == 4000
     checks = _checks(rec)
-    assert checks["min_voidfraction_raw"]["value"] < 1 - 0.28
+    assert checks["min_voidfraction_raw"]["value"] < 1 - 0.55 < 1 - 0.28
     # far from the well-mixed charge: 4000 beads in the liquid would leave eps ~ 0.98
     well_mixed = 1 - 4000 * math.pi * 0.002**3 / 6 / rec["figures"]["liquid_volume"]
     assert well_mixed > 0.97

@@ -59,12 +59,20 @@ def _bed(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
     """
     _, r_out, _, _ = insertion_band(spec, geo)
     top = bed_height(spec, geo, plan)
-    return [
+    lines = [
         f"region ins cylinder z 0.0 0.0 {r_out!r} 0.0 {top!r} units box",
         f"fix ins all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
         "maxattempt 1000 insert_every once overlapcheck yes all_in yes "
         f"vel constant 0.0 0.0 0.0 particles_in_region {plan.n_particles} region ins",
     ]
+    steps = round(spec.schedule.initial_bed_settle / plan.dem_dt)
+    if steps > 0:
+        # random trial packs no denser than ~0.32: a dry fall under gravity, before the
+        # coupling's fixes exist, settles it; the step counter restarts so t = 0 is
+        # still the coupled run's first step (dumps, restarts)
+        lines += ["fix settle all nve/sphere", f"run {steps}", "unfix settle", "unfix ins",
+                  "reset_timestep 0"]
+    return lines
 
 
 def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = False) -> str:

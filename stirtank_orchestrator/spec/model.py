@@ -259,6 +259,10 @@ class Schedule(Section):
         "the band instead; the bed's height follows from the charge)", "",
         "0 | 0.1-0.3 (LIGGGHTS packs by random trial: it places no more than ~0.32)",
         ge=0, le=0.3)
+    initial_bed_settle: Time = _f(
+        0.0, "the bed packed at t = 0 first settles under gravity, DEM only, for", "s",
+        "0 (as packed) | ~0.1 s (a 2 mm bed comes to rest near 0.5-0.6 solids)",
+        ge=0, le=1.0)
 
 
 class Ert(Section):

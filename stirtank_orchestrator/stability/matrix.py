@@ -21,8 +21,10 @@ SMALL = {"particles": {"diameter": 6e-4}, "fluid": {"viscosity": 2.0, "density":
          "numerics": {**RAYLEIGH_STEP, "write_interval": 0.01},
          "schedule": {"end_time": 0.01}}
 
-#: a settled bed at t = 0: the charge packed on the bottom, below the blades
-DENSE_BED = {"particles": {"count": 4000}, "schedule": {"initial_bed_fraction": 0.28}}
+#: a settled bed at t = 0: the charge packed on the bottom, below the blades, at 0.28
+#: (random trial packing places no more) and settled dry for 0.08 s (4000 DEM steps)
+DENSE_BED = {"particles": {"count": 4000},
+             "schedule": {"initial_bed_fraction": 0.28, "initial_bed_settle": 0.08}}
 
 
 @dataclass(frozen=True)
@@ -83,8 +85,8 @@ CASES: tuple[Case, ...] = (
     Case("density-1.05", "nearly neutrally buoyant (rho_p/rho_f 1.05)",
          _p(density=1.05 * 998.2)),
     Case("density-8", "heavy particles (rho_p/rho_f 8)", _p(density=8 * 998.2)),
-    Case("dense-bed", "dense packing: 4,000 beads packed on the bottom at t = 0 "
-         "(solids fraction 0.28: a bed 14.4 mm = 7.2 d_p high, below the blades)",
+    Case("dense-bed", "dense packing: 4,000 beads packed on the bottom (solids 0.28, "
+         "14.4 mm = 7.2 d_p high, below the blades), settled dry 0.08 s before t = 0",
          DENSE_BED, ci=True),
     Case("rpm-1000", "1000 RPM (tip speed 2.2 m/s)", {"impeller": {"rpm": 1000.0}}, ci=True),
     Case("small-particles-30um-raw", "30 um beads in water: the DEM's neighbour bins",
