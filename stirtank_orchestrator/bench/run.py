@@ -15,7 +15,13 @@ from typing import Any
 
 from stirtank_orchestrator.bench import metrics, timing
 from stirtank_orchestrator.bench.profile import iteration_note
-from stirtank_orchestrator.bench.scenes import INSERT_STEPS, QUICK_WINDOW, WINDOW, bench_spec
+from stirtank_orchestrator.bench.scenes import (
+    INSERT_STEPS,
+    QUICK_WINDOW,
+    THESIS_WINDOW,
+    WINDOW,
+    bench_spec,
+)
 from stirtank_orchestrator.runner.progress import read_coupling_log
 from stirtank_orchestrator.spec import plan
 
@@ -143,7 +149,8 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
         # the thesis-size scene: one repeat, np 1 only (it takes minutes on this machine)
         big = scene == "thesis"
         try:
-            r = bench_scene(scene, work, 1 if big else repeats, window, np2=not big,
+            r = bench_scene(scene, work, 1 if big else repeats,
+                            min(window, THESIS_WINDOW) if big else window, np2=not big,
                             echo=echo)
         except Exception as err:  # record the scene as missing, keep the others
             results.setdefault("failed", {})[scene] = str(err)[-1000:]

@@ -24,7 +24,8 @@ INSERT_STEPS = 1
 WINDOW = 40  # coupling steps timed
 QUICK_WINDOW = 15
 DEMO_COUNT = 2945  # the demo preset's own charge
-THESIS_COUNT = 3000
+THESIS_COUNT = 62904  # the thesis's charge (5 wt%), REFERENCE.md
+THESIS_WINDOW = 20  # shorter: 62,904 beads make each coupling step take seconds
 #: liquid spin-up before the particles (not timed)
 SPINUP = 0.02
 
@@ -50,13 +51,11 @@ def bench_spec(scene: str, window: int = WINDOW) -> CaseSpec:
         data = _merge(data, {"particles": {"weight_fraction": None, "count": DEMO_COUNT}})
     elif scene == "thesis":
         data = _merge(preset_data("thesis-550rpm"), timing)
-        # the two force models the solver lacks are off; a deep band holds the charge
-        # the first batch drops ~6,200 beads at once: the Courant number jumps for a
-        # step as their volume appears (README, stability matrix)
+        # the thesis's models (virtual mass and Saffman on) and its whole charge, entering
+        # over the window (inserted beads leave d(eps)/dt, so the batches do not shock
+        # the fluid)
         data = _merge(data, {"name": "thesis-bench",
-                             "models": {"virtual_mass": False, "saffman": False},
-                             "particles": {"weight_fraction": None, "count": THESIS_COUNT},
-                             "numerics": {"max_courant": 50.0}})
+                             "particles": {"weight_fraction": None, "count": THESIS_COUNT}})
     else:
         raise ValueError(f"bench scene {scene!r}: valid are 'demo', 'thesis'")
     return validate(data, source=f"bench scene {scene}")

@@ -101,10 +101,9 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
         "bottom at 2 U_mf (U_mf = 0.025 m/s from Ergun at eps_mf = 0.42); `stirtank verify "
         "fluidized-bed` uses a box periodic in x, y, this preset is the same physics in a "
         "small unbaffled cylinder whose bottom is the distributor (tank.inflow): the bed's "
-        "pressure drop should carry its buoyant weight. Known problem: the coupled run "
-        "stops on its Courant check at its second step: the case writer gives inflow "
-        "cases dragVelocity flux, unstable on these tetrahedra (with dragVelocity cell it "
-        "runs, Courant <= 0.07); until that changes use `stirtank verify fluidized-bed`",
+        "pressure drop should carry its buoyant weight. The case writer uses the cell "
+        "drag velocity here (dragVelocity flux, the box scene's choice on hexahedra, "
+        "diverged on these tetrahedra at its second step)",
         {
             "name": "fluidized-bed",
             "tank": {"diameter": 0.036, "liquid_height": 0.12, "inflow": 0.05},

@@ -114,6 +114,33 @@ public:
         return -1;
     }
 
+    //- Does the sphere (x, r) lie wholly inside cell? Distance to every face
+    //  plane at least r: the same face-plane test pointInCell(FACE_PLANES)
+    //  applies to a point, so a model that samples points inside the sphere
+    //  finds them all in this cell and can skip the per-point search
+    bool sphereInCell(const point& x, const scalar r, const label cell) const
+    {
+        const point p(wrap(x));
+        const labelList& faces = mesh_.cells()[cell];
+        for (const label facei : faces)
+        {
+            const vector& Sf = mesh_.faceAreas()[facei];
+            const scalar magSf = mag(Sf);
+            if (magSf < VSMALL)
+            {
+                return false;
+            }
+            // outward from this cell: Sf points out of the owner
+            const scalar sign = (mesh_.faceOwner()[facei] == cell) ? 1.0 : -1.0;
+            const scalar d = sign*(Sf & (mesh_.faceCentres()[facei] - p))/magSf;
+            if (d < r)
+            {
+                return false;
+            }
+        }
+        return true;
+    }
+
     //- Local cell holding p, or -1; seed is a cell that may hold it
     label find(const point& x, const label seed) const
     {

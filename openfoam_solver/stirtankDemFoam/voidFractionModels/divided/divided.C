@@ -66,6 +66,13 @@ Foam::scalar Foam::voidFractionModels::divided::add
 ) const
 {
     const scalar Vp = sphereVolume(radius);
+    // Most particles lie wholly inside their cell (cells are several
+    // diameters): every lattice point would land there, so skip the searches
+    if (cell >= 0 && locator_.sphereInCell(x, radius, cell))
+    {
+        solidVolume[cell] += Vp;
+        return Vp;
+    }
     const scalar dV = Vp/offsets_.size();
     scalar added = 0;
     for (const vector& o : offsets_)
