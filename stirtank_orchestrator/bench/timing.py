@@ -16,7 +16,7 @@ import subprocess
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import write_system
-from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, foam_env, run_tool, solver_path
+from stirtank_orchestrator.runner.local import run_solver, solver_path
 from stirtank_orchestrator.spec import CaseSpec, plan
 
 _STEP = re.compile(r"^Time = ([-+\d.eE]+)\s*$.*?^ExecutionTime = ([\d.eE+-]+) s", re.M | re.S)
@@ -46,17 +46,12 @@ def fresh_copy(case: Path, dest: Path) -> Path:
 
 
 def _solver(case: Path, n_procs: int, log: str) -> None:
-    app = str(solver_path())
-    if n_procs > 1:
-        run_tool(case, ["decomposePar", "-force"])
-        args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), app, "-parallel"]
-    else:
-        args = [app]
-    with (case / log).open("w") as out:
-        proc = subprocess.run(args, cwd=case, env=foam_env(), stdout=out,
-                              stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, check=False)
-    if proc.returncode != 0 or (case / "divergence.json").is_file():
-        raise RuntimeError(f"{app} failed in {case} (status {proc.returncode}); see {log}")
+    """The solver as every scene runs it; a diagnosis file also fails the run (under
+    mpirun the solver's status 3 can arrive as 0)."""
+    run_solver(case, n_procs, log_name=log.removeprefix("log."))
+    if (case / "divergence.json").is_file():
+        raise RuntimeError(f"{solver_path()} stopped by its stability checks in {case}; "
+                           f"see {case / 'divergence.json'} and {log}")
 
 
 def coupled(case: Path, n_procs: int, t_start: float) -> float:

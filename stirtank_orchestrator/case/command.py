@@ -13,7 +13,7 @@ from pathlib import Path
 
 import click
 
-from stirtank_orchestrator.runner.local import DivergenceError, ToolError
+from stirtank_orchestrator.runner.local import ToolError
 from stirtank_orchestrator.spec import CASE_FILE, CaseSpec, SpecError, load, plan
 from stirtank_orchestrator.spec.presets import PRESETS, preset_names
 
@@ -169,10 +169,7 @@ def run_command(n_procs: int, resume: bool, case_dir: Path) -> None:
         click.echo(f"case written: {written.mesh.cells} cells")
     try:
         report = run_case(case_dir, spec, n_procs, echo=click.echo, resume=resume)
-    except DivergenceError as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(3)
-    except (ToolError, RuntimeError) as err:
+    except RuntimeError as err:  # ToolError and its DivergenceError included
         click.echo(f"error: {err}", err=True)
         sys.exit(3)
     if report.get("status") == "interrupted":

@@ -20,13 +20,18 @@ def rayleigh_time_step(dp: float, rho_p: float, youngs_modulus: float,
     return math.pi * (dp / 2) * math.sqrt(rho_p / g) / (0.1631 * poisson_ratio + 0.8766)
 
 
+def _equal_sphere_pair(dp: float, rho_p: float, youngs_modulus: float,
+                       poisson_ratio: float) -> tuple[float, float, float]:
+    """Effective mass, radius and modulus of two equal spheres in Hertz contact."""
+    m = rho_p * math.pi * dp**3 / 6
+    return m / 2, dp / 4, youngs_modulus / (2 * (1 - poisson_ratio**2))
+
+
 def hertz_contact_time(dp: float, rho_p: float, youngs_modulus: float, poisson_ratio: float,
                        impact_speed: float) -> float:
     """Duration of a Hertzian impact of two equal spheres at ``impact_speed`` (Johnson 1985):
     t_c = 2.87 (m*^2 / (R* Y*^2 v))^(1/5), m* = m/2, R* = R/2, Y* = Y / (2 (1 - nu^2))."""
-    m = rho_p * math.pi * dp**3 / 6
-    m_eff, r_eff = m / 2, dp / 4
-    y_eff = youngs_modulus / (2 * (1 - poisson_ratio**2))
+    m_eff, r_eff, y_eff = _equal_sphere_pair(dp, rho_p, youngs_modulus, poisson_ratio)
     return 2.87 * (m_eff**2 / (r_eff * y_eff**2 * max(impact_speed, 1e-6))) ** 0.2
 
 
@@ -36,9 +41,7 @@ def hertz_max_overlap(dp: float, rho_p: float, youngs_modulus: float, poisson_ra
     delta = (15 m* v^2 / (16 Y* sqrt(R*)))^(2/5), same m*, R*, Y* as the contact time.
     Soft contacts are cheap (long steps) until the spheres overlap so much that the
     void fraction and the contact law stop meaning anything."""
-    m = rho_p * math.pi * dp**3 / 6
-    m_eff, r_eff = m / 2, dp / 4
-    y_eff = youngs_modulus / (2 * (1 - poisson_ratio**2))
+    m_eff, r_eff, y_eff = _equal_sphere_pair(dp, rho_p, youngs_modulus, poisson_ratio)
     return (15 * m_eff * impact_speed**2 / (16 * y_eff * math.sqrt(r_eff))) ** 0.4
 
 

@@ -87,7 +87,8 @@ class SolverRun:
     n_procs: int
 
 
-def run_solver(case: Path, n_procs: int = 1) -> SolverRun:
+def run_solver(case: Path, n_procs: int = 1,
+               log_name: str = "stirtankDemFoam") -> SolverRun:
     """Run stirtankDemFoam in ``case``, decomposed over ``n_procs`` MPI ranks if > 1."""
     solver = str(solver_path())
     if n_procs > 1:
@@ -95,5 +96,5 @@ def run_solver(case: Path, n_procs: int = 1) -> SolverRun:
         args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), solver, "-parallel"]
     else:
         args = [solver]
-    wall = run_tool(case, args, log_name="stirtankDemFoam")
+    wall = run_tool(case, args, log_name=log_name)
     return SolverRun(wall_time_s=wall, n_procs=n_procs)
