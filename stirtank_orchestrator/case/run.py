@@ -32,6 +32,7 @@ from stirtank_orchestrator.runner.local import (
     MPI_ROOT_FLAGS,
     DivergenceError,
     ToolError,
+    divergence_error,
     foam_env,
     run_tool,
     solver_path,
@@ -150,15 +151,12 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
                     last = time.perf_counter()
     progress.update(log)
     echo("  " + progress.line())
-    diagnosis = case / "divergence.json"
     # under mpirun the solver's exit status 3 can arrive as 0: trust the diagnosis file
-    if proc.returncode != 0 or diagnosis.is_file():
+    diverged = divergence_error(case, Path(app).name)
+    if diverged is not None:
+        raise diverged
+    if proc.returncode != 0:
         tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
-        if diagnosis.is_file():
-            d = json.loads(diagnosis.read_text())
-            raise DivergenceError(
-                f"{Path(app).name} stopped by its stability checks: {d['criterion']} = "
-                f"{d['value']} (limit {d['limit']}) at t = {d['time']}; {d['advice']}", d)
         raise ToolError(f"{Path(app).name} failed with status {proc.returncode}; log {log}:"
                         f"\n{tail}")
     return progress

@@ -66,17 +66,25 @@ def run_tool(case: Path, args: Sequence[str], log_name: str | None = None) -> fl
     wall = time.perf_counter() - t0
     if rc != 0:
         tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
-        diagnosis_file = case / "divergence.json"
-        if rc == 3 and diagnosis_file.is_file():
-            diagnosis = json.loads(diagnosis_file.read_text())
-            raise DivergenceError(
-                f"{args[0]} stopped by its stability checks: {diagnosis['criterion']} = "
-                f"{diagnosis['value']} (limit {diagnosis['limit']}) at t = {diagnosis['time']}; "
-                f"{diagnosis['advice']}",
-                diagnosis,
-            )
+        diverged = divergence_error(case, args[0]) if rc == 3 else None
+        if diverged is not None:
+            raise diverged
         raise ToolError(f"{args[0]} failed with status {rc} in {case}; log {log}:\n{tail}")
     return wall
+
+
+def divergence_error(case: Path, app: str) -> DivergenceError | None:
+    """The solver's own diagnosis (divergence.json) as an error, if it wrote one."""
+    diagnosis_file = case / "divergence.json"
+    if not diagnosis_file.is_file():
+        return None
+    diagnosis = json.loads(diagnosis_file.read_text())
+    return DivergenceError(
+        f"{app} stopped by its stability checks: {diagnosis['criterion']} = "
+        f"{diagnosis['value']} (limit {diagnosis['limit']}) at t = {diagnosis['time']}; "
+        f"{diagnosis['advice']}",
+        diagnosis,
+    )
 
 
 @dataclass(frozen=True)
@@ -96,5 +104,10 @@ def run_solver(case: Path, n_procs: int = 1,
         args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), solver, "-parallel"]
     else:
         args = [solver]
+    (case / "divergence.json").unlink(missing_ok=True)
     wall = run_tool(case, args, log_name=log_name)
+    # under mpirun the solver's status 3 can arrive as 0: its diagnosis file decides
+    diverged = divergence_error(case, args[0])
+    if diverged is not None:
+        raise diverged
     return SolverRun(wall_time_s=wall, n_procs=n_procs)
