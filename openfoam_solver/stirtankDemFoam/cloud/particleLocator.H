@@ -141,6 +141,61 @@ public:
         return true;
     }
 
+    //- Local cell holding a point near cell (a point within a particle
+    //  radius of a centre in cell): cell itself, else the neighbour across
+    //  a face whose plane the point lies beyond, else the general search.
+    //  Why: the divided model samples points around every particle that is
+    //  not wholly inside its cell; nearly all of them lie in the cell or one
+    //  face away or in a cell sharing one of its points; meshSearch's walk
+    //  and octree (which test cells by tet decomposition) cost far more
+    label findNear(const point& x, const label cell) const
+    {
+        if (cell < 0)
+        {
+            return find(x, cell);
+        }
+        const point p(wrap(x));
+        bool inside = true;
+        for (const label facei : mesh_.cells()[cell])
+        {
+            const bool own = mesh_.faceOwner()[facei] == cell;
+            const scalar s =
+                (p - mesh_.faceCentres()[facei]) & mesh_.faceAreas()[facei];
+            if ((own ? s : -s) <= 0)
+            {
+                continue;
+            }
+            inside = false;
+            if (mesh_.isInternalFace(facei))
+            {
+                const label nb =
+                    own
+                  ? mesh_.faceNeighbour()[facei]
+                  : mesh_.faceOwner()[facei];
+                if (mesh_.pointInCell(p, nb, polyMesh::FACE_PLANES))
+                {
+                    return nb;
+                }
+            }
+        }
+        if (inside)
+        {
+            return cell;
+        }
+        // Near an edge or a corner: the cells that share a point with cell
+        for (const label pointi : mesh_.cellPoints()[cell])
+        {
+            for (const label c : mesh_.pointCells()[pointi])
+            {
+                if (c != cell && mesh_.pointInCell(p, c, polyMesh::FACE_PLANES))
+                {
+                    return c;
+                }
+            }
+        }
+        return find(x, cell);
+    }
+
     //- Local cell holding p, or -1; seed is a cell that may hold it
     label find(const point& x, const label seed) const
     {

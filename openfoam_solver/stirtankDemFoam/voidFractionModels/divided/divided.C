@@ -77,7 +77,7 @@ Foam::scalar Foam::voidFractionModels::divided::add
     scalar added = 0;
     for (const vector& o : offsets_)
     {
-        const label c = locator_.find(x + radius*o, cell);
+        const label c = locator_.findNear(x + radius*o, cell);
         if (c >= 0)
         {
             solidVolume[c] += dV;
