@@ -389,7 +389,9 @@ void Foam::demCoupling::locate(const int maxTag)
             cells_[i] = -1;
             continue;
         }
-        cells_[i] = locator_.find(point(x_[i][0], x_[i][1], x_[i][2]), cells_[i]);
+        // A particle moves a small part of a cell per coupling step: its last
+        // cell, or one next to it, holds it
+        cells_[i] = locator_.findNear(point(x_[i][0], x_[i][1], x_[i][2]), cells_[i]);
         if (cells_[i] >= 0)
         {
             ++found;

@@ -142,7 +142,8 @@ public:
     }
 
     //- Local cell holding a point near cell (a point within a particle
-    //  radius of a centre in cell): cell itself, else the neighbour across
+    //  radius of a centre in cell, or a particle that was in cell a coupling
+    //  step ago): cell itself, else the neighbour across
     //  a face whose plane the point lies beyond, else the general search.
     //  Why: the divided model samples points around every particle that is
     //  not wholly inside its cell; nearly all of them lie in the cell or one
