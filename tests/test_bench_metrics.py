@@ -76,3 +76,25 @@ def test_mean_iterations_per_field_from_a_log(tmp_path):
     data, note = iteration_note("demo", coupled, alone)
     assert data["cfd_alone"]["Ux"] == 2.5
     assert note.endswith("Ux 230.0 vs 2.5, p 8.0 vs 4.0")
+
+
+def test_thesis_bench_scene_holds_the_whole_charge_in_a_bed_below_the_blades():
+    """The thesis scene times all 62,904 beads (REFERENCE.md's charge) from the first step:
+    packed at t = 0, at the stated solids fraction, in a bed that stays clear of the blades."""
+    import math
+
+    from stirtank_orchestrator.bench.scenes import THESIS_BED_FRACTION, bench_spec
+    from stirtank_orchestrator.case.dem import bed_height, insertion_band
+    from stirtank_orchestrator.geometry.tank import TankGeometry
+    from stirtank_orchestrator.spec import plan
+
+    spec = bench_spec("thesis", 20)
+    pl = plan(spec)
+    geo = TankGeometry.from_spec(spec)
+    assert pl.n_particles == 62904
+    assert spec.schedule.initial_bed_fraction == THESIS_BED_FRACTION == 0.28
+    h = bed_height(spec, geo, pl)
+    _, r_out, _, _ = insertion_band(spec, geo)
+    solids = 62904 * math.pi * spec.particles.diameter**3 / 6
+    assert math.isclose(h * math.pi * r_out**2 * 0.28, solids, rel_tol=1e-12)
+    assert h < geo.clearance - geo.blade_half_height

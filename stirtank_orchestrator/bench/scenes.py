@@ -5,9 +5,11 @@ volume made the Courant number jump and the demo's 2,945 beads (294 per batch) d
 the charges were cut to 600 and 300. Since the fix the demo's full charge runs (quick window,
 294 per batch: Courant 1.18-1.19 throughout, 3 Ux iterations per solve), and so do 3,000
 on the thesis-size mesh (300 per batch, 40 steps: Courant 1.12-1.15, 3 Ux iterations; before:
-NaN at step 13). The liquid spins up for ``SPINUP`` (not
-timed), the beads enter over the window, and the window is every coupling step after the
-first. Throughput uses the particle count the coupling log records for each step.
+NaN at step 13). The liquid spins up for ``SPINUP`` (not timed); the demo's beads enter
+over the window, as in the demo itself; the thesis scene's whole charge lies packed on the
+bottom from t = 0 (with insertion over the window only ~half of it was in, on average, and
+the fluid's fixed cost was spread over half the beads). The window is every coupling step
+after the first. Throughput uses the particle count the coupling log records for each step.
 """
 
 from __future__ import annotations
@@ -26,6 +28,8 @@ QUICK_WINDOW = 15
 DEMO_COUNT = 2945  # the demo preset's own charge
 THESIS_COUNT = 62904  # the thesis's charge (5 wt%), REFERENCE.md
 THESIS_WINDOW = 20  # shorter: 62,904 beads make each coupling step take seconds
+#: solids fraction of the thesis scene's bed packed at t = 0 (LIGGGHTS packs <= ~0.32)
+THESIS_BED_FRACTION = 0.28
 #: liquid spin-up before the particles (not timed)
 SPINUP = 0.02
 
@@ -51,11 +55,12 @@ def bench_spec(scene: str, window: int = WINDOW) -> CaseSpec:
         data = _merge(data, {"particles": {"weight_fraction": None, "count": DEMO_COUNT}})
     elif scene == "thesis":
         data = _merge(preset_data("thesis-550rpm"), timing)
-        # the thesis's models (virtual mass and Saffman on) and its whole charge, entering
-        # over the window (inserted beads leave d(eps)/dt, so the batches do not shock
-        # the fluid)
+        # the thesis's models (virtual mass and Saffman on) and its whole charge, there for
+        # every timed step: packed on the bottom at t = 0 (the state a suspension run
+        # starts from), so throughput counts all 62,904 beads and not an insertion ramp
         data = _merge(data, {"name": "thesis-bench",
-                             "particles": {"weight_fraction": None, "count": THESIS_COUNT}})
+                             "particles": {"weight_fraction": None, "count": THESIS_COUNT},
+                             "schedule": {"initial_bed_fraction": THESIS_BED_FRACTION}})
     else:
         raise ValueError(f"bench scene {scene!r}: valid are 'demo', 'thesis'")
     return validate(data, source=f"bench scene {scene}")
