@@ -5,7 +5,6 @@ import math
 import re
 import subprocess
 
-import numpy as np
 import pytest
 
 from stirtank_orchestrator.case.writer import write_case
@@ -127,12 +126,14 @@ def test_liggghts_script_is_ready_for_the_solver(demo):
     assert "atom_modify     map array" in script
     assert "fix cfd all couple/cfd couple_every 1 mpi" in script
     assert "fix cfd2 all couple/cfd/force\n" in script
-    assert "meshes tank baffles impeller" in script.replace("baffles impeller tank",
-                                                            "tank baffles impeller")
+    # tank tube and bottom are LIGGGHTS primitives, baffles and impeller coarse meshes
+    assert "mesh n_meshes 2 meshes baffles impeller\n" in script
+    assert "primitive type 1 zcylinder 0.1255 0.0 0.0\n" in script
+    assert "primitive type 1 zplane 0.0\n" in script
     n = plan(demo[1]).n_particles
     assert f"nparticles {n} " in script
-    for name in ("tank", "baffles", "impeller"):
-        assert (demo[0] / "meshes" / f"{name}.stl").is_file()
+    assert sorted(p.name for p in (demo[0] / "meshes").iterdir()) == ["baffles.stl",
+                                                                     "impeller.stl"]
 
 
 def test_no_mrf_and_no_turbulence_in_an_unstirred_laminar_scene(settling):
@@ -188,7 +189,6 @@ def test_a_failing_step_leaves_the_old_case_untouched(tmp_path, monkeypatch, set
 def test_an_inflow_makes_the_bottom_an_inlet_and_the_surface_an_outlet(fluidized, demo):
     from foamlib import FoamFile
 
-    from stirtank_orchestrator.geometry.stl import read_ascii_stl
 
     case, spec = fluidized
     types = {n: d["type"] for n, d in FoamFile(case / "constant/polyMesh/boundary")[None]}
@@ -202,20 +202,14 @@ def test_an_inflow_makes_the_bottom_an_inlet_and_the_surface_an_outlet(fluidized
     assert p["bottom"]["type"] == "zeroGradient"
     # cell-centred drag velocity (the default): the flux variant diverges on tetrahedra
     assert "dragVelocity" not in FoamFile(case / "constant/couplingProperties")
-    # the distributor holds the particles: the LIGGGHTS tank wall covers the whole bottom
-    tri = read_ascii_stl(case / "meshes" / "tank.stl")
-    flat = tri[np.all(np.abs(tri[:, :, 2]) < 1e-12, axis=1)]
-    area = 0.5 * np.linalg.norm(np.cross(flat[:, 1] - flat[:, 0], flat[:, 2] - flat[:, 0]),
-                                axis=1).sum()
-    assert 0.9 * math.pi * spec.tank.radius**2 < area <= math.pi * spec.tank.radius**2
-    # no holes: every edge that only one flat triangle has lies on the tank wall
-    edges: dict[tuple, int] = {}
-    for t in np.round(flat, 12):
-        for a, b in ((0, 1), (1, 2), (2, 0)):
-            key = tuple(sorted((tuple(t[a]), tuple(t[b]))))
-            edges[key] = edges.get(key, 0) + 1
-    rim = np.array([pt for key, n in edges.items() if n == 1 for pt in key])
-    assert np.allclose(np.hypot(rim[:, 0], rim[:, 1]), spec.tank.radius, rtol=1e-6)
+    # the distributor holds the particles: the LIGGGHTS bottom is the plane z = 0 (whole
+    # bottom, no holes), the tube the 18 mm cylinder; nothing else stands in this tank
+    script = (case / "in.liggghts").read_text()
+    walls = [ln for ln in script.splitlines() if "wall/gran" in ln]
+    assert [ln.split(" primitive type 1 ")[1] for ln in walls] == [
+        "zcylinder 0.018 0.0 0.0", "zplane 0.0", f"zplane {spec.tank.liquid_height!r}"]
+    assert spec.tank.radius == 0.018
+    assert "mesh/surface" not in script and not list((case / "meshes").glob("*.stl"))
     # a closed tank has neither
     assert "bottom" not in (demo[0] / "constant/polyMesh/boundary").read_text()
     assert "dragVelocity" not in (demo[0] / "constant/couplingProperties").read_text()

@@ -32,6 +32,11 @@ def test_analytic_shells_are_closed_and_face_outward():
     polygon = 0.5 * n * math.sin(2 * math.pi / n)  # area of the unit-circle n-gon
     assert _volume(cylinder(0.5, 1.0, 3.0, n=n)) == pytest.approx(0.25 * polygon * 2.0,
                                                                    rel=1e-12)
+    # the side cut in bands along z (the DEM's shaft) encloses the same prism
+    banded = cylinder(0.5, 1.0, 3.0, n=24, rings=3)
+    assert len(banded) == 24 * (2 * 3 + 2)
+    assert _volume(banded) == pytest.approx(0.25 * 12 * math.sin(2 * math.pi / 24) * 2.0,
+                                            rel=1e-12)
 
 
 def test_blade_shells_hold_the_blade_volume_and_rims_close():
@@ -87,8 +92,19 @@ def test_snappy_patches_match_the_gmsh_names_and_types(snappy_case):
     assert all(d["nFaces"] > 0 for _, d in entries)
     mrf = (case / "constant/MRFProperties").read_text()
     assert "cellZone        rotor;" in mrf or "cellZone rotor;" in mrf
-    for name in ("tank", "baffles", "impeller"):  # LIGGGHTS walls
-        assert (case / "meshes" / f"{name}.stl").is_file()
+    # LIGGGHTS walls: the coarse analytic ones, as for gmsh (tank tube and bottom are
+    # primitives in the script): 48 baffle and 288 impeller triangles, vertex for vertex
+    from stirtank_orchestrator.geometry.stl import read_ascii_stl
+    from stirtank_orchestrator.geometry.surfaces import liggghts_walls
+
+    spec = snappy_case[1]
+    walls = liggghts_walls(TankGeometry.from_spec(spec), spec.particles.diameter)
+    assert sorted(p.name for p in (case / "meshes").iterdir()) == ["baffles.stl",
+                                                                  "impeller.stl"]
+    for name, count in (("baffles", 48), ("impeller", 288)):
+        got = read_ascii_stl(case / "meshes" / f"{name}.stl")
+        assert len(got) == count and np.allclose(got, walls[name], rtol=0, atol=1e-9)
+    assert "zcylinder 0.1255 0.0 0.0" in (case / "in.liggghts").read_text()
 
 
 def test_openfoam_reads_the_snappy_dictionaries(snappy_case):

@@ -1,9 +1,13 @@
 """The LIGGGHTS script of a stirred-tank case, from ``liggghts_inputs/stirred_tank.in``.
 
-Walls are the CFD mesh's boundary triangles (``meshes/*.stl``); the impeller mesh turns
-about the same axis, with the same sense and speed as the MRF zone (``axis`` by the
-right-hand rule, ``period = 2 pi / omega``). The free surface is a flat wall for the
-particles: the liquid ends there, so a particle above it would be lost to the coupling.
+Walls: the tank tube and bottom are LIGGGHTS primitives (``zcylinder``, ``zplane 0``; with
+an inflow the bottom plane is the distributor that holds the bed); baffles and impeller +
+shaft are coarse analytic meshes (``meshes/*.stl``, ``geometry.surfaces.liggghts_walls``),
+not the CFD boundary: LIGGGHTS' mesh fixes cost time per triangle on every step and every
+``run``. The impeller mesh turns about the same axis, with the same sense and speed as the
+MRF zone (``axis`` by the right-hand rule, ``period = 2 pi / omega``). The free surface is
+a flat wall for the particles: the liquid ends there, so a particle above it would be lost
+to the coupling.
 """
 
 from __future__ import annotations
@@ -12,6 +16,8 @@ import math
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
+from stirtank_orchestrator.geometry.stl import write_ascii_stl
+from stirtank_orchestrator.geometry.surfaces import liggghts_walls
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.liggghts.scripts import (
     SEEDS,
@@ -116,22 +122,43 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = Fa
     return "\n".join(lines)
 
 
+def write_walls(case: Path, spec: CaseSpec, geo: TankGeometry) -> list[str]:
+    """Write the DEM's mesh walls to ``case/meshes/<name>.stl``; return their names.
+
+    From the geometry and d_p alone (not the mesher), so both meshers, a reused mesh and a
+    resumed run get the same walls; stale wall files of an older case are removed.
+    """
+    folder = case / MESH_DIR
+    folder.mkdir(parents=True, exist_ok=True)
+    for old in folder.glob("*.stl"):
+        old.unlink()
+    walls = liggghts_walls(geo, spec.particles.diameter)
+    for name, triangles in walls.items():
+        write_ascii_stl(folder / f"{name}.stl", name, triangles)
+    return sorted(walls)
+
+
 def _walls(spec: CaseSpec, geo: TankGeometry, plan: Plan, stl: list[str]) -> str:
     lines = [f"fix {name} all mesh/surface file {MESH_DIR}/{name}.stl type 1 "
              "curvature_tolerant yes" for name in stl]
     if "impeller" in stl:
         lines.append(f"fix spin all move/mesh mesh impeller rotate origin 0.0 0.0 0.0 "
                      f"axis {vec(geo.axis)} period {omega_period(plan)!r}")
-    lines.append(f"fix walls all wall/gran {WALL_MODEL} mesh n_meshes {len(stl)} "
-                 f"meshes {' '.join(stl)}")
-    lines.append(f"fix surface all wall/gran {WALL_MODEL} primitive type 1 zplane "
-                 f"{geo.liquid_height!r}")
+    if stl:
+        lines.append(f"fix walls all wall/gran {WALL_MODEL} mesh n_meshes {len(stl)} "
+                     f"meshes {' '.join(stl)}")
+    lines += [f"fix tankwall all wall/gran {WALL_MODEL} primitive type 1 zcylinder "
+              f"{geo.radius!r} 0.0 0.0",
+              f"fix bottom all wall/gran {WALL_MODEL} primitive type 1 zplane 0.0",
+              f"fix surface all wall/gran {WALL_MODEL} primitive type 1 zplane "
+              f"{geo.liquid_height!r}"]
     return "\n".join(lines)
 
 
 def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
                  stl: list[str], restart: str | None = None, insert: bool = True) -> Path:
-    """``case/in.liggghts`` for the case; ``stl`` names the wall files in ``meshes/``.
+    """``case/in.liggghts`` for the case; ``stl`` names the mesh wall files in ``meshes/``
+    (``write_walls``).
 
     With ``restart`` (a LIGGGHTS restart file, relative to the case) the script reads the
     particles back instead of creating the box, and goes to ``in.liggghts.resume``: the

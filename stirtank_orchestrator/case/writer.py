@@ -15,7 +15,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from stirtank_orchestrator.case.dem import MESH_DIR, write_script
+from stirtank_orchestrator.case.dem import MESH_DIR, write_script, write_walls
 from stirtank_orchestrator.case.foam import write_constant, write_fields, write_system
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.mesh.foam_mesh import MeshCheck, check_mesh, gmsh_to_foam
@@ -90,7 +90,6 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
     reuse = _reusable_mesh(case, spec)
     if reuse:
         shutil.copytree(case / "constant" / "polyMesh", tmp / "constant" / "polyMesh")
-        shutil.copytree(case / MESH_DIR, tmp / MESH_DIR)
         mesh_info = json.loads((case / STATE_DIR / "mesh.json").read_text())
     else:
         mesh_info = _mesh(tmp, spec)
@@ -102,8 +101,7 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
     write_constant(tmp, spec, geo, pl, coupled=pl.coupled)
     write_fields(tmp, spec, geo, pl)
     if pl.coupled:
-        stl = sorted(p.stem for p in (tmp / MESH_DIR).glob("*.stl"))
-        write_script(tmp, spec, geo, pl, stl)
+        write_script(tmp, spec, geo, pl, write_walls(tmp, spec, geo))
     state = tmp / STATE_DIR
     state.mkdir(exist_ok=True)
     (state / "mesh.json").write_text(json.dumps(mesh_info, indent=2))
@@ -124,7 +122,7 @@ def _mesh(tmp: Path, spec: CaseSpec) -> dict[str, object]:
 
     result = generate(spec, tmp / MESH_DIR)
     gmsh_to_foam(tmp, result.msh, inflow=spec.tank.inflow > 0)
-    result.msh.unlink()  # the polyMesh holds it now; the STL files stay for LIGGGHTS
+    result.msh.unlink()  # the polyMesh holds it now
     return {"mesher": "gmsh", "tets": result.n_tets, "bulk_size": result.bulk_size,
             "liquid_volume_occ": result.liquid_volume, "seconds": result.seconds}
 

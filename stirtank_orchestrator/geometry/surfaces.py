@@ -5,6 +5,11 @@ Why analytic shells as well as the OCC model: snappyHexMesh needs one surface pe
 and the baffles poke through the bottom and the free surface, so the background mesh's
 flat faces make the bottom and the surface exactly). Boxes and cylinders are placed with
 the same transforms as ``geometry.occ``, so both meshers see one tank.
+
+The LIGGGHTS walls (``liggghts_walls``) are coarser shells of the same solids: LIGGGHTS'
+mesh fixes cost time per triangle every step and every ``run``, so the DEM gets a few
+hundred triangles (tank wall and bottom are analytic primitives in the script, not here)
+instead of the CFD boundary's thousands.
 """
 
 from __future__ import annotations
@@ -19,6 +24,16 @@ from stirtank_orchestrator.geometry.tank import BAFFLES, IMPELLER, SHAFT, TANK, 
 SEGMENTS = 96
 #: solids that end at the bottom or the surface are drawn this fraction of H beyond it
 OVERHANG = 0.05
+#: fewest segments around the DEM's hub and shaft
+DEM_SEGMENTS = 24
+#: most chord sag of a DEM cylinder, in particle diameters: a bead then stands at most
+#: this much closer to the true (CFD) surface than a round wall would allow, far less
+#: than its radius, so its centre stays in the liquid (thesis hub, r = 11 mm, 24
+#: segments: 0.094 mm = 0.047 d_p for 2 mm beads; shaft, r = 5 mm: 0.021 d_p)
+DEM_SAG = 0.05
+#: smallest angle [deg] of a turning DEM wall triangle: twice the 0.5 deg below which
+#: LIGGGHTS 3.8 warns that a moving mesh "will not parallelize well"
+DEM_MIN_ANGLE = 1.0
 
 
 def _rot_x(a: float) -> np.ndarray:
@@ -44,15 +59,20 @@ def box(lo: tuple[float, float, float], size: tuple[float, float, float]) -> np.
 
 
 def cylinder(radius: float, z0: float, z1: float, caps: tuple[bool, bool] = (True, True),
-             n: int = SEGMENTS) -> np.ndarray:
-    """Triangles of a cylinder about z, normals outward; ``caps`` (bottom, top)."""
+             n: int = SEGMENTS, rings: int = 1) -> np.ndarray:
+    """Triangles of a cylinder about z, normals outward; ``caps`` (bottom, top); the side
+    in ``rings`` bands along z."""
     t = 2 * math.pi * np.arange(n + 1) / n
     ring = np.stack([radius * np.cos(t), radius * np.sin(t)], axis=1)
+    z = np.linspace(z0, z1, rings + 1)
     tris = []
     for i in range(n):
+        for lo, hi in zip(z[:-1], z[1:], strict=True):
+            a0, a1 = (*ring[i], lo), (*ring[i + 1], lo)
+            b0, b1 = (*ring[i], hi), (*ring[i + 1], hi)
+            tris += [(a0, a1, b1), (a0, b1, b0)]
         a0, a1 = (*ring[i], z0), (*ring[i + 1], z0)
         b0, b1 = (*ring[i], z1), (*ring[i + 1], z1)
-        tris += [(a0, a1, b1), (a0, b1, b0)]
         if caps[0]:
             tris.append(((0.0, 0.0, z0), a1, a0))
         if caps[1]:
@@ -71,9 +91,9 @@ def blades(g: TankGeometry) -> np.ndarray:
                            for k in range(g.n_blades)])
 
 
-def baffles(g: TankGeometry) -> np.ndarray:
-    """Baffle boxes over the full liquid height plus an overhang at both ends."""
-    dz = OVERHANG * g.liquid_height
+def baffles(g: TankGeometry, overhang: float = OVERHANG) -> np.ndarray:
+    """Baffle boxes over the full liquid height plus ``overhang`` x H at both ends."""
+    dz = overhang * g.liquid_height
     one = box((g.baffle_inner, -0.5 * g.baffle_thickness, -dz),
               (g.baffle_outer - g.baffle_inner, g.baffle_thickness, g.liquid_height + 2 * dz))
     return np.concatenate([one @ _rot_z(2 * math.pi * (k + 0.5) / g.n_baffles).T
@@ -99,15 +119,39 @@ def mrf_cylinder(g: TankGeometry) -> np.ndarray:
     return cylinder(g.mrf_radius, z0, z1)
 
 
-def liggghts_walls(g: TankGeometry) -> dict[str, np.ndarray]:
-    """LIGGGHTS wall file -> triangles: tank (tube + bottom), baffles, impeller + shaft."""
-    walls = snappy_surfaces(g)
-    dz = OVERHANG * g.liquid_height
-    out = {"tank": cylinder(g.radius, 0.0, g.liquid_height + dz, caps=(True, False))}
-    if BAFFLES in walls:
-        out["baffles"] = walls[BAFFLES]
+def chord_sag(radius: float, n: int) -> float:
+    """Largest gap [m] between a circle and its inscribed regular n-gon."""
+    return radius * (1.0 - math.cos(math.pi / n))
+
+
+def dem_segments(radius: float, d_p: float) -> int:
+    """Segments for a DEM cylinder: at least ``DEM_SEGMENTS``, sag <= ``DEM_SAG`` d_p."""
+    n = DEM_SEGMENTS
+    while chord_sag(radius, n) > DEM_SAG * d_p:
+        n += 1
+    return n
+
+
+def liggghts_walls(g: TankGeometry, d_p: float) -> dict[str, np.ndarray]:
+    """LIGGGHTS mesh wall file -> triangles: baffles, impeller (hub, blades and shaft).
+
+    The tank wall and bottom are LIGGGHTS primitives (exact and cheap), the free surface
+    too; so the meshes stop at z = 0 and z = H. The shaft is an open tube from the hub's
+    top to the surface (its ends are inside the hub and on the surface wall).
+    """
+    out = {}
+    if g.n_baffles:
+        out["baffles"] = baffles(g, overhang=0.0)
     if g.stirred:
-        out["impeller"] = np.concatenate([walls[IMPELLER], walls[SHAFT]])
+        hub = cylinder(g.hub_radius, g.clearance - 0.5 * g.hub_height, g.hub_top,
+                       n=dem_segments(g.hub_radius, d_p))
+        n = dem_segments(g.shaft_radius, d_p)
+        chord = 2 * g.shaft_radius * math.sin(math.pi / n)
+        length = g.liquid_height - g.hub_top
+        rings = math.ceil(length * math.tan(math.radians(DEM_MIN_ANGLE)) / chord)
+        shaft = cylinder(g.shaft_radius, g.hub_top, g.liquid_height, caps=(False, False),
+                         n=n, rings=rings)
+        out["impeller"] = np.concatenate([hub, blades(g), shaft])
     return out
 
 

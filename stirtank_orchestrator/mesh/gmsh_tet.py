@@ -1,5 +1,8 @@
-"""Tetrahedral mesh of the liquid with gmsh: MSH 2.2 ASCII for gmshToFoam, plus the wall
-surfaces as ASCII STL for LIGGGHTS (the same triangles as the CFD boundary).
+"""Tetrahedral mesh of the liquid with gmsh: MSH 2.2 ASCII for gmshToFoam.
+
+The LIGGGHTS walls are not the CFD boundary's triangles (thousands: LIGGGHTS' mesh fixes
+cost time per triangle): ``case.dem.write_walls`` writes coarse analytic ones for either
+mesher.
 
 Size control: a bulk size away from the impeller and a finer size near impeller and
 shaft (distance + threshold fields). ``LEVELS`` holds the bulk sizes calibrated to the
@@ -12,20 +15,8 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from stirtank_orchestrator.geometry.occ import build
-from stirtank_orchestrator.geometry.stl import write_ascii_stl
-from stirtank_orchestrator.geometry.tank import (
-    BAFFLES,
-    BOTTOM,
-    IMPELLER,
-    ROTOR,
-    SHAFT,
-    STATOR,
-    TANK,
-    TankGeometry,
-)
+from stirtank_orchestrator.geometry.tank import IMPELLER, ROTOR, SHAFT, STATOR, TankGeometry
 from stirtank_orchestrator.spec.model import CaseSpec
 
 #: bulk cell size / tank diameter for each level, calibrated on the thesis tank (gmsh 4.15,
@@ -33,8 +24,6 @@ from stirtank_orchestrator.spec.model import CaseSpec
 LEVELS = {"coarse": 0.0142 / 0.251, "medium": 0.0076 / 0.251, "fine": 0.0062 / 0.251}
 #: near the impeller the cells are this fraction of the bulk size
 IMPELLER_REFINEMENT = 0.4
-#: the LIGGGHTS wall files, by patch names they hold
-STL_WALLS = {"tank": (TANK, BOTTOM), "baffles": (BAFFLES,), "impeller": (IMPELLER, SHAFT)}
 
 
 @dataclass(frozen=True)
@@ -43,7 +32,6 @@ class GmshMesh:
     n_tets: int
     liquid_volume: float  # m3 (OCC)
     bulk_size: float  # m
-    stl: dict[str, Path]
     seconds: float
 
 
@@ -56,7 +44,7 @@ def bulk_size(spec: CaseSpec) -> float:
 
 
 def generate(spec: CaseSpec, out_dir: Path, threads: int = 1) -> GmshMesh:
-    """Mesh the liquid into ``out_dir/mesh.msh`` and its walls into ``out_dir/*.stl``."""
+    """Mesh the liquid into ``out_dir/mesh.msh``."""
     import gmsh  # the wheel pulls GL libraries: only when meshing
 
     t0 = time.perf_counter()
@@ -87,19 +75,13 @@ def generate(spec: CaseSpec, out_dir: Path, threads: int = 1) -> GmshMesh:
         n_tets = sum(len(t) for t in gmsh.model.mesh.getElementsByType(4)[0:1])
         msh = out_dir / "mesh.msh"
         gmsh.write(str(msh))
-        stl = {}
-        for file, patches in STL_WALLS.items():
-            tags = [s for p in patches for s in model.surfaces.get(p, [])]
-            if tags:
-                stl[file] = write_ascii_stl(out_dir / f"{file}.stl", file,
-                                            _triangles(gmsh, tags))
         if ROTOR not in model.volumes and geo.stirred:
             raise RuntimeError("gmsh: the MRF zone produced no rotor volume")
         if STATOR not in model.volumes:
             raise RuntimeError("gmsh: no stator volume")
     finally:
         gmsh.finalize()
-    return GmshMesh(msh, n_tets, model.liquid_volume, h, stl, time.perf_counter() - t0)
+    return GmshMesh(msh, n_tets, model.liquid_volume, h, time.perf_counter() - t0)
 
 
 def _size_fields(gmsh, geo: TankGeometry, surfaces: dict[str, list[int]], h: float) -> None:
@@ -121,15 +103,3 @@ def _size_fields(gmsh, geo: TankGeometry, surfaces: dict[str, list[int]], h: flo
     f.setAsBackgroundMesh(thr)
     gmsh.option.setNumber("Mesh.MeshSizeMax", h)
 
-
-def _triangles(gmsh, surface_tags: list[int]) -> np.ndarray:
-    """(n, 3, 3) vertices of the surface mesh on the given surfaces."""
-    node_tags, coords, _ = gmsh.model.mesh.getNodes()
-    index = np.full(int(node_tags.max()) + 1, -1, dtype=np.int64)
-    index[node_tags.astype(np.int64)] = np.arange(len(node_tags))
-    xyz = coords.reshape(-1, 3)
-    tris = []
-    for s in surface_tags:
-        _, conn = gmsh.model.mesh.getElementsByType(2, s)
-        tris.append(xyz[index[conn.astype(np.int64)]].reshape(-1, 3, 3))
-    return np.concatenate(tris)

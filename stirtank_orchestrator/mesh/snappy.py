@@ -19,12 +19,7 @@ import numpy as np
 
 from stirtank_orchestrator.case.foam import render_to
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
-from stirtank_orchestrator.geometry.surfaces import (
-    liggghts_walls,
-    mrf_cylinder,
-    rim_edges,
-    snappy_surfaces,
-)
+from stirtank_orchestrator.geometry.surfaces import mrf_cylinder, rim_edges, snappy_surfaces
 from stirtank_orchestrator.geometry.tank import (
     BAFFLES,
     BOTTOM,
@@ -47,7 +42,6 @@ RIMS = "rims"  # feature edges where solids meet the bottom and the free surface
 LEVELS = {TANK: 0, BAFFLES: 2, SHAFT: 1, IMPELLER: 2, MRF_SURFACE: 1}
 #: the background box reaches this fraction of the bulk size beyond the tank wall
 MARGIN = 1.5
-MESH_DIR = "meshes"  # LIGGGHTS wall files, as case.dem expects
 
 
 def location_in_mesh(geo: TankGeometry, h: float) -> tuple[float, float, float]:
@@ -112,7 +106,8 @@ def write_edge_mesh(path: Path, points: np.ndarray, edges: np.ndarray) -> Path:
 
 
 def snappy_mesh(case: Path, spec: CaseSpec) -> dict[str, object]:
-    """Mesh ``case`` with blockMesh + snappyHexMesh; write the LIGGGHTS walls; return info."""
+    """Mesh ``case`` with blockMesh + snappyHexMesh; return info (the LIGGGHTS walls are
+    ``case.dem.write_walls``'s, as for gmsh)."""
     t0 = time.perf_counter()
     geo = TankGeometry.from_spec(spec)
     h = bulk_size(spec)
@@ -126,8 +121,6 @@ def snappy_mesh(case: Path, spec: CaseSpec) -> dict[str, object]:
         run_tool(case, ["createPatch", "-overwrite"])
     _drop_refinement_history(case)
     set_patch_types(case, geo.inflow)
-    for name, triangles in liggghts_walls(geo).items():
-        write_ascii_stl(case / MESH_DIR / f"{name}.stl", name, triangles)
     shutil.rmtree(case / "constant" / "extendedFeatureEdgeMesh", ignore_errors=True)
     return {"mesher": "snappy", "bulk_size": h, "levels": dict(LEVELS),
             "background_cells": int(np.prod(_block_cells(geo, h))),
