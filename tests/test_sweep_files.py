@@ -66,8 +66,8 @@ def test_thesis_rpm_spans_450_to_800_rpm_in_50_rpm_steps():
     assert sweep.members[2].settings == {}  # the base speed
 
 
-def test_cost_accuracy_is_the_27_product_with_the_finest_member_as_reference():
-    sweep = load_sweep("cost-accuracy")
+def test_cost_accuracy_thesis_is_the_27_product_with_the_finest_member_as_reference():
+    sweep = load_sweep("cost-accuracy-thesis")
     assert len(sweep.members) == 3 * 3 * 3
     ref = next(m for m in sweep.members if m.name == sweep.reference)
     n = ref.spec.numerics
@@ -87,6 +87,7 @@ def test_cost_accuracy_is_the_27_product_with_the_finest_member_as_reference():
     ("thesis-table8", {"3H"}),
     ("thesis-rpm", set()),
     ("cost-accuracy", set()),
+    ("cost-accuracy-thesis", set()),
 ])
 def test_shipped_members_pass_the_pre_flight_but_thesis_values_liggghts_refuses(
         name, may_refuse):

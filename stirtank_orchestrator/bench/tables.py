@@ -31,7 +31,8 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
-def markdown(results: dict[str, Any]) -> str:
+def markdown(results: dict[str, Any], cost_accuracy: dict[str, Any] | None = None) -> str:
+    """The results table; ``cost_accuracy`` (bench/cost_accuracy.json) adds the lever table."""
     m = results["machine"]
     lines = [
         "# Benchmark results", "",
@@ -64,7 +65,14 @@ def markdown(results: dict[str, Any]) -> str:
     notes += [f"`{s}`: {n}" for s, n in results.get("scene_notes", {}).items()]
     if notes:
         lines += ["", "Notes:", ""] + [f"- {n}" for n in notes]
-    lines += ["", COST_ACCURACY, ""]
+    tail, table = COST_ACCURACY, []
+    if cost_accuracy is not None:
+        from stirtank_orchestrator.bench.cost_accuracy import markdown as lever_table
+
+        tail += (f" Measured (`bench/cost_accuracy.md`; {cost_accuracy.get('measure', '')}, "
+                 f"reference `{cost_accuracy['reference']}`):")
+        table = ["", lever_table(cost_accuracy)]
+    lines += ["", tail, *table, ""]
     return "\n".join(lines)
 
 
@@ -72,7 +80,8 @@ def write(results: dict[str, Any], folder: Path) -> tuple[Path, Path]:
     folder.mkdir(parents=True, exist_ok=True)
     js, md = folder / "results.json", folder / "results.md"
     js.write_text(json.dumps(results, indent=2) + "\n")
-    md.write_text(markdown(results))
+    lever = folder / "cost_accuracy.json"
+    md.write_text(markdown(results, json.loads(lever.read_text()) if lever.is_file() else None))
     return js, md
 
 

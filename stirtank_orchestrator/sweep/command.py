@@ -81,9 +81,9 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
                   skip_refused: bool, as_json: bool) -> None:
     """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
 
-    Shipped: thesis-table8, thesis-rpm, cost-accuracy. Re-running on an existing sweep
-    launches only members that are missing, failed or incomplete (they resume from their
-    last checkpoint); finished members are never rerun.
+    Shipped: thesis-table8, thesis-rpm, cost-accuracy, cost-accuracy-thesis. Re-running on
+    an existing sweep launches only members that are missing, failed or incomplete (they
+    resume from their last checkpoint); finished members are never rerun.
 
     Exit status: 0 launched (slurm) or all complete (local), 2 refused before anything is
     written or launched, 3 a member failed (local) or sbatch refused the job.
