@@ -91,12 +91,12 @@ def test_the_scene_is_the_stability_tank_scaled_by_0_4(sweep):
 
 
 def _data():
-    """Hand-made figures: the reference SI 0.5, DI 0.8; core-seconds 100."""
+    """Hand-made figures: the reference SI 0.5, DI 0.8; core-seconds 100, CPU seconds 80."""
     return {"reference": "ref", "members": [
         {"name": "ref", "lever": "reference", "value": "-", "SI": 0.5, "DI": 0.8,
-         "SI_sem": 0.01, "DI_sem": 0.008, "core_seconds": 100.0},
+         "SI_sem": 0.01, "DI_sem": 0.008, "core_seconds": 100.0, "cpu_seconds": 80.0},
         {"name": "coarse", "lever": "mesh", "value": "20 mm cells", "SI": 0.55, "DI": 0.76,
-         "SI_sem": 0.02, "DI_sem": 0.016, "core_seconds": 40.0},
+         "SI_sem": 0.02, "DI_sem": 0.016, "core_seconds": 40.0, "cpu_seconds": 20.0},
         {"name": "broken", "lever": "DEM step", "value": "0.35 x Rayleigh",
          "status": "diverged", "core_seconds": 30.0},
     ]}
@@ -110,13 +110,15 @@ def test_lever_rows_compute_eq67_error_and_speed_up_by_hand():
     assert r["coarse"]["dDI_percent"] == pytest.approx(-5.0)
     assert r["coarse"]["scatter_percent"] == pytest.approx(50 * (0.02 / 0.5 + 0.016 / 0.8))
     assert r["coarse"]["speed_up"] == pytest.approx(2.5)
+    assert r["coarse"]["speed_up_cpu"] == pytest.approx(4.0)
     assert r["ref"]["error_percent"] == 0.0 and r["ref"]["speed_up"] == 1.0
     assert math.isnan(r["broken"]["error_percent"])
     text = markdown(_data())
-    assert "| `coarse` | mesh | 20 mm cells | -2.5 | +10.0 | -5.0 | 3.0 | 40 | 2.50 |" in text
+    assert ("| `coarse` | mesh | 20 mm cells | -2.5 | +10.0 | -5.0 | 3.0 | 40 | 2.50 | 20 | "
+            "4.00 |") in text
     assert "| `broken` | DEM step | 0.35 x Rayleigh | -2.5" not in text
-    assert ("| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | 30 | 3.33 |"
-            in text)
+    assert ("| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | 30 | 3.33 | - "
+            "| - |") in text
 
 
 def test_lever_names_from_member_settings():
@@ -138,6 +140,18 @@ def test_benchmark_table_ends_with_the_lever_table_when_the_sweep_was_run(tmp_pa
     _, md = write(results, folder)
     text = md.read_text()
     assert text.rstrip().endswith(
-        "| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | 30 | 3.33 |")
+        "| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | 30 | 3.33 | - | - |")
     assert "| `coarse` | mesh | 20 mm cells | -2.5 |" in text
     assert bench_markdown(results) != text  # without the lever figures: the sentence only
+
+
+def test_cpu_seconds_add_the_last_execution_time_of_the_initial_flow_and_the_solver(tmp_path):
+    from stirtank_orchestrator.bench.cost_accuracy import cpu_seconds
+
+    (tmp_path / "initial-flow").mkdir()
+    (tmp_path / "initial-flow" / "log.simpleFoam").write_text(
+        "Time = 1\nExecutionTime = 0.5 s  ClockTime = 1 s\nTime = 2\n"
+        "ExecutionTime = 12.25 s  ClockTime = 20 s\nEnd\n")
+    assert math.isnan(cpu_seconds(tmp_path / "none"))
+    (tmp_path / "log.stirtankDemFoam").write_text("ExecutionTime = 40 s  ClockTime = 41 s\n")
+    assert cpu_seconds(tmp_path) == pytest.approx(52.25)

@@ -17,11 +17,13 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 from pathlib import Path
 from typing import Any
 
 from stirtank_orchestrator.indexes import relative_error
 
+_EXEC = re.compile(r"^ExecutionTime = ([\d.eE+-]+) s", re.MULTILINE)
 #: case key -> (lever name, how its value reads)
 LEVERS: dict[str, tuple[str, Any]] = {
     "numerics.mesh_size": ("mesh", lambda v: f"{1000 * v:g} mm cells"),
@@ -41,6 +43,18 @@ def lever(settings: dict[str, Any]) -> tuple[str, str]:
     return " + ".join(n for n, _ in named), ", ".join(v for _, v in named)
 
 
+def cpu_seconds(case: Path) -> float:
+    """CPU seconds of the initial flow and the coupled solver (the last ``ExecutionTime`` of
+    each OpenFOAM log; LIGGGHTS runs inside the solver's process). Why beside wall time: on
+    a shared machine wall time also counts the waits for a core."""
+    total = math.nan
+    for log in [*sorted((case / "initial-flow").glob("log.*")), case / "log.stirtankDemFoam"]:
+        found = _EXEC.findall(log.read_text(errors="replace")) if log.is_file() else []
+        if found:
+            total = (0.0 if math.isnan(total) else total) + float(found[-1])
+    return total
+
+
 def _member(run: Any) -> dict[str, Any]:
     from stirtank_orchestrator.report.accuracy import run_cost
     from stirtank_orchestrator.spec import loads, plan
@@ -50,7 +64,8 @@ def _member(run: Any) -> dict[str, Any]:
     row: dict[str, Any] = {"name": run.name, "lever": name, "value": value,
                            "status": (run.run or {}).get("status", "not run"),
                            "n_procs": (run.run or {}).get("n_procs"),
-                           "wall_time_s": wall, "core_seconds": core, "simulated_time": sim}
+                           "wall_time_s": wall, "core_seconds": core, "simulated_time": sim,
+                           "cpu_seconds": cpu_seconds(run.path)}
     case = run.path / "case.toml"
     if case.is_file():
         p = plan(loads(case.read_text(), str(case)))
@@ -93,7 +108,8 @@ def rows(data: dict[str, Any]) -> list[dict[str, Any]]:
     """Each member with ``error_percent`` (Eq. 67 vs the reference), ``dSI_percent``,
     ``dDI_percent`` (signed, member vs reference), ``scatter_percent`` (Eq. 67 of one
     standard error of the member's SI and DI: a floor, frames are correlated) and
-    ``speed_up`` (reference core-seconds / member core-seconds)."""
+    ``speed_up`` (reference core-seconds / member core-seconds; ``speed_up_cpu`` the same
+    with CPU seconds)."""
     members = data["members"]
     ref = next((m for m in members if m["name"] == data["reference"]), None)
     if ref is None:
@@ -103,6 +119,7 @@ def rows(data: dict[str, Any]) -> list[dict[str, Any]]:
     for m in members:
         row = dict(m)
         row["speed_up"] = _ratio(ref.get("core_seconds"), m.get("core_seconds"))
+        row["speed_up_cpu"] = _ratio(ref.get("cpu_seconds"), m.get("cpu_seconds"))
         if _finite(m.get("SI"), m.get("DI"), ref.get("SI"), ref.get("DI")) and ref["SI"] and \
                 ref["DI"]:
             row["error_percent"] = relative_error(m["SI"], m["DI"], ref["SI"], ref["DI"])
@@ -124,6 +141,10 @@ def _ratio(a: Any, b: Any) -> float:
     return a / b if _finite(a, b) and b > 0 else math.nan
 
 
+def _num(v: Any, spec: str = ".0f") -> str:
+    return format(v, spec) if _finite(v) else "-"
+
+
 def _pct(v: Any) -> str:
     return f"{v:+.1f}" if _finite(v) else "-"
 
@@ -131,7 +152,8 @@ def _pct(v: Any) -> str:
 def markdown(data: dict[str, Any]) -> str:
     """The lever table (rows recomputed from the members' figures)."""
     lines = ["| member | lever | value | error % (Eq. 67) | ΔSI % | ΔDI % | ± % | "
-             "core-s | speed-up |", "|---|---|---|---|---|---|---|---|---|"]
+             "core-s | speed-up | CPU s | speed-up (CPU) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows(data):
         scatter = r.get("scatter_percent")
         if r.get("status", "complete") != "complete":
@@ -140,10 +162,10 @@ def markdown(data: dict[str, Any]) -> str:
             f"| `{r['name']}` | {r['lever']} | {r['value']} | {_pct(r['error_percent'])} | "
             f"{_pct(r.get('dSI_percent'))} | {_pct(r.get('dDI_percent'))} | "
             f"{f'{scatter:.1f}' if _finite(scatter) else '-'} | "
-            f"{r['core_seconds']:.0f} | {r['speed_up']:.2f} |"
+            f"{r['core_seconds']:.0f} | {r['speed_up']:.2f} | {_num(r.get('cpu_seconds'))} | "
+            f"{_num(r.get('speed_up_cpu'), '.2f')} |"
             if _finite(r.get("core_seconds"), r.get("speed_up")) else
-            f"| `{r['name']}` | {r['lever']} | {r['value']} | - | - | - | - | - | - "
-            f"({r.get('status', 'not run')}) |")
+            f"| `{r['name']}` | {r['lever']} | {r['value']} | - | - | - | - | - | - | - | - |")
     return "\n".join(lines)
 
 
