@@ -112,7 +112,6 @@ def _baffle_gap(spec, geo, x, y) -> np.ndarray:
     return np.min(gaps, axis=0)
 
 
-@pytest.mark.slow
 def test_thrown_beads_stay_out_of_the_baffles_and_the_turning_impeller(tmp_path):
     """Demo tank: beads thrown from the band below the surface at the baffle meshes, the
     tank tube, the bottom (through the turning impeller) and the surface. None leaves or
