@@ -77,8 +77,9 @@ def _to_local(points, angle):
 
 def test_dem_walls_are_coarse_and_lie_on_the_tank_solids(thesis_case):
     """The DEM's mesh walls: baffles 4 x 12 triangles, impeller hub 24 x 4 + blades 4 x 12 +
-    an open shaft 24 x 2 x 3 (3 bands: smallest angle >= 1 deg), 336 in all instead of the
-    CFD boundary's 6,114; every vertex on a solid of the tank; the chords sag at most
+    an open shaft 24 x 2 x 3 (3 bands: smallest angle >= 1 deg), 336 in all, a tenth or
+    less of the CFD boundary's wall faces (5,281); every vertex on a solid of the tank; the
+    chords sag at most
     0.047 d_p (hub, r = 11 mm) and 0.021 d_p (shaft, r = 5 mm) inside the round surfaces."""
     import math
 
@@ -92,7 +93,11 @@ def test_dem_walls_are_coarse_and_lie_on_the_tank_solids(thesis_case):
     baffles = read_ascii_stl(case / "meshes" / "baffles.stl")
     imp = read_ascii_stl(case / "meshes" / "impeller.stl")
     assert (len(baffles), len(imp)) == (48, 96 + 48 + 144)
-    assert len(baffles) + len(imp) == 336 < 6_114 / 10
+    from foamlib import FoamFile
+
+    cfd = sum(d["nFaces"] for _, d in FoamFile(case / "constant/polyMesh/boundary")[None]
+              if d["type"] == "wall")
+    assert len(baffles) + len(imp) == 336 <= cfd / 10
 
     # baffles: each vertex is a corner of its box, z = 0 or H (the primitives close them)
     pts = baffles.reshape(-1, 3)
