@@ -85,9 +85,12 @@ def test_the_scene_is_the_stability_tank_scaled_by_0_4(sweep):
                 assert getattr(getattr(b, section), key) == pytest.approx(value, rel=1e-9), key
     assert SCALE == 0.4 and b.impeller.shaft_diameter == 0.007 < b.impeller.hub_diameter
     assert (b.impeller.rpm, b.particles.count, b.particles.diameter) == (550.0, 800, 0.001)
-    # long enough for post's steady-window test: >= 30 dumps after the insertion
-    n = b.schedule.end_time / b.numerics.dump_interval
-    assert n - b.schedule.insertion_duration / b.numerics.dump_interval >= 60
+    # post's window (the last 30 dumps when it finds no steady one) starts after the
+    # insertion, and the run ends before the falling cloud reaches the impeller (0.34 s:
+    # the coarse meshes lost a bead there)
+    s, n = b.schedule, b.numerics
+    assert s.end_time - 30 * n.dump_interval > s.insertion_start + s.insertion_duration + 0.1
+    assert s.end_time < 0.34
 
 
 def _data():
