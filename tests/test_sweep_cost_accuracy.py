@@ -158,3 +158,31 @@ def test_cpu_seconds_add_the_last_execution_time_of_the_initial_flow_and_the_sol
     assert math.isnan(cpu_seconds(tmp_path / "none"))
     (tmp_path / "log.stirtankDemFoam").write_text("ExecutionTime = 40 s  ClockTime = 41 s\n")
     assert cpu_seconds(tmp_path) == pytest.approx(52.25)
+
+
+def test_repeats_keep_the_least_cost_and_refuse_different_indexes():
+    from stirtank_orchestrator.bench.cost_accuracy import merge_repeats
+
+    again = _data()
+    again["members"][0].update(core_seconds=90.0, cpu_seconds=70.0)  # ref faster here
+    again["members"][1].update(core_seconds=50.0)
+    merged = merge_repeats(_data(), [again])
+    r = {row["name"]: row for row in merged["rows"]}
+    assert merged["repeats"] == 2
+    assert r["ref"]["core_seconds_repeats"] == [100.0, 90.0]
+    assert r["coarse"]["speed_up"] == pytest.approx(90.0 / 40.0)
+    assert r["coarse"]["speed_up_cpu"] == pytest.approx(70.0 / 20.0)
+    again["members"][1]["SI"] = 0.56
+    with pytest.raises(ValueError, match="member coarse: SI"):
+        merge_repeats(_data(), [again])
+
+
+def test_scatter_is_positive_when_the_reference_di_is_negative():
+    """A cloud that is not yet mixed has DI < 0 (DI = 1 - MI, MI > 1): the standard
+    errors count against |SI_ref| and |DI_ref|."""
+    data = _data()
+    data["members"][0]["DI"] = -0.6
+    r = {row["name"]: row for row in rows(data)}
+    assert r["coarse"]["scatter_percent"] == pytest.approx(50 * (0.02 / 0.5 + 0.016 / 0.6))
+    # Eq. 67 as defined, signs and all: 50 ((0.5 - 0.55)/0.5 + (-0.6 - 0.76)/(-0.6))
+    assert r["coarse"]["error_percent"] == pytest.approx(50 * (-0.1 + 1.36 / 0.6))

@@ -88,6 +88,28 @@ def _member(run: Any) -> dict[str, Any]:
     return row
 
 
+def merge_repeats(data: dict[str, Any], repeats: list[dict[str, Any]]) -> dict[str, Any]:
+    """Cost = the least over the repeats (the run least slowed by other work on a shared
+    machine); SI and DI must agree (a member is deterministic), else ValueError."""
+    by_name = [{m["name"]: m for m in r["members"]} for r in repeats]
+    for m in data["members"]:
+        others = [b[m["name"]] for b in by_name if m["name"] in b]
+        for o in others:
+            for key in ("SI", "DI"):
+                if _finite(m.get(key), o.get(key)) and not math.isclose(m[key], o[key],
+                                                                       rel_tol=1e-9):
+                    raise ValueError(f"member {m['name']}: {key} {m[key]!r} in one repeat, "
+                                     f"{o[key]!r} in another: the runs are not the same")
+        for key in ("wall_time_s", "core_seconds", "cpu_seconds"):
+            values = [x[key] for x in [m, *others] if _finite(x.get(key))]
+            m[f"{key}_repeats"] = values
+            if values:
+                m[key] = min(values)
+    data["repeats"] = 1 + len(repeats)
+    data["rows"] = rows(data)
+    return data
+
+
 def collect(sweep_dir: Path) -> dict[str, Any]:
     """The figures of every member of a sweep folder (post-processing where needed)."""
     from stirtank_orchestrator.report.inputs import load_sweep
@@ -126,7 +148,8 @@ def rows(data: dict[str, Any]) -> list[dict[str, Any]]:
             row["dSI_percent"] = 100.0 * (m["SI"] - ref["SI"]) / ref["SI"]
             row["dDI_percent"] = 100.0 * (m["DI"] - ref["DI"]) / ref["DI"]
             if _finite(m.get("SI_sem"), m.get("DI_sem")):
-                row["scatter_percent"] = 50.0 * (m["SI_sem"] / ref["SI"] + m["DI_sem"] / ref["DI"])
+                row["scatter_percent"] = 50.0 * (m["SI_sem"] / abs(ref["SI"])
+                                                 + m["DI_sem"] / abs(ref["DI"]))
         else:
             row["error_percent"] = math.nan
         out.append(row)
@@ -146,7 +169,7 @@ def _num(v: Any, spec: str = ".0f") -> str:
 
 
 def _pct(v: Any) -> str:
-    return f"{v:+.1f}" if _finite(v) else "-"
+    return f"{v + 0.0:+.1f}" if _finite(v) else "-"  # + 0.0: no "-0.0"
 
 
 def markdown(data: dict[str, Any]) -> str:
@@ -172,17 +195,26 @@ def markdown(data: dict[str, Any]) -> str:
 def main(argv: list[str] | None = None) -> None:  # pragma: no cover - run by hand
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("sweep_dir", type=Path)
+    ap.add_argument("--repeat", type=Path, action="append", default=[],
+                    help="another run of the same sweep: costs are the least of the repeats")
     ap.add_argument("--out", type=Path, default=Path("bench/cost_accuracy"))
     args = ap.parse_args(argv)
     from stirtank_orchestrator.bench.run import machine
 
     data = collect(args.sweep_dir)
+    if args.repeat:
+        data = merge_repeats(data, [collect(d) for d in args.repeat])
     data["machine"] = machine()
     args.out.parent.mkdir(parents=True, exist_ok=True)
     args.out.with_suffix(".json").write_text(json.dumps(data, indent=2) + "\n")
+    m = data["machine"]
     args.out.with_suffix(".md").write_text(
         f"# Error against run time: `stirtank sweep {data['sweep']}`\n\n{data['measure']}; "
-        f"reference `{data['reference']}`.\n\n{markdown(data)}\n")
+        f"reference `{data['reference']}`. Costs: the least of {data.get('repeats', 1)} "
+        f"run(s) of the sweep, np 1, on {m['cpu']} ({m['cores']} cores, load average "
+        f"{m['load_average']} at the end: shared). ± %: Eq. 67 of one standard error of the "
+        f"member's SI and DI over its window (frames are correlated: a floor).\n\n"
+        f"{markdown(data)}\n")
     print(markdown(data))
 
 
