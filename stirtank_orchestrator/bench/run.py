@@ -146,12 +146,11 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
     results: dict[str, Any] = {"machine": machine(), "repeats": repeats, "quick": quick,
                                "scenes": {}, "figures": [], "phase_split": {}}
     for scene in scenes:
-        # the thesis-size scene: one repeat, np 1 only (it takes minutes on this machine)
+        # the thesis-size scene over a shorter window: its coupling steps take ~0.5 s
         big = scene == "thesis"
         try:
-            r = bench_scene(scene, work, 1 if big else repeats,
-                            min(window, THESIS_WINDOW) if big else window, np2=not big,
-                            echo=echo)
+            r = bench_scene(scene, work, repeats,
+                            min(window, THESIS_WINDOW) if big else window, echo=echo)
         except Exception as err:  # record the scene as missing, keep the others
             results.setdefault("failed", {})[scene] = str(err)[-1000:]
             echo(f"{scene}: failed: {err}")
