@@ -99,7 +99,8 @@ def _data():
         {"name": "ref", "lever": "reference", "value": "-", "SI": 0.5, "DI": 0.8,
          "SI_sem": 0.01, "DI_sem": 0.008, "core_seconds": 100.0, "cpu_seconds": 80.0},
         {"name": "coarse", "lever": "mesh", "value": "20 mm cells", "SI": 0.55, "DI": 0.76,
-         "SI_sem": 0.02, "DI_sem": 0.016, "core_seconds": 40.0, "cpu_seconds": 20.0},
+         "SI_sem": 0.02, "DI_sem": 0.016, "core_seconds": 40.0, "cpu_seconds": 20.0,
+         "cells": 3500, "dem_dt": 2e-6},
         {"name": "broken", "lever": "DEM step", "value": "0.35 x Rayleigh",
          "status": "diverged", "core_seconds": 30.0},
     ]}
@@ -117,11 +118,11 @@ def test_lever_rows_compute_eq67_error_and_speed_up_by_hand():
     assert r["ref"]["error_percent"] == 0.0 and r["ref"]["speed_up"] == 1.0
     assert math.isnan(r["broken"]["error_percent"])
     text = markdown(_data())
-    assert ("| `coarse` | mesh | 20 mm cells | -2.5 | +10.0 | -5.0 | 3.0 | 40 | 2.50 | 20 | "
-            "4.00 |") in text
-    assert "| `broken` | DEM step | 0.35 x Rayleigh | -2.5" not in text
-    assert ("| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | 30 | 3.33 | - "
-            "| - |") in text
+    assert ("| `coarse` | mesh | 20 mm cells | 3500 | 2e-06 | -2.50 | +10.00 | -5.00 | 3.0 | 40 | "
+            "2.50 | 20 | 4.00 |") in text
+    assert "| `broken` | DEM step | 0.35 x Rayleigh | -2.50" not in text
+    assert ("| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | - | - | 30 | "
+            "3.33 | - | - |") in text
 
 
 def test_lever_names_from_member_settings():
@@ -143,8 +144,9 @@ def test_benchmark_table_ends_with_the_lever_table_when_the_sweep_was_run(tmp_pa
     _, md = write(results, folder)
     text = md.read_text()
     assert text.rstrip().endswith(
-        "| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | 30 | 3.33 | - | - |")
-    assert "| `coarse` | mesh | 20 mm cells | -2.5 |" in text
+        "| `broken` | DEM step | 0.35 x Rayleigh (diverged) | - | - | - | - | - | - | 30 | 3.33 "
+        "| - | - |")
+    assert "| `coarse` | mesh | 20 mm cells | 3500 | 2e-06 | -2.50 |" in text
     assert bench_markdown(results) != text  # without the lever figures: the sentence only
 
 

@@ -169,26 +169,28 @@ def _num(v: Any, spec: str = ".0f") -> str:
 
 
 def _pct(v: Any) -> str:
-    return f"{v + 0.0:+.1f}" if _finite(v) else "-"  # + 0.0: no "-0.0"
+    return f"{v + 0.0:+.2f}" if _finite(v) else "-"  # + 0.0: no "-0.00"
 
 
 def markdown(data: dict[str, Any]) -> str:
     """The lever table (rows recomputed from the members' figures)."""
-    lines = ["| member | lever | value | error % (Eq. 67) | ΔSI % | ΔDI % | ± % | "
-             "core-s | speed-up | CPU s | speed-up (CPU) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| member | lever | value | cells | Δt_DEM s | error % (Eq. 67) | ΔSI % | ΔDI % | "
+             "± % | core-s | speed-up | CPU s | speed-up (CPU) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows(data):
         scatter = r.get("scatter_percent")
         if r.get("status", "complete") != "complete":
             r["value"] = f"{r['value']} ({r['status']})"
         lines.append(
-            f"| `{r['name']}` | {r['lever']} | {r['value']} | {_pct(r['error_percent'])} | "
+            f"| `{r['name']}` | {r['lever']} | {r['value']} | {_num(r.get('cells'))} | "
+            f"{_num(r.get('dem_dt'), '.3g')} | {_pct(r['error_percent'])} | "
             f"{_pct(r.get('dSI_percent'))} | {_pct(r.get('dDI_percent'))} | "
             f"{f'{scatter:.1f}' if _finite(scatter) else '-'} | "
             f"{r['core_seconds']:.0f} | {r['speed_up']:.2f} | {_num(r.get('cpu_seconds'))} | "
             f"{_num(r.get('speed_up_cpu'), '.2f')} |"
             if _finite(r.get("core_seconds"), r.get("speed_up")) else
-            f"| `{r['name']}` | {r['lever']} | {r['value']} | - | - | - | - | - | - | - | - |")
+            f"| `{r['name']}` | {r['lever']} | {r['value']} | {_num(r.get('cells'))} | "
+            f"{_num(r.get('dem_dt'), '.3g')} | - | - | - | - | - | - | - | - |")
     return "\n".join(lines)
 
 
