@@ -159,7 +159,7 @@ def test_a_reused_mesh_gets_fresh_walls_not_an_older_case_s(tmp_path):
     data["particles"]["count"] = 60  # the same mesh key
     again = write_case(case, validate(data, source="recount"))
     assert not again.remeshed
-    assert sorted(p.name for p in (case / "meshes").iterdir()) == ["baffles.stl",
-                                                                  "impeller.stl"]
+    assert sorted(p.name for p in (case / "meshes").glob("*.stl")) == ["baffles.stl",
+                                                                      "impeller.stl"]
     script = (case / "in.liggghts").read_text()
     assert "tank.stl" not in script and "nparticles 60 " in script

@@ -5,6 +5,7 @@ import math
 import re
 import subprocess
 
+import numpy as np
 import pytest
 
 from stirtank_orchestrator.case.writer import write_case
@@ -128,12 +129,13 @@ def test_liggghts_script_is_ready_for_the_solver(demo):
     assert "fix cfd2 all couple/cfd/force\n" in script
     # tank tube and bottom are LIGGGHTS primitives, baffles and impeller coarse meshes
     assert "mesh n_meshes 2 meshes baffles impeller\n" in script
-    assert "primitive type 1 zcylinder 0.1255 0.0 0.0\n" in script
+    tube = float(re.search(r"primitive type 1 zcylinder (\S+) 0.0 0.0\n", script).group(1))
+    assert 0.0 < 0.1255 - tube < 0.5 * demo[1].particles.diameter  # the mesh's chords
     assert "primitive type 1 zplane 0.0\n" in script
     n = plan(demo[1]).n_particles
     assert f"nparticles {n} " in script
-    assert sorted(p.name for p in (demo[0] / "meshes").iterdir()) == ["baffles.stl",
-                                                                     "impeller.stl"]
+    assert sorted(p.name for p in (demo[0] / "meshes").glob("*.stl")) == ["baffles.stl",
+                                                                         "impeller.stl"]
 
 
 def test_no_mrf_and_no_turbulence_in_an_unstirred_laminar_scene(settling):
@@ -203,13 +205,31 @@ def test_an_inflow_makes_the_bottom_an_inlet_and_the_surface_an_outlet(fluidized
     # cell-centred drag velocity (the default): the flux variant diverges on tetrahedra
     assert "dragVelocity" not in FoamFile(case / "constant/couplingProperties")
     # the distributor holds the particles: the LIGGGHTS bottom is the plane z = 0 (whole
-    # bottom, no holes), the tube the 18 mm cylinder; nothing else stands in this tank
+    # bottom, no holes), the tube the cylinder inscribed in the mesh's faceted 18 mm wall;
+    # nothing else stands in this tank
     script = (case / "in.liggghts").read_text()
-    walls = [ln for ln in script.splitlines() if "wall/gran" in ln]
-    assert [ln.split(" primitive type 1 ")[1] for ln in walls] == [
-        "zcylinder 0.018 0.0 0.0", "zplane 0.0", f"zplane {spec.tank.liquid_height!r}"]
-    assert spec.tank.radius == 0.018
+    walls = [ln.split(" primitive type 1 ")[1] for ln in script.splitlines()
+             if "wall/gran" in ln]
+    tube = float(walls[0].split()[1])
+    assert walls == [f"zcylinder {tube!r} 0.0 0.0", "zplane 0.0",
+                     f"zplane {spec.tank.liquid_height!r}"]
     assert "mesh/surface" not in script and not list((case / "meshes").glob("*.stl"))
+    # the inscribed radius, brute force: 201 points along every edge of the tube's faces
+    mesh = case / "constant/polyMesh"
+    tank = dict(FoamFile(mesh / "boundary")[None])["tank"]
+    pts = np.asarray(FoamFile(mesh / "points")[None], dtype=float)
+    faces = np.array(FoamFile(mesh / "faces")[None][tank["startFace"]:][:tank["nFaces"]])
+    tri = pts[faces]
+    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    tube_faces = tri[np.abs(normal[:, 2]) < 0.5 * np.linalg.norm(normal, axis=1)]
+    assert np.allclose(np.hypot(tube_faces[..., 0], tube_faces[..., 1]), 0.018, rtol=1e-6)
+    s = np.linspace(0.0, 1.0, 201)[:, None, None]
+    least = min(np.hypot(*((1 - s) * tube_faces[:, a, :2] + s * tube_faces[:, b, :2]
+                           ).transpose(2, 0, 1)).min() for a, b in ((0, 1), (1, 2), (2, 0)))
+    assert tube == pytest.approx(least, abs=1e-7)
+    # 12 mm cells on an 18 mm circle: the chords come in more than a bead's radius, so a
+    # bead on the exact circle could have its centre in no cell
+    assert 0.5 * spec.particles.diameter < 0.018 - tube < 0.018 * (1 - math.cos(math.pi / 6))
     # a closed tank has neither
     assert "bottom" not in (demo[0] / "constant/polyMesh/boundary").read_text()
     assert "dragVelocity" not in (demo[0] / "constant/couplingProperties").read_text()

@@ -81,6 +81,7 @@ def test_dem_walls_are_coarse_and_lie_on_the_tank_solids(thesis_case):
     less of the CFD boundary's wall faces (5,281); every vertex on a solid of the tank; the
     chords sag at most
     0.047 d_p (hub, r = 11 mm) and 0.021 d_p (shaft, r = 5 mm) inside the round surfaces."""
+    import json
     import math
 
     from stirtank_orchestrator.geometry.tank import TankGeometry
@@ -89,7 +90,7 @@ def test_dem_walls_are_coarse_and_lie_on_the_tank_solids(thesis_case):
     geo = TankGeometry.from_spec(spec)
     d_p, h = spec.particles.diameter, spec.tank.liquid_height
     assert sorted(p.name for p in (case / "meshes").iterdir()) == ["baffles.stl",
-                                                                  "impeller.stl"]
+                                                                  "impeller.stl", "walls.json"]
     baffles = read_ascii_stl(case / "meshes" / "baffles.stl")
     imp = read_ascii_stl(case / "meshes" / "impeller.stl")
     assert (len(baffles), len(imp)) == (48, 96 + 48 + 144)
@@ -142,8 +143,10 @@ def test_dem_walls_are_coarse_and_lie_on_the_tank_solids(thesis_case):
     assert (0.005 - rm[shaft].min()) / d_p == pytest.approx(0.0214, abs=1e-4)
 
     script = (case / "in.liggghts").read_text()
-    assert "primitive type 1 zcylinder 0.1255 0.0 0.0" in script  # = tank radius
-    assert spec.tank.radius == 0.1255
+    # the tube: the cylinder inscribed in the mesh's faceted wall (chords <= 0.2 d_p in)
+    tube = json.loads((case / "meshes" / "walls.json").read_text())["tube_radius"]
+    assert f"primitive type 1 zcylinder {tube!r} 0.0 0.0\n" in script
+    assert 0.0 < spec.tank.radius - tube < 0.2 * d_p
     assert "primitive type 1 zplane 0.0\n" in script
     assert f"primitive type 1 zplane {h!r}\n" in script
     assert "meshes baffles impeller" in script and "tank.stl" not in script

@@ -3,6 +3,7 @@ volume, its rotor zone is the MRF cylinder less the impeller inside it, and its 
 are named and typed as in the gmsh mesh (the same dictionaries serve both)."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -99,12 +100,14 @@ def test_snappy_patches_match_the_gmsh_names_and_types(snappy_case):
 
     spec = snappy_case[1]
     walls = liggghts_walls(TankGeometry.from_spec(spec), spec.particles.diameter)
-    assert sorted(p.name for p in (case / "meshes").iterdir()) == ["baffles.stl",
-                                                                  "impeller.stl"]
+    assert sorted(p.name for p in (case / "meshes").glob("*.stl")) == ["baffles.stl",
+                                                                      "impeller.stl"]
     for name, count in (("baffles", 48), ("impeller", 288)):
         got = read_ascii_stl(case / "meshes" / f"{name}.stl")
         assert len(got) == count and np.allclose(got, walls[name], rtol=0, atol=1e-9)
-    assert "zcylinder 0.1255 0.0 0.0" in (case / "in.liggghts").read_text()
+    # the tube is inscribed in the snapped wall: hex faces, chords of up to a cell
+    tube = float(re.search(r"zcylinder (\S+) 0.0 0.0", (case / "in.liggghts").read_text())[1])
+    assert 0.0 < spec.tank.radius - tube < 0.5 * spec.particles.diameter
 
 
 def test_openfoam_reads_the_snappy_dictionaries(snappy_case):

@@ -1,24 +1,26 @@
 """The LIGGGHTS script of a stirred-tank case, from ``liggghts_inputs/stirred_tank.in``.
 
 Walls: the tank tube and bottom are LIGGGHTS primitives (``zcylinder``, ``zplane 0``; with
-an inflow the bottom plane is the distributor that holds the bed); baffles and impeller +
-shaft are coarse analytic meshes (``meshes/*.stl``, ``geometry.surfaces.liggghts_walls``),
-not the CFD boundary: LIGGGHTS' mesh fixes cost time per triangle on every step and every
-``run``. The impeller mesh turns about the same axis, with the same sense and speed as the
-MRF zone (``axis`` by the right-hand rule, ``period = 2 pi / omega``). The free surface is
-a flat wall for the particles: the liquid ends there, so a particle above it would be lost
-to the coupling.
+an inflow the bottom plane is the distributor that holds the bed; the cylinder is the CFD
+mesh's inscribed one, ``mesh.inscribed``, so no bead centre leaves the cells); baffles
+and impeller + shaft are coarse analytic meshes (``meshes/*.stl``,
+``geometry.surfaces.liggghts_walls``), not the CFD boundary: LIGGGHTS' mesh fixes cost
+time per triangle on every step and every ``run``. The impeller mesh turns about the same
+axis, with the same sense and speed as the MRF zone (``axis`` by the right-hand rule,
+``period = 2 pi / omega``). The free surface is a flat wall for the particles: the liquid
+ends there, so a particle above it would be lost to the coupling.
 """
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import GRAVITY, INSERTION_FIX, omega_period, vec
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import liggghts_walls
-from stirtank_orchestrator.geometry.tank import TankGeometry
+from stirtank_orchestrator.geometry.tank import TANK, TankGeometry
 from stirtank_orchestrator.liggghts.scripts import (
     SEEDS,
     WALL_MODEL,
@@ -30,6 +32,8 @@ from stirtank_orchestrator.spec.model import CaseSpec
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
 
 MESH_DIR = "meshes"
+#: what ``write_walls`` measured (the tube radius), beside the wall files
+WALLS_FILE = "walls.json"
 #: each insertion batch may fill at most this fraction of the insertion band
 BATCH_FILL = 0.05
 #: the number of insertion batches over the window (at least)
@@ -125,9 +129,13 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = Fa
 def write_walls(case: Path, spec: CaseSpec, geo: TankGeometry) -> list[str]:
     """Write the DEM's mesh walls to ``case/meshes/<name>.stl``; return their names.
 
-    From the geometry and d_p alone (not the mesher), so both meshers, a reused mesh and a
-    resumed run get the same walls; stale wall files of an older case are removed.
+    From the geometry and d_p (not the mesher's triangles), so both meshers, a reused mesh
+    and a resumed run get the same walls; stale wall files of an older case are removed.
+    ``walls.json`` records the tube radius: the polyMesh's inscribed one when there is a
+    mesh, else the tank's.
     """
+    from stirtank_orchestrator.mesh.inscribed import inscribed_radius
+
     folder = case / MESH_DIR
     folder.mkdir(parents=True, exist_ok=True)
     for old in folder.glob("*.stl"):
@@ -135,10 +143,23 @@ def write_walls(case: Path, spec: CaseSpec, geo: TankGeometry) -> list[str]:
     walls = liggghts_walls(geo, spec.particles.diameter)
     for name, triangles in walls.items():
         write_ascii_stl(folder / f"{name}.stl", name, triangles)
+    meshed = (case / "constant" / "polyMesh" / "faces").is_file()
+    radius = min(geo.radius, inscribed_radius(case, TANK)) if meshed else geo.radius
+    (folder / WALLS_FILE).write_text(json.dumps(
+        {"tube_radius": radius, "tank_radius": geo.radius,
+         "triangles": {name: len(t) for name, t in walls.items()}}, indent=2))
     return sorted(walls)
 
 
-def _walls(spec: CaseSpec, geo: TankGeometry, plan: Plan, stl: list[str]) -> str:
+def tube_radius(case: Path, geo: TankGeometry) -> float:
+    """The DEM tube's radius [m]: ``write_walls``'s record, else the tank's."""
+    record = case / MESH_DIR / WALLS_FILE
+    if record.is_file():
+        return float(json.loads(record.read_text())["tube_radius"])
+    return geo.radius
+
+
+def _walls(geo: TankGeometry, plan: Plan, stl: list[str], tube: float) -> str:
     lines = [f"fix {name} all mesh/surface file {MESH_DIR}/{name}.stl type 1 "
              "curvature_tolerant yes" for name in stl]
     if "impeller" in stl:
@@ -148,7 +169,7 @@ def _walls(spec: CaseSpec, geo: TankGeometry, plan: Plan, stl: list[str]) -> str
         lines.append(f"fix walls all wall/gran {WALL_MODEL} mesh n_meshes {len(stl)} "
                      f"meshes {' '.join(stl)}")
     lines += [f"fix tankwall all wall/gran {WALL_MODEL} primitive type 1 zcylinder "
-              f"{geo.radius!r} 0.0 0.0",
+              f"{tube!r} 0.0 0.0",
               f"fix bottom all wall/gran {WALL_MODEL} primitive type 1 zplane 0.0",
               f"fix surface all wall/gran {WALL_MODEL} primitive type 1 zplane "
               f"{geo.liquid_height!r}"]
@@ -184,7 +205,7 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
         contact_range=contact_range_command(p.youngs_modulus),
         restitution=p.restitution, sliding_friction=p.sliding_friction,
         rolling_friction=p.rolling_friction, dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
-        walls=_walls(spec, geo, plan, stl), n_particles=plan.n_particles,
+        walls=_walls(geo, plan, stl, tube_radius(case, geo)), n_particles=plan.n_particles,
         insertion_duration=spec.schedule.insertion_duration,
         insertion=(_insertion(spec, geo, plan, resumed=restart is not None) if insert else
                    "# every particle was inserted before the checkpoint"),
