@@ -187,8 +187,12 @@ def main() -> None:  # pragma: no cover - `make bench`
     quick = os.environ.get("BENCH_QUICK", "") not in ("", "0")
     with tempfile.TemporaryDirectory(prefix="stirtank-bench-") as tmp:
         work = Path(os.environ.get("BENCH_WORK", tmp))
-        run_bench(Path("bench"), work, quick)
-    print("wrote bench/results.json and bench/results.md")
+        results = run_bench(Path("bench"), work, quick)
+    from stirtank_orchestrator.bench.tables import fill_readme
+
+    readme = Path("README.md")
+    filled = not quick and readme.is_file() and fill_readme(readme, results)
+    print("wrote bench/results.json and bench/results.md" + (", README's table" if filled else ""))
 
 
 if __name__ == "__main__":  # pragma: no cover
