@@ -24,6 +24,10 @@ Description
 #include "meshSearch.H"
 #include "boundBox.H"
 #include "cyclicPolyPatch.H"
+#include "processorPolyPatch.H"
+#include "indexedOctree.H"
+#include "treeDataFace.H"
+#include "Random.H"
 
 namespace Foam
 {
@@ -35,6 +39,8 @@ class particleLocator
     boundBox bounds_;
     boundBox globalBounds_;
     FixedList<bool, 3> periodic_;
+    //- This rank's processor-boundary faces (none in a serial run)
+    autoPtr<indexedOctree<treeDataFace>> processorFaces_;
 
     point wrap(const point& p) const
     {
@@ -78,6 +84,46 @@ public:
         {
             reduce(periodic_[d], orOp<bool>());
         }
+        DynamicList<label> faces;
+        for (const polyPatch& pp : mesh.boundaryMesh())
+        {
+            if (isA<processorPolyPatch>(pp))
+            {
+                faces.append(identity(pp.size(), pp.start()));
+            }
+        }
+        if (faces.size())
+        {
+            Random rnd(123);
+            processorFaces_.reset
+            (
+                new indexedOctree<treeDataFace>
+                (
+                    treeDataFace(true, mesh, faces),
+                    treeBoundBox(mesh.points()).extend(rnd, 1e-4),
+                    8, 10, 3.0
+                )
+            );
+        }
+    }
+
+    //- Can the sphere (x, r), centred in no local cell, still overlap a
+    //  local cell? Only through one of this rank's processor faces (walls
+    //  aside): every rank sees every particle, and on each the divided
+    //  model would otherwise search 19 points of every particle whose
+    //  sphere is inside its (ragged, overlapping) bounding box
+    bool reachesFromOutside(const point& x, const scalar r) const
+    {
+        if (!processorFaces_.valid())
+        {
+            return false;
+        }
+        const point p(wrap(x));
+        if (!bounds_.overlaps(p, sqr(r)))
+        {
+            return false;
+        }
+        return processorFaces_->findNearest(p, sqr(r)).hit();
     }
 
     //- A point just outside a wall (a particle pressed into it by a contact,

@@ -73,6 +73,12 @@ Foam::scalar Foam::voidFractionModels::divided::add
         solidVolume[cell] += Vp;
         return Vp;
     }
+    // A particle held by another rank (or by none) reaches this rank's cells
+    // only across a processor face: the others have nothing here
+    if (cell < 0 && !locator_.reachesFromOutside(x, radius))
+    {
+        return 0;
+    }
     const scalar dV = Vp/offsets_.size();
     scalar added = 0;
     for (const vector& o : offsets_)
