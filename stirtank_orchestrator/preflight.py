@@ -153,17 +153,21 @@ def _contacts(s: Setup, out: Judgement) -> None:
     out.figures.update(rayleigh_time_step=t_r, rayleigh_fraction=s.dt_dem / t_r,
                        collision_speed=s.collision_speed, hertz_contact_time=t_c,
                        contact_steps=t_c / s.dt_dem, dt_dem_limit=need)
-    fix = (f"set {s.key('dt_dem')} <= {need:.3g} s (a whole fraction of "
-           f"{s.key('dt_cfd')}) or lower {s.key('youngs_modulus')}")
+    # the step may be given as a fraction of the Rayleigh step: name it in those terms
+    as_fraction = s.key("dt_dem").endswith("rayleigh_fraction")
+    shown = s.dt_dem / t_r if as_fraction else s.dt_dem
+    fix = (f"set {s.key('dt_dem')} <= {need / t_r:.3g} (of the Rayleigh step {t_r:.3g} s)"
+           if as_fraction else f"set {s.key('dt_dem')} <= {need:.3g} s (a whole fraction of "
+           f"{s.key('dt_cfd')})") + f" or lower {s.key('youngs_modulus')}"
     if s.dt_dem > RAYLEIGH_FRACTION_MAX * t_r:
         out.issues.append(Issue(
-            s.key("dt_dem"), s.dt_dem,
+            s.key("dt_dem"), shown,
             f"DEM step is {s.dt_dem / t_r:.0%} of the Rayleigh step {t_r:.3g} s "
             f"(Y = {s.youngs_modulus:.3g} Pa, d_p = {s.dp:.3g} m; thesis Eq. 7)",
             f"<= {RAYLEIGH_FRACTION_MAX:.0%} of it = {RAYLEIGH_FRACTION_MAX * t_r:.3g} s", fix))
     if t_c / s.dt_dem < STEPS_PER_CONTACT_MIN:
         out.issues.append(Issue(
-            s.key("dt_dem"), s.dt_dem,
+            s.key("dt_dem"), shown,
             f"a Hertz contact at the collision speed {s.collision_speed:.3g} m/s lasts "
             f"{t_c:.3g} s = {t_c / s.dt_dem:.1f} DEM steps",
             f">= {STEPS_PER_CONTACT_MIN} steps, dt_dem <= {t_c / STEPS_PER_CONTACT_MIN:.3g} s",

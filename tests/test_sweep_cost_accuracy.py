@@ -11,6 +11,7 @@ from stirtank_orchestrator.bench.tables import markdown as bench_markdown
 from stirtank_orchestrator.bench.tables import write
 from stirtank_orchestrator.case.preflight import preflight
 from stirtank_orchestrator.spec import plan
+from stirtank_orchestrator.spec.io import validate
 from stirtank_orchestrator.stability.scene import SCALE, _scaled_geometry
 from stirtank_orchestrator.sweep.spec import load_sweep, shipped_names
 
@@ -188,3 +189,20 @@ def test_scatter_is_positive_when_the_reference_di_is_negative():
     assert r["coarse"]["scatter_percent"] == pytest.approx(50 * (0.02 / 0.5 + 0.016 / 0.6))
     # Eq. 67 as defined, signs and all: 50 ((0.5 - 0.55)/0.5 + (-0.6 - 0.76)/(-0.6))
     assert r["coarse"]["error_percent"] == pytest.approx(50 * (-0.1 + 1.36 / 0.6))
+
+
+def test_a_dem_step_given_as_a_rayleigh_fraction_is_refused_in_those_terms(sweep):
+    """0.45 of the Rayleigh step leaves < 10 DEM steps per Hertz contact: the refusal names
+    the fraction key with the fraction the plan takes (not the step in seconds) and its
+    limit as a fraction."""
+    ref = next(m for m in sweep.members if m.name == "reference").spec
+    data = ref.model_dump(mode="json")
+    data["numerics"]["dem_dt_rayleigh_fraction"] = 0.45
+    spec = validate(data, source="test")
+    issues, _ = preflight(spec, need_solver=False)
+    dt = [i for i in issues if i.path == "numerics.dem_dt_rayleigh_fraction"]
+    assert dt, [str(i) for i in issues]
+    pl = plan(spec)
+    assert dt[0].value == pytest.approx(pl.dem_dt / pl.rayleigh_dt)
+    assert 0.3 < dt[0].value <= 0.45
+    assert "(of the Rayleigh step" in dt[0].hint
