@@ -9,6 +9,9 @@ import sys
 import numpy as np
 import pytest
 
+from stirtank_orchestrator.case.foam import insertion_end
+from stirtank_orchestrator.spec.io import load
+
 pytestmark = [pytest.mark.slow, pytest.mark.solver]
 
 N_BEADS = 150
@@ -49,6 +52,14 @@ def test_short_coupled_stirred_tank_run_keeps_every_bead_and_feels_the_fluid(tmp
     assert rows[-1, 0] == pytest.approx(0.03)
     n_particles, n_lost = rows[-1, 1], rows[:, 2]
     assert n_particles == N_BEADS  # all inserted, none deleted
+    # the insertion fix is dropped one coupling step after the band's window (it costs
+    # LIGGGHTS work on every run), and only once every bead is in
+    end = insertion_end(load(case / "case.toml"))
+    assert end == pytest.approx(0.01 + 2e-4)
+    log = (case / "log.stirtankDemFoam").read_text()
+    dropped = [float(t) for t in re.findall(r"Insertion over \(t = ([0-9.eE+-]+) s\)", log)]
+    assert dropped == [pytest.approx(end)]
+    assert rows[rows[:, 0] <= end + 1e-12, 1].max() == N_BEADS
     assert n_lost.max() == 0
     assert rows[:, 9].max() < 3.0  # Courant within the case's limit
     # Beads falling from rest: the fluid pushes up by at least the buoyancy and, since

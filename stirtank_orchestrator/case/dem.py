@@ -17,7 +17,7 @@ import json
 import math
 from pathlib import Path
 
-from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
+from stirtank_orchestrator.case.foam import GRAVITY, INSERTION_FIX, omega_period, vec
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import liggghts_walls
 from stirtank_orchestrator.geometry.tank import TANK, TankGeometry
@@ -71,7 +71,7 @@ def _bed(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
     top = bed_height(spec, geo, plan)
     lines = [
         f"region ins cylinder z 0.0 0.0 {r_out!r} 0.0 {top!r} units box",
-        f"fix ins all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
+        f"fix {INSERTION_FIX} all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
         "maxattempt 1000 insert_every once overlapcheck yes all_in yes "
         f"vel constant 0.0 0.0 0.0 particles_in_region {plan.n_particles} region ins",
     ]
@@ -80,8 +80,8 @@ def _bed(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
         # random trial packs no denser than ~0.32: a dry fall under gravity, before the
         # coupling's fixes exist, settles it; the step counter restarts so t = 0 is
         # still the coupled run's first step (dumps, restarts)
-        lines += ["fix settle all nve/sphere", f"run {steps}", "unfix settle", "unfix ins",
-                  "reset_timestep 0"]
+        lines += ["fix settle all nve/sphere", f"run {steps}", "unfix settle",
+                  f"unfix {INSERTION_FIX}", "reset_timestep 0"]
     return lines
 
 
@@ -119,7 +119,7 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = Fa
     if s.initial_bed_fraction > 0:
         return "\n".join(template + _bed(spec, geo, plan))
     lines += template + [
-        f"fix ins all insert/rate/region seed {SEEDS[2]} distributiontemplate pdd "
+        f"fix {INSERTION_FIX} all insert/rate/region seed {SEEDS[2]} distributiontemplate pdd "
         f"nparticles {plan.n_particles} particlerate {rate!r} insert_every {every} "
         f"{start}overlapcheck yes all_in yes vel constant 0.0 0.0 0.0 region ins",
     ]

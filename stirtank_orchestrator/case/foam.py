@@ -27,6 +27,8 @@ from stirtank_orchestrator.spec.model import CaseSpec
 from stirtank_orchestrator.templates import CASE_TEMPLATES, render
 
 LIGGGHTS_SCRIPT = "in.liggghts"
+#: the LIGGGHTS insertion fix's ID (case.dem writes it; the solver drops it when done)
+INSERTION_FIX = "ins"
 #: turbulence intensity and length scale (fraction of D) of the initial k and epsilon
 INITIAL_INTENSITY = 0.05
 INITIAL_LENGTH = 0.07
@@ -147,6 +149,21 @@ def model_coeffs(spec: CaseSpec) -> str:
     return text
 
 
+def insertion_end(spec: CaseSpec) -> float:
+    """Time [s] by which the insertion fix has put in its last particle.
+
+    Why the solver is told: LIGGGHTS' insertion fix does work over all particles at every
+    ``run`` command, also after it is done (measured: ~1 us per particle per run, half the
+    DEM time of a coupling step with the thesis charge), so the solver unfixes it then.
+    The bed is packed in the solver's one-step set-up run; the band's last batch enters
+    before ``insertion_start + insertion_duration``, one coupling step more is the margin.
+    """
+    s = spec.schedule
+    if s.initial_bed_fraction > 0:
+        return 0.0
+    return s.insertion_start + s.insertion_duration + spec.numerics.cfd_dt
+
+
 def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
     m, n = spec.models, spec.numerics
     write_dict(case, "constant/g", gx=0.0, gy=0.0, gz=-GRAVITY)
@@ -161,6 +178,9 @@ def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
         # flux-rebuilt one (dragVelocity flux, the box fluidized-bed scene's choice on hexes)
         # diverged on the generator's tetrahedra (fluidized-bed preset: Co 160 at step 2)
         model_coeffs=model_coeffs(spec),
+        insertion=("// dropped by the solver at the first coupling step past endTime [s]\n"
+                   f"insertion\n{{\n    fix             {INSERTION_FIX};\n"
+                   f"    endTime         {insertion_end(spec)!r};\n}}"),
         smoothing_length=m.smoothing_length,
         max_courant=n.max_courant,
         min_voidfraction_raw=0.05, max_lost_particles=max(0, plan.n_particles // 1000),

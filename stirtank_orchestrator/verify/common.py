@@ -185,6 +185,7 @@ def write_common_dicts(case: Path, p: SceneParameters, write_every: int, functio
         implicit_particle_drag=p.implicit_particle_drag, drag_model=p.drag,
         void_fraction_model=p.void_fraction_model, voidfraction_min=0.3,
         force_models=force_models, model_coeffs=extra_coupling,
+        insertion="// no insertion fix: the particles are created in the script",
         smoothing_length=p.smoothing_length,
         **c,
     )

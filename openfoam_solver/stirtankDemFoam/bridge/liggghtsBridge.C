@@ -10,6 +10,7 @@
 #include "library_cfd_coupling.h"
 #include "atom.h"
 #include "update.h"
+#include "modify.h"
 
 #include <cstdlib>
 #include <cstring>
@@ -66,6 +67,12 @@ void LiggghtsBridge::run(int nSteps)
     }
     firstRun_ = false;
     lammps_command(lmp_, cmd.c_str());
+}
+
+
+bool LiggghtsBridge::hasFix(const std::string& id) const
+{
+    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->modify->find_fix(id.c_str()) >= 0;
 }
 
 

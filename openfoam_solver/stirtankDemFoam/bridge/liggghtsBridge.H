@@ -50,6 +50,9 @@ public:
     //- Advance the DEM by nSteps (set-up only on the very first call)
     void run(int nSteps);
 
+    //- Does the script (still) define the fix with this ID?
+    bool hasFix(const std::string& id) const;
+
     //- Largest particle tag (the length of every exchange array)
     int maxTag() const;
 

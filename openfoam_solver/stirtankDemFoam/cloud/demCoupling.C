@@ -247,6 +247,10 @@ Foam::demCoupling::demCoupling
             dict.getOrDefault<fileName>("liggghtsLog", "log.liggghts")
         )
     );
+    const dictionary& insertion = dict.subOrEmptyDict("insertion");
+    insertionFix_ = insertion.getOrDefault<word>("fix", word::null);
+    insertionEnd_ = insertion.getOrDefault<scalar>("endTime", 0);
+
     // Pulling before any run crashes LIGGGHTS: one set-up step now, and the
     // first coupling step runs one step less to stay in time with the fluid
     dem_->run(1);
@@ -846,6 +850,31 @@ void Foam::demCoupling::logParticleForces(const UList<particleSample>& held)
 }
 
 
+void Foam::demCoupling::dropFinishedInsertion()
+{
+    if (insertionFix_.empty())
+    {
+        return;
+    }
+    const Time& runTime = mesh_.time();
+    const scalar dt = runTime.deltaTValue();
+    // this coupling step's DEM run starts at t - dt
+    if (runTime.value() - dt < insertionEnd_ - 1e-6*dt)
+    {
+        return;
+    }
+    // absent if the script dropped it itself, or a resumed script left it
+    // out (every particle in before the checkpoint)
+    if (dem_->hasFix(insertionFix_))
+    {
+        dem_->command("unfix " + insertionFix_);
+        Info<< "Insertion over (t = " << insertionEnd_ << " s): LIGGGHTS fix "
+            << insertionFix_ << " dropped" << endl;
+    }
+    insertionFix_.clear();
+}
+
+
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
 void Foam::demCoupling::evolve()
@@ -854,6 +883,7 @@ void Foam::demCoupling::evolve()
     const label n = firstStep_ ? demSteps_ - 1 : demSteps_;
     const bool startStep = firstStep_;
     firstStep_ = false;
+    dropFinishedInsertion();
     if (n > 0)
     {
         dem_->run(n);

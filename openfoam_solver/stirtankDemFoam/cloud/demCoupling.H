@@ -146,6 +146,11 @@ private:
     label rawMinCell_;
     scalar minVoidfraction_;
     bool firstStep_;
+    //- The LIGGGHTS insertion fix and the time its last particle is in:
+    //  the fix costs LIGGGHTS work on every run command (~1 us per particle
+    //  per run, measured) long after that, so it is dropped ("" once done)
+    word insertionFix_;
+    scalar insertionEnd_;
     vector sumForce_;
     vector sumReacting_;
     vector sumFluidSource_;
@@ -166,6 +171,9 @@ private:
     ) const;
     tmp<scalarField> voidfractionOf(const scalarField& solidVolume) const;
     void computeVoidfraction(int maxTag, bool shiftOldTime);
+
+    //- Unfix the insertion fix at the first coupling step past its end
+    void dropFinishedInsertion();
     void computeForces(int maxTag);
     void logParticleForces(const UList<particleSample>& held);
     void sumFluidSource();
