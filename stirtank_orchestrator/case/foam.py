@@ -152,9 +152,10 @@ def model_coeffs(spec: CaseSpec) -> str:
 def insertion_end(spec: CaseSpec) -> float:
     """Time [s] by which the insertion fix has put in its last particle.
 
-    Why the solver is told: LIGGGHTS' insertion fix does work over all particles at every
-    ``run`` command, also after it is done (measured: ~1 us per particle per run, half the
-    DEM time of a coupling step with the thesis charge), so the solver unfixes it then.
+    Why the solver is told: LIGGGHTS' insertion fix keeps costing after its last particle
+    is in, on every step and more on every ``run`` command (LIGGGHTS alone, the thesis's
+    62,904 beads, 100 x ``run 10``: 19.3 s CPU with it, 12.2 s without), so the solver
+    unfixes it then (and sets LIGGGHTS up again: see ``LiggghtsBridge::unfix``).
     The bed is packed in the solver's one-step set-up run; the band's last batch enters
     before ``insertion_start + insertion_duration``, one coupling step more is the margin.
     """

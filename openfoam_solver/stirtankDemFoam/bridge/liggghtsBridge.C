@@ -27,7 +27,7 @@ LiggghtsBridge::LiggghtsBridge
 )
 :
     lmp_(nullptr),
-    firstRun_(true)
+    setupNext_(true)
 {
     // "-screen none" crashes insert/pack on rank 0: send the screen to a file
     std::vector<std::string> args =
@@ -61,11 +61,11 @@ void LiggghtsBridge::command(const std::string& cmd)
 void LiggghtsBridge::run(int nSteps)
 {
     std::string cmd = "run " + std::to_string(nSteps);
-    if (!firstRun_)
+    if (!setupNext_)
     {
         cmd += " pre no post no";
     }
-    firstRun_ = false;
+    setupNext_ = false;
     lammps_command(lmp_, cmd.c_str());
 }
 
@@ -73,6 +73,13 @@ void LiggghtsBridge::run(int nSteps)
 bool LiggghtsBridge::hasFix(const std::string& id) const
 {
     return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->modify->find_fix(id.c_str()) >= 0;
+}
+
+
+void LiggghtsBridge::unfix(const std::string& id)
+{
+    command("unfix " + id);
+    setupNext_ = true;
 }
 
 

@@ -27,7 +27,9 @@ namespace stirtank
 class LiggghtsBridge
 {
     void* lmp_;
-    bool firstRun_;
+    //- The next run sets up (pre yes): the first, and the first after a fix
+    //  was removed
+    bool setupNext_;
 
 public:
 
@@ -47,11 +49,17 @@ public:
     //- Run one LIGGGHTS command
     void command(const std::string& cmd);
 
-    //- Advance the DEM by nSteps (set-up only on the very first call)
+    //- Advance the DEM by nSteps (set-up on the first call and after unfix)
     void run(int nSteps);
 
     //- Does the script (still) define the fix with this ID?
     bool hasFix(const std::string& id) const;
+
+    //- Remove a fix. Why not command("unfix ..."): a "run ... pre no" keeps
+    //  the fix lists LIGGGHTS built at its last set-up, and after an unfix
+    //  they point at the wrong fixes (the particles stop moving); the next
+    //  run sets up again
+    void unfix(const std::string& id);
 
     //- Largest particle tag (the length of every exchange array)
     int maxTag() const;

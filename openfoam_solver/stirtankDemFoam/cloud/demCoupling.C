@@ -867,7 +867,7 @@ void Foam::demCoupling::dropFinishedInsertion()
     // out (every particle in before the checkpoint)
     if (dem_->hasFix(insertionFix_))
     {
-        dem_->command("unfix " + insertionFix_);
+        dem_->unfix(insertionFix_);
         Info<< "Insertion over (t = " << insertionEnd_ << " s): LIGGGHTS fix "
             << insertionFix_ << " dropped" << endl;
     }

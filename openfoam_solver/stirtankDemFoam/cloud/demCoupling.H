@@ -147,8 +147,9 @@ private:
     scalar minVoidfraction_;
     bool firstStep_;
     //- The LIGGGHTS insertion fix and the time its last particle is in:
-    //  the fix costs LIGGGHTS work on every run command (~1 us per particle
-    //  per run, measured) long after that, so it is dropped ("" once done)
+    //  the fix costs LIGGGHTS work on every step and every run command long
+    //  after that (LIGGGHTS alone, 62,904 beads, 100 x "run 10": 19.3 s CPU
+    //  with it, 12.2 s without), so it is dropped ("" once done)
     word insertionFix_;
     scalar insertionEnd_;
     vector sumForce_;
