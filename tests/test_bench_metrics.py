@@ -98,3 +98,19 @@ def test_thesis_bench_scene_holds_the_whole_charge_in_a_bed_below_the_blades():
     solids = 62904 * math.pi * spec.particles.diameter**3 / 6
     assert math.isclose(h * math.pi * r_out**2 * 0.28, solids, rel_tol=1e-12)
     assert h < geo.clearance - geo.blade_half_height
+
+
+def test_np2_hot_spot_names_the_phase_furthest_from_halving_first():
+    """dem 0.10 -> 0.09 s loses 0.04 s against 0.05; fluid 0.10 -> 0.05 loses nothing."""
+    from stirtank_orchestrator.bench.run import hot_spots
+
+    def split(dem: float, fluid: float) -> dict:
+        return {"dem": {"seconds_per_step": dem, "share": 0.5},
+                "fluid": {"seconds_per_step": fluid, "share": 0.5}}
+
+    scene = {"scene": "x", "phase_split": split(0.1, 0.1), "phase_split_np2": split(0.09, 0.05),
+             "coupling_overhead": 0.1, "particle_steps_per_second_per_core": 2e6,
+             "parallel_efficiency_np2": 0.6}
+    (line,) = hot_spots(scene)
+    assert line.startswith("x: parallel efficiency 60% < 80 %")
+    assert line.index("dem 0.1 -> 0.09") < line.index("fluid 0.1 -> 0.05")

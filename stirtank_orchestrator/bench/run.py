@@ -25,7 +25,7 @@ from stirtank_orchestrator.bench.scenes import (
 from stirtank_orchestrator.runner.progress import read_coupling_log
 from stirtank_orchestrator.spec import plan
 
-NOTE = "shared by five engineers' builds and tests: times are noisy, ratios less so"
+NOTE = "a shared 2-core machine: times are noisy, ratios less so"
 
 
 def machine() -> dict[str, Any]:
@@ -59,6 +59,7 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
          f"{generation:.1f} s; window {window} coupling steps x {n} DEM steps")
     runs: dict[str, list[float]] = {"coupled_np1": [], "coupled_np2": [], "dem": [], "cfd": []}
     split_rows: list[dict[str, float]] = []
+    split_rows_np2: list[dict[str, float]] = []
     for r in range(repeats):
         c1 = timing.fresh_copy(base, work / scene / f"np1-{r}")
         runs["coupled_np1"].append(timing.coupled(c1, 1, t_start))
@@ -67,6 +68,8 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         if np2:
             c2 = timing.fresh_copy(base, work / scene / f"np2-{r}")
             runs["coupled_np2"].append(timing.coupled(c2, 2, t_start))
+            rows2 = read_coupling_log(c2 / "postProcessing" / "coupling.dat")
+            split_rows_np2 += [row for row in rows2 if row["time"] > t_start + 1e-12]
         dem_seconds, _ = timing.dem_alone(timing.fresh_copy(base, work / scene / f"dem-{r}"),
                                           spec)
         runs["dem"].append(dem_seconds)
@@ -81,6 +84,7 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
     np2_figures = {} if not np2 else {
         "particle_steps_per_second_per_core_np2": metrics.particle_steps_per_second_per_core(
             particles, window * n, med["coupled_np2"], 2),
+        "phase_split_np2": metrics.phase_split(split_rows_np2),
         "parallel_efficiency_np2": metrics.parallel_efficiency(med["coupled_np1"],
                                                                med["coupled_np2"], 2)}
     dem_steps = window * n
@@ -131,9 +135,14 @@ def hot_spots(scene: dict[str, Any]) -> list[str]:
                    f"{scene['dem_alone_particle_steps_per_second']:.3g}; largest phases: "
                    f"{shares}")
     if scene.get("parallel_efficiency_np2", 1.0) < 0.8:
+        # what each phase loses against perfect halving, largest first
+        two = scene.get("phase_split_np2", {})
+        lost = sorted(((two[k]["seconds_per_step"] - v["seconds_per_step"] / 2, k)
+                       for k, v in split.items() if k in two), reverse=True)[:3]
+        worst = ", ".join(f"{k} {split[k]['seconds_per_step']:.3g} -> "
+                          f"{two[k]['seconds_per_step']:.3g} s/step" for _, k in lost)
         out.append(f"{name}: parallel efficiency {scene['parallel_efficiency_np2']:.0%} < "
-                   "80 % on a machine whose 2 cores are shared (load average above 2 "
-                   "takes the second core away)")
+                   f"80 %; np 1 -> np 2 (rank 0), the phases furthest from halving: {worst}")
     return out
 
 
