@@ -27,6 +27,7 @@ from stirtank_orchestrator.liggghts.scripts import (
     contact_range_command,
     force_fix_options,
 )
+from stirtank_orchestrator.mesh.inscribed import inscribed_radius
 from stirtank_orchestrator.spec.derived import Plan
 from stirtank_orchestrator.spec.model import CaseSpec
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
@@ -134,8 +135,6 @@ def write_walls(case: Path, spec: CaseSpec, geo: TankGeometry) -> list[str]:
     ``walls.json`` records the tube radius: the polyMesh's inscribed one when there is a
     mesh, else the tank's.
     """
-    from stirtank_orchestrator.mesh.inscribed import inscribed_radius
-
     folder = case / MESH_DIR
     folder.mkdir(parents=True, exist_ok=True)
     for old in folder.glob("*.stl"):
