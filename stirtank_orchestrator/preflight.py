@@ -34,10 +34,12 @@ Other pre-flight rules (force models, toolchain) add :class:`Issue` s in ``case.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from stirtank_orchestrator.physics.drag import drag_coefficient
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
     hertz_max_overlap,
@@ -82,6 +84,8 @@ class Setup:
     dem_box_volume: float = 0.0  # m3, the DEM domain; 0 = not checked
     dem_skin: float = 0.0  # m, the neighbour skin
     restitution: float | None = None  # None = not checked
+    drag: str = ""  # the drag law; "" = judge the lone-particle response only
+    voidfraction_min: float = 1.0  # the densest void fraction the drag can see
     keys: Mapping[str, str] = field(default_factory=dict)
 
     def key(self, name: str) -> str:
@@ -203,14 +207,35 @@ def _cells(s: Setup, out: Judgement) -> None:
             + ("; smoothing is on" if smoothed else ""))
 
 
+def dense_response_time(s: Setup) -> float:
+    """Response time of a bead in the densest cell its drag law can see (eps = the
+    fluid's lower bound), slipping at the blade tip speed: a bead struck by a blade in a
+    packed cell at the blade. Why: the thesis tank at 550 RPM and dt_CFD = 1e-3 s gets
+    tau = 0.5 ms there (Syamlal-O'Brien, eps 0.3, 3 m/s); explicit drag held for the
+    whole interval then multiplies the slip by 1 - dt/tau = -1 per step and the bead
+    was thrown out at 63 m/s (issue 12). inf when the case gives no drag law."""
+    if not s.drag:
+        return math.inf
+    slip = max(s.slip_speed, s.blade_speed)
+    k = drag_coefficient(s.drag, s.voidfraction_min, slip, s.dp, s.rho_f, s.mu)
+    return s.rho_p * math.pi * s.dp**3 / 6 / k
+
+
 def _response(s: Setup, out: Judgement) -> None:
-    tau = particle_response_time(s.dp, s.rho_p, s.rho_f, s.mu, s.slip_speed)
-    out.figures.update(particle_response_time=tau, response_to_coupling=tau / s.dt_cfd)
+    lone = particle_response_time(s.dp, s.rho_p, s.rho_f, s.mu, s.slip_speed)
+    dense = dense_response_time(s)
+    tau = min(lone, dense)
+    out.figures.update(particle_response_time=lone, dense_response_time=dense,
+                       response_to_coupling=tau / s.dt_cfd)
+    where = ("" if dense >= lone else
+             f" (a bead slipping at {max(s.slip_speed, s.blade_speed):.3g} m/s in a cell at "
+             f"the void fraction bound {s.voidfraction_min:g}, {s.drag} drag)")
     if tau < s.dt_cfd and not s.implicit_particle_drag:
         out.remedies[IMPLICIT_DRAG] = (True, Issue(
             s.key(IMPLICIT_DRAG), False,
-            f"particle response time {tau:.3g} s is shorter than the coupling interval "
-            f"{s.key('dt_cfd')} = {s.dt_cfd:.3g} s: explicit particle drag overshoots",
+            f"particle response time {tau:.3g} s{where} is shorter than the coupling "
+            f"interval {s.key('dt_cfd')} = {s.dt_cfd:.3g} s: explicit particle drag "
+            "overshoots",
             f"response time >= {s.dt_cfd:.3g} s, or implicit particle drag",
             f"set {s.key(IMPLICIT_DRAG)} = true"))
 

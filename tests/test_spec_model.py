@@ -5,7 +5,8 @@ import math
 import pytest
 
 from stirtank_orchestrator.spec import SpecError, dumps, from_preset, loads, plan
-from stirtank_orchestrator.spec.presets import preset_names
+from stirtank_orchestrator.spec.io import validate
+from stirtank_orchestrator.spec.presets import preset_data, preset_names
 
 THESIS_PARTICLES = 62_904
 PARTICLE_TOLERANCE = 0.02  # the issue's +-2 %: the thesis's own volume is not stated
@@ -18,14 +19,25 @@ def test_thesis_omega_is_2pi_550_over_60():
 
 
 def test_thesis_particle_count_from_5wt_and_liquid_volume_within_2pct():
-    spec = from_preset("thesis-550rpm")
-    p = plan(spec)
+    data = preset_data("thesis-550rpm")
+    data["particles"] = {"weight_fraction": 0.05}
+    p = plan(validate(data))
     v_one = math.pi * 0.002**3 / 6
     expected = 0.05 * 998.2 * p.liquid_volume / (2500 * 0.95) / v_one
     assert p.n_particles == round(expected)
     assert abs(p.n_particles / THESIS_PARTICLES - 1) < PARTICLE_TOLERANCE
     assert p.weight_fraction == pytest.approx(0.05, rel=1e-4)
     assert p.x_t == pytest.approx(p.n_particles * v_one / p.liquid_volume)
+
+
+def test_thesis_preset_carries_the_thesis_charge():
+    """The preset is the thesis's 62,904 beads; in this geometry's liquid that is within
+    2 % of 5 wt%, and X_t is computed from the beads actually there."""
+    p = plan(from_preset("thesis-550rpm"))
+    v_one = math.pi * 0.002**3 / 6
+    assert p.n_particles == THESIS_PARTICLES
+    assert abs(p.weight_fraction / 0.05 - 1) < PARTICLE_TOLERANCE
+    assert p.x_t == pytest.approx(THESIS_PARTICLES * v_one / p.liquid_volume)
 
 
 def test_thesis_time_steps_and_ratio():

@@ -22,7 +22,10 @@ TABLE8 = {
     "2A": {"models.pressure_gradient": False},
     "2B": {"models.virtual_mass": False},
     "2C": {"models.saffman": False},
-    "2D": {"models.magnus": True, "models.spin_coupling": True},  # Magnus reads the spin
+    # Magnus reads the spin; spin coupling needs explicit drag, explicit drag a shorter
+    # interval (the thesis's own numerics differ here: stated in the sweep file)
+    "2D": {"models.magnus": True, "models.spin_coupling": True,
+           "models.implicit_particle_drag": False, "numerics.cfd_dt": 5.0e-4},
     "2E": {"models.basset": True},
     "3A": {"particles.sliding_friction": 0.15},
     "3B": {"particles.sliding_friction": 0.9},

@@ -64,6 +64,45 @@ def transported(spec: CaseSpec) -> str:
     return "(U|k|epsilon)" if turbulent(spec) else "U"
 
 
+#: the impeller's torque is logged every this many steps (the power number's input)
+TORQUE_EVERY = 10
+TORQUE_FUNCTION = "impellerTorque"
+
+
+def impeller_torque(spec: CaseSpec, steady: bool) -> str:
+    """OpenFOAM's ``forces`` on the rotating walls (impeller + shaft), about the axis.
+
+    Why: the power number Np = 2 pi N M / (rho N^3 D^5) is the first check a mixing
+    engineer makes of a stirred-tank flow, and a torque that has stopped drifting is
+    what says the liquid flow is developed. Empty without an impeller.
+    """
+    if spec.impeller is None:
+        return ""
+    every = 1 if steady else TORQUE_EVERY
+    return (f"    {TORQUE_FUNCTION}\n    {{\n        type            forces;\n"
+            '        libs            ("libforces.so");\n'
+            f"        writeControl    timeStep;\n        writeInterval   {every};\n"
+            f"        patches         ({IMPELLER} {SHAFT});\n"
+            f"        rho             rhoInf;\n        rhoInf          {spec.fluid.density!r};\n"
+            "        CofR            (0 0 0);\n        log             false;\n    }")
+
+
+def outer_relaxation(spec: CaseSpec) -> str:
+    """Under-relaxation of PIMPLE's outer correctors; the last one is never relaxed.
+
+    Why explicit ``Final`` entries: OpenFOAM relaxes a final iteration with the plain
+    factor when no ``...Final`` factor is given, which would leave every step
+    under-converged.
+    """
+    n = spec.numerics
+    if n.n_outer_correctors == 1:
+        return ""
+    t = transported(spec)
+    return ("relaxationFactors\n{\n"
+            f"    fields {{ p {n.relax_p!r}; pFinal 1; }}\n"
+            f"    equations {{ \"{t}\" {n.relax_u!r}; \"{t}Final\" 1; }}\n}}")
+
+
 def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                  end_time: float | None = None) -> None:
     """controlDict, fvSchemes, fvSolution, decomposeParDict (transient or steady SIMPLE)."""
@@ -71,14 +110,14 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
     if steady:
         write_dict(case, "system/controlDict", end_time=spec.schedule.steady_iterations,
                    delta_t=1, write_every=spec.schedule.steady_iterations, purge_write=0,
-                   functions="")
+                   functions=impeller_torque(spec, steady=True))
     else:
         end = spec.schedule.end_time if end_time is None else end_time
         # a spin-up (end_time given) is written once, at its end
         interval = n.write_interval if end_time is None else end
         write_dict(case, "system/controlDict", end_time=end, delta_t=n.cfd_dt,
                    write_every=max(1, round(interval / n.cfd_dt)), purge_write=0,
-                   functions="")
+                   functions=impeller_torque(spec, steady=False))
     div_turb = ""
     if turbulent(spec):
         div_turb = ("    div(phi,k)      bounded Gauss upwind;\n"
@@ -98,7 +137,7 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                   p_rel_tol=0.05, u_tolerance=1e-8, transported=t, transported_final=t + "Final",
                   algorithm="SIMPLE", algorithm_body=body, relaxation=relax)
     else:
-        body = (f"    momentumPredictor yes;\n    nOuterCorrectors 1;\n"
+        body = (f"    momentumPredictor yes;\n    nOuterCorrectors {n.n_outer_correctors};\n"
                 f"    nCorrectors     {n.n_correctors};\n    nNonOrthogonalCorrectors 1;\n"
                 "    pRefCell        0;\n    pRefValue       0;\n"
                 # the solver's checks when it runs without particles (liquid spin-up)
@@ -106,7 +145,7 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
         render_to(case, "system/fvSolution", "system/fvSolution.tank", p_tolerance=1e-7,
                   p_rel_tol=0.01, u_tolerance=1e-7, transported=t,
                   transported_final=t + "Final", algorithm="PIMPLE", algorithm_body=body,
-                  relaxation="")
+                  relaxation=outer_relaxation(spec))
     write_dict(case, "system/decomposeParDict", n_procs=n_procs, split=f"{n_procs} 1 1")
 
 

@@ -97,7 +97,8 @@ def case_setup(spec: CaseSpec) -> Setup:
         smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
         collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
         blade_speed=pl.tip_speed, dem_box_volume=dem_box_volume(spec),
-        dem_skin=DEM_SKIN * p.diameter, restitution=p.restitution, keys=keys)
+        dem_skin=DEM_SKIN * p.diameter, restitution=p.restitution, drag=m.drag,
+        voidfraction_min=m.voidfraction_min, keys=keys)
 
 
 #: the generator's neighbour skin over d_p and box padding in d_p (case/dem.py)

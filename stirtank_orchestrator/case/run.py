@@ -19,7 +19,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import turbulent, write_system
-from stirtank_orchestrator.case.initial_flow import judge
+from stirtank_orchestrator.case.impeller_numbers import ImpellerNumbers, impeller_numbers
+from stirtank_orchestrator.case.initial_flow import FlowVerdict, judge
 from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
@@ -112,10 +113,41 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int,
     if not verdict.ok:  # 0/ keeps its fields: nothing half-developed is copied
         raise ToolError(f"initial flow ({method}) failed its check: {verdict.problem}; log "
                         f"{init}; hint: schedule.initial_flow = \"transient\" or a finer mesh")
+    numbers = impeller_numbers(init, last.name, spec, steady)
+    converged = flow_converged(verdict, numbers, steady)
+    if numbers is not None:
+        echo(f"  impeller: torque {numbers.torque:.4g} N m (drift {numbers.torque_drift:.2%} "
+             f"over {numbers.window}), Np {numbers.power_number:.3g}, "
+             f"Nq {numbers.pumping_number:.3g} (published "
+             f"{numbers.published['power_number']}, {numbers.published['pumping_number']})")
+    if not converged["converged"]:
+        echo(f"  warning: the liquid flow is not converged ({converged['why']}); the beads "
+             "enter a flow that is still developing")
     for name in _fields(spec):
         shutil.copy2(last / name, case / "0" / name)
     return {"method": method, "seconds": time.perf_counter() - t0, "from": str(last),
-            "final_time": float(last.name), "check": verdict.to_dict()}
+            "final_time": float(last.name), "check": verdict.to_dict(),
+            "impeller": numbers.to_dict() if numbers else None, **converged}
+
+
+#: a converged steady solve: every initial residual down this much from the first iteration
+CONVERGED_RESIDUAL_DROP = 1000.0
+
+
+def flow_converged(verdict: FlowVerdict, numbers: ImpellerNumbers | None,
+                   steady: bool) -> dict[str, object]:
+    """Converged = residuals down 3 orders (steady) and the torque steady within 1 %."""
+    why = []
+    if steady:
+        low = {k: v for k, v in verdict.residual_drop.items() if v < CONVERGED_RESIDUAL_DROP}
+        if low:
+            why.append("residuals fell only " + ", ".join(f"{k} {v:.3g}x"
+                                                           for k, v in low.items())
+                       + f" (need {CONVERGED_RESIDUAL_DROP:g}x)")
+    if numbers is not None and not numbers.steady:
+        why.append(f"impeller torque drifts {numbers.torque_drift:.2%} over {numbers.window}"
+                   " (need <= 1 %)")
+    return {"converged": not why, "why": "; ".join(why)}
 
 
 def _run_logged(case: Path, app: str, n_procs: int, end: float,

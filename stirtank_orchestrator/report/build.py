@@ -104,6 +104,7 @@ def _safe(page: Page, run: RunData, section: Callable[..., None], *args: Any) ->
 def _run_body(page: Page, run: RunData, out: Path, tag: str, exp_rings: np.ndarray | None,
               render: bool, full: bool = True) -> None:
     _safe(page, run, sections.summary)
+    _safe(page, run, sections.impeller)
     _safe(page, run, sections.time_series, out, tag)
     if not full:
         return

@@ -56,6 +56,27 @@ def summary(page: Page, run: RunData) -> None:
     page.items(run.problems)
 
 
+def impeller(page: Page, run: RunData) -> None:
+    """The developed liquid flow against the literature: power and pumping numbers."""
+    flow = run.run.get("initial_flow") if run.run else None
+    numbers = flow.get("impeller") if isinstance(flow, Mapping) else None
+    if not isinstance(numbers, Mapping):
+        return
+    page.h(3, "Liquid flow before the beads: impeller")
+    pub = numbers.get("published", {})
+    page.table(["quantity", "simulated", "published"], [
+        ["power number Np = 2πNM/(ρN³D⁵)", as_text(numbers.get("power_number")),
+         as_text(pub.get("power_number"))],
+        ["pumping number Nq = Q/(ND³)", as_text(numbers.get("pumping_number")),
+         as_text(pub.get("pumping_number"))],
+        ["torque M (N m)", as_text(numbers.get("torque")), "—"],
+        ["torque drift over " + str(numbers.get("window")),
+         f"{float(numbers.get('torque_drift', math.nan)):.2%}", "≤ 1 % (steady)"],
+        ["converged", "yes" if flow.get("converged") else f"no: {flow.get('why')}", "—"],
+    ])
+    page.items([f"published values: {pub.get('source', '?')}"])
+
+
 def _experiment(run: RunData) -> dict[str, float] | None:
     rpm = run.value("impeller.rpm")
     try:

@@ -212,6 +212,14 @@ class Numerics(Section):
     max_courant: float = _f(2.0, "stop the run above this Courant number", "",
                             "1-5", gt=0, le=50)
     n_correctors: int = _f(2, "PIMPLE pressure correctors", "", "2", ge=1, le=10)
+    n_outer_correctors: int = _f(
+        1, "PIMPLE outer correctors per CFD step (above 1: under-relaxed, last one not)", "",
+        "1 (PISO-like, Courant < ~2) | 3-6 for Courant 2-10 (thesis interval on the "
+        "coarse mesh)", ge=1, le=20)
+    relax_p: float = _f(0.3, "pressure under-relaxation of the outer correctors but the "
+                        "last (n_outer_correctors > 1)", "", "0.2-0.5", gt=0, le=1)
+    relax_u: float = _f(0.7, "U, k, epsilon under-relaxation of the outer correctors "
+                        "but the last (n_outer_correctors > 1)", "", "0.5-0.9", gt=0, le=1)
 
     @model_validator(mode="before")
     @classmethod

@@ -16,14 +16,23 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
         "Saffman on as in the thesis's best case (Magnus and Basset off, section 5.2.2)",
         {
             "name": "thesis-550rpm",
-            "particles": {"weight_fraction": 0.05},
+            # the thesis's own charge (5 wt% of its tank, Table 7); 5 wt% of this
+            # geometry's liquid volume would be 61,849 beads
+            "particles": {"count": 62904},
+            # implicit particle drag: a bead a blade strikes in a packed cell at the blade
+            # relaxes in 0.5 ms, half the coupling interval (pre-flight's dense rule)
             "models": {"drag": "SyamlalOBrien", "pressure_gradient": True,
-                       "virtual_mass": True, "saffman": True, "turbulence": "realizableKE"},
+                       "virtual_mass": True, "saffman": True, "turbulence": "realizableKE",
+                       "implicit_particle_drag": True},
             "schedule": {"initial_flow": "transient", "spinup_time": 5.0,
                          "insertion_start": 0.0, "insertion_duration": 1.0,
                          "end_time": 10.0},
+            # the thesis's interval puts Courant ~6 at the blade tips of the coarse tet
+            # mesh: four under-relaxed PIMPLE outer correctors keep each step converged
+            # there (one corrector diverges at t = 0.001 s, Co 6.9)
             "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 1.0e-3, "mesh_level": "coarse",
-                         "write_interval": 0.5, "dump_interval": 0.05},
+                         "write_interval": 0.5, "dump_interval": 0.05,
+                         "n_outer_correctors": 4, "max_courant": 10.0},
         },
     ),
     "demo": (

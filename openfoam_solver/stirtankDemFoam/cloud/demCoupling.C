@@ -81,6 +81,7 @@ Foam::demCoupling::demCoupling
     initialisedMPI_(false),
     demComm_(MPI_COMM_NULL),
     smoother_(),
+    packing_(),
     voidfraction_(voidfraction),
     Ksl_
     (
@@ -225,6 +226,16 @@ Foam::demCoupling::demCoupling
         FatalIOErrorInFunction(dict)
             << "smoothing needs referenceDiameter > 0 [m]" << exit(FatalIOError);
     }
+
+    // By default a cell holds at most what the fluid's lower bound lets it:
+    // only volume that the bound would otherwise throw away is moved
+    packing_.reset
+    (
+        new packingLimiter
+        (
+            mesh_, dict.getOrDefault<scalar>("packingLimit", 1 - voidfractionMin_)
+        )
+    );
 
     // LIGGGHTS in the same MPI job
     // LIGGGHTS gets its own communicator so its messages never meet OpenFOAM's
@@ -504,7 +515,9 @@ Foam::tmp<Foam::scalarField> Foam::demCoupling::voidfractionOf
     const scalarField& solidVolume
 ) const
 {
-    // Smoothed and bounded, exactly as the fluid sees it
+    // Capped per cell, smoothed and bounded, exactly as the fluid sees it
+    scalarField limited(solidVolume);
+    packing_->limit(limited);
     volScalarField solid
     (
         IOobject("solidFraction", mesh_.time().timeName(), mesh_),
@@ -512,7 +525,7 @@ Foam::tmp<Foam::scalarField> Foam::demCoupling::voidfractionOf
         dimensionedScalar(dimless, Zero),
         exchangeTypes(mesh_)
     );
-    solid.primitiveFieldRef() = solidVolume/mesh_.V();
+    solid.primitiveFieldRef() = limited/mesh_.V();
     solid.correctBoundaryConditions();
     smoother_->smooth(solid);
     return max(1 - solid.primitiveField(), voidfractionMin_);
@@ -531,16 +544,26 @@ void Foam::demCoupling::computeVoidfraction(const int maxTag, const bool shiftOl
         here[i] = r_[i][0] > 0 && finiteVec(x_[i]);
     }
     const scalarField solidAll(solidVolume(here, x, r, cells_));
+    // Cells smaller than a bead pass what they cannot hold to their
+    // neighbours (voidfractionOf does the same on every field it is given);
+    // the raw figure (what the stability check judges) is taken after that,
+    // before smoothing and the lower bound
+    scalarField solidHeld(solidAll);
+    packing_->limit(solidHeld);
+    if (packing_->lastSweeps() > 0)
+    {
+        Info<< "    packing limit: " << packing_->lastMoved() << " m^3 passed on in "
+            << packing_->lastSweeps() << " sweeps" << endl;
+    }
 
-    // The raw figure is what the stability check judges
     const scalarField& V = mesh_.V();
     rawMinVoidfraction_ = 1;
     rawMinCell_ = -1;
-    forAll(solidAll, celli)
+    forAll(solidHeld, celli)
     {
-        if (1 - solidAll[celli]/V[celli] < rawMinVoidfraction_)
+        if (1 - solidHeld[celli]/V[celli] < rawMinVoidfraction_)
         {
-            rawMinVoidfraction_ = 1 - solidAll[celli]/V[celli];
+            rawMinVoidfraction_ = 1 - solidHeld[celli]/V[celli];
             rawMinCell_ = celli;
         }
     }

@@ -64,6 +64,7 @@ Description
 #include "voidFractionModel.H"
 #include "forceModel.H"
 #include "fieldSmoother.H"
+#include "packingLimiter.H"
 
 namespace Foam
 {
@@ -110,6 +111,9 @@ private:
     bool initialisedMPI_;
     MPI_Comm demComm_;
     autoPtr<fieldSmoother> smoother_;
+
+    //- Caps each cell's solid fraction, passing the excess on (small cells)
+    autoPtr<packingLimiter> packing_;
 
     volScalarField& voidfraction_;
     volScalarField Ksl_;
