@@ -16,6 +16,7 @@ from stirtank_orchestrator.case.command import (
 )
 from stirtank_orchestrator.ert.post import post_command
 from stirtank_orchestrator.report.command import report_command
+from stirtank_orchestrator.report.validation import validate_command
 from stirtank_orchestrator.stability.command import stability_command
 from stirtank_orchestrator.sweep.command import status_command, sweep_command
 from stirtank_orchestrator.toolchain import doctor_command
@@ -56,6 +57,7 @@ main.add_command(run_command)
 main.add_command(sweep_command)
 main.add_command(status_command)
 main.add_command(report_command)
+main.add_command(validate_command)
 main.add_command(stability_command)
 
 if __name__ == "__main__":  # pragma: no cover

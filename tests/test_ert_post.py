@@ -15,6 +15,7 @@ from stirtank_orchestrator.ert.post import (
     post_command,
     post_process,
     process_frames,
+    summary_text,
     write_outputs,
 )
 from stirtank_orchestrator.ert.readers import find_dumps
@@ -165,14 +166,15 @@ def test_cli_bad_frame_leaves_no_results_file(tmp_path):
     assert not (run / "post" / "results.h5").exists()
 
 
-def test_empty_frame_is_an_error_unless_skipped(tmp_path):
+def test_empty_frame_is_skipped_and_counted_unless_kept(tmp_path):
     run = make_run(tmp_path, n_frames=3, settled=0)
     write_dump(run / "DEM/post/dump1.liggghts", 1, np.zeros((0, 3)))
     with pytest.raises(ValueError, match="empty frame"):
-        post_process(run, PostOptions(virtual_ert=False), comm=None)
-    res = post_process(run, PostOptions(virtual_ert=False, skip_empty=True, n_window=3),
-                       comm=None)
+        post_process(run, PostOptions(virtual_ert=False, skip_empty=False), comm=None)
+    res = post_process(run, PostOptions(virtual_ert=False, n_window=3), comm=None)
     assert len(res["frames"]["timestep"]) == 3
+    assert res["frames"]["skipped_empty"] == 1
+    assert "skipped 1 empty dump" in summary_text(res)
 
 
 def test_mismatched_layout_in_case_file_is_an_error(tmp_path):

@@ -157,3 +157,64 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
     assert "create_box" not in script and "insert/rate/region" not in script
     prepare_resume(case, load(case), name, particles=n_stop)
     assert "insert/rate/region" in (case / "in.liggghts.resume").read_text()
+
+
+def _run(case: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "1",
+           *extra]
+    return subprocess.run(cmd, capture_output=True, text=True, check=False)
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_results_are_never_lost_and_a_finished_run_can_be_extended(tmp_path):
+    """A rerun without --resume is refused (exit 2, naming what would be lost); a raised
+    end_time continues the finished run with --resume; any other change is refused by
+    name; --overwrite starts again from the written initial fields."""
+    case = tmp_path / "tiny"
+    _tiny_case(case)
+    text = (case / "case.toml").read_text()
+    text = re.sub(r"^end_time = .*$", "end_time = 0.1", text, flags=re.M)
+    text = re.sub(r"^insertion_duration = .*$", "insertion_duration = 0.05", text, flags=re.M)
+    (case / "case.toml").write_text(text)
+    first = _run(case)
+    assert first.returncode == 0, first.stdout[-2000:] + first.stderr[-2000:]
+    zero_u = (case / "0.orig" / "U").read_text()
+    marker = case / "report" / "mine.txt"
+    marker.parent.mkdir()
+    marker.write_text("a user's file")
+
+    again = _run(case)
+    assert again.returncode == 2
+    assert "0.1" in again.stderr and "run.json" in again.stderr and "--overwrite" in again.stderr
+    assert (case / "0.1" / "U").is_file() and marker.is_file()
+
+    (case / "case.toml").write_text(re.sub(r"^end_time = .*$", "end_time = 0.15",
+                                           (case / "case.toml").read_text(), flags=re.M))
+    longer = _run(case, "--resume")
+    assert longer.returncode == 0, longer.stdout[-2000:] + longer.stderr[-2000:]
+    report = json.loads((case / "run.json").read_text())
+    assert report["status"] == "complete" and report["simulated_time"] == pytest.approx(0.15)
+    assert report["resumed_from"] == pytest.approx(0.1)
+    rows = np.loadtxt(case / "postProcessing" / "coupling.dat", ndmin=2)
+    np.testing.assert_allclose(np.diff(rows[:, 0]), CFD_DT, rtol=1e-6)
+    assert rows[-1, 0] == pytest.approx(0.15) and rows[-1, 1] == N_PLANNED
+
+    (case / "case.toml").write_text(re.sub(r"^end_time = .*$", "end_time = 0.2\n"
+                                           "insertion_depth = 0.02",
+                                           re.sub(r"^insertion_depth = .*\n", "",
+                                                  (case / "case.toml").read_text(),
+                                                  flags=re.M), flags=re.M))
+    refused = _run(case, "--resume")
+    assert refused.returncode == 2
+    assert "schedule.insertion_depth" in refused.stderr
+    assert "schedule.end_time" in refused.stderr  # both named, only end_time may change
+
+    fresh = _run(case, "--overwrite")
+    assert fresh.returncode == 0, fresh.stdout[-2000:] + fresh.stderr[-2000:]
+    assert not marker.exists()  # report/ went with the results it described
+    rows = np.loadtxt(case / "postProcessing" / "coupling.dat", ndmin=2)
+    assert rows[0, 0] == pytest.approx(CFD_DT) and rows[-1, 0] == pytest.approx(0.2)
+    np.testing.assert_allclose(np.diff(rows[:, 0]), CFD_DT, rtol=1e-6)  # one history
+    assert (case / "0.orig" / "U").read_text() == zero_u  # the initial fields as written
+    assert json.loads((case / "run.json").read_text())["resumed_from"] is None

@@ -133,8 +133,11 @@ def check_command(case_dir: Path) -> None:
               help="Continue from the last checkpoint (fluid time + LIGGGHTS restart); "
                    "starts from the beginning when there is none, does nothing when the "
                    "run is complete. SIGUSR1 makes a running solver checkpoint and stop.")
+@click.option("--overwrite", is_flag=True,
+              help="Delete an earlier run's results in DIR (time folders, logs, dumps, "
+                   "post/, report/) and start again; without it such a case is refused.")
 @click.argument("case_dir", type=DirPath)
-def run_command(n_procs: int, resume: bool, case_dir: Path) -> None:
+def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> None:
     """Mesh (if needed), develop the flow, run the coupled solver with live progress.
 
     Logs stay in DIR (log.*); DIR/run.json says what ran (status, initial-flow method,
@@ -146,12 +149,37 @@ def run_command(n_procs: int, resume: bool, case_dir: Path) -> None:
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """
     from stirtank_orchestrator.case.run import run_case
-    from stirtank_orchestrator.case.writer import is_current
-    from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
+    from stirtank_orchestrator.case.writer import (
+        RESUMABLE_CHANGES,
+        changed_keys,
+        extend_end_time,
+        is_current,
+    )
+    from stirtank_orchestrator.runner.checkpoint import (
+        CheckpointError,
+        delete_results,
+        latest_checkpoint,
+        results_present,
+    )
 
+    if resume and overwrite:
+        click.echo("error: --resume continues the earlier run, --overwrite deletes it: "
+                   "give one", err=True)
+        sys.exit(2)
     spec = _load(case_dir)
     _print_plan(spec)
     _preflight_or_exit(spec, need_solver=True)
+    earlier = results_present(case_dir) if case_dir.is_dir() else []
+    if earlier and not resume:
+        if not overwrite:
+            shown = ", ".join(earlier[:8]) + (f" and {len(earlier) - 8} more"
+                                              if len(earlier) > 8 else "")
+            click.echo(f"error: {case_dir} holds an earlier run's results ({shown}); "
+                       "a fresh run would delete them. hint: --resume continues that run, "
+                       "--overwrite deletes them and starts again, or init a new folder",
+                       err=True)
+            sys.exit(2)
+        delete_results(case_dir)
     stale = not is_current(case_dir, spec) or _procs_changed(case_dir, n_procs)
     if resume and stale and case_dir.is_dir():
         try:
@@ -160,10 +188,23 @@ def run_command(n_procs: int, resume: bool, case_dir: Path) -> None:
             click.echo(f"error: --resume: {err}", err=True)
             sys.exit(2)
         if checkpoint is not None:
-            click.echo(f"error: --resume: case.toml or --np changed since the checkpoint at "
-                       f"t = {checkpoint}; hint: run without --resume to start again",
-                       err=True)
-            sys.exit(2)
+            changed = changed_keys(case_dir, spec)
+            if changed and set(changed) <= set(RESUMABLE_CHANGES) and \
+                    not _procs_changed(case_dir, n_procs):
+                extend_end_time(case_dir, spec)
+                click.echo(f"--resume: end_time moved to {spec.schedule.end_time:g} s")
+                stale = False
+            else:
+                what = (f"--np (the checkpoint is decomposed for "
+                        f"{_written_procs(case_dir)} ranks)" if _procs_changed(case_dir, n_procs)
+                        else f"case.toml keys {', '.join(changed)}" if changed
+                        else "case.toml (this case was written by an older version that "
+                             "does not record its keys)")
+                click.echo(f"error: --resume: {what} changed since the checkpoint at t = "
+                           f"{checkpoint}; only {', '.join(RESUMABLE_CHANGES)} may change on "
+                           "a resume; hint: undo the change, or run with --overwrite to start "
+                           "again", err=True)
+                sys.exit(2)
     if stale:
         written = _write(case_dir, spec, n_procs)
         click.echo(f"case written: {written.mesh.cells} cells")
@@ -178,6 +219,15 @@ def run_command(n_procs: int, resume: bool, case_dir: Path) -> None:
     click.echo(f"done: initial flow {report['initial_flow']['method']}, "
                f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
                f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / 'run.json'}")
+
+
+def _written_procs(case_dir: Path) -> str:
+    import re
+
+    decompose = case_dir / "system" / "decomposeParDict"
+    m = re.search(r"numberOfSubdomains\s+(\d+);", decompose.read_text()) \
+        if decompose.is_file() else None
+    return m.group(1) if m else "?"
 
 
 def _procs_changed(case_dir: Path, n_procs: int) -> bool:

@@ -22,6 +22,7 @@ from stirtank_orchestrator.case.foam import turbulent, write_system
 from stirtank_orchestrator.case.impeller_numbers import ImpellerNumbers, impeller_numbers
 from stirtank_orchestrator.case.initial_flow import FlowVerdict, judge
 from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
+from stirtank_orchestrator.case.writer import restore_initial_fields
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
     coupling_rows_until,
@@ -214,7 +215,9 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
     t0 = time.perf_counter()
     previous = read_run(case) if resume else {}
     end = spec.schedule.end_time
-    if resume and previous.get("status") == "complete":
+    reached = _num(previous, "simulated_time")
+    if resume and previous.get("status") == "complete" and \
+            reached >= end - 0.5 * spec.numerics.cfd_dt:
         echo(f"already complete at t = {previous.get('simulated_time')}: nothing to resume")
         return previous
     start_name = latest_checkpoint(case, n_procs) if resume else None
@@ -230,6 +233,7 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
     try:
         if start_name is None:
             clear_results(case)
+            restore_initial_fields(case)
             prepare_fresh(case)
             report["initial_flow"] = develop_flow(case, spec, n_procs, echo)
             start = 0.0

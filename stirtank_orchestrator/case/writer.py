@@ -1,9 +1,14 @@
-"""Write a whole case (mesh, dictionaries, fields, LIGGGHTS script) atomically.
+"""Write a whole case (mesh, dictionaries, fields, LIGGGHTS script), file by file in place.
 
-Why atomically: a failed mesh or a refused value must not leave a case that looks
-runnable. Everything is built in a hidden sibling folder; only when every step has passed
-does it replace the case folder (the old one is moved aside first, then removed). A mesh
-whose inputs did not change is carried over instead of rebuilt.
+Why this way: a failed mesh or a refused value must not leave a case that looks runnable,
+and a rewrite must never take a run's results with it. Everything is built in a hidden
+sibling folder; only when every step has passed is each generated file moved onto its
+place in the case (one atomic rename per file). Files the writer made last time and does
+not make now are removed (``.stirtank/state.json`` lists them); nothing else in the folder
+is touched (time folders, logs, dumps, post/, report/, the user's own files), and the
+folder itself stays the same directory, so a shell or an open log in it keeps working.
+A mesh whose inputs did not change is carried over instead of rebuilt. ``0.orig/`` keeps
+the initial fields as written: a fresh run starts from it (``restore_initial_fields``).
 """
 
 from __future__ import annotations
@@ -46,6 +51,50 @@ def mesh_key(spec: CaseSpec) -> str:
 
 def case_key(spec: CaseSpec) -> str:
     return hashlib.sha256(dumps(spec).encode()).hexdigest()[:16]
+
+
+#: the spec the case was written from, to name what changed since (``--resume``)
+WRITTEN_SPEC = "spec.json"
+#: keys a resume may change: it only moves the end of the run
+RESUMABLE_CHANGES = ("schedule.end_time",)
+
+
+def _flat(data: object, prefix: str = "") -> dict[str, object]:
+    if not isinstance(data, dict):
+        return {prefix: data}
+    out: dict[str, object] = {}
+    for k, v in data.items():
+        out.update(_flat(v, f"{prefix}.{k}" if prefix else str(k)))
+    return out
+
+
+def changed_keys(case: Path, spec: CaseSpec) -> list[str] | None:
+    """Keys whose value differs from the spec the case was written from; None when the
+    case does not say what it was written from (written by an older version)."""
+    try:
+        old = json.loads((case / STATE_DIR / WRITTEN_SPEC).read_text())
+    except (OSError, ValueError):
+        return None
+    a, b = _flat(old), _flat(spec.model_dump(mode="json"))
+    return sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+
+
+def extend_end_time(case: Path, spec: CaseSpec) -> None:
+    """Move the end of a written case to ``spec``'s end_time (controlDict, state, spec)."""
+    import re
+
+    control = case / "system" / "controlDict"
+    text = control.read_text()
+    new, n = re.subn(r"^(endTime\s+)[^;]+;", rf"\g<1>{spec.schedule.end_time!r};", text,
+                     flags=re.M)
+    if n != 1:
+        raise RuntimeError(f"{control}: no endTime entry to move")
+    control.write_text(new)
+    state = case / STATE_DIR
+    data = json.loads((state / "state.json").read_text())
+    data["case_key"] = case_key(spec)
+    (state / "state.json").write_text(json.dumps(data, indent=2))
+    (state / WRITTEN_SPEC).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
 
 
 def is_current(case: Path, spec: CaseSpec) -> bool:
@@ -100,6 +149,7 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
     mesh_info["check"] = check.to_dict()
     write_constant(tmp, spec, geo, pl, coupled=pl.coupled)
     write_fields(tmp, spec, geo, pl)
+    shutil.copytree(tmp / "0", tmp / INITIAL_FIELDS)
     if pl.coupled:
         write_script(tmp, spec, geo, pl, write_walls(tmp, spec, geo))
     state = tmp / STATE_DIR
@@ -107,6 +157,7 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
     (state / "mesh.json").write_text(json.dumps(mesh_info, indent=2))
     (state / "state.json").write_text(json.dumps(
         {"case_key": case_key(spec), "mesh_key": mesh_key(spec)}, indent=2))
+    (state / WRITTEN_SPEC).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
     report = {**pl.to_dict(), "cells": check.cells,
               "liquid_volume_mesh": mesh_info.get("liquid_volume_occ")}
     (tmp / "plan.json").write_text(json.dumps(report, indent=2))
@@ -127,13 +178,50 @@ def _mesh(tmp: Path, spec: CaseSpec) -> dict[str, object]:
             "liquid_volume_occ": result.liquid_volume, "seconds": result.seconds}
 
 
+def _generated(root: Path) -> list[str]:
+    """Every file below ``root``, as POSIX paths relative to it (symlinks as files)."""
+    return sorted(p.relative_to(root).as_posix() for p in root.rglob("*")
+                  if p.is_file() or p.is_symlink())
+
+
+def _manifest(case: Path) -> list[str]:
+    state = case / STATE_DIR / "state.json"
+    try:
+        return list(json.loads(state.read_text()).get("files", []))
+    except (OSError, ValueError):
+        return []
+
+
 def _swap(tmp: Path, case: Path) -> None:
-    """Replace ``case`` by ``tmp``: two renames, the old folder removed last."""
-    if case.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{case.name}.old-", dir=case.parent))
-        old.rmdir()
-        case.rename(old)
-        tmp.rename(case)
-        shutil.rmtree(old, ignore_errors=True)
-    else:
-        tmp.rename(case)
+    """Move each file of ``tmp`` onto its place in ``case`` (atomic per file); drop the files
+    the last writing made that this one does not; leave everything else alone."""
+    files = _generated(tmp)
+    old = set(_manifest(case))
+    state = tmp / STATE_DIR / "state.json"
+    data = json.loads(state.read_text())
+    data["files"] = files
+    state.write_text(json.dumps(data, indent=2))
+    case.mkdir(parents=True, exist_ok=True)
+    for rel in files:
+        src, dest = tmp / rel, case / rel
+        dest.parent.mkdir(parents=True, exist_ok=True)
+        if dest.is_dir() and not dest.is_symlink():
+            shutil.rmtree(dest)
+        src.replace(dest)
+    for rel in sorted(old - set(files)):
+        (case / rel).unlink(missing_ok=True)
+    shutil.rmtree(tmp, ignore_errors=True)
+
+
+INITIAL_FIELDS = "0.orig"
+
+
+def restore_initial_fields(case: Path) -> None:
+    """``0/`` as the writer made it: a fresh run (or a retry) never starts from a state an
+    earlier attempt left there (the developed flow is copied into ``0/``)."""
+    orig = case / INITIAL_FIELDS
+    if not orig.is_dir():
+        return
+    zero = case / "0"
+    for f in orig.iterdir():
+        shutil.copy2(f, zero / f.name)

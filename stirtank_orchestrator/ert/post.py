@@ -57,7 +57,7 @@ class PostOptions:
     n_window: int = 30
     drift_tol: float = 0.02
     rpm: int | None = None
-    skip_empty: bool = False
+    skip_empty: bool = True  # a dump before the first bead is in holds none
     foam_case: str | None = None  # relative to the run; None: "CFD" if it has voidfraction
 
 
@@ -123,7 +123,8 @@ def process_frames(
         if fr.n == 0:
             if options.skip_empty:
                 continue
-            raise ValueError(f"{files[i]}: empty frame (0 particles); use --skip-empty")
+            raise ValueError(f"{files[i]}: empty frame (0 particles); drop --keep-empty to "
+                             "skip such frames")
         if fr.diameters is None:
             raise ValueError(f"{files[i]}: dump has no 'radius' (or 'diameter') column")
         pos, d = validate_particles(fr.positions, fr.diameters, layout)
@@ -172,6 +173,7 @@ def post_process(
     if not merged:
         raise ValueError("every frame was empty; nothing to post-process")
     results = assemble(merged, files, layout, options, case, case_text)
+    results["frames"]["skipped_empty"] = len(files) - len(merged)
     field = void_fraction_results(run, layout, options, results["X_t"]["value"])
     if field is not None:
         results["void_fraction"] = field
@@ -296,6 +298,19 @@ def assemble(
 
 
 # output ---------------------------------------------------------------------------------------
+def _frame_notes(results: Mapping[str, Any]) -> list[str]:
+    """Plain words for frames left out and slabs no bead reached."""
+    notes = []
+    skipped = int(results["frames"].get("skipped_empty", 0))
+    if skipped:
+        notes.append(f"skipped {skipped} empty dump(s): written before the first bead was in")
+    x = np.asarray(results["frames"]["X"])
+    if x.size and not np.any(x > 0):
+        notes.append("no bead reached any ERT slab in any frame: SI is 0 and DI undefined "
+                     "(NaN); run longer, past the insertion and the fall to the planes")
+    return notes
+
+
 def summary_text(results: Mapping[str, Any]) -> str:
     ss = results["steady_state"]
     avg = results["average"]
@@ -303,6 +318,7 @@ def summary_text(results: Mapping[str, Any]) -> str:
         "stirtank post: ERT-style summary",
         f"frames: {len(results['frames']['timestep'])}, X_t = {results['X_t']['value']:.5f} "
         f"({results['X_t']['source']}; thesis 0.0216)",
+        *_frame_notes(results),
         f"steady: {ss['steady']} from t = {ss['t_start']:.4g} s to {ss['t_end']:.4g} s "
         f"({ss['n_frames']} frames; test: drift over {ss['n_window']} frames <= "
         f"{ss['drift_tol']})",
@@ -364,7 +380,9 @@ def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: st
 @click.option("--drift-tol", type=float, default=0.02, show_default=True,
               help="Largest fitted SI/DI change across the window that counts as steady.")
 @click.option("--rpm", type=int, default=None, help="Impeller speed for the experiment match.")
-@click.option("--skip-empty", is_flag=True, help="Skip dumps with no particles.")
+@click.option("--skip-empty/--keep-empty", default=True, show_default=True,
+              help="Skip dumps with no particles (written before the first insertion); "
+                   "--keep-empty makes such a dump an error.")
 @click.option("--foam-case", default=None,
               help="OpenFOAM case (relative to RUN_DIR) with voidfraction, C, V [CFD if present].")
 def post_command(run_dir: Path, **kw: Any) -> None:

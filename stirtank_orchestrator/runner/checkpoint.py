@@ -116,6 +116,33 @@ def prune_after(case: Path, name: str) -> list[Path]:
     return removed
 
 
+#: what a run writes beside the generated case (besides time folders and processor*/)
+RUN_OUTPUTS = ("run.json", "divergence.json", "postProcessing", "post", "report",
+               "initial-flow", "DEM/post", "DEM/restart")
+
+
+def results_present(case: Path) -> list[str]:
+    """What an earlier run left in ``case`` (names for a message; empty: nothing)."""
+    found = [n for n, t in sorted(time_folders(case).items(), key=lambda kv: kv[1]) if t > 0]
+    found += [p.name for p in processor_dirs(case)]
+    for name in RUN_OUTPUTS:
+        p = case / name
+        if p.is_file() or (p.is_dir() and any(p.iterdir())):
+            found.append(name + ("/" if p.is_dir() else ""))
+    return found
+
+
+def delete_results(case: Path) -> None:
+    """Everything :func:`results_present` names (``--overwrite``)."""
+    clear_results(case)
+    for name in RUN_OUTPUTS:
+        p = case / name
+        if p.is_dir():
+            shutil.rmtree(p)
+        else:
+            p.unlink(missing_ok=True)
+
+
 def clear_results(case: Path) -> None:
     """Before a fresh run: no earlier results may be mistaken for this run's."""
     for n, t in time_folders(case).items():

@@ -1,0 +1,187 @@
+"""The small, committable record of a study run: what ran, what it cost, what it gave.
+
+Why its own file: a thesis-scale run leaves gigabytes of fields and dumps that never go in
+the repository; ``validation/<case>/summary.json`` (+ ``summary.md``) is what stands
+beside the thesis's figures: simulated time with beads, numerics, lost beads, the
+time-averaged SI and DI with their Eq. 67 error against the experiment and the thesis's
+own CFD-DEM, the impeller's power and pumping numbers, and wall time per phase.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+from typing import Any
+
+import click
+
+from stirtank_orchestrator.case.run import read_run
+from stirtank_orchestrator.ert.experiment import thesis_data
+from stirtank_orchestrator.runner.progress import read_coupling_log
+from stirtank_orchestrator.spec.io import load
+
+#: coupling.dat's phase columns -> summary names
+PHASES = {"tDEM": "dem", "tLocate": "locate", "tVoidfraction": "void_fraction",
+          "tForces": "forces", "tExchange": "exchange", "tFluid": "fluid"}
+
+
+def _num(x: Any) -> float | None:
+    try:
+        v = float(x)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def coupled_record(case: Path) -> dict[str, Any]:
+    """From coupling.dat: time with beads, lost beads, Courant, wall seconds per phase."""
+    rows = read_coupling_log(case / "postProcessing" / "coupling.dat")
+    if not rows:
+        return {"coupled_steps": 0}
+    with_beads = [r for r in rows if r.get("nParticles", 0) > 0]
+    first = with_beads[0]["time"] if with_beads else rows[-1]["time"]
+    phases = {name: sum(r.get(col, 0.0) for r in rows) for col, name in PHASES.items()}
+    return {
+        "coupled_steps": len(rows),
+        "first_bead_time": first,
+        "end_time_reached": rows[-1]["time"],
+        "coupled_time": rows[-1]["time"] - first if with_beads else 0.0,
+        "particles_final": int(rows[-1]["nParticles"]),
+        "lost_particles": int(max(r.get("nLost", 0) for r in rows)),
+        "max_courant": max(r.get("courant", 0.0) for r in rows),
+        "min_raw_voidfraction": min(r.get("minVoidfractionRaw", 1.0) for r in rows),
+        "phase_wall_time_s": phases,
+        "coupling_share_of_dem": (
+            (phases["locate"] + phases["void_fraction"] + phases["forces"]
+             + phases["exchange"]) / phases["dem"] if phases["dem"] > 0 else None),
+    }
+
+
+def results_record(case: Path) -> dict[str, Any]:
+    """From post/results.h5: the steady window's SI, DI and errors (empty if not posted)."""
+    h5 = case / "post" / "results.h5"
+    if not h5.is_file():
+        return {}
+    from stirtank_orchestrator.ert.store import read_results
+
+    res = read_results(h5)
+    avg, ss = res["average"], res["steady_state"]
+    out: dict[str, Any] = {
+        "SI": _num(avg["mean_of_indexes"]["SI"]), "DI": _num(avg["mean_of_indexes"]["DI"]),
+        "SI_std": _num(avg["std_of_indexes"]["SI"]), "DI_std": _num(avg["std_of_indexes"]["DI"]),
+        "steady": bool(ss["steady"]), "steady_window_s": [_num(ss["t_start"]),
+                                                         _num(ss["t_end"])],
+        "frames_averaged": int(ss["n_frames"]),
+        "X_t": _num(res["X_t"]["value"]),
+    }
+    exp = res.get("experiment")
+    if exp:
+        out["relative_error_eq67_percent"] = _num(exp["relative_error"])
+        out["experiment"] = {"rpm": int(exp["rpm"]), "SI": _num(exp["SI_exp"]),
+                             "DI": _num(exp["DI_exp"])}
+    return out
+
+
+def validation_summary(case: Path) -> dict[str, Any]:
+    """Everything the summary holds, from the case's own files."""
+    spec = load(case / "case.toml")
+    run = read_run(case)
+    flow = run.get("initial_flow") if isinstance(run.get("initial_flow"), dict) else {}
+    numbers = flow.get("impeller") or {}
+    coupled = coupled_record(case)
+    thesis = thesis_data()["base_case_1C"]
+    summary: dict[str, Any] = {
+        "case": spec.name,
+        "status": run.get("status"),
+        "n_procs": run.get("n_procs"),
+        "cfd_dt": spec.numerics.cfd_dt,
+        "dem_dt": spec.numerics.dem_dt,
+        "n_outer_correctors": spec.numerics.n_outer_correctors,
+        "particles_planned": spec.particles.count,
+        **coupled,
+        "initial_flow": {"method": flow.get("method"), "seconds": _num(flow.get("seconds")),
+                         "converged": flow.get("converged"), "why": flow.get("why")},
+        "power_number": _num(numbers.get("power_number")),
+        "pumping_number": _num(numbers.get("pumping_number")),
+        "impeller": numbers,
+        "wall_time_s": {"initial_flow": _num(flow.get("seconds")),
+                        "coupled_solver": _num(run.get("solver_wall_time_s")),
+                        "total": _num(run.get("wall_time_s"))},
+        "core_seconds": _num(run.get("core_seconds")),
+        **results_record(case),
+        "thesis_1C": {"SI": thesis["SI"], "DI": thesis["DI"],
+                      "relative_error_eq67_percent": thesis["relative_error"]},
+    }
+    return summary
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def summary_markdown(s: dict[str, Any]) -> str:
+    """The same record for people: the answer first, then cost, then the flow."""
+    exp = s.get("experiment", {})
+    t = s["thesis_1C"]
+    lines = [
+        f"# {s['case']}: validation summary", "",
+        f"Status: **{s.get('status')}**; {_fmt(s.get('coupled_time'))} s simulated with beads "
+        f"({s.get('coupled_steps')} coupling steps of {s['cfd_dt']:g} s, "
+        f"{s.get('particles_final')} beads, {s.get('lost_particles')} lost).", "",
+        "| | SI | DI | Eq. 67 error |", "|---|---|---|---|",
+        f"| this run (steady window {s.get('steady_window_s')}, steady: {s.get('steady')}) | "
+        f"{_fmt(s.get('SI'))} | {_fmt(s.get('DI'))} | "
+        f"{_fmt(s.get('relative_error_eq67_percent'))} % |",
+        f"| experiment (ERT, {exp.get('rpm', 550)} RPM) | {_fmt(exp.get('SI'))} | "
+        f"{_fmt(exp.get('DI'))} | — |",
+        f"| thesis CFD-DEM, case 1C | {t['SI']} | {t['DI']} | "
+        f"{t['relative_error_eq67_percent']} % |", "",
+        "Wall time per phase (s): " + ", ".join(
+            f"{k} {_fmt(v)}" for k, v in s["wall_time_s"].items())
+        + "; coupled step split (s, summed): " + ", ".join(
+            f"{k} {_fmt(v)}" for k, v in s.get("phase_wall_time_s", {}).items()), "",
+        f"Impeller before the beads: Np {_fmt(s.get('power_number'))}, "
+        f"Nq {_fmt(s.get('pumping_number'))} (published "
+        f"{s['impeller'].get('published', {}).get('power_number', '—')}, "
+        f"{s['impeller'].get('published', {}).get('pumping_number', '—')}); liquid flow "
+        f"converged: {s['initial_flow'].get('converged')} {s['initial_flow'].get('why') or ''}",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
+    """summary.json, summary.md and the report's PNGs into ``out``."""
+    target = out / "summary.json"
+    if target.exists() and not overwrite:
+        raise click.ClickException(f"{target} exists; pass --overwrite to replace it")
+    summary = validation_summary(case)
+    out.mkdir(parents=True, exist_ok=True)
+    tmp = out / "summary.json.tmp"
+    tmp.write_text(json.dumps(summary, indent=2, default=str) + "\n")
+    tmp.replace(target)
+    (out / "summary.md").write_text(summary_markdown(summary))
+    report = case / "report"
+    for png in sorted(report.glob("*.png")) if report.is_dir() else []:
+        shutil.copy2(png, out / png.name)
+    return target
+
+
+@click.command("validate")
+@click.argument("case_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="Folder for summary.json, summary.md and the report's PNGs.")
+@click.option("--overwrite", is_flag=True, help="Replace an existing summary.")
+def validate_command(case_dir: Path, out: Path, overwrite: bool) -> None:
+    """Write the committable summary of a run (after `stirtank post` and `report`).
+
+    Example: stirtank validate runs/thesis-550rpm --out validation/thesis-550rpm
+    """
+    path = write_validation(case_dir, out, overwrite)
+    click.echo(f"wrote {path} and {path.with_suffix('.md')}")
