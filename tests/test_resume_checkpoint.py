@@ -218,3 +218,89 @@ def test_results_are_never_lost_and_a_finished_run_can_be_extended(tmp_path):
     np.testing.assert_allclose(np.diff(rows[:, 0]), CFD_DT, rtol=1e-6)  # one history
     assert (case / "0.orig" / "U").read_text() == zero_u  # the initial fields as written
     assert json.loads((case / "run.json").read_text())["resumed_from"] is None
+
+
+def _start_and_signal(case: Path, n_procs: int, signum: int, after: float):
+    """Start `stirtank run`, send ``signum`` once the solver passed t = ``after``."""
+    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np",
+           str(n_procs)]
+    log = case / "log.stirtankDemFoam"
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 180
+    while time.time() < deadline and proc.poll() is None:
+        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
+            if log.is_file() else []
+        if times and float(times[-1]) >= after:
+            os.kill(proc.pid, signum)
+            break
+        time.sleep(0.05)
+    out, _ = proc.communicate(timeout=180)
+    return proc.returncode, out
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+@pytest.mark.parametrize(("signum", "n_procs"), [(signal.SIGINT, 1), (signal.SIGTERM, 1),
+                                                 (signal.SIGTERM, 2)])
+def test_every_stop_signal_checkpoints_and_records_interrupted(tmp_path, signum, n_procs):
+    """Ctrl-C, a scheduler's SIGTERM and SIGUSR1 end alike: checkpoint, `interrupted`
+    with the time reached and the signal named, exit 4, and the run resumes."""
+    case = tmp_path / "tiny"
+    _tiny_case(case)
+    code, out = _start_and_signal(case, n_procs, signum, STOP_AFTER)
+    assert code == 4, out[-3000:]
+    report = json.loads((case / "run.json").read_text())
+    assert report["status"] == "interrupted"
+    assert signal.Signals(signum).name in report["error"]
+    t_stop = report["simulated_time"]
+    assert STOP_AFTER <= t_stop < END
+    assert latest_checkpoint(case, n_procs) == f"{t_stop:g}"
+    done = _run(case, "--resume") if n_procs == 1 else subprocess.run(
+        [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "2",
+         "--resume"], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    assert json.loads((case / "run.json").read_text())["status"] == "complete"
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_a_killed_run_leaves_a_heartbeat_and_resume_counts_its_wall_time(tmp_path):
+    case = tmp_path / "tiny"
+    _tiny_case(case)
+    # long enough for a few heartbeats (one per progress line, every 5 s of wall time)
+    (case / "case.toml").write_text(re.sub(r"^end_time = .*$", "end_time = 1.5",
+                                           (case / "case.toml").read_text(), flags=re.M))
+    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "1"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.time() + 180
+    beat: dict = {}
+    while time.time() < deadline:  # the first heartbeat that has seen the solver move
+        try:
+            beat = json.loads((case / "run.json").read_text())
+        except (OSError, ValueError):
+            beat = {}
+        if beat.get("status") == "running" and beat.get("simulated_time", 0) > STOP_AFTER:
+            break
+        time.sleep(0.2)
+    os.kill(proc.pid, signal.SIGKILL)  # the orchestrator dies with no word
+    proc.wait(timeout=30)
+    killed = json.loads((case / "run.json").read_text())
+    # its solver got the checkpoint signal as its parent died; the case stays locked
+    # until that solver has exited, so a second run cannot write beside it
+    busy = _run(case, "--resume")
+    waited = time.time() + 60
+    while busy.returncode == 2 and "in use" in busy.stderr and time.time() < waited:
+        time.sleep(0.5)
+        busy = _run(case, "--resume")
+    done = busy
+    assert killed["status"] == "running" and killed["simulated_time"] > STOP_AFTER
+    assert killed["wall_time_s"] > 0 and "heartbeat_utc" in killed
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    report = json.loads((case / "run.json").read_text())
+    assert report["status"] == "complete"
+    # it continued from the checkpoint the orphaned solver wrote when told to stop:
+    # after the last heartbeat, well before the end (the solver did not run on alone)
+    assert killed["simulated_time"] <= report["resumed_from"] < 1.5 - 0.1
+    # the lost segment's wall time up to its last heartbeat is in the total
+    assert report["wall_time_s"] >= killed["wall_time_s"] + report["segment_wall_time_s"] - 1e-6

@@ -148,19 +148,8 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
 
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """
-    from stirtank_orchestrator.case.run import run_case
-    from stirtank_orchestrator.case.writer import (
-        RESUMABLE_CHANGES,
-        changed_keys,
-        extend_end_time,
-        is_current,
-    )
-    from stirtank_orchestrator.runner.checkpoint import (
-        CheckpointError,
-        delete_results,
-        latest_checkpoint,
-        results_present,
-    )
+    from stirtank_orchestrator.case.run import RUN_FILE, Interrupted, run_case
+    from stirtank_orchestrator.runner.lock import CaseLocked, case_lock
 
     if resume and overwrite:
         click.echo("error: --resume continues the earlier run, --overwrite deletes it: "
@@ -169,7 +158,49 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
     spec = _load(case_dir)
     _print_plan(spec)
     _preflight_or_exit(spec, need_solver=True)
-    earlier = results_present(case_dir) if case_dir.is_dir() else []
+    try:
+        with case_lock(case_dir) as lock_fd:
+            if _ready_to_run(case_dir, spec, n_procs, resume, overwrite):
+                written = _write_interruptible(case_dir, spec, n_procs)
+                click.echo(f"case written: {written.mesh.cells} cells")
+            report = run_case(case_dir, spec, n_procs, echo=click.echo, resume=resume,
+                              lock_fd=lock_fd)
+    except Interrupted as err:
+        if not (case_dir / RUN_FILE).is_file():  # stopped before anything ran
+            (case_dir / RUN_FILE).write_text(json.dumps(
+                {"status": "interrupted", "error": str(err), "simulated_time": 0.0,
+                 "n_procs": n_procs}, indent=2))
+        click.echo(f"stopped: {err}", err=True)
+        sys.exit(4)
+    except CaseLocked as err:
+        click.echo(f"error: {err}", err=True)
+        sys.exit(2)
+    except RuntimeError as err:  # ToolError and its DivergenceError included
+        click.echo(f"error: {err}", err=True)
+        sys.exit(3)
+    if report.get("status") == "interrupted":
+        click.echo(f"stopped: {report['error']}", err=True)
+        sys.exit(4)
+    click.echo(f"done: initial flow {report['initial_flow']['method']}, "
+               f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
+               f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / 'run.json'}")
+
+
+def _write_interruptible(case_dir: Path, spec: CaseSpec, n_procs: int):
+    from stirtank_orchestrator.case.run import stop_signals_interrupt
+
+    with stop_signals_interrupt(["meshing and writing the case"]):
+        return _write(case_dir, spec, n_procs)
+
+
+def _ready_to_run(case_dir: Path, spec: CaseSpec, n_procs: int, resume: bool,
+                  overwrite: bool) -> bool:
+    """Refuse (exit 2) what would lose results or resume a different case; clear what
+    --overwrite says; move a raised end_time. True when the case must be (re)written."""
+    from stirtank_orchestrator.case.writer import is_current
+    from stirtank_orchestrator.runner.checkpoint import delete_results, results_present
+
+    earlier = results_present(case_dir)
     if earlier and not resume:
         if not overwrite:
             shown = ", ".join(earlier[:8]) + (f" and {len(earlier) - 8} more"
@@ -181,44 +212,41 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
             sys.exit(2)
         delete_results(case_dir)
     stale = not is_current(case_dir, spec) or _procs_changed(case_dir, n_procs)
-    if resume and stale and case_dir.is_dir():
-        try:
-            checkpoint = latest_checkpoint(case_dir, n_procs)
-        except CheckpointError as err:
-            click.echo(f"error: --resume: {err}", err=True)
-            sys.exit(2)
-        if checkpoint is not None:
-            changed = changed_keys(case_dir, spec)
-            if changed and set(changed) <= set(RESUMABLE_CHANGES) and \
-                    not _procs_changed(case_dir, n_procs):
-                extend_end_time(case_dir, spec)
-                click.echo(f"--resume: end_time moved to {spec.schedule.end_time:g} s")
-                stale = False
-            else:
-                what = (f"--np (the checkpoint is decomposed for "
-                        f"{_written_procs(case_dir)} ranks)" if _procs_changed(case_dir, n_procs)
-                        else f"case.toml keys {', '.join(changed)}" if changed
-                        else "case.toml (this case was written by an older version that "
-                             "does not record its keys)")
-                click.echo(f"error: --resume: {what} changed since the checkpoint at t = "
-                           f"{checkpoint}; only {', '.join(RESUMABLE_CHANGES)} may change on "
-                           "a resume; hint: undo the change, or run with --overwrite to start "
-                           "again", err=True)
-                sys.exit(2)
-    if stale:
-        written = _write(case_dir, spec, n_procs)
-        click.echo(f"case written: {written.mesh.cells} cells")
+    if resume and stale:
+        return _resume_changes(case_dir, spec, n_procs)
+    return stale
+
+
+def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
+    """A stale case on --resume: only a moved end_time continues; else refuse by name."""
+    from stirtank_orchestrator.case.writer import (
+        RESUMABLE_CHANGES,
+        changed_keys,
+        extend_end_time,
+    )
+    from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
+
     try:
-        report = run_case(case_dir, spec, n_procs, echo=click.echo, resume=resume)
-    except RuntimeError as err:  # ToolError and its DivergenceError included
-        click.echo(f"error: {err}", err=True)
-        sys.exit(3)
-    if report.get("status") == "interrupted":
-        click.echo(f"stopped: {report['error']}", err=True)
-        sys.exit(4)
-    click.echo(f"done: initial flow {report['initial_flow']['method']}, "
-               f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
-               f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / 'run.json'}")
+        checkpoint = latest_checkpoint(case_dir, n_procs)
+    except CheckpointError as err:
+        click.echo(f"error: --resume: {err}", err=True)
+        sys.exit(2)
+    if checkpoint is None:  # nothing to continue: the run starts from the beginning
+        return True
+    changed = changed_keys(case_dir, spec)
+    procs = _procs_changed(case_dir, n_procs)
+    if changed and set(changed) <= set(RESUMABLE_CHANGES) and not procs:
+        extend_end_time(case_dir, spec)
+        click.echo(f"--resume: end_time moved to {spec.schedule.end_time:g} s")
+        return False
+    what = (f"--np (the checkpoint is decomposed for {_written_procs(case_dir)} ranks)"
+            if procs else f"case.toml keys {', '.join(changed)}" if changed
+            else "case.toml (this case was written by an older version that does not "
+                 "record its keys)")
+    click.echo(f"error: --resume: {what} changed since the checkpoint at t = {checkpoint}; "
+               f"only {', '.join(RESUMABLE_CHANGES)} may change on a resume; hint: undo the "
+               "change, or run with --overwrite to start again", err=True)
+    sys.exit(2)
 
 
 def _written_procs(case_dir: Path) -> str:

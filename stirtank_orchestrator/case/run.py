@@ -15,7 +15,9 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import turbulent, write_system
@@ -39,6 +41,7 @@ from stirtank_orchestrator.runner.local import (
     run_tool,
     solver_path,
 )
+from stirtank_orchestrator.runner.lock import case_lock, die_with_parent
 from stirtank_orchestrator.runner.progress import Progress, read_coupling_log
 from stirtank_orchestrator.spec import CaseSpec, plan
 
@@ -85,8 +88,8 @@ def _init_case(case: Path, spec: CaseSpec, n_procs: int, steady: bool) -> Path:
     return init
 
 
-def develop_flow(case: Path, spec: CaseSpec, n_procs: int,
-                 echo: Callable[[str], None]) -> dict[str, object]:
+def develop_flow(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None],
+                 pass_fds: tuple[int, ...] = ()) -> dict[str, object]:
     """Run the chosen initial-flow method; copy its final fields into ``case/0``."""
     method = spec.schedule.initial_flow
     if method == "none" or spec.impeller is None:
@@ -103,7 +106,12 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int,
         end = spec.schedule.spinup_time
         label = f"transient spin-up ({end:g} s, stirtankDemFoam without particles)"
     echo(f"initial flow: {label}")
-    _run_logged(init, app, n_procs, end, echo, log_name=Path(app).name)
+    flow = _run_logged(init, app, n_procs, end, echo, log_name=Path(app).name,
+                       extra=STOP_SWITCH, pass_fds=pass_fds)
+    if flow.signal is not None:
+        raise Interrupted(f"interrupted by {signal.Signals(flow.signal).name} during the "
+                          f"initial flow at {flow.sim_time:g} of {end:g}; it starts again "
+                          "with the next run")
     if n_procs > 1:
         run_tool(init, ["reconstructPar", "-latestTime"])
     last = _latest_time(init)
@@ -154,7 +162,9 @@ def flow_converged(verdict: FlowVerdict, numbers: ImpellerNumbers | None,
 def _run_logged(case: Path, app: str, n_procs: int, end: float,
                 echo: Callable[[str], None], log_name: str, start: float = 0.0,
                 decompose: bool = True, extra: list[str] | None = None,
-                progress: Progress | None = None) -> Progress:
+                progress: Progress | None = None,
+                heartbeat: Callable[[Progress], None] | None = None,
+                pass_fds: tuple[int, ...] = ()) -> Progress:
     """Run ``app`` (decomposed if n_procs > 1), printing progress every few seconds.
 
     SIGUSR1 and SIGTERM sent to this process are passed on to the solver (mpirun passes
@@ -173,8 +183,10 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
     progress = progress or Progress(start_time=start, end_time=end, sim_time=start)
     with log.open("w") as out:
         proc = subprocess.Popen(args, cwd=case, env=foam_env(), stdout=out,
-                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
-        with forward_signals(proc):
+                                stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                start_new_session=True, pass_fds=pass_fds,
+                                preexec_fn=die_with_parent(CHECKPOINT_SIGNAL))
+        with forward_signals(proc) as signals:
             last = 0.0
             while proc.poll() is None:
                 time.sleep(0.5)
@@ -182,8 +194,11 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
                 if time.perf_counter() - last >= PROGRESS_EVERY:
                     echo("  " + progress.line())
                     last = time.perf_counter()
+                    if heartbeat is not None:
+                        heartbeat(progress)
     progress.update(log)
     echo("  " + progress.line())
+    progress.signal = signals.received
     # under mpirun the solver's exit status 3 can arrive as 0: trust the diagnosis file
     diverged = divergence_error(case, Path(app).name)
     if diverged is not None:
@@ -204,9 +219,11 @@ def read_run(case: Path) -> dict[str, object]:
 
 
 def run_case(case: Path, spec: CaseSpec, n_procs: int,
-             echo: Callable[[str], None] = print, resume: bool = False) -> dict[str, object]:
+             echo: Callable[[str], None] = print, resume: bool = False,
+             lock_fd: int | None = None) -> dict[str, object]:
     """Initial flow, then the coupled (or single-phase) run; returns and writes run.json.
 
+    ``lock_fd``: the case's run lock when the caller holds it (else taken here).
     ``resume``: continue from the latest checkpoint (fluid time + LIGGGHTS restart of the
     same time) instead of starting again; without one the run starts from the beginning.
     run.json is written also when the run fails or is interrupted, so the time reached and
@@ -228,50 +245,110 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
         "resumed_from": float(start_name) if start_name else None, "error": None,
         "python": sys.version.split()[0],
     }
-    history: tuple[str, list[str]] = ("", [])
-    progress: Progress | None = None
+    seg = Segment(report=report, previous=previous, t0=t0)
+    if lock_fd is not None:  # the caller holds the case's lock
+        seg.lock_fds = (lock_fd,)
+        return _run_locked(case, spec, n_procs, echo, start_name, seg)
+    with case_lock(case) as fd:
+        seg.lock_fds = (fd,)
+        return _run_locked(case, spec, n_procs, echo, start_name, seg)
+
+
+def _run_locked(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None],
+                start_name: str | None, seg: Segment) -> dict[str, object]:
+    report, previous, t0 = seg.report, seg.previous, seg.t0
     try:
-        if start_name is None:
-            clear_results(case)
-            restore_initial_fields(case)
-            prepare_fresh(case)
-            report["initial_flow"] = develop_flow(case, spec, n_procs, echo)
-            start = 0.0
-        else:
-            prune_after(case, start_name)
-            history = coupling_rows_until(case, start_name)
-            last = history[1][-1].split() if history[1] else []
-            prepare_resume(case, spec, start_name,
-                           particles=int(float(last[1])) if len(last) > 1 else None)
-            report["initial_flow"] = previous.get("initial_flow", {"method": "resumed"})
-            start = float(start_name)
-            echo(f"resuming from the checkpoint at t = {start_name} s")
-        report["simulated_time"] = start
-        echo(f"coupled run: {start:g} -> {end:g} s on {n_procs} rank(s)")
-        log_name = "stirtankDemFoam"
-        if start_name is not None and (case / f"log.{log_name}").is_file():
-            shutil.move(case / f"log.{log_name}", case / f"log.{log_name}.{start_name}")
-        progress = Progress(start_time=start, end_time=end, sim_time=start)
-        _run_logged(case, str(solver_path()), n_procs, end, echo, log_name=log_name,
-                    start=start, decompose=start_name is None, extra=STOP_SWITCH,
-                    progress=progress)
-        done = progress.sim_time >= end - 0.5 * spec.numerics.cfd_dt
-        report["status"] = "complete" if done else "interrupted"
-        if not done:
-            report["error"] = (f"stopped at t = {progress.sim_time:g} s before {end:g} s "
-                               "(checkpoint written; continue with --resume)")
+        with stop_signals_interrupt(seg.stage):
+            _write_run(case, _heartbeat_report(seg, None))
+            return _run_stages(case, spec, n_procs, echo, start_name, seg)
     except DivergenceError as err:
         report.update(status="diverged", error=str(err))
+        raise
+    except Interrupted as err:
+        report.update(status="interrupted", error=str(err))
         raise
     except (ToolError, RuntimeError, OSError) as err:
         report.update(status="failed", error=str(err))
         raise
-    except KeyboardInterrupt:
-        report.update(status="interrupted", error="interrupted (SIGINT)")
-        raise
     finally:
-        _finish_report(case, report, previous, progress, history, t0)
+        _finish_report(case, report, previous, seg.progress, seg.history, t0)
+
+
+@dataclass
+class Segment:
+    """What one ``stirtank run`` has reached so far (for run.json at any stop)."""
+
+    report: dict[str, object]
+    previous: dict[str, object]
+    t0: float
+    stage: list[str] = field(default_factory=lambda: ["the initial flow"])
+    history: tuple[str, list[str]] = ("", [])
+    progress: Progress | None = None
+    lock_fds: tuple[int, ...] = ()
+
+
+def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None],
+                start_name: str | None, seg: Segment) -> dict[str, object]:
+    """The initial flow (fresh) or the resume set-up, then the coupled run."""
+    end = spec.schedule.end_time
+    report = seg.report
+    if start_name is None:
+        clear_results(case)
+        restore_initial_fields(case)
+        prepare_fresh(case)
+        report["initial_flow"] = develop_flow(case, spec, n_procs, echo, seg.lock_fds)
+        start = 0.0
+    else:
+        prune_after(case, start_name)
+        seg.history = coupling_rows_until(case, start_name)
+        last = seg.history[1][-1].split() if seg.history[1] else []
+        prepare_resume(case, spec, start_name,
+                       particles=int(float(last[1])) if len(last) > 1 else None)
+        report["initial_flow"] = seg.previous.get("initial_flow", {"method": "resumed"})
+        start = float(start_name)
+        echo(f"resuming from the checkpoint at t = {start_name} s")
+    report["simulated_time"] = start
+    seg.stage[0] = "the coupled run"
+    echo(f"coupled run: {start:g} -> {end:g} s on {n_procs} rank(s)")
+    log_name = "stirtankDemFoam"
+    if start_name is not None and (case / f"log.{log_name}").is_file():
+        shutil.move(case / f"log.{log_name}", case / f"log.{log_name}.{start_name}")
+    progress = seg.progress = Progress(start_time=start, end_time=end, sim_time=start)
+    _run_logged(case, str(solver_path()), n_procs, end, echo, log_name=log_name,
+                start=start, decompose=start_name is None, extra=STOP_SWITCH,
+                progress=progress,
+                heartbeat=lambda p: _write_run(case, _heartbeat_report(seg, p)),
+                pass_fds=seg.lock_fds)
+    done = progress.sim_time >= end - 0.5 * spec.numerics.cfd_dt
+    report["status"] = "complete" if done else "interrupted"
+    if not done:
+        by = f" by {signal.Signals(progress.signal).name}" if progress.signal else ""
+        report["error"] = (f"stopped{by} at t = {progress.sim_time:g} s before {end:g} s "
+                           "(checkpoint written; continue with --resume)")
     return report
+
+
+def _heartbeat_report(seg: Segment, progress: Progress | None) -> dict[str, object]:
+    """run.json while running: a kill leaves the last of these (status ``running``), and a
+    resume then counts the lost segment's wall time up to it."""
+    report = seg.report
+    earlier = seg.previous if report["resumed_from"] is not None else {}
+    wall = time.perf_counter() - seg.t0
+    n_procs = int(_num(report, "n_procs"))
+    beat = {**report, "status": "running", "error": None, "heartbeat_utc":
+            time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+            "wall_time_s": wall + _num(earlier, "wall_time_s"),
+            "core_seconds": wall * n_procs + _num(earlier, "core_seconds")}
+    if progress is not None:
+        beat.update(simulated_time=progress.sim_time, steps=progress.steps,
+                    max_courant=max(progress.max_courant, _num(earlier, "max_courant")))
+    return beat
+
+
+def _write_run(case: Path, report: dict[str, object]) -> None:
+    tmp = case / (RUN_FILE + ".tmp")
+    tmp.write_text(json.dumps(report, indent=2))
+    tmp.replace(case / RUN_FILE)
 
 
 def _num(data: dict[str, object], key: str) -> float:
@@ -300,23 +377,26 @@ def _finish_report(case: Path, report: dict[str, object], previous: dict[str, ob
         wall_time_s=wall + _num(earlier, "wall_time_s"),
         core_seconds=wall * n_procs + _num(earlier, "core_seconds"),
     )
-    tmp = case / (RUN_FILE + ".tmp")
-    tmp.write_text(json.dumps(report, indent=2))
-    tmp.replace(case / RUN_FILE)
+    _write_run(case, report)
 
 
 class forward_signals:  # noqa: N801 - a context manager that reads like a function
-    """While a child runs, SIGUSR1 and SIGTERM to this process go on to the child."""
+    """While a child runs, SIGINT, SIGTERM and SIGUSR1 to this process all become the
+    child's checkpoint signal (SIGUSR1: write now and stop), so Ctrl-C, a scheduler's
+    SIGTERM and Slurm's early warning end alike: checkpoint, then ``interrupted``. The
+    child runs in its own session, so a terminal's Ctrl-C reaches only this process."""
 
-    SIGNALS = (signal.SIGUSR1, signal.SIGTERM)
+    SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1)
 
     def __init__(self, proc: subprocess.Popen[bytes]):
         self.proc = proc
         self.saved: dict[int, object] = {}
+        self.received: int | None = None
 
     def _pass_on(self, signum: int, _frame: object) -> None:
+        self.received = signum
         if self.proc.poll() is None:
-            self.proc.send_signal(signum)
+            self.proc.send_signal(CHECKPOINT_SIGNAL)
 
     def __enter__(self) -> forward_signals:
         try:
@@ -328,4 +408,27 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
 
     def __exit__(self, *exc: object) -> None:
         for s, handler in self.saved.items():
+            signal.signal(s, handler)  # type: ignore[arg-type]
+
+
+class Interrupted(RuntimeError):
+    """A stop signal ended a stage; the message says which signal and where."""
+
+
+@contextmanager
+def stop_signals_interrupt(stage: list[str]) -> Iterator[None]:
+    """Outside a child (meshing, copying), SIGTERM and SIGUSR1 interrupt like Ctrl-C."""
+    def _raise(signum: int, _frame: object) -> None:
+        raise Interrupted(f"interrupted by {signal.Signals(signum).name} during {stage[0]}")
+
+    saved = {}
+    try:
+        for s in (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1):
+            saved[s] = signal.signal(s, _raise)
+    except ValueError:  # not the main thread
+        pass
+    try:
+        yield
+    finally:
+        for s, handler in saved.items():
             signal.signal(s, handler)  # type: ignore[arg-type]

@@ -30,6 +30,7 @@ class Progress:
     particles: int = 0
     steps: int = 0
     wall_start: float = field(default_factory=time.perf_counter)
+    signal: int | None = None  # the stop signal that ended the run, if one did
     _offset: int = 0
     _tail: str = ""
 
