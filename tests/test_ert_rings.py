@@ -14,7 +14,6 @@ from stirtank_orchestrator.ert import (
     ring_particle_volumes,
     true_solid_fraction,
 )
-from stirtank_orchestrator.ert.bench import ring_concentration_throughput
 from stirtank_orchestrator.ert.rings import slab_particle_volumes
 from stirtank_orchestrator.indexes import mixing_indexes, time_averaged_indexes
 
@@ -139,11 +138,6 @@ def test_true_fraction_of_thesis_beads_is_about_2_pct():
     xt = true_solid_fraction(D, LAYOUT, n=N_THESIS)
     assert xt == pytest.approx(N_THESIS * V_P / (math.pi * 0.1255**2 * 0.251), rel=1e-12)
     assert 0.0212 < xt < 0.0213  # thesis quotes 2.16 vol% (internals not subtracted here)
-
-
-def test_ring_concentrations_reach_1e7_particle_frames_per_second():
-    rate = ring_concentration_throughput(n_frames=10, repeats=3)
-    assert rate > 5e6  # the target 1e7 is checked by `make bench`; CI machines vary
 
 
 # bad input ---------------------------------------------------------------------------------

@@ -192,6 +192,10 @@ def _manifest(case: Path) -> list[str]:
         return []
 
 
+#: folders only the writer puts anything in (never a run's results): replaced whole
+OWNED_DIRS = ("system", "constant", MESH_DIR, "0.orig")
+
+
 def _swap(tmp: Path, case: Path) -> None:
     """Move each file of ``tmp`` onto its place in ``case`` (atomic per file); drop the files
     the last writing made that this one does not; leave everything else alone."""
@@ -202,8 +206,15 @@ def _swap(tmp: Path, case: Path) -> None:
     data["files"] = files
     state.write_text(json.dumps(data, indent=2))
     case.mkdir(parents=True, exist_ok=True)
+    for name in OWNED_DIRS:  # wholly the writer's: no leftover of an older writer stays
+        if (tmp / name).is_dir():
+            if (case / name).is_dir():
+                shutil.rmtree(case / name)
+            (tmp / name).rename(case / name)
     for rel in files:
         src, dest = tmp / rel, case / rel
+        if not (src.exists() or src.is_symlink()):  # moved with its owned folder
+            continue
         dest.parent.mkdir(parents=True, exist_ok=True)
         if dest.is_dir() and not dest.is_symlink():
             shutil.rmtree(dest)

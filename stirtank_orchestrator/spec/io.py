@@ -56,7 +56,26 @@ def load(path: Path) -> CaseSpec:
     if not path.is_file():
         raise SpecError([Issue("<file>", str(path), "no case file here", "",
                                "create one with `stirtank init --preset demo DIR`")], str(path))
-    return loads(path.read_text(), str(path))
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as err:
+        raise SpecError([Issue("<file>", str(path), f"not UTF-8 text (byte {err.start}: "
+                               f"{err.reason})", "", "save the file as UTF-8")],
+                        str(path)) from None
+    # an empty file (or comments only) would silently become the thesis defaults
+    if not text.strip() or (_is_toml(text) and not tomllib.loads(text)):
+        raise SpecError([Issue("<file>", str(path), "the case file is empty", "",
+                               "write one with `stirtank init --preset demo DIR`, or give "
+                               "at least name = \"...\"")], str(path))
+    return loads(text, str(path))
+
+
+def _is_toml(text: str) -> bool:
+    try:
+        tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return False
+    return True
 
 
 def from_preset(name: str) -> CaseSpec:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, model_validator
 
 from stirtank_orchestrator.spec.units import (
     Angle,
@@ -160,21 +160,21 @@ class Models(Section):
 
     drag: DragName = _f("SyamlalOBrien", "drag law (thesis Table 2)", "",
                         "DiFelice | Gidaspow | SyamlalOBrien")
-    pressure_gradient: bool = _f(True, "pressure-gradient force (includes buoyancy)", "",
+    pressure_gradient: StrictBool = _f(True, "pressure-gradient force (includes buoyancy)", "",
                                  "thesis base: on")
-    buoyancy: bool = _f(False, "plain buoyancy force (exclusive with pressure_gradient)", "",
+    buoyancy: StrictBool = _f(False, "plain buoyancy force (exclusive with pressure_gradient)", "",
                         "use pressure_gradient instead")
-    virtual_mass: bool = _f(False, "virtual (added) mass force (Eq. 21)", "",
+    virtual_mass: StrictBool = _f(False, "virtual (added) mass force (Eq. 21)", "",
                             "thesis: on")
-    saffman: bool = _f(False, "Saffman shear lift (Eq. 23)", "", "thesis: on")
-    magnus: bool = _f(False, "Magnus spin lift (needs spin_coupling)", "",
+    saffman: StrictBool = _f(False, "Saffman shear lift (Eq. 23)", "", "thesis: on")
+    magnus: StrictBool = _f(False, "Magnus spin lift (needs spin_coupling)", "",
                       "thesis: off (Eq. 24 opposes Saffman, section 5.2.2)")
     magnus_form: Literal["thesis", "own_spin"] = _f(
         "own_spin", "Magnus form: Eq. 24 on 0.5 curl u - omega, or own spin only", "",
         "own_spin (Rubinow-Keller) does not count the shear twice with Saffman")
-    spin_coupling: bool = _f(False, "fluid torque on the particles, omega to the fluid", "",
+    spin_coupling: StrictBool = _f(False, "fluid torque on the particles, omega to the fluid", "",
                              "pi mu d^3 (0.5 curl u - omega); needed by magnus")
-    basset: bool = _f(False, "Basset history force (van Hinsberg window + tail)", "",
+    basset: StrictBool = _f(False, "Basset history force (van Hinsberg window + tail)", "",
                       "costs 57 numbers per particle")
     vans_form: Literal["A", "B"] = _f("A", "volume-averaged NS form (thesis Eq. 10 / 13)", "",
                                       "A | B")
@@ -184,7 +184,7 @@ class Models(Section):
                                  "d_p", "0: off; 2-3 on fine meshes", ge=0, le=20)
     voidfraction_min: float = _f(0.3, "lower bound of the void fraction the fluid sees", "",
                                  "random close packing is ~0.36", gt=0, lt=1)
-    implicit_particle_drag: bool = _f(False, "implicit drag in the particle update", "",
+    implicit_particle_drag: StrictBool = _f(False, "implicit drag in the particle update", "",
                                       "helps stiff drag")
     turbulence: TurbulenceName = _f("realizableKE", "turbulence model", "",
                                     "laminar | kEpsilon | realizableKE (thesis)")

@@ -1,0 +1,52 @@
+"""No traceback reaches a user: file-system and decoding faults give one line naming the
+path and the cause, with exit 2 (input). Each case runs the real `stirtank` command."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+
+def _stirtank(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", *args],
+                          capture_output=True, text=True, check=False, cwd=cwd)
+
+
+def _case(tmp_path: Path, text: bytes) -> Path:
+    d = tmp_path / "c"
+    d.mkdir()
+    (d / "case.toml").write_bytes(text)
+    return d
+
+
+FAULTS = [
+    ("non-UTF-8 case file", lambda t: ["check", str(_case(t, b'name = "x\xff"\n'))],
+     ["case.toml", "UTF-8"]),
+    ("empty case file", lambda t: ["check", str(_case(t, b""))], ["case.toml", "empty"]),
+    ("comments-only case file", lambda t: ["run", str(_case(t, b"# nothing\n"))],
+     ["empty"]),
+    ("init under a file", lambda t: (t / "f").write_text("x") and ["init", str(t / "f" / "d")],
+     ["Not a directory", str(Path("f") / "d")]),
+    ("boolean as a string", lambda t: ["check", str(_case(
+        t, b'name = "x"\n[models]\npressure_gradient = "yes"\nimplicit_particle_drag = true\n'))],
+     ["models.pressure_gradient"]),
+]
+
+
+@pytest.mark.parametrize(("what", "argv", "needles"), FAULTS, ids=[f[0] for f in FAULTS])
+def test_fault_gives_one_line_exit_2_and_no_traceback(tmp_path, what, argv, needles):
+    out = _stirtank(*argv(tmp_path))
+    assert out.returncode == 2, (what, out.stdout, out.stderr)
+    assert "Traceback" not in out.stderr + out.stdout
+    for needle in needles:
+        assert needle in out.stderr + out.stdout, (what, out.stderr)
+
+
+def test_read_only_file_system_is_named(tmp_path):
+    """/proc is read-only to everyone, root included: init there names the path and why."""
+    out = _stirtank("init", "--preset", "demo", "/proc/stirtank-case")
+    assert out.returncode == 2, out.stderr
+    assert "Traceback" not in out.stderr and "/proc/stirtank-case" in out.stderr
