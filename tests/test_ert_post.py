@@ -237,13 +237,14 @@ def test_mpirun_two_ranks_gives_the_serial_results(tmp_path):
     _assert_same(a, b)
 
 
-def _assert_same(a: object, b: object) -> None:
+def _assert_same(a: object, b: object, path: str = "") -> None:
     if isinstance(a, dict):
-        assert isinstance(b, dict) and sorted(a) == sorted(b)
+        assert isinstance(b, dict) and sorted(a) == sorted(b), path
         for key in a:
             if key not in ("provenance", "created", "versions"):
-                _assert_same(a[key], b[key])
+                _assert_same(a[key], b[key], f"{path}/{key}")
     elif isinstance(a, np.ndarray | float):
-        np.testing.assert_array_equal(a, b)  # NaN equals NaN here, bit for bit otherwise
+        # NaN equals NaN here, bit for bit otherwise
+        np.testing.assert_array_equal(a, b, err_msg=path)
     else:
-        assert a == b
+        assert a == b, path

@@ -166,13 +166,19 @@ def post_process(
     if comm == "auto":
         comm = world_comm()
     rank, size = (comm.Get_rank(), comm.Get_size()) if comm is not None else (0, 1)
-    local = process_frames(files, layout, options, rank, size)
+    # one BLAS thread: BLAS blocks its sums by its thread count, and under mpirun each
+    # rank gets fewer threads than a serial run, so the same frame came out 1 ulp apart
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        local = process_frames(files, layout, options, rank, size)
     merged = _gather(local, comm)
     if merged is None:
         return None
     if not merged:
         raise ValueError("every frame was empty; nothing to post-process")
-    results = assemble(merged, files, layout, options, case, case_text)
+    with threadpool_limits(limits=1, user_api="blas"):
+        results = assemble(merged, files, layout, options, case, case_text)
     results["frames"]["skipped_empty"] = len(files) - len(merged)
     field = void_fraction_results(run, layout, options, results["X_t"]["value"])
     if field is not None:
