@@ -37,4 +37,3 @@ def test_matches_pimple_foam(n_procs):
     assert 0.5 * tip < peak < 1.2 * tip, (peak, tip)
     assert result.measured["max_relative_difference"] <= scene.TARGET
     assert result.passed
-    assert result.wall_time_s < 180

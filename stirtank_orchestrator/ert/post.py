@@ -111,6 +111,26 @@ def process_frames(
     size: int = 1,
 ) -> list[tuple[int, dict[str, Any]]]:
     """(file index, frame result) for this rank's share of ``files``."""
+    with one_blas_thread():
+        return _process_frames(files, layout, options, rank, size)
+
+
+def one_blas_thread() -> Any:
+    """BLAS on one thread: BLAS blocks its sums by its thread count, and under mpirun each
+    rank gets fewer threads than a serial run, so the same frame came out 1 ulp apart.
+    With one thread every frame's numbers are fixed by construction."""
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def _process_frames(
+    files: Sequence[str],
+    layout: ErtLayout,
+    options: PostOptions,
+    rank: int,
+    size: int,
+) -> list[tuple[int, dict[str, Any]]]:
     from stirtank_orchestrator.ert.virtual_ert import VirtualErt  # scipy: only when used
 
     vert = VirtualErt(layout) if options.virtual_ert else None
@@ -166,18 +186,13 @@ def post_process(
     if comm == "auto":
         comm = world_comm()
     rank, size = (comm.Get_rank(), comm.Get_size()) if comm is not None else (0, 1)
-    # one BLAS thread: BLAS blocks its sums by its thread count, and under mpirun each
-    # rank gets fewer threads than a serial run, so the same frame came out 1 ulp apart
-    from threadpoolctl import threadpool_limits
-
-    with threadpool_limits(limits=1, user_api="blas"):
-        local = process_frames(files, layout, options, rank, size)
+    local = process_frames(files, layout, options, rank, size)
     merged = _gather(local, comm)
     if merged is None:
         return None
     if not merged:
         raise ValueError("every frame was empty; nothing to post-process")
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         results = assemble(merged, files, layout, options, case, case_text)
     results["frames"]["skipped_empty"] = len(files) - len(merged)
     field = void_fraction_results(run, layout, options, results["X_t"]["value"])

@@ -181,6 +181,8 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
 def validate_command(case_dir: Path, out: Path, overwrite: bool) -> None:
     """Write the committable summary of a run (after `stirtank post` and `report`).
 
+    Exit status: 0 written, 1 the summary exists (give --overwrite) or cannot be written.
+
     Example: stirtank validate runs/thesis-550rpm --out validation/thesis-550rpm
     """
     path = write_validation(case_dir, out, overwrite)
