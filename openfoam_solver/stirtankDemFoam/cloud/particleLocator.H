@@ -203,6 +203,11 @@ public:
         }
         const point p(wrap(x));
         bool inside = true;
+        // Beyond a wall or processor face of the cell: the point is outside this
+        // rank's fluid there, and meshSearch's walk and octree (the costliest
+        // part of the divided model on the thesis mesh) would only confirm it,
+        // or find a cell across a thin blade that the bead does not reach
+        bool beyondOwnBoundary = false;
         for (const label facei : mesh_.cells()[cell])
         {
             const bool own = mesh_.faceOwner()[facei] == cell;
@@ -213,7 +218,16 @@ public:
                 continue;
             }
             inside = false;
-            if (mesh_.isInternalFace(facei))
+            if (!mesh_.isInternalFace(facei))
+            {
+                const polyPatch& pp =
+                    mesh_.boundaryMesh()[mesh_.boundaryMesh().whichPatch(facei)];
+                // cyclic faces wrap: the point may be in a cell far away
+                beyondOwnBoundary =
+                    beyondOwnBoundary
+                 || !pp.coupled() || isA<processorPolyPatch>(pp);
+            }
+            else
             {
                 const label nb =
                     own
@@ -240,7 +254,7 @@ public:
                 }
             }
         }
-        return find(x, cell);
+        return beyondOwnBoundary ? -1 : find(x, cell);
     }
 
     //- Local cell holding p, or -1; seed is a cell that may hold it
