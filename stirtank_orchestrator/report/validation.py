@@ -122,6 +122,8 @@ def _fmt(v: Any) -> str:
         return "—"
     if isinstance(v, float):
         return f"{v:.4g}"
+    if isinstance(v, (list, tuple)):
+        return "–".join(_fmt(x) for x in v) + " s"
     return str(v)
 
 
@@ -135,7 +137,7 @@ def summary_markdown(s: dict[str, Any]) -> str:
         f"({s.get('coupled_steps')} coupling steps of {s['cfd_dt']:g} s, "
         f"{s.get('particles_final')} beads, {s.get('lost_particles')} lost).", "",
         "| | SI | DI | Eq. 67 error |", "|---|---|---|---|",
-        f"| this run (steady window {s.get('steady_window_s')}, steady: {s.get('steady')}) | "
+        f"| this run (window {_fmt(s.get('steady_window_s'))}, steady: {s.get('steady')}) | "
         f"{_fmt(s.get('SI'))} | {_fmt(s.get('DI'))} | "
         f"{_fmt(s.get('relative_error_eq67_percent'))} % |",
         f"| experiment (ERT, {exp.get('rpm', 550)} RPM) | {_fmt(exp.get('SI'))} | "
