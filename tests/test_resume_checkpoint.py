@@ -80,6 +80,24 @@ def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tm
         latest_checkpoint(tmp_path, 3)
 
 
+def _start_and_signal(case: Path, n_procs: int, signum: int, after: float):
+    """Start `stirtank run`, send ``signum`` once the solver passed t = ``after``."""
+    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np",
+           str(n_procs)]
+    log = case / "log.stirtankDemFoam"
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 180
+    while time.time() < deadline and proc.poll() is None:
+        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
+            if log.is_file() else []
+        if times and float(times[-1]) >= after:
+            os.kill(proc.pid, signum)
+            break
+        time.sleep(0.05)
+    out, _ = proc.communicate(timeout=180)
+    return proc.returncode, out
+
+
 @pytest.mark.slow
 @pytest.mark.solver
 def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
@@ -87,17 +105,8 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
     _tiny_case(case)
     cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "1"]
     log = case / "log.stirtankDemFoam"
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    deadline = time.time() + 120
-    while time.time() < deadline and proc.poll() is None:
-        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
-            if log.is_file() else []
-        if times and float(times[-1]) >= STOP_AFTER:
-            os.kill(proc.pid, signal.SIGUSR1)
-            break
-        time.sleep(0.05)
-    out, _ = proc.communicate(timeout=120)
-    assert proc.returncode == 4, out  # stopped on the signal, checkpoint written
+    code, out = _start_and_signal(case, 1, signal.SIGUSR1, STOP_AFTER)
+    assert code == 4, out  # stopped on the signal, checkpoint written
 
     first = json.loads((case / "run.json").read_text())
     assert first["status"] == "interrupted"
@@ -218,24 +227,6 @@ def test_results_are_never_lost_and_a_finished_run_can_be_extended(tmp_path):
     np.testing.assert_allclose(np.diff(rows[:, 0]), CFD_DT, rtol=1e-6)  # one history
     assert (case / "0.orig" / "U").read_text() == zero_u  # the initial fields as written
     assert json.loads((case / "run.json").read_text())["resumed_from"] is None
-
-
-def _start_and_signal(case: Path, n_procs: int, signum: int, after: float):
-    """Start `stirtank run`, send ``signum`` once the solver passed t = ``after``."""
-    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np",
-           str(n_procs)]
-    log = case / "log.stirtankDemFoam"
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    deadline = time.time() + 180
-    while time.time() < deadline and proc.poll() is None:
-        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
-            if log.is_file() else []
-        if times and float(times[-1]) >= after:
-            os.kill(proc.pid, signum)
-            break
-        time.sleep(0.05)
-    out, _ = proc.communicate(timeout=180)
-    return proc.returncode, out
 
 
 @pytest.mark.slow
