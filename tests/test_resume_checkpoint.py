@@ -253,13 +253,16 @@ def test_every_stop_signal_checkpoints_and_records_interrupted(tmp_path, signum,
     assert json.loads((case / "run.json").read_text())["status"] == "complete"
 
 
+LONG_END = 3.0  # s: long enough that a solver running on alone would reach the end
+
+
 @pytest.mark.slow
 @pytest.mark.solver
 def test_a_killed_run_leaves_a_heartbeat_and_resume_counts_its_wall_time(tmp_path):
     case = tmp_path / "tiny"
     _tiny_case(case)
     # long enough for a few heartbeats (one per progress line, every 5 s of wall time)
-    (case / "case.toml").write_text(re.sub(r"^end_time = .*$", "end_time = 1.5",
+    (case / "case.toml").write_text(re.sub(r"^end_time = .*$", f"end_time = {LONG_END}",
                                            (case / "case.toml").read_text(), flags=re.M))
     cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
@@ -292,6 +295,7 @@ def test_a_killed_run_leaves_a_heartbeat_and_resume_counts_its_wall_time(tmp_pat
     assert report["status"] == "complete"
     # it continued from the checkpoint the orphaned solver wrote when told to stop:
     # after the last heartbeat, well before the end (the solver did not run on alone)
-    assert killed["simulated_time"] <= report["resumed_from"] < 1.5 - 0.1
+    # (the first heartbeat comes 5 s of wall time in: ~1.4 s simulated on a fast machine)
+    assert killed["simulated_time"] <= report["resumed_from"] < LONG_END - 0.5
     # the lost segment's wall time up to its last heartbeat is in the total
     assert report["wall_time_s"] >= killed["wall_time_s"] + report["segment_wall_time_s"] - 1e-6
