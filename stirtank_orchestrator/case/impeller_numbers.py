@@ -73,10 +73,8 @@ def _window(t: np.ndarray, steady: bool) -> np.ndarray:
 def _cell_data(case: Path, time_name: str) -> tuple[np.ndarray, np.ndarray]:
     from foamlib import FoamFieldFile
 
-    run_tool(case, ["postProcess", "-func", "writeCellCentres", "-time", time_name],
-             log_name="postProcess.cellCentres")
-    run_tool(case, ["postProcess", "-func", "writeCellVolumes", "-time", time_name],
-             log_name="postProcess.cellVolumes")
+    run_tool(case, ["postProcess", "-funcs", "(writeCellCentres writeCellVolumes)", "-time",
+                    time_name], log_name="postProcess.cells")
     c = np.asarray(FoamFieldFile(case / time_name / "C").internal_field, dtype=float)
     v = np.asarray(FoamFieldFile(case / time_name / "V").internal_field, dtype=float)
     return c.reshape(-1, 3), np.broadcast_to(v, (len(c),))

@@ -45,6 +45,10 @@ def loads(text: str, source: str = "case file") -> CaseSpec:
     except tomllib.TOMLDecodeError as err:
         raise SpecError([Issue("<file>", source, f"not valid TOML ({err})", "",
                                "see https://toml.io")], source) from None
+    if not data:  # an empty file (or comments only) would silently be the thesis defaults
+        raise SpecError([Issue("<file>", source, "the case file is empty", "",
+                               "write one with `stirtank init --preset demo DIR`, or give "
+                               "at least name = \"...\"")], source)
     return validate(data, source)
 
 
@@ -62,20 +66,7 @@ def load(path: Path) -> CaseSpec:
         raise SpecError([Issue("<file>", str(path), f"not UTF-8 text (byte {err.start}: "
                                f"{err.reason})", "", "save the file as UTF-8")],
                         str(path)) from None
-    # an empty file (or comments only) would silently become the thesis defaults
-    if not text.strip() or (_is_toml(text) and not tomllib.loads(text)):
-        raise SpecError([Issue("<file>", str(path), "the case file is empty", "",
-                               "write one with `stirtank init --preset demo DIR`, or give "
-                               "at least name = \"...\"")], str(path))
     return loads(text, str(path))
-
-
-def _is_toml(text: str) -> bool:
-    try:
-        tomllib.loads(text)
-    except tomllib.TOMLDecodeError:
-        return False
-    return True
 
 
 def from_preset(name: str) -> CaseSpec:
