@@ -93,6 +93,25 @@ REFUSALS = [
     ('[models]\nvoid_fraction = "gauss"\n', "models.void_fraction", "unknown name"),
     ('[numerics]\nmesher = "cfmesh"\n', "numerics.mesher", "unknown name"),
     ("[schedule]\ninitial_bed_fraction = 0.5\n", "schedule.initial_bed_fraction", "[0, 0.3]"),
+    ("[impeller]\nblade_width = 0.2\n", "impeller.blade_width", "<= D/2"),
+    ("[impeller]\nblade_thickness = 0.03\n", "impeller.blade_thickness", "< blade_width"),
+    ("[numerics]\ncfd_dt = 0.1\ndem_dt = 1e-5\n", "numerics.cfd_dt", "outside the range"),
+    ("[schedule]\ninsertion_start = 20.0\n", "schedule.insertion_start", "< end_time"),
+    ("[impeller]\nrpm = nan\n", "impeller.rpm", "finite number"),
+    ("[impeller]\nrpm = inf\n", "impeller.rpm", "finite number"),
+    ("[tank]\ndiameter = -inf\n", "tank.diameter", "finite number"),
+    ("[particles]\nweight_fraction = 0.6\n", "particles.weight_fraction", "X_t < 0.55"),
+    ("[particles]\ncount = 40000000\n", "particles.count", "X_t < 0.55"),
+    ("[particles]\nvolume_fraction = 0.7\n", "particles.volume_fraction", "< 0.55"),
+]
+
+#: a value that breaks a rule other keys are measured by: only the key set is blamed
+CASCADES = [
+    ("[impeller]\nblade_width = 0.2\n", "impeller.blade_width"),
+    ("[impeller]\nblade_thickness = 0.03\n", "impeller.blade_thickness"),
+    ("[baffles]\nwidth = 0.2\n", "baffles.width"),
+    ("[schedule]\ninsertion_start = 20.0\n", "schedule.insertion_start"),
+    ("[particles]\nweight_fraction = 0.6\n", "particles.weight_fraction"),
 ]
 
 
@@ -105,6 +124,32 @@ def test_bad_input_is_refused_with_key_path_value_range_and_hint(text, path, wor
     message = str(err.value)
     assert f"{path} = " in message and words in message
     assert all(i.allowed or "hint" in i.problem for i in issues)
+
+
+@pytest.mark.parametrize(("text", "path"), CASCADES)
+def test_a_bad_value_is_blamed_on_its_own_key_only(text, path):
+    with pytest.raises(SpecError) as err:
+        loads(text)
+    assert [i.path for i in err.value.issues] == [path], str(err.value)
+
+
+def test_whole_but_too_large_ratio_is_not_called_fractional():
+    """10000 DEM steps per CFD step is whole: the refusal is the range, with cfd_dt's
+    own limits at this dem_dt (10 and 1000 steps of 1e-5 s)."""
+    with pytest.raises(SpecError) as err:
+        loads("[numerics]\ncfd_dt = 0.1\ndem_dt = 1e-5\n")
+    (issue,) = [i for i in err.value.issues if i.path == "numerics.cfd_dt"]
+    assert "whole number of DEM steps" not in issue.problem
+    assert "[0.0001, 0.01] s" in issue.allowed
+
+
+def test_weight_fraction_limit_is_x_t_limit_in_mass_terms():
+    """X_t = (w/rho_p) / ((1-w)/rho_f) < 0.55 gives w < 0.55 rho_p / (rho_f + 0.55 rho_p):
+    0.5794 for glass in water."""
+    with pytest.raises(SpecError) as err:
+        loads("[particles]\nweight_fraction = 0.6\n")
+    w_max = 0.55 * 2500 / (998.2 + 0.55 * 2500)
+    assert f"< {w_max:.3g}" in err.value.issues[0].allowed
 
 
 def test_rayleigh_fraction_sets_the_dem_step():

@@ -135,6 +135,20 @@ def test_dry_run_json_lists_members_with_their_differences_and_writes_nothing(tm
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.solver
+def test_dry_run_marks_the_members_the_launch_refuses(tmp_path):
+    """The dry run runs each member's full pre-flight: Table 8's 3H (restitution 0.01,
+    which LIGGGHTS 3.8 cannot take) is marked, the others pass, nothing is written."""
+    proc = _cli("sweep", "thesis-table8", "--dry-run", "--json", cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    refused = {m["name"]: m["refused"] for m in json.loads(proc.stdout)["members"]
+               if m["refused"]}
+    assert list(refused) == ["3H"] and "particles.restitution" in refused["3H"]
+    text = _cli("sweep", "thesis-table8", "--dry-run", cwd=tmp_path)
+    assert "1 refused by the pre-flight" in text.stdout and "REFUSED" in text.stdout
+    assert list(tmp_path.iterdir()) == []
+
+
 def _sweep_file(tmp_path: Path, body: str) -> Path:
     path = tmp_path / "s.toml"
     path.write_text('name = "s"\n[base]\npreset = "settling"\n' + body)

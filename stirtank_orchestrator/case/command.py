@@ -13,19 +13,29 @@ from pathlib import Path
 
 import click
 
-from stirtank_orchestrator.runner.local import ToolError
+from stirtank_orchestrator.runner.local import DEFAULT_NP, ToolError
 from stirtank_orchestrator.spec import CASE_FILE, CaseSpec, SpecError, load, plan
 from stirtank_orchestrator.spec.presets import PRESETS, preset_names
 
 DirPath = click.Path(file_okay=False, path_type=Path)
 
 
-def _load(case_dir: Path) -> CaseSpec:
+def _load(case_dir: Path, to_run: bool = True) -> CaseSpec:
+    """The case file, refused (exit 2) with every problem; ``to_run``: also the folder's
+    path, which OpenFOAM must be able to open unchanged."""
     try:
-        return load(case_dir)
+        spec = load(case_dir)
     except SpecError as err:
         click.echo(f"error: {err}", err=True)
         sys.exit(2)
+    if to_run:
+        from stirtank_orchestrator.case.preflight import case_path_issues
+
+        bad = case_path_issues(case_dir)
+        if bad:
+            click.echo(f"error: {SpecError(bad, str(case_dir))}", err=True)
+            sys.exit(2)
+    return spec
 
 
 def _print_plan(spec: CaseSpec) -> None:
@@ -73,7 +83,11 @@ def init_command(preset: str, force: bool, case_dir: Path) -> None:
         sys.exit(2)
     out = write_preset(preset, case_dir)
     click.echo(f"wrote {out} (preset {preset})")
-    _print_plan(_load(case_dir))
+    _print_plan(_load(case_dir, to_run=False))
+    from stirtank_orchestrator.case.preflight import case_path_issues
+
+    for issue in case_path_issues(case_dir):  # written, but say now that it cannot run
+        click.echo(f"warning: {issue}", err=True)
 
 
 def _write(case_dir: Path, spec: CaseSpec, n_procs: int):
@@ -87,7 +101,8 @@ def _write(case_dir: Path, spec: CaseSpec, n_procs: int):
 
 
 @click.command("mesh")
-@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True,
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
+              show_default=True,
               help="MPI ranks to decompose the case for.")
 @click.argument("case_dir", type=DirPath)
 def mesh_command(n_procs: int, case_dir: Path) -> None:
@@ -127,7 +142,8 @@ def check_command(case_dir: Path) -> None:
 
 
 @click.command("run")
-@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=2, show_default=True,
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
+              show_default=True,
               help="MPI ranks for the solver.")
 @click.option("--resume", is_flag=True,
               help="Continue from the last checkpoint (fluid time + LIGGGHTS restart); "

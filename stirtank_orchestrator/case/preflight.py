@@ -10,7 +10,9 @@ Those are refused here, with the same key-path format, before minutes of meshing
 
 from __future__ import annotations
 
+import re
 import shutil
+from pathlib import Path
 
 from stirtank_orchestrator.physics.references import terminal_velocity
 from stirtank_orchestrator.physics.stability import collision_speed, impeller_dissipation
@@ -23,6 +25,29 @@ FORCE_NEEDS = {
     "models.magnus": ("models.spin_coupling", "Magnus lift reads the particle spin, which "
                       "LIGGGHTS hands over only with spin coupling (transfer_torque)"),
 }
+
+
+#: what OpenFOAM's fileName strips from a path (v1912 fileName::valid: whitespace and
+#: quotes; it then opens a different folder), and what LIGGGHTS' input parser reads as
+#: a comment or a variable
+PATH_BREAKERS = re.compile(r"[\s\"'#$]")
+
+
+def case_path_issues(case_dir: Path) -> list[Issue]:
+    """The case folder's absolute path must survive OpenFOAM and LIGGGHTS unchanged.
+
+    Why refuse rather than quote: OpenFOAM builds the case path from the working folder
+    and silently drops spaces and quotes from it, so no quoting on our side can help.
+    Other non-ASCII letters pass both tools and are accepted."""
+    full = str(Path(case_dir).absolute())
+    bad = sorted(set(PATH_BREAKERS.findall(full)))
+    if not bad:
+        return []
+    shown = ", ".join(repr(c) for c in bad)
+    return [Issue("<case folder>", full, f"the path holds {shown}, which OpenFOAM drops "
+                  "from a case path (it would open another folder) or LIGGGHTS reads as "
+                  "syntax", "a path without whitespace, quotes, '#' or '$'",
+                  "move or rename the folder, e.g. replace spaces by '_'")]
 
 
 def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], list[str]]:

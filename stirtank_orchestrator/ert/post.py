@@ -387,20 +387,23 @@ def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: st
 @click.argument("run_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("--dumps", "dump_glob", default=DEFAULT_DUMP_GLOB, show_default=True,
               help="Glob of LIGGGHTS dump files, relative to RUN_DIR.")
-@click.option("--xt", type=float, default=None,
+@click.option("--xt", type=click.FloatRange(0, 1, min_open=True, max_open=True), default=None,
               help="True solid fraction X_t (default: particle volume / liquid volume).")
-@click.option("--solid-internals-volume", type=float, default=0.0, show_default=True,
+@click.option("--solid-internals-volume", type=click.FloatRange(min=0), default=0.0,
+              show_default=True,
               help="Baffle + impeller volume (m³) subtracted from the liquid volume.")
 @click.option("--radial", type=click.Choice(["centre", "exact"]), default="centre",
               show_default=True, help="Ring assignment: particle centre, or exact split.")
 @click.option("--no-virtual-ert", is_flag=True, help="Skip the virtual ERT instrument.")
-@click.option("--dt", "dem_dt", type=float, default=None,
+@click.option("--dt", "dem_dt", type=click.FloatRange(min=0, min_open=True), default=None,
               help="DEM time step (s) to turn timesteps into times [case file or 2e-5].")
-@click.option("--window", "n_window", type=int, default=30, show_default=True,
+@click.option("--window", "n_window", type=click.IntRange(min=2), default=30, show_default=True,
               help="Frames in the steady-state test window.")
-@click.option("--drift-tol", type=float, default=0.02, show_default=True,
+@click.option("--drift-tol", type=click.FloatRange(min=0, min_open=True), default=0.02,
+              show_default=True,
               help="Largest fitted SI/DI change across the window that counts as steady.")
-@click.option("--rpm", type=int, default=None, help="Impeller speed for the experiment match.")
+@click.option("--rpm", type=click.IntRange(min=1), default=None,
+              help="Impeller speed for the experiment match.")
 @click.option("--skip-empty/--keep-empty", default=True, show_default=True,
               help="Skip dumps with no particles (written before the first insertion); "
                    "--keep-empty makes such a dump an error.")

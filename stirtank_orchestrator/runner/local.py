@@ -19,6 +19,8 @@ from stirtank_orchestrator.templates import REPO_ROOT
 
 DEBIAN_FOAM_ETC = Path("/usr/share/openfoam")
 MPI_ROOT_FLAGS = ["--allow-run-as-root", "--oversubscribe"]
+#: MPI ranks when a command is not told (run, mesh, sweep members): the 2 cores CI has
+DEFAULT_NP = 2
 
 
 class ToolError(RuntimeError):

@@ -35,14 +35,27 @@ def geometry_issues(spec: CaseSpec) -> list[Issue]:
     baffle_inner = r - b.wall_gap - b.width if b.count else r
     if b.count:
         if b.wall_gap + b.width >= r:
-            out.append(Issue("baffles.width", b.width, "baffles reach the tank axis",
-                             f"width + wall_gap < T/2 = {r:g} m", "thesis: W = T/12"))
+            # everything below is measured from the baffles' inner edge: judge it once
+            # the baffles fit, or it only repeats this refusal in other keys' names
+            return [Issue("baffles.width", b.width, "baffles reach the tank axis",
+                          f"< T/2 - wall_gap = {r - b.wall_gap:.4g} m",
+                          "thesis: W = T/12")]
         pitch = 2 * math.pi * max(baffle_inner, 1e-12) / b.count
         if b.thickness >= pitch:
             out.append(Issue("baffles.thickness", b.thickness, "baffles overlap each other",
                              f"< {pitch:.4g} m for {b.count} baffles", "thesis: T/84"))
     if imp is None or mrf is None:
         return out
+    # the tip radius and the blades' height follow from the blade's width and thickness:
+    # a wrong one would otherwise be reported as a wrong diameter or clearance
+    if imp.blade_width > 0.5 * imp.diameter:
+        return out + [Issue("impeller.blade_width", imp.blade_width,
+                            "blade width (chord) out of proportion to the impeller",
+                            f"<= D/2 = {0.5 * imp.diameter:.4g} m", "usual: D/5")]
+    if imp.blade_thickness >= imp.blade_width:
+        return out + [Issue("impeller.blade_thickness", imp.blade_thickness,
+                            "blade thicker than it is wide",
+                            f"< blade_width = {imp.blade_width:g} m", "a few mm")]
     tip = blade_tip_radius(imp)
     if imp.diameter >= t.diameter:
         out.append(Issue("impeller.diameter", imp.diameter, "impeller wider than the tank",
@@ -61,9 +74,6 @@ def geometry_issues(spec: CaseSpec) -> list[Issue]:
         out.append(Issue("impeller.clearance", imp.clearance,
                          "impeller outside the liquid (or touching the bottom)",
                          f"({half:.4g}, {t.liquid_height - half:.4g}) m", "thesis: C = T/4"))
-    if imp.blade_thickness >= imp.blade_width:
-        out.append(Issue("impeller.blade_thickness", imp.blade_thickness,
-                         "blade thicker than it is wide", f"< {imp.blade_width:g} m", ""))
     if out:
         return out  # the MRF zone is judged against a sane impeller only
     if not tip < mrf.radius < baffle_inner:
@@ -89,10 +99,15 @@ def numerics_issues(spec: CaseSpec) -> list[Issue]:
     lo, hi = DT_RATIO_RANGE
     ratio = pl.dem_steps_per_cfd
     key = "numerics.dem_dt" if n.dem_dt else "numerics.dem_dt_rayleigh_fraction"
-    if abs(ratio - round(ratio)) > 1e-6 * ratio or not lo <= round(ratio) <= hi:
+    whole = abs(ratio - round(ratio)) <= 1e-6 * ratio
+    if not whole or not lo <= round(ratio) <= hi:
+        what = ("is not a whole number of DEM steps" if not whole
+                else "DEM steps per CFD step, outside the range the coupling is made for")
         out.append(Issue("numerics.cfd_dt", n.cfd_dt,
-                         f"cfd_dt / dem_dt = {ratio:.6g} must be a whole number",
-                         f"[{lo}, {hi}] DEM steps per CFD step",
+                         f"cfd_dt / dem_dt = {ratio:.6g} {what}",
+                         f"cfd_dt / dem_dt a whole number in [{lo}, {hi}], i.e. cfd_dt in "
+                         f"[{lo * pl.dem_dt:.3g}, {hi * pl.dem_dt:.3g}] s at dem_dt = "
+                         f"{pl.dem_dt:.3g} s",
                          f"thesis: 1e-3 / 2e-5 = 50; change {key} or cfd_dt"))
     if pl.rayleigh_fraction > 1.0:
         out.append(Issue(key, n.dem_dt or n.dem_dt_rayleigh_fraction,
@@ -114,7 +129,12 @@ def numerics_issues(spec: CaseSpec) -> list[Issue]:
                          "one of them", "keep pressure_gradient"))
     if not pl.coupled:
         return out
-    if s.insertion_start + s.insertion_duration > s.end_time:
+    if s.insertion_start >= s.end_time:
+        out.append(Issue("schedule.insertion_start", s.insertion_start,
+                         "particles would start entering after the run ends",
+                         f"< end_time = {s.end_time:g} s",
+                         "lower insertion_start or raise end_time"))
+    elif s.insertion_start + s.insertion_duration > s.end_time:
         out.append(Issue("schedule.insertion_duration", s.insertion_duration,
                          "insertion window ends after the run",
                          f"<= end_time - insertion_start = "
@@ -127,9 +147,25 @@ def numerics_issues(spec: CaseSpec) -> list[Issue]:
                          "insertion band must hold a particle and stay above the impeller",
                          f"({2 * p.diameter:g}, {top - floor:.4g}) m", "a few cm"))
     if pl.x_t >= MAX_X_T:
-        out.append(Issue("particles", pl.x_t, "solids volume fraction X_t too high to suspend",
-                         f"< {MAX_X_T}", "lower weight_fraction/volume_fraction/count"))
+        out.append(_charge_issue(spec, pl.x_t, pl.liquid_volume))
     return out
+
+
+def _charge_issue(spec: CaseSpec, x_t: float, v_liq: float) -> Issue:
+    """The X_t limit in the terms of the key the user set (weight, volume or count)."""
+    p, rho_f = spec.particles, spec.fluid.density
+    what = f"solids volume / liquid volume X_t = {x_t:.3g}, too much to suspend"
+    if p.count is not None:
+        most = int(MAX_X_T * v_liq / (math.pi * p.diameter**3 / 6.0))
+        return Issue("particles.count", p.count, what, f"< {most} (X_t < {MAX_X_T})",
+                     "thesis: 62,904 beads")
+    if p.volume_fraction is not None:
+        return Issue("particles.volume_fraction", p.volume_fraction, what,
+                     f"< {MAX_X_T}", "thesis: 0.0216")
+    most_w = MAX_X_T * p.density / (rho_f + MAX_X_T * p.density)
+    return Issue("particles.weight_fraction", p.weight_fraction, what,
+                 f"< {most_w:.3g} (X_t < {MAX_X_T} at these densities)",
+                 "thesis: 0.05 (5 wt%)")
 
 
 def ert_issues(spec: CaseSpec) -> list[Issue]:

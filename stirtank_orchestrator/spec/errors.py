@@ -111,6 +111,10 @@ def issues_from_validation(err: ValidationError, root: type[BaseModel]) -> list[
             allowed = str(e.get("ctx", {}).get("expected", ""))
             out.append(Issue(path, value, "unknown name", allowed, hint))
             continue
+        if kind.startswith("bool"):
+            out.append(Issue(path, value, problem, "true or false, unquoted (TOML booleans)",
+                             hint))
+            continue
         if kind == "missing":
             value = _NOT_GIVEN
         if isinstance(value, dict) and kind == "value_error":

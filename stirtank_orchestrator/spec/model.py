@@ -33,7 +33,8 @@ def _f(default: Any, description: str, unit: str = "", hint: str = "", **limits:
 
 
 class Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=True)
+    model_config = ConfigDict(extra="forbid", validate_assignment=True, frozen=True,
+                              allow_inf_nan=False)
 
 
 class Tank(Section):
@@ -288,7 +289,7 @@ class Ert(Section):
 class CaseSpec(BaseModel):
     """The whole case file. ``impeller`` and ``mrf`` absent: an unstirred tank."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
     name: str = Field("case", description="case name", pattern=r"^[A-Za-z0-9_.-]+$")
     tank: Tank = Tank()

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import click
 
+from stirtank_orchestrator.runner.local import DEFAULT_NP
 from stirtank_orchestrator.sweep.safety import UnsafeError, check_name, check_path
 from stirtank_orchestrator.sweep.spec import Sweep, SweepError, load_sweep, shipped_names
 from stirtank_orchestrator.sweep.state import (
@@ -28,10 +29,8 @@ def _refuse(message: str) -> None:
     sys.exit(2)
 
 
-def _preflight(sweep: Sweep, skip_refused: bool) -> dict[str, str]:
-    """Every member's pre-flight checks, all refusals at once, before anything is written.
-
-    Returns member -> refusal for the members left out (only with ``skip_refused``)."""
+def _refusals(sweep: Sweep) -> dict[str, str]:
+    """member -> its pre-flight refusal, for every member the real launch would refuse."""
     from stirtank_orchestrator.case.preflight import preflight
 
     refused = {}
@@ -39,6 +38,14 @@ def _preflight(sweep: Sweep, skip_refused: bool) -> dict[str, str]:
         issues, _ = preflight(m.spec, need_solver=True)
         if issues:
             refused[m.name] = "pre-flight: " + "; ".join(str(i) for i in issues)
+    return refused
+
+
+def _preflight(sweep: Sweep, skip_refused: bool) -> dict[str, str]:
+    """Every member's pre-flight checks, all refusals at once, before anything is written.
+
+    Returns member -> refusal for the members left out (only with ``skip_refused``)."""
+    refused = _refusals(sweep)
     if refused and (not skip_refused or len(refused) == len(sweep.members)):
         _refuse(f"sweep {sweep.name}: {len(refused)} member(s) refused by the pre-flight\n"
                 + "\n".join(f"  - member {n}: {p}" for n, p in refused.items())
@@ -47,17 +54,25 @@ def _preflight(sweep: Sweep, skip_refused: bool) -> dict[str, str]:
 
 
 def _dry_run(sweep: Sweep, as_json: bool) -> None:
-    members = [{"name": m.name, "settings": m.settings} for m in sweep.members]
+    """The members and the same pre-flight verdict the launch gives each (the dry run
+    must not list as runnable what the launch then refuses)."""
+    refused = _refusals(sweep)
+    members = [{"name": m.name, "settings": m.settings, "refused": refused.get(m.name)}
+               for m in sweep.members]
     if as_json:
         click.echo(json.dumps({"name": sweep.name, "file": sweep.source,
                                "reference": sweep.reference, "experiment": sweep.experiment,
                                "members": members}, indent=2))
         return
     click.echo(f"sweep {sweep.name}: {len(members)} member(s)"
-               + (f", reference {sweep.reference}" if sweep.reference else ""))
+               + (f", reference {sweep.reference}" if sweep.reference else "")
+               + (f"; {len(refused)} refused by the pre-flight (the launch stops unless "
+                  "--skip-refused)" if refused else "; every member passes the pre-flight"))
     for m in members:
         settings = ", ".join(f"{k} = {v!r}" for k, v in m["settings"].items()) or "(base)"
         click.echo(f"  {m['name']}: {settings}")
+        if m["refused"]:
+            click.echo(f"    REFUSED {m['refused']}")
 
 
 @click.command("sweep")
@@ -65,7 +80,8 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
 @click.option("--backend", type=click.Choice(["local", "slurm"]), default="local",
               show_default=True, help="local: a process pool (cores // np members at a "
               "time); slurm: one sbatch --array job.")
-@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=1, show_default=True,
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
+              show_default=True,
               help="MPI ranks per member.")
 @click.option("--partition", default=None, help="Slurm partition.")
 @click.option("--time", "time_limit", default=None, help="Slurm time limit per member, "

@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 from stirtank_orchestrator.case.run import forward_signals, read_run
+from stirtank_orchestrator.runner.local import DEFAULT_NP
 from stirtank_orchestrator.sweep.safety import check_name, check_path
 from stirtank_orchestrator.sweep.state import member_dir, read_marker, write_marker
 
@@ -70,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="stirtank-sweep-member", description=__doc__)
     parser.add_argument("sweep", type=Path)
     parser.add_argument("name")
-    parser.add_argument("--np", dest="n_procs", type=int, default=1)
+    parser.add_argument("--np", dest="n_procs", type=int, default=DEFAULT_NP)
     args = parser.parse_args(argv)
     return run_member(args.sweep, args.name, args.n_procs)
 
