@@ -58,15 +58,82 @@ def checks() -> list[Check]:
         Check("Slurm (sbatch)", shutil.which("sbatch") is not None,
               shutil.which("sbatch") or "missing (only for --backend slurm)",
               "apt-get install slurm-wlm munge"),
+        slurm_answers(),
+        offscreen_render(),
     ]
+
+
+#: checks whose failure only costs an optional feature (exit status stays 0)
+OPTIONAL = ("Slurm", "3-D renders")
+
+#: seconds a probe may take before it counts as failed
+PROBE_TIMEOUT_S = 60
+
+
+def _probe(cmd: list[str]) -> tuple[bool, str]:
+    """(exit status 0, last line of its output) of a short command."""
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=PROBE_TIMEOUT_S,
+                             check=False)
+    except OSError as err:
+        return False, str(err)
+    except subprocess.TimeoutExpired:
+        return False, f"no answer in {PROBE_TIMEOUT_S} s"
+    ok = out.returncode == 0
+    # a success speaks on stdout (VTK adds warnings on stderr); a failure on stderr
+    lines = (out.stdout if ok else out.stderr + out.stdout).strip().splitlines()
+    return ok, lines[-1] if lines else f"exit status {out.returncode}"
+
+
+def slurm_answers() -> Check:
+    """A controller that answers, not just an installed client: ``sbatch`` exists on many
+    machines whose ``sinfo`` cannot reach any slurmctld."""
+    name = "Slurm controller answers (sinfo)"
+    if shutil.which("sinfo") is None:
+        return Check(name, False, "sinfo missing (only for --backend slurm)",
+                     "apt-get install slurm-wlm munge")
+    ok, said = _probe(["sinfo", "-h", "-o", "%P %a %D"])
+    return Check(name, ok, f"partitions: {said}" if ok else f"sinfo failed: {said}",
+                 "start a one-node cluster: scripts/slurm_localhost.sh start && "
+                 "eval \"$(scripts/slurm_localhost.sh env)\" (or ask the cluster's admin "
+                 "for SLURM_CONF)")
+
+
+_RENDER_PROBE = """
+import sys, tempfile, pyvista as pv
+with tempfile.TemporaryDirectory() as d:
+    p = pv.Plotter(off_screen=True, window_size=(64, 64))
+    p.add_mesh(pv.Sphere())
+    img = p.screenshot(d + "/probe.png", return_img=True)
+    p.close()
+print(f"pyvista {pv.__version__}: drew {img.shape[1]}x{img.shape[0]} off-screen")
+"""
+
+
+def offscreen_render(python: tuple[str, ...] = ()) -> Check:
+    """The report's 3-D views need VTK to draw without a display; try one tiny picture in
+    a child process (a broken OpenGL can crash the interpreter). ``python``: the
+    interpreter and its flags (default: this one)."""
+    import os
+    import sys
+
+    python = python or (sys.executable,)
+    name = "3-D renders off-screen (pyvista)"
+    fix = ("pip install 'stirtank-orchestrator[viz]'; on a machine without a display VTK "
+           "needs an off-screen OpenGL: apt-get install libosmesa6 libgl1 (or run under "
+           "xvfb-run); the report then says why the 3-D views are missing")
+    os.environ.setdefault("PYVISTA_OFF_SCREEN", "true")
+    ok, said = _probe([*python, "-c", _RENDER_PROBE])
+    return Check(name, ok, said if ok else f"cannot draw: {said}", fix)
 
 
 @click.command("doctor")
 @click.option("--json", "as_json", is_flag=True, help="Print the checks as JSON.")
 def doctor_command(as_json: bool) -> None:
-    """Report the toolchain: OpenFOAM, headers, LIGGGHTS, MPI, the solver, Slurm.
+    """Report the toolchain: OpenFOAM, headers, LIGGGHTS, MPI, the solver, Slurm, renders.
 
-    Exit status: 0 everything a coupled run needs is there (Slurm is optional), 1 a gap.
+    Exit status: 0 everything a coupled run needs is there (Slurm and the 3-D renders are
+    optional: their gaps are reported, with the fix, but do not fail), 1 a gap.
 
     Example: stirtank doctor
     """
@@ -75,8 +142,9 @@ def doctor_command(as_json: bool) -> None:
         click.echo(json.dumps([asdict(c) for c in found], indent=2))
     else:
         for c in found:
-            mark = "ok " if c.ok else "MISSING"
+            mark = "ok " if c.ok else ("optional" if c.name.startswith(OPTIONAL)
+                                       else "MISSING")
             line = f"[{mark}] {c.name}: {c.found}"
             click.echo(line if c.ok else f"{line}\n          fix: {c.fix}")
-    needed = [c for c in found if not c.name.startswith("Slurm")]
+    needed = [c for c in found if not c.name.startswith(OPTIONAL)]
     raise SystemExit(0 if all(c.ok for c in needed) else 1)

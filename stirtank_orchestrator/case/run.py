@@ -20,7 +20,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from stirtank_orchestrator.case.foam import turbulent, write_system
+from stirtank_orchestrator.case.foam import TORQUE_FUNCTION, turbulent, write_system
 from stirtank_orchestrator.case.impeller_numbers import ImpellerNumbers, impeller_numbers
 from stirtank_orchestrator.case.initial_flow import FlowVerdict, judge
 from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
@@ -106,8 +106,12 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str],
         end = spec.schedule.spinup_time
         label = f"transient spin-up ({end:g} s, stirtankDemFoam without particles)"
     echo(f"initial flow: {label}")
+    watch = Progress(start_time=0.0, end_time=end, unit="iterations" if steady else "time",
+                     with_particles=False,
+                     torque_file=init / "postProcessing" / TORQUE_FUNCTION / "0"
+                     / "moment.dat")
     flow = _run_logged(init, app, n_procs, end, echo, log_name=Path(app).name,
-                       extra=STOP_SWITCH, pass_fds=pass_fds)
+                       extra=STOP_SWITCH, pass_fds=pass_fds, progress=watch)
     if flow.signal is not None:
         raise Interrupted(f"interrupted by {signal.Signals(flow.signal).name} during the "
                           f"initial flow at {flow.sim_time:g} of {end:g}; it starts again "
@@ -117,8 +121,9 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str],
     last = _latest_time(init)
     verdict = judge(init / "log.simpleFoam" if steady else None, last / "U",
                     plan(spec).tip_speed)
+    drops = ", ".join(f"{k} {v:.3g}x" for k, v in verdict.residual_drop.items())
     echo(f"  max |U| {verdict.max_speed:.3g} m/s (tip speed {verdict.tip_speed:.3g} m/s)"
-         + (f", residuals down {verdict.residual_drop}" if steady else ""))
+         + (f", initial residuals down {drops}" if steady and drops else ""))
     if not verdict.ok:  # 0/ keeps its fields: nothing half-developed is copied
         raise ToolError(f"initial flow ({method}) failed its check: {verdict.problem}; log "
                         f"{init}; hint: schedule.initial_flow = \"transient\" or a finer mesh")
@@ -192,12 +197,16 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
                 time.sleep(0.5)
                 progress.update(log)
                 if time.perf_counter() - last >= PROGRESS_EVERY:
-                    echo("  " + progress.line())
+                    line = progress.fresh_line()
+                    if line is not None:
+                        echo("  " + line)
                     last = time.perf_counter()
                     if heartbeat is not None:
                         heartbeat(progress)
     progress.update(log)
-    echo("  " + progress.line())
+    line = progress.fresh_line()
+    if line is not None:  # the last line once, not again when nothing moved since
+        echo("  " + line)
     progress.signal = signals.received
     # under mpirun the solver's exit status 3 can arrive as 0: trust the diagnosis file
     diverged = divergence_error(case, Path(app).name)
@@ -313,7 +322,11 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
     log_name = "stirtankDemFoam"
     if start_name is not None and (case / f"log.{log_name}").is_file():
         shutil.move(case / f"log.{log_name}", case / f"log.{log_name}.{start_name}")
-    progress = seg.progress = Progress(start_time=start, end_time=end, sim_time=start)
+    torque = case / "postProcessing" / TORQUE_FUNCTION / (start_name or "0") / "moment.dat"
+    progress = seg.progress = Progress(start_time=start, end_time=end, sim_time=start,
+                                       torque_file=torque if spec.impeller else None)
+    if start_name is not None:  # the beads already in, until the solver's first report
+        progress.particles = int(seg.previous.get("particles_final") or 0)
     _run_logged(case, str(solver_path()), n_procs, end, echo, log_name=log_name,
                 start=start, decompose=start_name is None, extra=STOP_SWITCH,
                 progress=progress,

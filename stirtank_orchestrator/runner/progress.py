@@ -16,6 +16,9 @@ from pathlib import Path
 _TIME = re.compile(r"^Time = ([-+\d.eE]+)\s*$", re.M)
 _COURANT = re.compile(r"^Courant Number max: ([-+\d.eEnaif]+)", re.M)
 _PARTICLES = re.compile(r"^Coupling: (\d+) particles", re.M)
+_RESIDUAL = re.compile(r"Solving for (\w+), Initial residual = ([-+\d.eE]+)")
+#: the residuals a steady line shows (the others only lengthen it)
+SHOWN_RESIDUALS = ("Ux", "Uy", "Uz", "p", "k", "epsilon")
 
 
 @dataclass
@@ -31,8 +34,17 @@ class Progress:
     steps: int = 0
     wall_start: float = field(default_factory=time.perf_counter)
     signal: int | None = None  # the stop signal that ended the run, if one did
+    #: "time": a transient run in seconds; "iterations": a steady solve (SIMPLE)
+    unit: str = "time"
+    #: beads are part of this run (the liquid spin-up has none: no particle count shown)
+    with_particles: bool = True
+    #: the impeller's moment.dat (forces function object), shown as the torque
+    torque_file: Path | None = None
+    residuals: dict[str, float] = field(default_factory=dict)
+    torque: float | None = None
     _offset: int = 0
     _tail: str = ""
+    _printed: str = ""
 
     def update(self, log: Path) -> None:
         """Read what the log gained since the last call."""
@@ -43,6 +55,8 @@ class Progress:
             chunk = fh.read()
             self._offset = fh.tell()
         self.feed(chunk)
+        if self.torque_file is not None:
+            self.torque = last_torque(self.torque_file)
 
     def feed(self, chunk: str) -> None:
         text = self._tail + chunk
@@ -60,6 +74,9 @@ class Progress:
         parts = _PARTICLES.findall(text)
         if parts:
             self.particles = int(parts[-1])
+        for name, value in _RESIDUAL.findall(text):
+            if name in SHOWN_RESIDUALS:
+                self.residuals[name] = float(value)
 
     @property
     def fraction(self) -> float:
@@ -76,10 +93,47 @@ class Progress:
         return self.elapsed * (1 - f) / f if f > 0 else math.inf
 
     def line(self) -> str:
+        """One line for people: where the run is, how long it has taken and will take,
+        and what says whether it is healthy (Courant, beads; residuals and torque)."""
         eta = "?" if not math.isfinite(self.eta) else _clock(self.eta)
-        return (f"t = {self.sim_time:.4g} / {self.end_time:.4g} s ({100 * self.fraction:4.1f} %)"
-                f" | wall {_clock(self.elapsed)} | ETA {eta} | particles {self.particles}"
-                f" | Co {self.courant:.3g} (max {self.max_courant:.3g})")
+        share = f"({100 * self.fraction:.1f} %)"
+        clock = f"wall {_clock(self.elapsed)} | ETA {eta}"
+        torque = f" | torque {self.torque:.3g} N m" if self.torque is not None else ""
+        if self.unit == "iterations":
+            res = ", ".join(f"{k} {v:.1e}" for k, v in self.residuals.items())
+            return (f"iteration {self.sim_time:.0f} / {self.end_time:.0f} {share} | {clock}"
+                    + (f" | residuals {res}" if res else "") + torque)
+        beads = f" | particles {self.particles:,}" if self.with_particles else ""
+        return (f"t = {self.sim_time:.4g} / {self.end_time:.4g} s {share} | {clock}{beads}"
+                f" | Co {self.courant:.3g} (max {self.max_courant:.3g}){torque}")
+
+    def fresh_line(self) -> str | None:
+        """:meth:`line`, or None when it would repeat the line printed last."""
+        text = self.line()
+        progress_part = text.split(" | wall")[0]
+        if progress_part == self._printed:
+            return None
+        self._printed = progress_part
+        return text
+
+
+def last_torque(moment_file: Path) -> float | None:
+    """The axial torque M_z [N m] on the last complete row of a forces moment.dat."""
+    try:
+        with moment_file.open("rb") as fh:
+            fh.seek(0, 2)
+            fh.seek(max(0, fh.tell() - 4096))
+            lines = fh.read().decode(errors="replace").splitlines()
+    except OSError:
+        return None
+    for line in reversed(lines):  # a row still being written lacks its closing bracket
+        if not (line[:1].isdigit() and line.rstrip().endswith(")")):
+            continue
+        try:
+            return float(line.split("(")[1].split(")")[0].split()[2])
+        except (IndexError, ValueError):
+            continue
+    return None
 
 
 def _clock(seconds: float) -> str:
