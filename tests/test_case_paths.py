@@ -55,6 +55,8 @@ def test_non_ascii_path_meshes_and_runs(tmp_path):
     assert run["status"] == "complete"
     assert run["simulated_time"] == pytest.approx(0.01, abs=1e-12)
     assert run["particles_final"] == planned
+    # the price quoted before it started stands beside what it cost (no liquid spin-up)
+    assert run["estimate"]["initial_flow_s"] == 0 and run["estimate"]["n_procs"] == 1
 
 
 def test_one_np_default_for_mesh_run_and_sweep():

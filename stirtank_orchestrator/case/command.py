@@ -122,16 +122,25 @@ def mesh_command(n_procs: int, case_dir: Path) -> None:
 
 
 @click.command("check")
+@click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
+              show_default=True, help="MPI ranks the cost estimate is for.")
 @click.argument("case_dir", type=DirPath)
-def check_command(case_dir: Path) -> None:
-    """Pre-flight checks alone: case file, models, toolchain, mesh if present.
+def check_command(n_procs: int, case_dir: Path) -> None:
+    """Pre-flight checks alone: case file, models, toolchain, mesh if present; and what
+    the run will cost (wall time per phase and core-hours at --np ranks).
 
     Exit status: 0 every check passes, 2 the case file or a check refused it.
 
-    Example: stirtank check d
+    Example: stirtank check d --np 8
     """
+    from stirtank_orchestrator.case.cost import estimate, meshed_cells
+
     spec = _load(case_dir)
     _print_plan(spec)
+    cost = estimate(spec, n_procs, cells=meshed_cells(case_dir))
+    click.echo(f"  {cost.line()}")
+    if cost.warning():
+        click.echo(f"warning: {cost.warning()}", err=True)
     _preflight_or_exit(spec, need_solver=True)
     mesh = case_dir / ".stirtank" / "mesh.json"
     if mesh.is_file():

@@ -299,8 +299,14 @@ class Segment:
 def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None],
                 start_name: str | None, seg: Segment) -> dict[str, object]:
     """The initial flow (fresh) or the resume set-up, then the coupled run."""
+    from stirtank_orchestrator.case.cost import estimate, meshed_cells
+
     end = spec.schedule.end_time
     report = seg.report
+    # the whole run's price before it starts, to stand beside what it really cost
+    cost = estimate(spec, n_procs, cells=meshed_cells(case))
+    report["estimate"] = cost.to_dict()
+    echo(cost.line())
     if start_name is None:
         clear_results(case)
         restore_initial_fields(case)

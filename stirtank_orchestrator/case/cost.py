@@ -1,0 +1,164 @@
+"""What a run will cost before it starts: wall time per phase and core-hours.
+
+Why: a user who sets ``end_time = 1e5`` or a mesh of millions of cells should hear the
+price at ``stirtank check``, not after a day. The estimate multiplies the work the plan
+asks for (cell-iterations of the liquid, particle-steps of the DEM, particle-couplings)
+by this machine's measured rates, per core: from ``bench/rates.json`` when present (or
+the file ``STIRTANK_RATES`` names), else the rates of the thesis run on the 2-core
+development machine (:data:`DEFAULT_RATES`). Ranks are taken to scale ideally; the rates
+were measured at ``--np 2`` and already carry that parallel efficiency.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+from stirtank_orchestrator.spec import CaseSpec, plan
+from stirtank_orchestrator.templates import REPO_ROOT
+
+#: per core, measured on the thesis run (validation/thesis-550rpm, np 2, 2-core Xeon,
+#: coarse 45,697-cell mesh, 62,904 beads suspended): fluid 0.49 s per coupling step of 4
+#: outer correctors, DEM 0.49 s per 50 steps, coupling phases 0.23 s per step; the
+#: spin-up's 0.62 s per step (no beads) gives the liquid rate
+DEFAULT_RATES = {
+    "cfd_cell_iterations_per_core_s": 1.48e5,
+    "dem_particle_steps_per_core_s": 3.2e6,
+    "coupling_particles_per_core_s": 1.36e5,
+    "source": "thesis-550rpm run, np 2, 2-core Xeon (validation/thesis-550rpm)",
+}
+RATES_FILE = REPO_ROOT / "bench" / "rates.json"
+#: cells of a gmsh tet mesh with bulk size h in a liquid volume V: 9.0 V/h^3, plus the
+#: refinement about an impeller; fitted to the thesis tank's meshes at h = 20, 14.2, 7.6
+#: and 6.2 mm (19,132 / 45,697 / 262,510 / 470,488 cells) within 10 %
+CELLS_PER_BULK_CELL_VOLUME = 9.0
+IMPELLER_REFINEMENT_CELLS = 7000
+#: ``check`` warns above this wall time at the chosen ``--np``
+WARN_WALL_H = 12.0
+#: seconds each solver launch spends before its first step (mpirun, OpenFOAM's mesh and
+#: fields, LIGGGHTS' set-up; ~5-15 s on small cases here)
+STARTUP_S = 10.0
+
+
+@dataclass(frozen=True)
+class CostEstimate:
+    """Seconds of wall time per phase at ``n_procs`` ranks, and the core-hours."""
+
+    n_procs: int
+    cells: int
+    cells_measured: bool  # from the written mesh, not the size rule
+    initial_flow_s: float
+    coupled_s: float
+    core_hours: float
+    rates_source: str
+
+    @property
+    def wall_s(self) -> float:
+        return self.initial_flow_s + self.coupled_s
+
+    def to_dict(self) -> dict[str, object]:
+        return {**asdict(self), "wall_s": self.wall_s}
+
+    def line(self) -> str:
+        cells = f"{self.cells:,} cells" + ("" if self.cells_measured else " (estimated)")
+        return (f"estimated cost at --np {self.n_procs}: wall {_hours(self.wall_s)} "
+                f"(initial flow {_hours(self.initial_flow_s)}, coupled "
+                f"{_hours(self.coupled_s)}), {self.core_hours:.3g} core-hours; {cells}; "
+                f"rates: {self.rates_source}")
+
+    def warning(self) -> str | None:
+        if self.wall_s <= WARN_WALL_H * 3600:
+            return None
+        return (f"this run is estimated at {_hours(self.wall_s)} of wall time on "
+                f"{self.n_procs} rank(s) (over {WARN_WALL_H:g} h): check schedule.end_time"
+                ", the mesh and --np, or run it on Slurm (stirtank sweep --backend slurm)")
+
+
+def _hours(seconds: float) -> str:
+    if seconds < 60:
+        return f"{seconds:.0f} s"
+    if seconds < 3600:
+        return f"{seconds / 60:.3g} min"
+    if seconds < 48 * 3600:
+        return f"{seconds / 3600:.3g} h"
+    return f"{seconds / 86400:.3g} days"
+
+
+def machine_rates() -> dict[str, object]:
+    """This machine's measured rates, or the defaults (with where they came from)."""
+    path = Path(os.environ.get("STIRTANK_RATES") or RATES_FILE)
+    try:
+        found = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return dict(DEFAULT_RATES)
+    rates = dict(DEFAULT_RATES)
+    for key in DEFAULT_RATES:
+        if key != "source" and isinstance(found.get(key), (int, float)) and found[key] > 0:
+            rates[key] = float(found[key])
+    rates["source"] = str(found.get("source", path))
+    return rates
+
+
+def estimated_cells(spec: CaseSpec) -> int:
+    """Cells the gmsh mesher makes for this spec (the fit above)."""
+    from stirtank_orchestrator.mesh.gmsh_tet import bulk_size
+
+    h = bulk_size(spec)
+    extra = IMPELLER_REFINEMENT_CELLS if spec.impeller is not None else 0
+    return int(round(CELLS_PER_BULK_CELL_VOLUME * plan(spec).liquid_volume / h**3 + extra))
+
+
+def mean_beads(spec: CaseSpec) -> float:
+    """Beads in the tank averaged over the coupled run (they enter at a steady rate over
+    the insertion window, or are all there at t = 0 for a packed bed)."""
+    s, n = spec.schedule, plan(spec).n_particles
+    if s.end_time <= 0 or n == 0:
+        return 0.0
+    if s.initial_bed_fraction > 0:
+        return float(n)
+    start, end = s.insertion_start, s.insertion_start + s.insertion_duration
+    in_window = max(0.0, min(end, s.end_time) - start)
+    ramp = 0.5 * in_window * (in_window / max(s.insertion_duration, 1e-300))
+    full = max(0.0, s.end_time - end)
+    return n * (ramp + full) / s.end_time
+
+
+def meshed_cells(case_dir: Path) -> int | None:
+    """Cells of the mesh written into ``case_dir`` (its plan.json), if there is one."""
+    try:
+        cells = json.loads((Path(case_dir) / "plan.json").read_text()).get("cells")
+    except (OSError, ValueError):
+        return None
+    return int(cells) if isinstance(cells, (int, float)) and cells > 0 else None
+
+
+def estimate(spec: CaseSpec, n_procs: int, cells: int | None = None,
+             rates: dict[str, object] | None = None) -> CostEstimate:
+    """The cost of ``spec`` at ``n_procs`` ranks; ``cells`` from the mesh when known."""
+    rates = rates or machine_rates()
+    cfd = float(rates["cfd_cell_iterations_per_core_s"])  # type: ignore[arg-type]
+    dem = float(rates["dem_particle_steps_per_core_s"])  # type: ignore[arg-type]
+    couple = float(rates["coupling_particles_per_core_s"])  # type: ignore[arg-type]
+    n_cells = cells if cells is not None else estimated_cells(spec)
+    s, num, pl = spec.schedule, spec.numerics, plan(spec)
+    if spec.impeller is None or s.initial_flow == "none":
+        flow_iterations = 0.0
+    elif s.initial_flow == "steady":
+        flow_iterations = float(s.steady_iterations)
+    else:
+        flow_iterations = math.ceil(s.spinup_time / num.cfd_dt) * num.n_outer_correctors
+    steps = math.ceil(s.end_time / num.cfd_dt - 1e-9)
+    beads = mean_beads(spec)
+    flow_core_s = flow_iterations * n_cells / cfd
+    coupled_core_s = steps * (num.n_outer_correctors * n_cells / cfd
+                              + beads * pl.dem_steps_per_cfd / dem
+                              + (beads / couple if pl.coupled else 0.0))
+    flow_s = flow_core_s / n_procs + (STARTUP_S if flow_iterations else 0.0)
+    coupled_s = coupled_core_s / n_procs + STARTUP_S
+    return CostEstimate(n_procs=n_procs, cells=n_cells, cells_measured=cells is not None,
+                        initial_flow_s=flow_s, coupled_s=coupled_s,
+                        core_hours=(flow_s + coupled_s) * n_procs / 3600,
+                        rates_source=str(rates["source"]))

@@ -1,0 +1,87 @@
+"""The price of a run before it starts: work from the plan times the machine's rates."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from click.testing import CliRunner
+
+from stirtank_orchestrator.case.command import check_command
+from stirtank_orchestrator.case.cost import (
+    STARTUP_S,
+    estimate,
+    estimated_cells,
+    machine_rates,
+    mean_beads,
+)
+from stirtank_orchestrator.spec import from_preset, plan
+from stirtank_orchestrator.spec.io import validate
+from stirtank_orchestrator.spec.presets import preset_data
+
+RATES = {"cfd_cell_iterations_per_core_s": 1e5, "dem_particle_steps_per_core_s": 1e6,
+         "coupling_particles_per_core_s": 1e5, "source": "test"}
+
+
+def _thesis(**schedule):
+    data = preset_data("thesis-550rpm")
+    data["schedule"] = {**data["schedule"], **schedule}
+    return validate(data)
+
+
+@pytest.mark.parametrize(("level", "cells"), [("coarse", 45_697), ("medium", 262_510),
+                                              ("fine", 470_488)])
+def test_cell_rule_matches_the_thesis_meshes_within_10_percent(level, cells):
+    data = preset_data("thesis-550rpm")
+    data["numerics"] = {**data["numerics"], "mesh_level": level}
+    assert estimated_cells(validate(data)) == pytest.approx(cells, rel=0.10)
+
+
+def test_beads_enter_at_a_steady_rate_then_stay():
+    """Insertion over 0-1 s of a 10 s run: on average N/2 over the first second, N over
+    the other nine, so 0.95 N."""
+    spec = from_preset("thesis-550rpm")
+    assert mean_beads(spec) == pytest.approx(0.95 * plan(spec).n_particles, rel=1e-12)
+
+
+def test_suspension_cost_grows_with_the_simulated_time():
+    """Past the insertion every second costs the same: 10 more seconds cost exactly the
+    per-second price of the full charge, 1000 steps of fluid, DEM and coupling."""
+    short, long = (estimate(_thesis(end_time=t), 2, cells=45_697, rates=RATES)
+                   for t in (10.0, 20.0))
+    n, p = plan(short_spec := _thesis(end_time=10.0)).n_particles, plan(_thesis())
+    per_step = (short_spec.numerics.n_outer_correctors * 45_697 / 1e5
+                + n * p.dem_steps_per_cfd / 1e6 + n / 1e5)
+    assert long.coupled_s - short.coupled_s == pytest.approx(10_000 * per_step / 2, rel=1e-9)
+    assert long.initial_flow_s == short.initial_flow_s
+
+
+def test_core_hours_are_wall_times_ranks_and_startup_is_counted():
+    spec = from_preset("thesis-550rpm")
+    one, four = (estimate(spec, n, cells=45_697, rates=RATES) for n in (1, 4))
+    assert four.core_hours == pytest.approx(four.wall_s * 4 / 3600, rel=1e-12)
+    # ideal scaling of the work; the start-up of each launch does not shrink
+    assert (one.coupled_s - STARTUP_S) == pytest.approx(4 * (four.coupled_s - STARTUP_S))
+
+
+def test_the_spin_up_estimate_matches_the_thesis_run():
+    """The default rates give the thesis run's measured 5 s spin-up (3,089 s at np 2)."""
+    cost = estimate(from_preset("thesis-550rpm"), 2, cells=45_697,
+                    rates=machine_rates() | {"cfd_cell_iterations_per_core_s": 1.48e5})
+    assert cost.initial_flow_s == pytest.approx(3089, rel=0.05)
+
+
+def test_rates_file_overrides_the_defaults(tmp_path, monkeypatch):
+    path = tmp_path / "rates.json"
+    path.write_text(json.dumps({"dem_particle_steps_per_core_s": 5e6, "source": "bench"}))
+    monkeypatch.setenv("STIRTANK_RATES", str(path))
+    rates = machine_rates()
+    assert rates["dem_particle_steps_per_core_s"] == 5e6 and rates["source"] == "bench"
+    assert rates["cfd_cell_iterations_per_core_s"] > 0  # the others keep their defaults
+
+
+def test_check_prints_the_cost_and_warns_above_the_threshold(tmp_path):
+    (tmp_path / "case.toml").write_text('name = "long"\n[schedule]\nend_time = 1e5\n')
+    result = CliRunner().invoke(check_command, ["--np", "8", str(tmp_path)])
+    assert "estimated cost at --np 8" in result.output and "core-hours" in result.output
+    assert "warning: this run is estimated at" in result.output and "days" in result.output
