@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 import subprocess
 from html import unescape
 from html.parser import HTMLParser
@@ -183,7 +184,7 @@ def test_run_report_states_eq67_error_against_cost(run_dir, run_report):
     assert (row.wall_time_s, row.core_seconds, row.pareto) == (120.0, 240.0, True)
     text = run_report.html.read_text(encoding="utf-8")
     assert "Error against run time" in text and "Eq. 67 vs experiment 550 RPM" in text
-    assert "initial flow method" in text and "transient" in text
+    assert "initial flow: method" in text and "transient" in text
     first = text[text.index("</h1>"):][:400]  # the headline opens the report
     assert f"{row.name}: {fmt(row.error, 2, '%')} (Eq. 67 vs experiment 550 RPM) at 240.0 " \
         "core-seconds (120.0 s wall)" in first
@@ -476,3 +477,45 @@ def test_without_pyvista_the_renders_say_how_to_get_them(run_dir, tmp_path, monk
     images = parse(rep.html).images
     assert "particles.png" not in images and "flow_slice.png" not in images
     assert sum("[viz]" in m for m in rep.missing) == 2
+
+
+# the report in a real browser -------------------------------------------------------------
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+PROBE = ("<script>window.addEventListener('load', () => {const all = [...document.images];"
+         "const ok = all.filter(i => i.complete && i.naturalWidth > 0).length;"
+         "document.body.setAttribute('data-images', ok + '/' + all.length);});</script>")
+
+
+def _chromium(*args: str) -> subprocess.CompletedProcess[str]:
+    assert CHROMIUM, "chromium is not installed: make toolchain (scripts/toolchain.sh)"
+    return subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
+                           "--hide-scrollbars", *args], capture_output=True, text=True,
+                          timeout=120, check=False)
+
+
+def test_report_renders_in_headless_chromium_with_every_image_and_the_answer(
+        run_dir, run_report, tmp_path):
+    """The page loads in Chromium, every <img> decodes, and the answer panel that leads
+    the page holds results.h5's SI, DI and Eq. 67 error."""
+    page = tmp_path / "report"
+    shutil.copytree(run_report.html.parent, page)
+    html = page / "report.html"
+    html.write_text(html.read_text(encoding="utf-8").replace("</body>", PROBE + "</body>"),
+                    encoding="utf-8")
+    dom = _chromium("--virtual-time-budget=10000", "--dump-dom", html.as_uri())
+    assert dom.returncode == 0, dom.stderr[-2000:]
+    n_images = len(parse(run_report.html).images)
+    assert n_images >= 5 and f'data-images="{n_images}/{n_images}"' in dom.stdout
+    text = unescape(dom.stdout)
+    answer = text[text.index("The answer"):text.index("SI and DI against time")]
+    res = read_results(run_dir / "post" / "results.h5")
+    si, di = (res["average"]["mean_of_indexes"][k] for k in ("SI", "DI"))
+    for figure in (f"{si:.3g} ± ", f"{di:.3g} ± ", f"{res['experiment']['relative_error']:.3g} %",
+                   "0.947", "0.693"):
+        assert figure in answer, (figure, answer[:600])
+    assert ('class="steady"' in answer) != ('class="unsteady"' in answer)
+    shot = tmp_path / "shot.png"
+    out = _chromium("--window-size=1100,1400", f"--screenshot={shot}", html.as_uri())
+    assert out.returncode == 0 and shot.is_file(), out.stderr[-2000:]
+    pixels = np.asarray(Image.open(shot).convert("L"), dtype=float)
+    assert pixels.shape == (1400, 1100) and pixels.std() > 10  # drawn, not a blank page

@@ -103,20 +103,27 @@ def _safe(page: Page, run: RunData, section: Callable[..., None], *args: Any) ->
 
 def _run_body(page: Page, run: RunData, out: Path, tag: str, exp_rings: np.ndarray | None,
               render: bool, full: bool = True) -> None:
-    _safe(page, run, sections.summary)
-    _safe(page, run, sections.impeller)
-    _safe(page, run, sections.time_series, out, tag)
-    if not full:
+    if not full:  # a sweep member beside others: what it is, then its indexes
+        _safe(page, run, sections.summary)
+        _safe(page, run, sections.impeller)
+        _safe(page, run, sections.time_series, out, tag)
         return
+    # one run: the evidence for the answer panel first, then what the run was
+    _safe(page, run, sections.time_series, out, tag)
     _safe(page, run, sections.ring_profiles, out, tag, exp_rings)
     _safe(page, run, sections.index_table, out, tag)
     _safe(page, run, sections.ert_images, out, tag)
+    _safe(page, run, sections.impeller)
+    _safe(page, run, sections.summary)
     if render:
         _safe(page, run, sections.snapshots, out, tag)
 
 
 def _run_report(page: Page, run: RunData, out: Path, exp_rings, render: bool,
                 verify: Sequence[dict[str, Any]]) -> list[CostRow]:
+    from stirtank_orchestrator.report.answer import answer
+
+    _safe(page, run, answer)
     _run_body(page, run, out, "", exp_rings, render)
     rows = run_rows([run]) + [verify_row(v) for v in verify]
     _cost_section(page, rows, out, "Error: Eq. 67 against the thesis experiment where one "

@@ -52,6 +52,8 @@ def rings(results: Mapping[str, Any], path: Path, experiment_rings: np.ndarray |
     xm = np.asarray(results["average"]["X_mean"], dtype=float) / xt  # (P, R), Plane 1 first
     n_p, n_r = xm.shape
     ring_no = np.arange(1, n_r + 1)
+    heights = sorted(np.asarray(results["layout"]["planes"], dtype=float).tolist(),
+                     reverse=True)  # Plane 1 is the highest
     fig = Figure(figsize=(7, 1.9 * n_p))
     for p in range(n_p):
         ax = fig.add_subplot(n_p, 1, p + 1)
@@ -59,7 +61,8 @@ def rings(results: Mapping[str, Any], path: Path, experiment_rings: np.ndarray |
         if experiment_rings is not None:
             ax.plot(ring_no, experiment_rings[p] / xt, "s--", color="k", label="experiment")
         ax.axhline(1.0, color="0.6", lw=0.8)
-        ax.set_ylabel(f"Plane {p + 1}\nX/X_t")
+        at = f"\nz = {1000 * heights[p]:.0f} mm" if len(heights) == n_p else ""
+        ax.set_ylabel(f"Plane {p + 1}{at}\nX/X_t")
         ax.grid(alpha=0.3)
         if p == 0:
             ax.legend(fontsize=8)

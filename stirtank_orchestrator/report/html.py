@@ -13,7 +13,9 @@ from pathlib import Path
 CSS = """body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px;
 text-align:right}td:first-child,th:first-child{text-align:left}.missing{color:#a40}
-.pareto{font-weight:bold}figure{margin:1em 0}figcaption{font-size:90%;color:#444}"""
+.pareto{font-weight:bold}figure{margin:1em 0}figcaption{font-size:90%;color:#444}
+.steady{color:#060;background:#e8f5e8;padding:4px}
+.unsteady{color:#a00;background:#fbe9e9;padding:4px}"""
 
 
 class Page:

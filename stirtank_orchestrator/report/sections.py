@@ -35,24 +35,48 @@ def as_text(v: Any) -> str:
     return str(v)
 
 
+#: initial-flow record key -> (label, unit)
+FLOW_KEYS = (("method", "method", ""), ("seconds", "wall time", "s"),
+             ("final_time", "developed to", "s or iterations"),
+             ("converged", "converged", ""), ("why", "not converged because", ""))
+
+
+def _unit(section: str, key: str) -> str:
+    """The unit the case file's field carries (``stirtank init`` writes the same)."""
+    from stirtank_orchestrator.spec.model import CaseSpec
+
+    info = CaseSpec.model_fields.get(section)
+    model = getattr(info, "annotation", None)
+    for arg in getattr(model, "__args__", ()) or (model,):
+        fields = getattr(arg, "model_fields", None)
+        if fields and key in fields:
+            extra = fields[key].json_schema_extra
+            return str(extra.get("unit", "")) if isinstance(extra, dict) else ""
+    return ""
+
+
 def summary(page: Page, run: RunData) -> None:
-    """Case summary: initial flow method, models, numerics, run record."""
+    """Case summary as a table with units: the run record, the initial flow, the case."""
     page.h(3, f"Case summary: {run.name}")
     rows: list[list[str]] = []
     if run.settings:
-        rows.append(["settings (vs sweep base)", as_text(run.settings)])
+        rows += [[f"sweep setting {k}", as_text(v), _unit(*k.split(".", 1))]
+                 for k, v in run.settings.items() if "." in k]
     if run.run is not None:
+        rows += [[label, as_text(run.run[k]), ""] for k, label in RUN_KEYS if k in run.run]
         flow = run.run.get("initial_flow")
         if isinstance(flow, Mapping):
-            rows.append(["initial flow method", str(flow.get("method", "?"))])
-            rows.append(["initial flow", as_text(flow)])
-        rows += [[label, as_text(run.run[k])] for k, label in RUN_KEYS if k in run.run]
+            rows += [[f"initial flow: {label}", as_text(flow[k]), unit]
+                     for k, label, unit in FLOW_KEYS if flow.get(k) not in (None, "")]
     if run.case is not None:
-        for table in ("impeller", "particles", "models", "numerics", "schedule"):
-            if isinstance(run.case.get(table), Mapping):
-                rows.append([f"[{table}]", as_text(run.case[table])])
+        for table in ("tank", "impeller", "particles", "fluid", "models", "numerics",
+                      "schedule"):
+            section = run.case.get(table)
+            if isinstance(section, Mapping):
+                rows += [[f"{table}.{k}", as_text(v), _unit(table, k)]
+                         for k, v in section.items()]
     if rows:
-        page.table(["item", "value"], rows)
+        page.table(["item", "value", "unit"], rows)
     page.items(run.problems)
 
 
