@@ -50,3 +50,34 @@ def test_read_only_file_system_is_named(tmp_path):
     out = _stirtank("init", "--preset", "demo", "/proc/stirtank-case")
     assert out.returncode == 2, out.stderr
     assert "Traceback" not in out.stderr and "/proc/stirtank-case" in out.stderr
+
+
+def test_read_only_case_folder_is_refused_before_meshing(tmp_path, monkeypatch):
+    """A case on a read-only mount: `mesh` names the folder and the cause (EROFS) at once,
+    not after minutes of gmsh with a temporary folder left beside it."""
+    import os
+
+    from click.testing import CliRunner
+
+    from stirtank_orchestrator.cli import main
+
+    case = tmp_path / "c"
+    assert _stirtank("init", "--preset", "settling", str(case)).returncode == 0
+    real = os.statvfs
+
+    class ReadOnly:
+        def __init__(self, st):
+            self._st = st
+
+        def __getattr__(self, name):
+            return getattr(self._st, name)
+
+        f_flag = os.ST_RDONLY
+
+    monkeypatch.setattr(os, "statvfs", lambda p: ReadOnly(real(p)) if str(p) == str(case)
+                        else real(p))
+    result = CliRunner().invoke(main, ["mesh", str(case)])
+    assert result.exit_code == 2, result.output
+    assert f"{case}: Read-only file system" in result.output and "hint:" in result.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c"]  # no staging folder left
+    assert sorted(p.name for p in case.iterdir()) == ["case.toml"]

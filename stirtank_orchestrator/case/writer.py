@@ -13,8 +13,10 @@ the initial fields as written: a fresh run starts from it (``restore_initial_fie
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import json
+import os
 import shutil
 import tempfile
 from dataclasses import dataclass
@@ -115,7 +117,7 @@ def write_case(case: Path, spec: CaseSpec, n_procs: int = 1) -> WrittenCase:
     """Build the case for ``spec`` in a temporary folder, then move it onto ``case``."""
     case = Path(case).resolve()
     case.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{case.name}.tmp-", dir=case.parent))
+    tmp = Path(tempfile.mkdtemp(prefix=f".{case.name}.tmp-", dir=_staging_parent(case)))
     tmp.chmod(0o755)
     try:
         written = _build(tmp, case, spec, n_procs)
@@ -124,6 +126,23 @@ def write_case(case: Path, spec: CaseSpec, n_procs: int = 1) -> WrittenCase:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return WrittenCase(case, written[0], written[1], written[2])
+
+
+def _staging_parent(case: Path) -> Path:
+    """Where the new case is built: beside ``case`` so that the moves onto it are
+    renames; inside it when it is a mount of its own (a rename across file systems
+    fails). A case that cannot be written is refused before minutes of meshing."""
+    if not case.is_dir():
+        return case.parent
+    if os.statvfs(case).f_flag & os.ST_RDONLY:
+        raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(case))
+    if not os.access(case, os.W_OK):
+        raise OSError(errno.EACCES, os.strerror(errno.EACCES), str(case))
+    if case.stat().st_dev != case.parent.stat().st_dev:
+        inside = case / STATE_DIR
+        inside.mkdir(exist_ok=True)
+        return inside
+    return case.parent
 
 
 def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
