@@ -206,14 +206,36 @@ def test_sbatch_is_one_array_of_argv_items_around_the_fixed_script(tmp_path):
     assert isinstance(argv, list) and all(isinstance(a, str) for a in argv)
     assert argv[0] == "sbatch" and "--array=0-2" in argv and "--requeue" in argv
     assert "--ntasks=2" in argv and "--time=01:00:00" in argv
-    assert "--signal=B:USR1@120" in argv  # a tenth of 3600 s, capped at 2 min
+    # nothing measured yet: twice the default 60 s checkpoint plus the 10 s margin
+    assert "--signal=B:USR1@130" in argv
     assert argv[-5:] == [str(BATCH_SCRIPT), str(tmp_path), str(tmp_path / "list.txt"), "2",
                          sys.executable]
     # the script reads its member by array index from the list; it pastes nothing
     script = BATCH_SCRIPT.read_text()
     assert 'sed -n "$((SLURM_ARRAY_TASK_ID + 1))p" "$list_file"' in script
     assert "eval" not in script
-    assert (signal_lead(300), signal_lead(60), signal_lead(None)) == (30, 10, 120)
+
+
+
+def test_signal_lead_follows_the_measured_checkpoint(tmp_path):
+    """A member that took 7.2 s to checkpoint makes the next submission's lead
+    ceil(2 x 7.2) + 10 = 25 s; the largest member's time counts."""
+    for name, seconds in (("a", 3.0), ("b", 7.2)):
+        (tmp_path / "members" / name).mkdir(parents=True)
+        (tmp_path / "members" / name / "run.json").write_text(
+            json.dumps({"status": "interrupted", "checkpoint_seconds": seconds}))
+    argv = sbatch_argv(tmp_path, "s", tmp_path / "list.txt", 2, 1, None, "00:10:00")
+    assert "--signal=B:USR1@25" in argv
+    assert signal_lead(None) == 130 and signal_lead(3600, 0.4) == 11
+
+
+def test_time_limit_too_short_to_checkpoint_is_refused_with_the_floor():
+    """The lead (130 s unmeasured) plus Slurm's up-to-60 s early delivery must leave at
+    least half the limit for work: 5 min is refused, naming the 380 s floor."""
+    with pytest.raises(ValueError) as err:
+        signal_lead(300)
+    assert "--time = 300 s" in str(err.value) and "at least 380 s" in str(err.value)
+    assert signal_lead(380) == 130
 
 
 def test_local_pool_is_cores_divided_by_ranks_per_member():

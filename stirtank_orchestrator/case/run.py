@@ -208,6 +208,8 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
     if line is not None:  # the last line once, not again when nothing moved since
         echo("  " + line)
     progress.signal = signals.received
+    if signals.received_at is not None:
+        progress.checkpoint_s = time.perf_counter() - signals.received_at
     # under mpirun the solver's exit status 3 can arrive as 0: trust the diagnosis file
     diverged = divergence_error(case, Path(app).name)
     if diverged is not None:
@@ -344,6 +346,8 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
         by = f" by {signal.Signals(progress.signal).name}" if progress.signal else ""
         report["error"] = (f"stopped{by} at t = {progress.sim_time:g} s before {end:g} s "
                            "(checkpoint written; continue with --resume)")
+        if progress.checkpoint_s is not None:  # Slurm's signal lead is sized from it
+            report["checkpoint_seconds"] = round(progress.checkpoint_s, 2)
     return report
 
 
@@ -411,9 +415,12 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
         self.proc = proc
         self.saved: dict[int, object] = {}
         self.received: int | None = None
+        self.received_at: float | None = None  # perf_counter of the first signal
 
     def _pass_on(self, signum: int, _frame: object) -> None:
         self.received = signum
+        if self.received_at is None:
+            self.received_at = time.perf_counter()
         if self.proc.poll() is None:
             self.proc.send_signal(CHECKPOINT_SIGNAL)
 

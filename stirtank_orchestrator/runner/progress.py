@@ -34,6 +34,8 @@ class Progress:
     steps: int = 0
     wall_start: float = field(default_factory=time.perf_counter)
     signal: int | None = None  # the stop signal that ended the run, if one did
+    #: seconds from that signal to the solver's exit: what a checkpoint costs
+    checkpoint_s: float | None = None
     #: "time": a transient run in seconds; "iterations": a steady solve (SIMPLE)
     unit: str = "time"
     #: beads are part of this run (the liquid spin-up has none: no particle count shown)

@@ -111,11 +111,16 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
         sweep = load_sweep(sweep_file)
         if partition is not None:
             check_name(partition, "--partition")
-        if time_limit is not None:
-            from stirtank_orchestrator.sweep.slurm import time_limit_seconds
-
-            time_limit_seconds(time_limit)
         folder = check_path(out if out is not None else Path(sweep.name), "--out")
+        if time_limit is not None:
+            from stirtank_orchestrator.sweep.slurm import (
+                measured_checkpoint,
+                signal_lead,
+                time_limit_seconds,
+            )
+
+            # the same lead sbatch will get: a limit too short to checkpoint is refused now
+            signal_lead(time_limit_seconds(time_limit), measured_checkpoint(folder))
     except (SweepError, UnsafeError, ValueError) as err:
         _refuse(f"{err}" + ("" if Path(sweep_file).exists() or "/" in sweep_file else
                             f" (shipped sweeps: {', '.join(shipped_names())})"))

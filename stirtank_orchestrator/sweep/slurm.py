@@ -10,6 +10,8 @@ solver writes a checkpoint (the next ``stirtank sweep`` resumes from it).
 
 from __future__ import annotations
 
+import json
+import math
 import re
 import shutil
 import subprocess
@@ -23,9 +25,15 @@ from stirtank_orchestrator.sweep.state import write_marker
 BATCH_SCRIPT = Path(__file__).resolve().parent / "array.sbatch"
 SLURM_DIR = "slurm"
 TIME_LIMIT = re.compile(r"^(?:(\d+)-)?(\d{1,3}):([0-5]\d):([0-5]\d)$")
-#: seconds before the time limit the checkpoint signal is sent (at most)
-SIGNAL_LEAD_S = 120
-MIN_SIGNAL_LEAD_S = 10
+#: a checkpoint not measured yet: finishing the coupling step under way, then writing the
+#: fields and the LIGGGHTS restart (the thesis tank at np 2: about 5 s; a wide margin)
+DEFAULT_CHECKPOINT_S = 60.0
+#: the lead is this many times the (largest) measured checkpoint time, plus a margin:
+#: checkpoints slow down on a loaded node
+CHECKPOINT_SAFETY = 2.0
+LEAD_MARGIN_S = 10
+#: ``sbatch --signal``: "the signal may be sent up to 60 seconds earlier than specified"
+EARLY_DELIVERY_S = 60
 
 
 class SlurmError(RuntimeError):
@@ -45,11 +53,37 @@ def time_limit_seconds(text: str) -> int:
     return total
 
 
-def signal_lead(limit_s: int | None) -> int:
-    """Warn a tenth of the limit ahead, between 10 s and 2 min."""
-    if limit_s is None:
-        return SIGNAL_LEAD_S
-    return max(MIN_SIGNAL_LEAD_S, min(SIGNAL_LEAD_S, limit_s // 10))
+def signal_lead(limit_s: int | None, checkpoint_s: float | None = None) -> int:
+    """Seconds before the time limit Slurm is asked to send the checkpoint signal.
+
+    Twice the checkpoint time (measured by an earlier segment, else
+    :data:`DEFAULT_CHECKPOINT_S`) plus a margin, so the checkpoint is written before the
+    limit. Slurm may deliver the signal up to a minute earlier than asked: that costs
+    work, not the checkpoint, but a limit so short that the earliest delivery would leave
+    less than half of it for work is refused (ValueError naming --time)."""
+    need = math.ceil(CHECKPOINT_SAFETY * (checkpoint_s or DEFAULT_CHECKPOINT_S)) + LEAD_MARGIN_S
+    if limit_s is not None and need + EARLY_DELIVERY_S > limit_s / 2:
+        floor = 2 * (need + EARLY_DELIVERY_S)
+        raise ValueError(
+            f"--time = {limit_s} s: too short to stop with a checkpoint; the signal comes "
+            f"{need} s ahead (twice the checkpoint time, {checkpoint_s or DEFAULT_CHECKPOINT_S:g}"
+            f" s, plus {LEAD_MARGIN_S} s) and Slurm may send it up to {EARLY_DELIVERY_S} s "
+            f"earlier; allowed: at least {floor} s; hint: --time {floor // 3600:02d}:"
+            f"{floor % 3600 // 60:02d}:{floor % 60:02d} or longer")
+    return need
+
+
+def measured_checkpoint(sweep: Path) -> float | None:
+    """The longest checkpoint any member of ``sweep`` took so far (run.json), if any."""
+    times = []
+    for run in sweep.glob("members/*/run.json"):
+        try:
+            value = json.loads(run.read_text()).get("checkpoint_seconds")
+        except (OSError, ValueError):
+            continue
+        if isinstance(value, (int, float)) and value > 0:
+            times.append(float(value))
+    return max(times) if times else None
 
 
 def sbatch_argv(sweep: Path, sweep_name: str, list_file: Path, count: int, n_procs: int,
@@ -59,7 +93,7 @@ def sbatch_argv(sweep: Path, sweep_name: str, list_file: Path, count: int, n_pro
     argv = ["sbatch", "--parsable", f"--array=0-{count - 1}",
             f"--job-name=stirtank-{check_name(sweep_name, 'sweep name')}",
             "--nodes=1", f"--ntasks={n_procs}", "--requeue",
-            f"--signal=B:USR1@{signal_lead(limit)}",
+            f"--signal=B:USR1@{signal_lead(limit, measured_checkpoint(sweep))}",
             f"--output={sweep / SLURM_DIR / '%A_%a.out'}", f"--chdir={sweep}"]
     if partition:
         argv.append(f"--partition={check_name(partition, '--partition')}")
