@@ -36,14 +36,14 @@ def _checks(rec):
     return {c["name"]: c for c in rec["checks"]}
 
 
-def _assert_stable(rec, e=0.9, tip=TIP):
+def _assert_stable(rec, e=0.9, tip=TIP, h=H):
     assert rec["verdict"] == "stable", rec.get("reason")
     checks = _checks(rec)
     assert all(c["ok"] for c in checks.values())
     assert checks["non_finite_values"]["value"] == 0 and checks["lost_particles"]["value"] == 0
     assert checks["mass_error"]["value"] < 1e-5
     # no particle outruns a blade rebound plus a fall through the liquid
-    bound = (1 + e) * tip + math.sqrt(2 * 9.81 * H)
+    bound = (1 + e) * tip + math.sqrt(2 * 9.81 * h)
     assert checks["max_particle_speed"]["limit"] == pytest.approx(bound, rel=1e-9)
     assert checks["max_particle_speed"]["value"] < bound
     assert checks["min_voidfraction_raw"]["value"] >= 1 - math.pi / (3 * math.sqrt(2))
@@ -157,3 +157,14 @@ def test_dense_bed_packed_at_start_is_stable(records):
     well_mixed = 1 - 4000 * math.pi * 0.002**3 / 6 / rec["figures"]["liquid_volume"]
     assert well_mixed > 0.97
     assert checks["max_courant"]["value"] <= 5.0
+
+
+def test_the_thesis_tank_itself_is_stable_at_its_interval(records):
+    """Not a scaled scene: the shipped thesis-550rpm numerics (45.7k cells, 1e-3 s = 50
+    DEM steps, Courant limit 10) with its first insertion batch after the liquid start."""
+    rec = records["thesis-tank"]
+    _assert_stable(rec, tip=2 * math.pi * 550 / 60 * 0.5 * 0.103, h=0.251)
+    f, checks = rec["figures"], _checks(rec)
+    assert (f["cfd_dt"], f["dem_dt"], f["n_particles"]) == (1e-3, 2e-5, 6290)
+    assert checks["max_courant"]["limit"] == 10.0
+    assert 1.0 < checks["max_courant"]["value"] < 10.0  # the blade tips, from rest

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stirtank_orchestrator.contracts import RUN_FILE
 from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.runner.progress import read_coupling_log
 from stirtank_orchestrator.spec import CaseSpec, plan
@@ -67,23 +68,28 @@ def measure(case: Path, spec: CaseSpec) -> list[Check]:
     rows = read_coupling_log(case / "postProcessing" / "coupling.dat")
     if not rows:
         raise ValueError(f"{case}: no postProcessing/coupling.dat rows to judge")
-    run = json.loads((case / "run.json").read_text())
+    run = json.loads((case / RUN_FILE).read_text())
     frames = read_liggghts_dumps(str(case / "DEM" / "post" / "dump*.liggghts"))
     if not frames:
         raise ValueError(f"{case}: no DEM dumps to judge")
     pl = plan(spec)
     last = frames[-1]
+    s = spec.schedule
+    # a run that ends inside its insertion window holds what was inserted so far
+    inserted_all = s.initial_bed_fraction > 0 or (
+        s.insertion_start + s.insertion_duration <= s.end_time + 0.5 * spec.numerics.cfd_dt)
+    expected = pl.n_particles if inserted_all else last.n
     non_finite = max(r["nNonFinite"] for r in rows) + sum(
         int(np.count_nonzero(~np.isfinite(f.positions))) +
         int(np.count_nonzero(~np.isfinite(f.velocities))) for f in frames)
-    lost = max(r["nLost"] for r in rows) + abs(pl.n_particles - last.n) \
-        + abs(pl.n_particles - run["particles_final"])
+    lost = max(r["nLost"] for r in rows) + abs(expected - last.n) \
+        + abs(expected - run["particles_final"])
     d = last.diameters if last.diameters is not None else np.zeros(last.n)
     mass = spec.particles.density * float(np.sum(math.pi * d**3 / 6))
-    mass_error = abs(mass - pl.solids_mass) / pl.solids_mass
+    m_one = spec.particles.density * math.pi * spec.particles.diameter**3 / 6
+    mass_error = abs(mass - expected * m_one) / (expected * m_one)
     moving = [f for f in frames if f.velocities is not None and f.n]
     speeds = [float(np.max(np.linalg.norm(f.velocities, axis=1))) for f in moving]
-    m_one = spec.particles.density * math.pi * spec.particles.diameter**3 / 6
     energy = [0.5 * m_one * float(np.sum(f.velocities**2)) for f in moving]
     v_max = speed_bound(spec)
     return [
@@ -95,5 +101,5 @@ def measure(case: Path, spec: CaseSpec) -> list[Check]:
               1 - DENSEST_PACKING, upper=False),
         Check("max_particle_speed", max(speeds, default=math.nan), v_max),
         Check("max_kinetic_energy", max(energy, default=math.nan),
-              0.5 * m_one * pl.n_particles * v_max**2),
+              0.5 * m_one * expected * v_max**2),
     ]

@@ -21,6 +21,17 @@ SMALL = {"particles": {"diameter": 6e-4}, "fluid": {"viscosity": 2.0, "density":
          "numerics": {**RAYLEIGH_STEP, "write_interval": 0.01},
          "schedule": {"end_time": 0.01}}
 
+#: the thesis tank itself, as shipped: coarse 45.7k-cell mesh, dt_CFD 1e-3 s = 50 DEM
+#: steps, Courant limit 10, PIMPLE with 4 outer correctors, implicit drag. The liquid
+#: starts from rest for 0.05 s (the stiffest part of the 5 s spin-up, Courant ~6.7 at the
+#: blade tips); then the charge's first insertion batch, 6,290 beads (a tenth of 62,904:
+#: the preset inserts in 10 batches), enters as the preset's band holds it and is
+#: followed for 10 coupled steps
+THESIS_TANK = {"particles": {"count": 6290},
+               "schedule": {"spinup_time": 0.05, "insertion_duration": 0.001,
+                            "end_time": 0.01},
+               "numerics": {"write_interval": 0.01, "dump_interval": 0.005}}
+
 #: a settled bed at t = 0: the charge packed on the bottom, below the blades, at 0.28
 #: (random trial packing places no more) and settled dry for 0.08 s (4000 DEM steps)
 DENSE_BED = {"particles": {"count": 4000},
@@ -35,6 +46,8 @@ class Case:
     purpose: str
     overrides: dict[str, Any] = field(default_factory=dict)
     ci: bool = False  # run by the CI subset (tests/test_stability_matrix.py)
+    #: a preset the overrides apply to instead of the scaled tank (the real case itself)
+    base: str | None = None
 
 
 def _p(**kw: Any) -> dict[str, Any]:
@@ -95,6 +108,9 @@ CASES: tuple[Case, ...] = (
          "2.5e-5 s below the coupling interval, explicit drag", SMALL, ci=True),
     Case("small-particles-implicit", "remedy: implicit particle drag",
          {**SMALL, "models": IMPLICIT}, ci=True),
+    Case("thesis-tank", "the thesis tank as shipped (thesis-550rpm: 45.7k cells, dt_CFD "
+         "1e-3 s, 50 DEM steps): its first insertion batch after a 0.05 s liquid start",
+         THESIS_TANK, ci=True, base="thesis-550rpm"),
 )
 
 

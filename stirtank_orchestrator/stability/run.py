@@ -58,7 +58,7 @@ def run_one(case: Case, work: Path, n_procs: int, meshes: dict[str, Path]) -> di
     """Judge one case; ``meshes`` (mesh key -> case folder) is shared between calls."""
     t0 = time.perf_counter()
     try:
-        spec = scene_spec(case.name, case.overrides)
+        spec = scene_spec(case.name, case.overrides, case.base)
     except SpecError as err:
         try:  # the figures still say what the set-up would need
             figures = _figures(CaseSpec.model_validate(

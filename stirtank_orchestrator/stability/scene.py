@@ -61,6 +61,13 @@ def scene_data(overrides: dict[str, Any]) -> dict[str, Any]:
     return _merge(_merge(_scaled_geometry(), BASE), overrides)
 
 
-def scene_spec(name: str, overrides: dict[str, Any]) -> CaseSpec:
-    """The validated case of one matrix entry (a refused value raises SpecError)."""
-    return validate(scene_data({"name": name, **overrides}), source=f"stability case {name}")
+def scene_spec(name: str, overrides: dict[str, Any], base: str | None = None) -> CaseSpec:
+    """The validated case of one matrix entry (a refused value raises SpecError);
+    ``base``: a preset the overrides go on instead of the scaled tank."""
+    if base is not None:
+        from stirtank_orchestrator.spec.presets import preset_data
+
+        data = _merge(preset_data(base), {"name": name, **overrides})
+    else:
+        data = scene_data({"name": name, **overrides})
+    return validate(data, source=f"stability case {name}")
