@@ -21,6 +21,7 @@ import re
 from pathlib import Path
 from typing import Any
 
+from stirtank_orchestrator.contracts import CASE_FILE, MESH_FILE
 from stirtank_orchestrator.indexes import relative_error
 
 _EXEC = re.compile(r"^ExecutionTime = ([\d.eE+-]+) s", re.MULTILINE)
@@ -57,7 +58,7 @@ def cpu_seconds(case: Path) -> float:
 
 def _member(run: Any) -> dict[str, Any]:
     from stirtank_orchestrator.report.accuracy import run_cost
-    from stirtank_orchestrator.spec import loads, plan
+    from stirtank_orchestrator.spec import load, plan
 
     wall, core, sim, _ = run_cost(run.run)
     name, value = lever(run.settings)
@@ -66,25 +67,22 @@ def _member(run: Any) -> dict[str, Any]:
                            "n_procs": (run.run or {}).get("n_procs"),
                            "wall_time_s": wall, "core_seconds": core, "simulated_time": sim,
                            "cpu_seconds": cpu_seconds(run.path)}
-    case = run.path / "case.toml"
-    if case.is_file():
-        p = plan(loads(case.read_text(), str(case)))
-        row["dem_dt"] = p.dem_dt
-    mesh = run.path / ".stirtank" / "mesh.json"
+    if (run.path / CASE_FILE).is_file():
+        row["dem_dt"] = plan(load(run.path)).dem_dt
+    mesh = run.path / MESH_FILE
     if mesh.is_file():
         row["cells"] = json.loads(mesh.read_text()).get("check", {}).get("cells")
     if run.results is not None:
         avg = run.results["average"]
         n = int(avg["n_frames"])
         ss = run.results["steady_state"]
-        steps = run.results["frames"]["timestep"]
-        dt = row.get("dem_dt", math.nan)  # post's times assume 2e-5 s without numerics.dem_dt
+        times = run.results["frames"]["time"]  # post's: timestep x the plan's DEM step
         row.update(
             SI=float(avg["mean_of_indexes"]["SI"]), DI=float(avg["mean_of_indexes"]["DI"]),
             SI_sem=float(avg["std_of_indexes"]["SI"]) / math.sqrt(n),
             DI_sem=float(avg["std_of_indexes"]["DI"]) / math.sqrt(n),
             n_frames=n, steady=bool(ss["steady"]),
-            window_s=[float(steps[int(ss["start"])]) * dt, float(steps[int(ss["stop"]) - 1]) * dt])
+            window_s=[float(times[int(ss["start"])]), float(times[int(ss["stop"]) - 1])])
     return row
 
 

@@ -13,8 +13,9 @@ from pathlib import Path
 
 import click
 
+from stirtank_orchestrator.contracts import CASE_FILE, MESH_FILE, RUN_FILE
 from stirtank_orchestrator.runner.local import DEFAULT_NP, ToolError
-from stirtank_orchestrator.spec import CASE_FILE, CaseSpec, SpecError, load, plan
+from stirtank_orchestrator.spec import CaseSpec, SpecError, load, plan
 from stirtank_orchestrator.spec.presets import PRESETS, preset_names
 
 DirPath = click.Path(file_okay=False, path_type=Path)
@@ -142,7 +143,7 @@ def check_command(n_procs: int, case_dir: Path) -> None:
     if cost.warning():
         click.echo(f"warning: {cost.warning()}", err=True)
     _preflight_or_exit(spec, need_solver=True)
-    mesh = case_dir / ".stirtank" / "mesh.json"
+    mesh = case_dir / MESH_FILE
     if mesh.is_file():
         check = json.loads(mesh.read_text()).get("check", {})
         click.echo(f"mesh: {check.get('cells')} cells, checkMesh "
@@ -173,7 +174,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
 
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """
-    from stirtank_orchestrator.case.run import RUN_FILE, Interrupted, run_case
+    from stirtank_orchestrator.case.run import Interrupted, run_case
     from stirtank_orchestrator.runner.lock import CaseLocked, case_lock
 
     if resume and overwrite:
@@ -208,7 +209,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
         sys.exit(4)
     click.echo(f"done: initial flow {report['initial_flow']['method']}, "
                f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
-               f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / 'run.json'}")
+               f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / RUN_FILE}")
 
 
 def _write_interruptible(case_dir: Path, spec: CaseSpec, n_procs: int):

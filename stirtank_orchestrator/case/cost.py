@@ -17,6 +17,7 @@ import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from stirtank_orchestrator.contracts import PLAN_FILE
 from stirtank_orchestrator.spec import CaseSpec, plan
 from stirtank_orchestrator.templates import REPO_ROOT
 
@@ -129,7 +130,7 @@ def mean_beads(spec: CaseSpec) -> float:
 def meshed_cells(case_dir: Path) -> int | None:
     """Cells of the mesh written into ``case_dir`` (its plan.json), if there is one."""
     try:
-        cells = json.loads((Path(case_dir) / "plan.json").read_text()).get("cells")
+        cells = json.loads((Path(case_dir) / PLAN_FILE).read_text()).get("cells")
     except (OSError, ValueError):
         return None
     return int(cells) if isinstance(cells, (int, float)) and cells > 0 else None

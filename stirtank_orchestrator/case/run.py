@@ -25,6 +25,7 @@ from stirtank_orchestrator.case.impeller_numbers import ImpellerNumbers, impelle
 from stirtank_orchestrator.case.initial_flow import FlowVerdict, judge
 from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
 from stirtank_orchestrator.case.writer import restore_initial_fields
+from stirtank_orchestrator.contracts import DIVERGENCE_FILE, RUN_FILE
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
     coupling_rows_until,
@@ -47,7 +48,6 @@ from stirtank_orchestrator.spec import CaseSpec, plan
 
 INIT_DIR = "initial-flow"
 PROGRESS_EVERY = 5.0  # s of wall time between progress lines
-RUN_FILE = "run.json"
 #: SIGUSR1 makes the coupled solver write a checkpoint (fluid + DEM) and stop (Slurm
 #: sends it before the time limit); OpenFOAM's own switch, set on the command line
 CHECKPOINT_SIGNAL = signal.SIGUSR1
@@ -183,7 +183,7 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
     else:
         args = [app, *tail_args]
     log = case / f"log.{log_name}"
-    (case / "divergence.json").unlink(missing_ok=True)
+    (case / DIVERGENCE_FILE).unlink(missing_ok=True)
     # the caller may hold the progress: it then knows the time reached also on a failure
     progress = progress or Progress(start_time=start, end_time=end, sim_time=start)
     with log.open("w") as out:

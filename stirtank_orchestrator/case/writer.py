@@ -24,12 +24,20 @@ from pathlib import Path
 
 from stirtank_orchestrator.case.dem import MESH_DIR, write_script, write_walls
 from stirtank_orchestrator.case.foam import write_constant, write_fields, write_system
+from stirtank_orchestrator.contracts import (
+    CASE_FILE,
+    CASE_STATE_DIR,
+    MESH_FILE,
+    PLAN_FILE,
+    STATE_FILE,
+    WRITTEN_SPEC_FILE,
+)
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.mesh.foam_mesh import MeshCheck, check_mesh, gmsh_to_foam
-from stirtank_orchestrator.spec import CASE_FILE, CaseSpec, plan
+from stirtank_orchestrator.spec import CaseSpec, plan
 from stirtank_orchestrator.spec.io import dumps
 
-STATE_DIR = ".stirtank"
+STATE_DIR = CASE_STATE_DIR  # the writer's own folder in a case (contracts.py)
 #: the keys whose change forces a new mesh
 MESH_SECTIONS = ("tank", "baffles", "impeller", "mrf")
 MESH_NUMERICS = ("mesher", "mesh_level", "mesh_size")
@@ -55,8 +63,6 @@ def case_key(spec: CaseSpec) -> str:
     return hashlib.sha256(dumps(spec).encode()).hexdigest()[:16]
 
 
-#: the spec the case was written from, to name what changed since (``--resume``)
-WRITTEN_SPEC = "spec.json"
 #: keys a resume may change: it only moves the end of the run
 RESUMABLE_CHANGES = ("schedule.end_time",)
 
@@ -74,7 +80,7 @@ def changed_keys(case: Path, spec: CaseSpec) -> list[str] | None:
     """Keys whose value differs from the spec the case was written from; None when the
     case does not say what it was written from (written by an older version)."""
     try:
-        old = json.loads((case / STATE_DIR / WRITTEN_SPEC).read_text())
+        old = json.loads((case / WRITTEN_SPEC_FILE).read_text())
     except (OSError, ValueError):
         return None
     a, b = _flat(old), _flat(spec.model_dump(mode="json"))
@@ -92,23 +98,22 @@ def extend_end_time(case: Path, spec: CaseSpec) -> None:
     if n != 1:
         raise RuntimeError(f"{control}: no endTime entry to move")
     control.write_text(new)
-    state = case / STATE_DIR
-    data = json.loads((state / "state.json").read_text())
+    data = json.loads((case / STATE_FILE).read_text())
     data["case_key"] = case_key(spec)
-    (state / "state.json").write_text(json.dumps(data, indent=2))
-    (state / WRITTEN_SPEC).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
+    (case / STATE_FILE).write_text(json.dumps(data, indent=2))
+    (case / WRITTEN_SPEC_FILE).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
 
 
 def is_current(case: Path, spec: CaseSpec) -> bool:
     """True when ``case`` was written from exactly this spec."""
-    state = case / STATE_DIR / "state.json"
+    state = case / STATE_FILE
     if not state.is_file():
         return False
     return json.loads(state.read_text()).get("case_key") == case_key(spec)
 
 
 def _reusable_mesh(case: Path, spec: CaseSpec) -> bool:
-    state = case / STATE_DIR / "state.json"
+    state = case / STATE_FILE
     return (state.is_file() and json.loads(state.read_text()).get("mesh_key") == mesh_key(spec)
             and (case / "constant" / "polyMesh" / "faces").is_file())
 
@@ -158,7 +163,7 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
     reuse = _reusable_mesh(case, spec)
     if reuse:
         shutil.copytree(case / "constant" / "polyMesh", tmp / "constant" / "polyMesh")
-        mesh_info = json.loads((case / STATE_DIR / "mesh.json").read_text())
+        mesh_info = json.loads((case / MESH_FILE).read_text())
     else:
         mesh_info = _mesh(tmp, spec)
     check = check_mesh(tmp)
@@ -171,15 +176,14 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
     shutil.copytree(tmp / "0", tmp / INITIAL_FIELDS)
     if pl.coupled:
         write_script(tmp, spec, geo, pl, write_walls(tmp, spec, geo))
-    state = tmp / STATE_DIR
-    state.mkdir(exist_ok=True)
-    (state / "mesh.json").write_text(json.dumps(mesh_info, indent=2))
-    (state / "state.json").write_text(json.dumps(
+    (tmp / STATE_DIR).mkdir(exist_ok=True)
+    (tmp / MESH_FILE).write_text(json.dumps(mesh_info, indent=2))
+    (tmp / STATE_FILE).write_text(json.dumps(
         {"case_key": case_key(spec), "mesh_key": mesh_key(spec)}, indent=2))
-    (state / WRITTEN_SPEC).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
+    (tmp / WRITTEN_SPEC_FILE).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
     report = {**pl.to_dict(), "cells": check.cells,
               "liquid_volume_mesh": mesh_info.get("liquid_volume_occ")}
-    (tmp / "plan.json").write_text(json.dumps(report, indent=2))
+    (tmp / PLAN_FILE).write_text(json.dumps(report, indent=2))
     return check, not reuse, report
 
 
@@ -204,7 +208,7 @@ def _generated(root: Path) -> list[str]:
 
 
 def _manifest(case: Path) -> list[str]:
-    state = case / STATE_DIR / "state.json"
+    state = case / STATE_FILE
     try:
         return list(json.loads(state.read_text()).get("files", []))
     except (OSError, ValueError):
@@ -220,7 +224,7 @@ def _swap(tmp: Path, case: Path) -> None:
     the last writing made that this one does not; leave everything else alone."""
     files = _generated(tmp)
     old = set(_manifest(case))
-    state = tmp / STATE_DIR / "state.json"
+    state = tmp / STATE_FILE
     data = json.loads(state.read_text())
     data["files"] = files
     state.write_text(json.dumps(data, indent=2))

@@ -32,6 +32,9 @@ from stirtank_orchestrator.ert.tomogram import (
 from stirtank_orchestrator.indexes import element_indexes, time_averaged_indexes
 
 CSV_COLUMNS = ("frame", "plane", "row", "col", "x")
+#: the impeller speed of the thesis's experiment and base case 1C (RPM): the speed compared
+#: with when a run does not give its own
+DEFAULT_RPM = 550
 
 
 @lru_cache(maxsize=1)
@@ -41,7 +44,7 @@ def thesis_data() -> dict[str, Any]:
     return json.loads(text)
 
 
-def experiment_reference(rpm: int = 550) -> dict[str, float]:
+def experiment_reference(rpm: int = DEFAULT_RPM) -> dict[str, float]:
     """{SI, DI, SI_rsd, DI_rsd, ...} measured by ERT at ``rpm`` (only 550 is tabulated)."""
     exp = thesis_data()["experiment"]
     if str(rpm) not in exp:

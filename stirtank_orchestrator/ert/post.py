@@ -2,6 +2,12 @@
 
 Data flow: dumps → per-frame X[P, R] (and virtual-ERT tomograms) → per-frame indexes →
 steady-state window → both time-averaging orders → comparison with the thesis's experiment.
+The case file is read as the validated case (``spec.load``): the ERT layout, the DEM time
+step of the plan (also when the case gives it as a Rayleigh fraction) and the impeller
+speed; options given on the command line win. Without a case file, or with one that is
+refused, the dumps are still post-processed with the options and the thesis's defaults,
+and the summary says why (the ERT planes must come from the case file's own ``[tank]`` and
+``[ert]`` when it has them: results on other planes would be another measurement).
 Frames are independent, so under MPI each rank takes a round-robin share and rank 0
 gathers them back into timestep order: the results equal the serial run bit for bit.
 Nothing is written unless every step succeeded. scipy and h5py are imported only when a
@@ -10,6 +16,7 @@ run is actually post-processed, so ``stirtank --help`` stays fast.
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass
@@ -18,13 +25,14 @@ from typing import Any
 
 import click
 import numpy as np
+from pydantic import ValidationError
 
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib  # type: ignore[no-redef]
-
-from stirtank_orchestrator.ert.experiment import experiment_reference, tomogram_indexes
+from stirtank_orchestrator.contracts import CASE_FILE, PLAN_FILE, RESULTS_FILE, SUMMARY_FILE
+from stirtank_orchestrator.ert.experiment import (
+    DEFAULT_RPM,
+    experiment_reference,
+    tomogram_indexes,
+)
 from stirtank_orchestrator.ert.layout import ErtLayout
 from stirtank_orchestrator.ert.parallel import my_share, world_comm
 from stirtank_orchestrator.ert.readers import find_dumps, read_liggghts_dump
@@ -40,10 +48,11 @@ from stirtank_orchestrator.indexes import (
     relative_error,
     time_averaged_indexes,
 )
+from stirtank_orchestrator.spec import CaseSpec, SpecError, load, plan, read_raw
+from stirtank_orchestrator.spec.model import Ert, Tank
 
 DEFAULT_DUMP_GLOB = "DEM/post/dump*.liggghts"
 DEFAULT_DEM_DT = 2e-5  # thesis Table 7
-_LAYOUT_KEYS = ("planes", "plane_heights", "slab_thickness", "rings", "n_rings", "ring_spacing")
 
 
 @dataclass(frozen=True)
@@ -62,44 +71,69 @@ class PostOptions:
 
 
 # case file ---------------------------------------------------------------------------------
-def _first(table: Mapping[str, Any], *keys: str) -> Any:
-    return next((table[k] for k in keys if k in table), None)
+@dataclass(frozen=True)
+class RunCase:
+    """What post takes from a run's case file."""
+
+    layout: ErtLayout
+    spec: CaseSpec | None = None  # the validated case; None: no case file, or a refused one
+    text: str = ""  # the file as read, kept in results.h5's provenance
+    dem_dt: float | None = None  # the plan's DEM step (plan.json's when there is no spec)
+    dem_dt_source: str = ""
+    problem: str | None = None  # why the case file was not used
 
 
-def layout_from_case(case: Mapping[str, Any]) -> ErtLayout:
-    """ErtLayout from a parsed case file: ``[ert]`` keys plus the tank's size."""
-    ert = dict(case.get("ert", {}))
-    table: dict[str, Any] = {k: ert[k] for k in _LAYOUT_KEYS if k in ert}
-    tank = case.get("tank", {})
-    radius = _first(tank, "radius")
-    diameter = _first(tank, "diameter", "T", "tank_diameter")
-    height = _first(tank, "liquid_height", "H", "height")
-    if radius is not None:
-        table["tank_radius"] = float(radius)
-    elif diameter is not None:
-        table["tank_diameter"] = float(diameter)
-    if height is not None:
-        table["liquid_height"] = float(height)
-    return ErtLayout.from_mapping(table)
+def layout_of(tank: Tank, ert: Ert) -> ErtLayout:
+    """The ERT layout of a case's validated ``[tank]`` and ``[ert]``."""
+    return ErtLayout(tank_radius=tank.radius, liquid_height=tank.liquid_height,
+                     plane_heights=tuple(sorted(ert.planes)), slab_thickness=ert.slab_thickness,
+                     n_rings=ert.rings, ring_spacing=ert.ring_spacing)
 
 
-def read_case(run_dir: Path) -> tuple[dict[str, Any], str]:
-    path = run_dir / "case.toml"
-    if not path.is_file():
-        return {}, ""
-    text = path.read_text()
+def _written_dem_dt(run_dir: Path) -> dict[str, Any]:
+    """The DEM step of the case as last written (plan.json), if the folder has one."""
     try:
-        return tomllib.loads(text), text
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{path}: not valid TOML ({exc})") from exc
+        dt = json.loads((run_dir / PLAN_FILE).read_text()).get("dem_dt")
+    except (OSError, ValueError, AttributeError):
+        return {}
+    if isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0:
+        return {"dem_dt": float(dt), "dem_dt_source": f"{PLAN_FILE} (the case as last written)"}
+    return {}
 
 
-def _case_number(case: Mapping[str, Any], paths: Sequence[tuple[str, str]]) -> float | None:
-    for table, key in paths:
-        t = case.get(table, {})
-        if isinstance(t, Mapping) and key in t:
-            return float(t[key])
-    return None
+def _refused_layout(path: Path, refusal: SpecError) -> ErtLayout:
+    """The ERT layout of a refused case file: its own ``[tank]`` and ``[ert]``, each checked
+    by its model alone. Refused when those cannot be read: results on the thesis's planes
+    would not be the ones the case asks for."""
+    try:
+        data = read_raw(path)
+        tank = Tank.model_validate(data.get("tank", {}))
+        ert = Ert.model_validate(data.get("ert", {}))
+    except (SpecError, ValidationError, AttributeError):
+        raise ValueError(f"{refusal}\nstirtank post places the ERT planes by the case file's "
+                         f"[tank] and [ert]; fix them (`stirtank check {path.parent}`)") from None
+    return layout_of(tank, ert)
+
+
+def read_case(run_dir: Path) -> RunCase:
+    """The run's case as post uses it; without a usable case file, the thesis's defaults
+    (and the DEM step of plan.json when the case was written) with the reason why."""
+    path = Path(run_dir) / CASE_FILE
+    if not path.is_file():
+        return RunCase(ErtLayout.default(), problem=f"no {CASE_FILE}: the thesis's ERT layout",
+                       **_written_dem_dt(Path(run_dir)))
+    text = path.read_text(errors="replace")
+    try:
+        spec = load(path)
+    except SpecError as exc:
+        first = str(exc.issues[0]) if exc.issues else str(exc)
+        more = f" (and {len(exc.issues) - 1} more)" if len(exc.issues) > 1 else ""
+        return RunCase(_refused_layout(path, exc), text=text,
+                       problem=f"{CASE_FILE} refused: {first}{more}; the ERT layout of "
+                               "its [tank] and [ert]",
+                       **_written_dem_dt(Path(run_dir)))
+    return RunCase(layout_of(spec.tank, spec.ert), spec, text, plan(spec).dem_dt,
+                   f"{CASE_FILE} (the plan's DEM step)")
 
 
 # per-frame work ----------------------------------------------------------------------------
@@ -178,8 +212,8 @@ def post_process(
     run = Path(run_dir)
     if not run.is_dir():
         raise ValueError(f"run directory {run} does not exist")
-    case, case_text = read_case(run)
-    layout = layout_from_case(case)
+    case = read_case(run)
+    layout = case.layout
     files = find_dumps(str(run / options.dump_glob))
     if not files:
         raise ValueError(f"no particle dumps match {run / options.dump_glob}")
@@ -193,7 +227,7 @@ def post_process(
     if not merged:
         raise ValueError("every frame was empty; nothing to post-process")
     with one_blas_thread():
-        results = assemble(merged, files, layout, options, case, case_text)
+        results = assemble(merged, files, layout, options, case)
     results["frames"]["skipped_empty"] = len(files) - len(merged)
     field = void_fraction_results(run, layout, options, results["X_t"]["value"])
     if field is not None:
@@ -235,21 +269,20 @@ def assemble(
     files: Sequence[str],
     layout: ErtLayout,
     options: PostOptions,
-    case: Mapping[str, Any],
-    case_text: str,
+    case: RunCase,
 ) -> dict[str, Any]:
     rows = [r for _, r in merged]
     timesteps = np.array([r["timestep"] for r in rows], dtype=np.int64)
-    dt = options.dem_dt or _case_number(
-        case, (("dem", "dt"), ("dem", "timestep"), ("numerics", "dem_dt"))
-    ) or DEFAULT_DEM_DT
+    if options.dem_dt:
+        dt, dt_source = float(options.dem_dt), "given (--dt)"
+    elif case.dem_dt:
+        dt, dt_source = case.dem_dt, case.dem_dt_source
+    else:
+        dt, dt_source = DEFAULT_DEM_DT, f"default {DEFAULT_DEM_DT:g} s (thesis Table 7)"
     times = timesteps * dt
     X = np.stack([r["X"] for r in rows])
     pvol = np.array([r["particle_volume"] for r in rows])
-    internals = options.solid_internals_volume or (
-        _case_number(case, (("ert", "solid_internals_volume"),)) or 0.0
-    )
-    liquid = layout.liquid_volume - internals
+    liquid = layout.liquid_volume - options.solid_internals_volume
     if options.xt is not None:
         xt, xt_source = float(options.xt), "given (--xt)"
     else:
@@ -269,6 +302,7 @@ def assemble(
         "options": {k: v for k, v in asdict(options).items() if v is not None},
         "X_t": {"value": xt, "source": xt_source, "thesis_value": 0.0216,
                 "liquid_volume": liquid},
+        "dem_dt": {"value": dt, "source": dt_source},
         "frames": {
             "timestep": timesteps,
             "time": times,
@@ -299,8 +333,17 @@ def assemble(
             "elements": {k: vi["elements"][k] for k in
                          ("index_of_mean", "mean_of_indexes", "std_of_indexes")},
         }
-    rpm = options.rpm or _case_number(case, (("impeller", "rpm"), ("impeller", "speed_rpm")))
-    rpm = int(rpm) if rpm is not None else 550
+    if options.rpm:
+        rpm, rpm_source = int(options.rpm), "given (--rpm)"
+    elif case.spec is not None and case.spec.impeller is not None:
+        rpm, rpm_source = int(case.spec.impeller.rpm), f"{CASE_FILE} impeller.rpm"
+    else:
+        rpm, rpm_source = DEFAULT_RPM, "default, the thesis's experiment"
+    results["case"] = {"file": CASE_FILE, "validated": case.spec is not None,
+                       "rpm": rpm, "rpm_source": rpm_source}
+    if case.problem is not None:
+        results["case"]["note"] = (f"{case.problem}; times use {dt_source}, the experiment "
+                                   f"match {rpm} RPM ({rpm_source})")
     try:
         ref = experiment_reference(rpm)
     except ValueError:
@@ -320,8 +363,11 @@ def assemble(
 
 # output ---------------------------------------------------------------------------------------
 def _frame_notes(results: Mapping[str, Any]) -> list[str]:
-    """Plain words for frames left out and slabs no bead reached."""
+    """Plain words for a case file not used, frames left out and slabs no bead reached."""
     notes = []
+    note = results.get("case", {}).get("note")
+    if note:
+        notes.append(str(note))
     skipped = int(results["frames"].get("skipped_empty", 0))
     if skipped:
         notes.append(f"skipped {skipped} empty dump(s): written before the first bead was in")
@@ -340,6 +386,8 @@ def summary_text(results: Mapping[str, Any]) -> str:
         f"frames: {len(results['frames']['timestep'])}, X_t = {results['X_t']['value']:.5f} "
         f"({results['X_t']['source']}; thesis 0.0216)",
         *_frame_notes(results),
+        *([f"times: timestep × {results['dem_dt']['value']:.6g} s "
+           f"({results['dem_dt']['source']})"] if "dem_dt" in results else []),
         f"steady: {ss['steady']} from t = {ss['t_start']:.4g} s to {ss['t_end']:.4g} s "
         f"({ss['n_frames']} frames; test: drift over {ss['n_window']} frames <= "
         f"{ss['drift_tol']})",
@@ -376,9 +424,8 @@ def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: st
     """DIR/post/results.h5 and DIR/post/summary.txt, each written atomically."""
     from stirtank_orchestrator.ert.store import atomic_path, write_results  # h5py: lazily
 
-    out = Path(run_dir) / "post"
-    h5 = write_results(out / "results.h5", results, case_spec=case_text)
-    with atomic_path(out / "summary.txt") as tmp:
+    h5 = write_results(Path(run_dir) / RESULTS_FILE, results, case_spec=case_text)
+    with atomic_path(Path(run_dir) / SUMMARY_FILE) as tmp:
         tmp.write_text(summary_text(results))
     return h5
 
@@ -396,7 +443,8 @@ def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: st
               show_default=True, help="Ring assignment: particle centre, or exact split.")
 @click.option("--no-virtual-ert", is_flag=True, help="Skip the virtual ERT instrument.")
 @click.option("--dt", "dem_dt", type=click.FloatRange(min=0, min_open=True), default=None,
-              help="DEM time step (s) to turn timesteps into times [case file or 2e-5].")
+              help="DEM time step (s) to turn timesteps into times [the case's plan, else "
+                   "plan.json, else 2e-5].")
 @click.option("--window", "n_window", type=click.IntRange(min=2), default=30, show_default=True,
               help="Frames in the steady-state test window.")
 @click.option("--drift-tol", type=click.FloatRange(min=0, min_open=True), default=0.02,
@@ -427,9 +475,8 @@ def post_command(run_dir: Path, **kw: Any) -> None:
         results = post_process(run_dir, opts)
         if results is None:
             return
-        _, case_text = read_case(run_dir)
-        h5 = write_outputs(run_dir, results, case_text)
+        h5 = write_outputs(run_dir, results, read_case(run_dir).text)
     except ValueError as exc:
         raise click.ClickException(str(exc)) from exc
     click.echo(summary_text(results), nl=False)
-    click.echo(f"wrote {h5} and {h5.parent / 'summary.txt'}")
+    click.echo(f"wrote {h5} and {Path(run_dir) / SUMMARY_FILE}")

@@ -17,7 +17,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from stirtank_orchestrator.ert.experiment import experiment_reference
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, experiment_reference
 from stirtank_orchestrator.indexes import relative_error
 from stirtank_orchestrator.report.inputs import RunData, SweepData
 from stirtank_orchestrator.report.pareto import pareto_front
@@ -65,7 +65,7 @@ def _rpm(run: RunData) -> int | None:
 def experiment_error(run: RunData) -> tuple[float, str]:
     """Eq. 67 of the run's steady means against the thesis experiment at its speed."""
     means = run.means
-    rpm = _rpm(run) or 550
+    rpm = _rpm(run) or DEFAULT_RPM
     try:
         ref = experiment_reference(rpm)
     except ValueError:

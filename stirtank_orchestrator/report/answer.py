@@ -14,6 +14,7 @@ from collections.abc import Mapping
 from html import escape
 from typing import Any
 
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM
 from stirtank_orchestrator.report.html import Page
 from stirtank_orchestrator.report.inputs import RunData
 
@@ -69,7 +70,7 @@ def answer(page: Page, run: RunData) -> None:
     n = headline_numbers(run)
     exp = run.results.get("experiment", {})
     rpm = exp.get("rpm")
-    thesis = rpm == 550
+    thesis = rpm == DEFAULT_RPM
     header = ["", "simulated (mean ± std over the window)",
               f"experiment (ERT, {rpm} RPM)" if rpm else "experiment"]
     if thesis:

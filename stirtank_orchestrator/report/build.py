@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from stirtank_orchestrator.ert.experiment import experiment_reference
+from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RUN_FILE
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, experiment_reference
 from stirtank_orchestrator.report import sections, sweep_figures
 from stirtank_orchestrator.report.accuracy import (
     CostRow,
@@ -157,7 +158,7 @@ def _sweep_report(page: Page, sweep: SweepData, out: Path, exp_rings, render: bo
     pts = rpm_series(sweep.members)
     if len({p.x for p in pts}) >= 2:
         page.figure(sweep_figures.index_vs_rpm(pts, out / "index_vs_rpm.png",
-                                               experiment_reference(550)),
+                                               experiment_reference(DEFAULT_RPM)),
                     "SI and DI (mean ± std over the steady window) against RPM; black: "
                     "experiment at 550 RPM with its RSD")
     else:
@@ -221,15 +222,15 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
     records = [load_verify(p) for p in verify]
     exp_rings = _experiment_rings(experiment_csv)
     kind = ("sweep" if target.is_dir() and is_sweep(target) else
-            "run" if target.is_dir() and ((target / "case.toml").is_file()
-                                          or (target / "run.json").is_file()) else "verify")
+            "run" if target.is_dir() and ((target / CASE_FILE).is_file()
+                                          or (target / RUN_FILE).is_file()) else "verify")
     if kind == "verify":
         files = _verify_files(target)
         if not files:
             raise ValueError(f"{target}: no case.toml, run.json, sweep.json or verification "
                              "JSON here; hint: point at a case or sweep folder")
         records = [load_verify(p) for p in files] + records
-    out = out or (target.parent if target.is_file() else target) / "report"
+    out = out or (target.parent if target.is_file() else target) / REPORT_DIR
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=".report-", dir=out.parent))
     try:

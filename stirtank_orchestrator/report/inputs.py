@@ -12,17 +12,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python 3.10
-    import tomli as tomllib  # type: ignore[no-redef]
+from stirtank_orchestrator.contracts import (
+    CASE_FILE,
+    MARKERS_DIR,
+    MEMBERS_DIR,
+    RESULTS_FILE,
+    RUN_FILE,
+    STATE_FILE,
+    SWEEP_FILE,
+)
+from stirtank_orchestrator.spec import SpecError, load, read_raw
 
-CASE_FILE = "case.toml"
-RUN_FILE = "run.json"
-RESULTS_FILE = "post/results.h5"
-SWEEP_FILE = "sweep.json"
-STATE_FILE = ".stirtank/state.json"  # docs/contracts.md
-SWEEP_STATE_DIR = "state"  # where sweep/state.py writes them
+SWEEP_STATE_DIR = MARKERS_DIR  # where sweep/state.py writes the members' markers
 
 
 @dataclass
@@ -31,7 +32,7 @@ class RunData:
 
     name: str
     path: Path
-    case: dict[str, Any] | None = None
+    case: dict[str, Any] | None = None  # the validated case (raw TOML only when refused)
     run: dict[str, Any] | None = None
     results: dict[str, Any] | None = None
     state: dict[str, Any] | None = None
@@ -93,6 +94,20 @@ def _read_json(path: Path, problems: list[str]) -> dict[str, Any] | None:
     return data
 
 
+def _read_case(path: Path, problems: list[str]) -> dict[str, Any] | None:
+    """The validated case as plain values (every key, in SI); a refused case file as it is
+    written, with the refusal among the problems (None when it is not even TOML)."""
+    try:
+        return load(path).model_dump(mode="json", exclude_none=True)
+    except SpecError as exc:
+        why = "; ".join(str(i) for i in exc.issues)
+        problems.append(f"{path}: refused ({why}); fix it with `stirtank check {path.parent}`")
+    try:
+        return read_raw(path)
+    except SpecError:
+        return None
+
+
 def post_if_missing(path: Path) -> str | None:
     """Run `stirtank post --skip-empty` (serial, otherwise default options) on a run with
     dumps and no results: a run's first dumps come before the insertion and hold no
@@ -109,7 +124,7 @@ def post_if_missing(path: Path) -> str | None:
     try:
         results = post_process(path, PostOptions(skip_empty=True), comm=None)
         if results is not None:
-            write_outputs(path, results, read_case(path)[1])
+            write_outputs(path, results, read_case(path).text)
     except ValueError as exc:
         return f"`stirtank post {path}` refused: {exc}"
     return None
@@ -126,10 +141,7 @@ def load_run(path: Path, name: str | None = None, settings: dict[str, Any] | Non
         run.problems.append(why)
     case_path = path / CASE_FILE
     if case_path.is_file():
-        try:
-            run.case = tomllib.loads(case_path.read_text())
-        except tomllib.TOMLDecodeError as exc:
-            run.problems.append(f"{case_path}: not valid TOML ({exc})")
+        run.case = _read_case(case_path, run.problems)
     else:
         run.problems.append(f"no {CASE_FILE}: write one with `stirtank init {path}`")
     run.run = _read_json(path / RUN_FILE, run.problems)
@@ -165,7 +177,7 @@ def load_sweep(path: Path, post: bool = False) -> SweepData:
     for i, m in enumerate(members_raw):
         if not isinstance(m, dict) or "name" not in m:
             raise ValueError(f"{path / SWEEP_FILE}: members[{i}] needs a 'name'")
-        rel = Path(str(m.get("dir", f"members/{m['name']}")))
+        rel = Path(str(m.get("dir", f"{MEMBERS_DIR}/{m['name']}")))
         if rel.is_absolute() or ".." in rel.parts:
             raise ValueError(f"{path / SWEEP_FILE}: members[{i}].dir = {str(rel)!r} must be a "
                              "relative path inside the sweep folder")

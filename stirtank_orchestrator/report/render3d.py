@@ -49,14 +49,15 @@ def _flow_time(run: Path) -> tuple[Path, str, bool] | None:
 
 
 def _tank(run: Path) -> list[float] | None:
-    """[radius, liquid height] from case.toml, for the outline in the particle picture."""
-    from stirtank_orchestrator.report.inputs import CASE_FILE, tomllib
+    """[radius, liquid height] of the validated case, for the outline in the particle
+    picture; None without a case file or with a refused one."""
+    from stirtank_orchestrator.spec import SpecError, load
 
     try:
-        tank = tomllib.loads((run / CASE_FILE).read_text()).get("tank", {})
-        return [float(tank["diameter"]) / 2, float(tank["liquid_height"])]
-    except (OSError, KeyError, TypeError, ValueError, tomllib.TOMLDecodeError):
+        tank = load(run).tank
+    except (OSError, SpecError):
         return None
+    return [tank.radius, tank.liquid_height]
 
 
 def render_snapshots(run: Path, out: Path) -> dict[str, Any]:

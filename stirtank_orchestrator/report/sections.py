@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from stirtank_orchestrator.ert.experiment import experiment_reference
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, experiment_reference
 from stirtank_orchestrator.indexes import INDEX_NAMES
 from stirtank_orchestrator.report import figures
 from stirtank_orchestrator.report.html import Page
@@ -104,7 +104,7 @@ def impeller(page: Page, run: RunData) -> None:
 def _experiment(run: RunData) -> dict[str, float] | None:
     rpm = run.value("impeller.rpm")
     try:
-        return experiment_reference(int(round(float(rpm))) if rpm is not None else 550)
+        return experiment_reference(int(round(float(rpm))) if rpm is not None else DEFAULT_RPM)
     except ValueError:
         return None
 

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM
 from stirtank_orchestrator.report.accuracy import CostRow
 from stirtank_orchestrator.report.figures import save
 from stirtank_orchestrator.report.trends import PROPERTY_KEYS, ForceEffect, Point
@@ -34,7 +35,7 @@ def index_vs_rpm(pts: Sequence[Point], path: Path, experiment: Mapping[str, floa
     _si_di(ax, pts)
     if experiment:
         for key, mk in (("SI", "D"), ("DI", "^")):
-            ax.errorbar([550], [experiment[key]], yerr=[experiment[key] * experiment[
+            ax.errorbar([DEFAULT_RPM], [experiment[key]], yerr=[experiment[key] * experiment[
                 f"{key}_rsd"]], fmt=mk, color="k", capsize=4, label=f"{key} experiment")
     ax.set_xlabel("impeller speed (RPM)")
     ax.set_ylabel("index")

@@ -12,7 +12,7 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from stirtank_orchestrator.ert.experiment import experiment_reference, thesis_data
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, experiment_reference, thesis_data
 from stirtank_orchestrator.indexes import relative_error
 from stirtank_orchestrator.report.inputs import RunData
 
@@ -59,7 +59,7 @@ HEADER = ["case", "change from base", "SI thesis", "DI thesis", "rel. error thes
 
 def table9_rows(members: Mapping[str, RunData]) -> list[Table9Row]:
     """All 17 thesis rows, with ours filled where a member of that name has results."""
-    exp = experiment_reference(550)
+    exp = experiment_reference(DEFAULT_RPM)
     rows = []
     for case, t in thesis_data()["table9"].items():
         run = members.get(case)

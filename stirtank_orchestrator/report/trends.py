@@ -11,7 +11,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from stirtank_orchestrator.ert.experiment import experiment_reference
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, experiment_reference
 from stirtank_orchestrator.indexes import relative_error
 from stirtank_orchestrator.report.inputs import RunData
 
@@ -78,7 +78,7 @@ class ForceEffect:
 
 
 def _eq67(si: float, di: float) -> float:
-    exp = experiment_reference(550)
+    exp = experiment_reference(DEFAULT_RPM)
     return relative_error(si, di, exp["SI"], exp["DI"])
 
 

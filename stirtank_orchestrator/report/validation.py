@@ -18,9 +18,10 @@ from typing import Any
 import click
 
 from stirtank_orchestrator.case.run import read_run
-from stirtank_orchestrator.ert.experiment import thesis_data
+from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RESULTS_FILE
+from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
 from stirtank_orchestrator.runner.progress import read_coupling_log
-from stirtank_orchestrator.spec.io import load
+from stirtank_orchestrator.spec import load, plan
 
 #: coupling.dat's phase columns -> summary names
 PHASES = {"tDEM": "dem", "tLocate": "locate", "tVoidfraction": "void_fraction",
@@ -61,7 +62,7 @@ def coupled_record(case: Path) -> dict[str, Any]:
 
 def results_record(case: Path) -> dict[str, Any]:
     """From post/results.h5: the steady window's SI, DI and errors (empty if not posted)."""
-    h5 = case / "post" / "results.h5"
+    h5 = case / RESULTS_FILE
     if not h5.is_file():
         return {}
     from stirtank_orchestrator.ert.store import read_results
@@ -86,7 +87,7 @@ def results_record(case: Path) -> dict[str, Any]:
 
 def validation_summary(case: Path) -> dict[str, Any]:
     """Everything the summary holds, from the case's own files."""
-    spec = load(case / "case.toml")
+    spec = load(case / CASE_FILE)
     run = read_run(case)
     flow = run.get("initial_flow") if isinstance(run.get("initial_flow"), dict) else {}
     numbers = flow.get("impeller") or {}
@@ -97,7 +98,7 @@ def validation_summary(case: Path) -> dict[str, Any]:
         "status": run.get("status"),
         "n_procs": run.get("n_procs"),
         "cfd_dt": spec.numerics.cfd_dt,
-        "dem_dt": spec.numerics.dem_dt,
+        "dem_dt": plan(spec).dem_dt,  # also when given as a Rayleigh fraction
         "n_outer_correctors": spec.numerics.n_outer_correctors,
         "particles_planned": spec.particles.count,
         **coupled,
@@ -140,7 +141,7 @@ def summary_markdown(s: dict[str, Any]) -> str:
         f"| this run (window {_fmt(s.get('steady_window_s'))}, steady: {s.get('steady')}) | "
         f"{_fmt(s.get('SI'))} | {_fmt(s.get('DI'))} | "
         f"{_fmt(s.get('relative_error_eq67_percent'))} % |",
-        f"| experiment (ERT, {exp.get('rpm', 550)} RPM) | {_fmt(exp.get('SI'))} | "
+        f"| experiment (ERT, {exp.get('rpm', DEFAULT_RPM)} RPM) | {_fmt(exp.get('SI'))} | "
         f"{_fmt(exp.get('DI'))} | — |",
         f"| thesis CFD-DEM, case 1C | {t['SI']} | {t['DI']} | "
         f"{t['relative_error_eq67_percent']} % |", "",
@@ -169,7 +170,7 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
     tmp.write_text(json.dumps(summary, indent=2, default=str) + "\n")
     tmp.replace(target)
     (out / "summary.md").write_text(summary_markdown(summary))
-    report = case / "report"
+    report = case / REPORT_DIR
     for png in sorted(report.glob("*.png")) if report.is_dir() else []:
         shutil.copy2(png, out / png.name)
     return target

@@ -12,6 +12,8 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
+from stirtank_orchestrator.contracts import DIVERGENCE_FILE, POST_DIR, REPORT_DIR, RUN_FILE
+
 RESTART_DIR = Path("DEM") / "restart"
 RESTART_PREFIX = "liggghts.restart."
 #: the Basset force's particle histories, written beside the LIGGGHTS restart
@@ -117,7 +119,7 @@ def prune_after(case: Path, name: str) -> list[Path]:
 
 
 #: what a run writes beside the generated case (besides time folders and processor*/)
-RUN_OUTPUTS = ("run.json", "divergence.json", "postProcessing", "post", "report",
+RUN_OUTPUTS = (RUN_FILE, DIVERGENCE_FILE, "postProcessing", POST_DIR, REPORT_DIR,
                "initial-flow", "DEM/post", "DEM/restart")
 
 

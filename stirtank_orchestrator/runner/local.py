@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from stirtank_orchestrator.contracts import DIVERGENCE_FILE
 from stirtank_orchestrator.templates import REPO_ROOT
 
 DEBIAN_FOAM_ETC = Path("/usr/share/openfoam")
@@ -77,7 +78,7 @@ def run_tool(case: Path, args: Sequence[str], log_name: str | None = None) -> fl
 
 def divergence_error(case: Path, app: str) -> DivergenceError | None:
     """The solver's own diagnosis (divergence.json) as an error, if it wrote one."""
-    diagnosis_file = case / "divergence.json"
+    diagnosis_file = case / DIVERGENCE_FILE
     if not diagnosis_file.is_file():
         return None
     diagnosis = json.loads(diagnosis_file.read_text())
@@ -106,7 +107,7 @@ def run_solver(case: Path, n_procs: int = 1,
         args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), solver, "-parallel"]
     else:
         args = [solver]
-    (case / "divergence.json").unlink(missing_ok=True)
+    (case / DIVERGENCE_FILE).unlink(missing_ok=True)
     wall = run_tool(case, args, log_name=log_name)
     # under mpirun the solver's status 3 can arrive as 0: its diagnosis file decides
     diverged = divergence_error(case, args[0])

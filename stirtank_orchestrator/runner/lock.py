@@ -18,7 +18,9 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-LOCK_FILE = Path(".stirtank") / "run.lock"
+from stirtank_orchestrator import contracts
+
+LOCK_FILE = Path(contracts.LOCK_FILE)
 _PR_SET_PDEATHSIG = 1
 
 

@@ -18,13 +18,12 @@ except ModuleNotFoundError:  # pragma: no cover - Python 3.10
 import tomli_w
 from pydantic import BaseModel, ValidationError
 
+from stirtank_orchestrator.contracts import CASE_FILE
 from stirtank_orchestrator.spec.checks import cross_issues
 from stirtank_orchestrator.spec.errors import Issue, SpecError, issues_from_validation
 from stirtank_orchestrator.spec.model import SECTIONS, CaseSpec
 from stirtank_orchestrator.spec.presets import PRESETS, preset_data
 from stirtank_orchestrator.spec.units import BASE_UNIT
-
-CASE_FILE = "case.toml"
 
 
 def validate(data: dict[str, Any], source: str = "case file") -> CaseSpec:
@@ -39,12 +38,17 @@ def validate(data: dict[str, Any], source: str = "case file") -> CaseSpec:
     return spec
 
 
-def loads(text: str, source: str = "case file") -> CaseSpec:
+def parse(text: str, source: str = "case file") -> dict[str, Any]:
+    """The TOML of a case file as read, not validated; :class:`SpecError` if it is not TOML."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise SpecError([Issue("<file>", source, f"not valid TOML ({err})", "",
                                "see https://toml.io")], source) from None
+
+
+def loads(text: str, source: str = "case file") -> CaseSpec:
+    data = parse(text, source)
     if not data:  # an empty file (or comments only) would silently be the thesis defaults
         raise SpecError([Issue("<file>", source, "the case file is empty", "",
                                "write one with `stirtank init --preset demo DIR`, or give "
@@ -52,8 +56,7 @@ def loads(text: str, source: str = "case file") -> CaseSpec:
     return validate(data, source)
 
 
-def load(path: Path) -> CaseSpec:
-    """The case in ``path`` (a case file, or a case folder holding ``case.toml``)."""
+def _read(path: Path) -> tuple[Path, str]:
     path = Path(path)
     if path.is_dir():
         path = path / CASE_FILE
@@ -61,12 +64,24 @@ def load(path: Path) -> CaseSpec:
         raise SpecError([Issue("<file>", str(path), "no case file here", "",
                                "create one with `stirtank init --preset demo DIR`")], str(path))
     try:
-        text = path.read_text(encoding="utf-8")
+        return path, path.read_text(encoding="utf-8")
     except UnicodeDecodeError as err:
         raise SpecError([Issue("<file>", str(path), f"not UTF-8 text (byte {err.start}: "
                                f"{err.reason})", "", "save the file as UTF-8")],
                         str(path)) from None
+
+
+def load(path: Path) -> CaseSpec:
+    """The case in ``path`` (a case file, or a case folder holding ``case.toml``)."""
+    path, text = _read(path)
     return loads(text, str(path))
+
+
+def read_raw(path: Path) -> dict[str, Any]:
+    """The case file in ``path`` (file or case folder) as TOML, not validated: only to show
+    what a refused case file says; everything else reads :func:`load`'s validated case."""
+    path, text = _read(path)
+    return parse(text, str(path))
 
 
 def from_preset(name: str) -> CaseSpec:

@@ -12,16 +12,11 @@ import json
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.spec import CASE_FILE, dumps, loads
+from stirtank_orchestrator.contracts import CASE_FILE, MEMBERS_DIR, SWEEP_FILE
+from stirtank_orchestrator.spec import dumps, loads
 from stirtank_orchestrator.sweep.safety import check_name, check_path
 from stirtank_orchestrator.sweep.spec import Sweep, SweepError
-from stirtank_orchestrator.sweep.state import (
-    MANIFEST,
-    MEMBERS_DIR,
-    member_dir,
-    read_marker,
-    write_marker,
-)
+from stirtank_orchestrator.sweep.state import member_dir, read_marker, write_marker
 
 
 def manifest(sweep: Sweep) -> dict[str, Any]:
@@ -46,7 +41,7 @@ def _check_existing(out: Path, sweep: Sweep) -> None:
             raise SweepError(
                 f"member {m.name}: {existing} holds a different case than the sweep file "
                 "now gives; hint: write the changed sweep to a new --out folder")
-    old = out / MANIFEST
+    old = out / SWEEP_FILE
     if old.is_file():
         name = json.loads(old.read_text()).get("name")
         if name != sweep.name:
@@ -70,7 +65,7 @@ def write_sweep(sweep: Sweep, out: Path) -> Path:
             tmp.replace(case / CASE_FILE)
         if not read_marker(out, m.name):
             write_marker(out, m.name, "pending")
-    tmp = out / (MANIFEST + ".tmp")
+    tmp = out / (SWEEP_FILE + ".tmp")
     tmp.write_text(json.dumps(manifest(sweep), indent=2))
-    tmp.replace(out / MANIFEST)
+    tmp.replace(out / SWEEP_FILE)
     return out

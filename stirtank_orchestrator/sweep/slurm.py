@@ -19,6 +19,7 @@ import sys
 import time
 from pathlib import Path
 
+from stirtank_orchestrator.contracts import MEMBERS_DIR, RUN_FILE
 from stirtank_orchestrator.sweep.safety import check_name
 from stirtank_orchestrator.sweep.state import write_marker
 
@@ -76,7 +77,7 @@ def signal_lead(limit_s: int | None, checkpoint_s: float | None = None) -> int:
 def measured_checkpoint(sweep: Path) -> float | None:
     """The longest checkpoint any member of ``sweep`` took so far (run.json), if any."""
     times = []
-    for run in sweep.glob("members/*/run.json"):
+    for run in sweep.glob(f"{MEMBERS_DIR}/*/{RUN_FILE}"):
         try:
             value = json.loads(run.read_text()).get("checkpoint_seconds")
         except (OSError, ValueError):

@@ -32,13 +32,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-try:  # Python >= 3.11
-    import tomllib
-except ModuleNotFoundError:  # pragma: no cover - Python 3.10
-    import tomli as tomllib  # type: ignore[no-redef]
-
 from stirtank_orchestrator.spec import CaseSpec, SpecError
-from stirtank_orchestrator.spec.io import validate
+from stirtank_orchestrator.spec.io import parse, validate
 from stirtank_orchestrator.spec.presets import preset_data, preset_names
 from stirtank_orchestrator.sweep.safety import check_name
 
@@ -196,10 +191,10 @@ def load_sweep(file_or_name: str) -> Sweep:
     """Read, expand and validate a sweep file (or a shipped sweep by name)."""
     path = resolve(file_or_name)
     source = str(path)
-    try:
-        raw = tomllib.loads(path.read_text())
-    except tomllib.TOMLDecodeError as err:
-        raise SweepError(f"{source}: not valid TOML ({err})") from None
+    try:  # the one TOML reader of the package (spec.io)
+        raw = parse(path.read_text(), source)
+    except SpecError as err:
+        raise SweepError(f"{source}: {err.issues[0].problem}") from None
     unknown = sorted(set(raw) - TOP_KEYS)
     if unknown:
         raise SweepError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(TOP_KEYS)}")

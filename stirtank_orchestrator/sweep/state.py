@@ -19,10 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from stirtank_orchestrator.case.run import read_run
+from stirtank_orchestrator.contracts import MARKERS_DIR, MEMBERS_DIR, SWEEP_FILE
 
-MANIFEST = "sweep.json"
-MEMBERS_DIR = "members"
-STATE_DIR = "state"
+MANIFEST = SWEEP_FILE  # the names of contracts.py under this module's older names
+STATE_DIR = MARKERS_DIR
 STATES = ("pending", "queued", "running", "complete", "interrupted", "failed")
 #: states a re-run of ``stirtank sweep`` leaves alone
 LIVE_OR_DONE = ("queued", "running", "complete")
