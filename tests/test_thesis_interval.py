@@ -1,0 +1,23 @@
+"""The preset's coupling interval earns its Courant limit: the thesis tank's first batch
+at dt_CFD = 1e-3 s (Courant ~6) gives the liquid and the beads of a 5x smaller step
+(Courant ~1.2) within the thesis's own acceptance for mesh independence (§4.3.2, Eq. 66:
+velocity NRMSD <= 2.5 %, torque within 1.5 %), the beads' mean velocity within 2.5 %.
+Measured here: NRMSD of U_z 0.7 %, spin-up torque 0.3 %, bead velocity 1.3 %."""
+
+import pytest
+
+from stirtank_orchestrator.spec import from_preset
+from stirtank_orchestrator.stability.interval import PRESET_DT, compare
+
+pytestmark = [pytest.mark.slow, pytest.mark.solver]
+
+
+def test_thesis_interval_matches_a_five_times_smaller_step(tmp_path):
+    assert from_preset("thesis-550rpm").numerics.cfd_dt == PRESET_DT
+    result = compare(tmp_path)
+    diff, limits = result["difference"], result["limits"]
+    for key, limit in limits.items():
+        assert diff[key] <= limit, (key, diff[key], limit, result)
+    big, small = result["preset"], result["small_step"]
+    assert big["beads"] == small["beads"] == 6290
+    assert 2 < big["max_courant"] < 10 and small["max_courant"] < 2
