@@ -134,11 +134,19 @@ def _particles(item: dict[str, Any]) -> None:
     tank = pv.Cylinder(center=(0, 0, height / 2), direction=(0, 0, 1), radius=radius,
                        height=height, resolution=48)
     plot.add_mesh(tank.extract_feature_edges(), color="grey")
+    _ruler(plot, (-radius, -radius, 0.0), (radius, -radius, 0.0))
     plot.add_text(f"timestep {frame.timestep}: {frame.n} particles", font_size=10)
     plot.camera_position = "xz"
     plot.camera.elevation = 20
     plot.screenshot(item["png"])
     plot.close()
+
+
+def _ruler(plot: Any, a: tuple[float, float, float], b: tuple[float, float, float]) -> None:
+    """A length scale along the bottom: a picture of a tank says nothing without one."""
+    length = float(sum((q - p) ** 2 for p, q in zip(a, b, strict=True)) ** 0.5)
+    plot.add_ruler(a, b, title=f"{1000 * length:.0f} mm (ticks in m)", number_labels=3,
+                   label_format="%.2f", font_size_factor=0.5)
 
 
 def _flow(item: dict[str, Any]) -> list[float]:
@@ -172,6 +180,8 @@ def _flow(item: dict[str, Any]) -> list[float]:
     plot.add_mesh(cut, scalars="|U|", cmap="coolwarm", show_edges=False,
                   scalar_bar_args={"title": "|U| (m/s)", "vertical": True})
     plot.add_mesh(mesh.outline(), color="grey")
+    lo = mesh.bounds
+    _ruler(plot, (lo[0], lo[2], lo[4]), (lo[1], lo[2], lo[4]))
     plot.add_text(f"vertical slice y = {mesh.center[1]:.3g} m, t = {item['time']} s",
                   font_size=10)
     plot.camera_position = "xz"

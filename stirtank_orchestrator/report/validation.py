@@ -100,7 +100,7 @@ def validation_summary(case: Path) -> dict[str, Any]:
         "cfd_dt": spec.numerics.cfd_dt,
         "dem_dt": plan(spec).dem_dt,  # also when given as a Rayleigh fraction
         "n_outer_correctors": spec.numerics.n_outer_correctors,
-        "particles_planned": spec.particles.count,
+        "particles_planned": plan(spec).n_particles,  # also from a weight fraction
         **coupled,
         "initial_flow": {"method": flow.get("method"), "seconds": _num(flow.get("seconds")),
                          "converged": flow.get("converged"), "why": flow.get("why")},
