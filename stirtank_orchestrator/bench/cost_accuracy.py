@@ -199,7 +199,7 @@ def main(argv: list[str] | None = None) -> None:  # pragma: no cover - run by ha
                     help="another run of the same sweep: costs are the least of the repeats")
     ap.add_argument("--out", type=Path, default=Path("bench/cost_accuracy"))
     args = ap.parse_args(argv)
-    from stirtank_orchestrator.bench.run import machine
+    from stirtank_orchestrator.bench.host import machine
 
     data = collect(args.sweep_dir)
     if args.repeat:

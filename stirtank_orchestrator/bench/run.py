@@ -8,12 +8,12 @@ written case: coupled np 1, coupled np 2, LIGGGHTS alone, CFD alone, over the sa
 from __future__ import annotations
 
 import os
-import platform
 import time
 from pathlib import Path
 from typing import Any
 
 from stirtank_orchestrator.bench import metrics, timing
+from stirtank_orchestrator.bench.host import machine
 from stirtank_orchestrator.bench.profile import iteration_note
 from stirtank_orchestrator.bench.scenes import (
     INSERT_STEPS,
@@ -24,21 +24,6 @@ from stirtank_orchestrator.bench.scenes import (
 )
 from stirtank_orchestrator.runner.progress import read_coupling_log
 from stirtank_orchestrator.spec import plan
-
-NOTE = "a shared 2-core machine: times are noisy, ratios less so"
-
-
-def machine() -> dict[str, Any]:
-    cpu = platform.processor()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    return {"cpu": cpu or platform.machine(), "cores": os.cpu_count(),
-            "load_average": [round(x, 2) for x in os.getloadavg()], "note": NOTE}
 
 
 def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = True,

@@ -21,10 +21,9 @@ from stirtank_orchestrator.geometry.tank import (
     TOP,
     TankGeometry,
 )
-from stirtank_orchestrator.openfoam.dictionaries import FOAM_CLASS, write_dict, write_field
+from stirtank_orchestrator.openfoam.dictionaries import render_to, write_dict, write_field
 from stirtank_orchestrator.spec.derived import Plan
 from stirtank_orchestrator.spec.model import CaseSpec
-from stirtank_orchestrator.templates import CASE_TEMPLATES, render
 
 LIGGGHTS_SCRIPT = "in.liggghts"
 #: the LIGGGHTS insertion fix's ID (case.dem writes it; the solver drops it when done)
@@ -34,17 +33,6 @@ INITIAL_INTENSITY = 0.05
 INITIAL_LENGTH = 0.07
 C_MU = 0.09
 GRAVITY = 9.81
-
-
-def render_to(case: Path, rel: str, template: str, **values: object) -> Path:
-    """Render ``case_templates/<template>`` into ``case/<rel>``."""
-    name = Path(rel).name
-    text = render(CASE_TEMPLATES / template, foam_class=FOAM_CLASS.get(name, "dictionary"),
-                  foam_object=name, **values)
-    out = case / rel
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text)
-    return out
 
 
 def vec(v: tuple[float, float, float]) -> str:

@@ -14,6 +14,8 @@ from typing import Any, Literal
 
 import numpy as np
 
+from stirtank_orchestrator.spec.ert_rules import check_ert_layout
+
 RingSpacing = Literal["equal-width", "equal-area"]
 
 #: Thesis §3.1/§3.2 defaults: T = 0.251 m, H = T, electrodes 1 inch high.
@@ -40,33 +42,10 @@ class ErtLayout:
     ring_spacing: RingSpacing = "equal-width"
 
     def __post_init__(self) -> None:
-        heights = tuple(float(h) for h in self.plane_heights)
+        # the rule lives with the case file's checks, which refuse the same layouts
+        heights = check_ert_layout(self.tank_radius, self.liquid_height, self.plane_heights,
+                                   self.slab_thickness, self.n_rings, self.ring_spacing)
         object.__setattr__(self, "plane_heights", heights)
-        _positive("tank_radius", self.tank_radius)
-        _positive("liquid_height", self.liquid_height)
-        _positive("slab_thickness", self.slab_thickness)
-        if not isinstance(self.n_rings, (int, np.integer)) or self.n_rings < 2:
-            raise ValueError(f"n_rings must be an integer >= 2 (got {self.n_rings!r})")
-        if self.ring_spacing not in ("equal-width", "equal-area"):
-            raise ValueError(
-                f"ring_spacing must be 'equal-width' or 'equal-area' (got {self.ring_spacing!r})"
-            )
-        if len(heights) < 2:
-            raise ValueError(f"plane_heights needs at least 2 planes (got {len(heights)})")
-        if any(b <= a for a, b in zip(heights, heights[1:], strict=False)):
-            raise ValueError(f"plane_heights must be strictly increasing (got {heights})")
-        half = 0.5 * self.slab_thickness
-        for h in heights:
-            if h - half < 0.0 or h + half > self.liquid_height:
-                raise ValueError(
-                    f"plane at z = {h} m with slab_thickness {self.slab_thickness} m leaves the "
-                    f"liquid; allowed centre range [{half}, {self.liquid_height - half}] m"
-                )
-        for a, b in zip(heights, heights[1:], strict=False):
-            if b - a < self.slab_thickness:
-                raise ValueError(
-                    f"slabs at z = {a} and {b} m overlap (slab_thickness {self.slab_thickness} m)"
-                )
 
     # construction -----------------------------------------------------------------------
     @classmethod
@@ -180,8 +159,3 @@ class ErtLayout:
             "tank_radius", "liquid_height", "plane_heights", "slab_thickness", "n_rings",
             "ring_spacing",
         )
-
-
-def _positive(name: str, value: float) -> None:
-    if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a finite number > 0 (got {value!r})")

@@ -17,7 +17,6 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.case.foam import render_to
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import mrf_cylinder, rim_edges, snappy_surfaces
 from stirtank_orchestrator.geometry.tank import (
@@ -32,6 +31,7 @@ from stirtank_orchestrator.geometry.tank import (
 )
 from stirtank_orchestrator.mesh.foam_mesh import set_patch_types
 from stirtank_orchestrator.mesh.gmsh_tet import bulk_size
+from stirtank_orchestrator.openfoam.dictionaries import render_to
 from stirtank_orchestrator.runner.local import run_tool
 from stirtank_orchestrator.spec.model import CaseSpec
 

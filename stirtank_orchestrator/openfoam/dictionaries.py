@@ -38,6 +38,18 @@ def write_dict(case: Path, rel: str, **values: object) -> Path:
     return out
 
 
+def render_to(case: Path, rel: str, template: str, **values: object) -> Path:
+    """Render ``case_templates/<template>`` into ``case/<rel>`` (a template whose name is not
+    the file's: the tank's ``fvSchemes.tank``, the snappy path's ``blockMeshDict.snappy``)."""
+    name = Path(rel).name
+    text = render(CASE_TEMPLATES / template, foam_class=FOAM_CLASS.get(name, "dictionary"),
+                  foam_object=name, **values)
+    out = case / rel
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text)
+    return out
+
+
 @dataclass(frozen=True)
 class Patch:
     """A boundary patch: its name, mesh type, and its U and p conditions (OpenFOAM syntax)."""

@@ -15,6 +15,7 @@ from stirtank_orchestrator.spec.derived import (
     plan,
 )
 from stirtank_orchestrator.spec.errors import Issue
+from stirtank_orchestrator.spec.ert_rules import check_ert_layout
 from stirtank_orchestrator.spec.model import CaseSpec
 
 #: the solver requires cfd_dt/dem_dt to be a whole number; the thesis keeps it in this range
@@ -169,14 +170,12 @@ def _charge_issue(spec: CaseSpec, x_t: float, v_liq: float) -> Issue:
 
 
 def ert_issues(spec: CaseSpec) -> list[Issue]:
-    """The ERT layout must be one ``stirtank post`` accepts (same class, same rules)."""
-    from stirtank_orchestrator.ert.layout import ErtLayout
-
+    """The ERT layout must be one ``stirtank post`` accepts (the rule ``ErtLayout`` applies)."""
     e = spec.ert
     try:
-        ErtLayout(tank_radius=spec.tank.radius, liquid_height=spec.tank.liquid_height,
-                  plane_heights=tuple(sorted(e.planes)), slab_thickness=e.slab_thickness,
-                  n_rings=e.rings, ring_spacing=e.ring_spacing)
+        check_ert_layout(tank_radius=spec.tank.radius, liquid_height=spec.tank.liquid_height,
+                         plane_heights=tuple(sorted(e.planes)), slab_thickness=e.slab_thickness,
+                         n_rings=e.rings, ring_spacing=e.ring_spacing)
     except ValueError as err:
         return [Issue("ert.planes", list(e.planes), str(err), "inside the liquid, "
                       "strictly increasing, slabs not overlapping", "thesis: 0.045 m apart")]

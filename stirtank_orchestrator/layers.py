@@ -1,0 +1,40 @@
+"""The package's layers: which subpackage (or top-level module) may import which.
+
+A unit may import only units of a layer below its own: never one of its own layer, never
+one above. So the case model cannot come to depend on the post-processing that reads it,
+the meshers on the case writer that calls them, and no two units import each other.
+Imports inside a unit are free, but no chain of modules may lead back to where it starts.
+``tests/test_import_layers.py`` holds the package to this (top-level and function-level
+imports alike). A new subpackage or module goes into the lowest layer that sits above
+everything it imports; an import that needs a unit of its own layer or above means the
+code imported belongs lower.
+"""
+
+from __future__ import annotations
+
+#: lowest first; a unit is a subpackage (``spec``) or a top-level module (``contracts``),
+#: ``__init__`` being the package's own (the version)
+LAYERS: tuple[tuple[str, ...], ...] = (
+    # file names, template rendering, the version, this list: import nothing of the package
+    ("__init__", "contracts", "layers", "templates"),
+    # the case model and plan, physical laws, mixing indexes: numbers, no files
+    ("spec", "physics", "indexes"),
+    # what turns numbers into files and processes: tank geometry, OpenFOAM and LIGGGHTS
+    # writers, process launching, the numerical limits, the toolchain doctor
+    ("geometry", "openfoam", "liggghts", "runner", "preflight", "toolchain"),
+    # meshes; ERT post-processing (reads what a run wrote)
+    ("mesh", "ert"),
+    # one case (write, mesh, run, resume); the verification scenes
+    ("case", "verify"),
+    # many cases and what is made of them: the stability matrix, sweeps, reports
+    ("stability", "sweep", "report"),
+    # the benchmark (runs cases and scenes; reads sweeps the way the report does)
+    ("bench",),
+    # the ``stirtank`` command
+    ("cli",),
+)
+
+
+def layer_of(unit: str) -> int | None:
+    """The index of ``unit``'s layer in :data:`LAYERS` (0 the lowest); None if unlisted."""
+    return next((i for i, units in enumerate(LAYERS) if unit in units), None)
