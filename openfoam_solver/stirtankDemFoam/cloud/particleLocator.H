@@ -62,7 +62,11 @@ public:
     explicit particleLocator(const fvMesh& mesh)
     :
         mesh_(mesh),
-        search_(mesh),
+        // Face planes, not the default tet decomposition: every cell this
+        // solver meets is convex (gmsh tets, blockMesh hexes), where the plane
+        // test is exact, and the octree's point-in-cell tests by tets were
+        // 7 % of a rank's time on the thesis run (the divided model's points)
+        search_(mesh, polyMesh::FACE_PLANES),
         bounds_(mesh.points(), false),
         globalBounds_(mesh.points(), true),
         periodic_(false)
