@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from stirtank_orchestrator.case.foam import insertion_end
+from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.spec.io import load
-from stirtank_orchestrator.verify.common import read_dumps
 
 pytestmark = [pytest.mark.slow, pytest.mark.solver]
 
@@ -63,14 +63,14 @@ def test_short_coupled_stirred_tank_run_keeps_every_bead_and_feels_the_fluid(tmp
     assert rows[rows[:, 0] <= end + 1e-12, 1].max() == N_BEADS
     # and the beads keep falling after it (an unfix between 'run ... pre no' commands left
     # LIGGGHTS' fix lists stale and froze them: the solver sets LIGGGHTS up again)
-    frames = read_dumps(case)
-    t = [step * 2e-5 for step, _ in frames]
+    frames = read_liggghts_dumps(str(case / "DEM" / "post" / "dump*.liggghts"))
+    t = [f.timestep * 2e-5 for f in frames]
     assert t[-2:] == [pytest.approx(0.02), pytest.approx(0.03)]
-    (_, a), (_, b) = frames[-2:]
-    za, zb = (dict(zip(f["id"], f["z"], strict=True)) for f in (a, b))
+    a, b = frames[-2:]
+    za, zb = (dict(zip(f.ids, f.positions[:, 2], strict=True)) for f in (a, b))
     drop = np.array([za[i] - zb[i] for i in za])
     # at least 0.01 s of Stokes-limited fall at the last dump's speeds, for most beads
-    vz = dict(zip(b["id"], b["vz"], strict=True))
+    vz = dict(zip(b.ids, b.velocities[:, 2], strict=True))
     assert np.median(drop) > 0.5 * 0.01 * np.median([-vz[i] for i in za])
     assert np.median(drop) > 1e-4
     assert n_lost.max() == 0

@@ -21,11 +21,11 @@ from stirtank_orchestrator.geometry.tank import (
     TOP,
     TankGeometry,
 )
+from stirtank_orchestrator.openfoam.coupling import write_coupling_properties
 from stirtank_orchestrator.openfoam.dictionaries import render_to, write_dict, write_field
 from stirtank_orchestrator.spec.derived import Plan
 from stirtank_orchestrator.spec.model import CaseSpec
 
-LIGGGHTS_SCRIPT = "in.liggghts"
 #: the LIGGGHTS insertion fix's ID (case.dem writes it; the solver drops it when done)
 INSERTION_FIX = "ins"
 #: turbulence intensity and length scale (fraction of D) of the initial k and epsilon
@@ -195,20 +195,17 @@ def insertion_end(spec: CaseSpec) -> float:
 def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
     m, n = spec.models, spec.numerics
     write_dict(case, "constant/g", gx=0.0, gy=0.0, gz=-GRAVITY)
-    write_dict(
-        case, "constant/couplingProperties",
-        liggghts_script=LIGGGHTS_SCRIPT, dem_time_step=plan.dem_dt, rho_fluid=spec.fluid.density,
+    write_coupling_properties(
+        case, dem_time_step=plan.dem_dt, rho_fluid=spec.fluid.density,
         reference_diameter=spec.particles.diameter, model_type=m.vans_form,
-        ddt_voidfraction=True, implicit_particle_drag=m.implicit_particle_drag,
+        implicit_particle_drag=m.implicit_particle_drag,
         drag_model=m.drag, void_fraction_model=m.void_fraction,
         voidfraction_min=m.voidfraction_min, force_models=" ".join(force_models(spec)),
         # the cell-centred drag velocity also for beds with liquid flowing through: the
         # flux-rebuilt one (dragVelocity flux, the box fluidized-bed scene's choice on hexes)
         # diverged on the generator's tetrahedra (fluidized-bed preset: Co 160 at step 2)
         model_coeffs=model_coeffs(spec),
-        insertion=("// dropped by the solver at the first coupling step past endTime [s]\n"
-                   f"insertion\n{{\n    fix             {INSERTION_FIX};\n"
-                   f"    endTime         {insertion_end(spec)!r};\n}}"),
+        insertion=(INSERTION_FIX, insertion_end(spec)),
         smoothing_length=m.smoothing_length,
         max_courant=n.max_courant,
         min_voidfraction_raw=0.05, max_lost_particles=max(0, plan.n_particles // 1000),

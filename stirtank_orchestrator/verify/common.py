@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from stirtank_orchestrator.liggghts.scripts import Contact
+from stirtank_orchestrator.openfoam.coupling import write_coupling_properties
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, write_dict, write_field
 from stirtank_orchestrator.physics.drag import DRAG_LAWS
 
@@ -178,14 +179,13 @@ def write_common_dicts(case: Path, p: SceneParameters, write_every: int, functio
     write_dict(case, "constant/g", gx=0.0, gy=0.0, gz=-p.g)
     c = {"max_courant": 1.0, "min_voidfraction_raw": 0.05, "max_lost_particles": 0}
     c.update(checks or {})
-    write_dict(
-        case, "constant/couplingProperties",
-        liggghts_script="in.liggghts", dem_time_step=p.dt_dem, rho_fluid=p.rho_f,
-        reference_diameter=p.dp, model_type=p.model_type, ddt_voidfraction=True,
+    write_coupling_properties(
+        case, dem_time_step=p.dt_dem, rho_fluid=p.rho_f,
+        reference_diameter=p.dp, model_type=p.model_type,
         implicit_particle_drag=p.implicit_particle_drag, drag_model=p.drag,
         void_fraction_model=p.void_fraction_model, voidfraction_min=0.3,
         force_models=force_models, model_coeffs=extra_coupling,
-        insertion="// no insertion fix: the particles are created in the script",
+        insertion=None,  # the scenes' scripts create their particles
         smoothing_length=p.smoothing_length,
         **c,
     )
@@ -195,19 +195,6 @@ def write_flow_fields(case: Path, u_bc: Mapping[str, str], p_bc: Mapping[str, st
                       u0: str = "(0 0 0)") -> None:
     write_field(case, "U", "volVectorField", "[0 1 -1 0 0 0 0]", u0, u_bc)
     write_field(case, "p", "volScalarField", "[0 2 -2 0 0 0 0]", "0", p_bc)
-
-
-def read_dumps(case: Path) -> list[tuple[int, dict[str, np.ndarray]]]:
-    """LIGGGHTS ``dump custom`` frames of the scene, sorted by time step."""
-    frames = []
-    for path in (case / "DEM" / "post").glob("dump*.liggghts"):
-        lines = path.read_text().splitlines()
-        step = int(lines[1])
-        n = int(lines[3])
-        header = lines[8].split()[2:]
-        data = np.loadtxt(lines[9 : 9 + n], ndmin=2) if n else np.zeros((0, len(header)))
-        frames.append((step, {name: data[:, i] for i, name in enumerate(header)}))
-    return sorted(frames, key=lambda f: f[0])
 
 
 def periodic_column_patches(bottom: tuple[str, str], top: tuple[str, str]) -> list[Patch]:

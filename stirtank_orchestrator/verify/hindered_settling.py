@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import brentq
 
+from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.liggghts.scripts import packed_particles, write_box_script
 from stirtank_orchestrator.openfoam.dictionaries import box_block_mesh
 from stirtank_orchestrator.physics.drag import drag_coefficient
@@ -32,7 +33,6 @@ from stirtank_orchestrator.verify.common import (
     SceneParameters,
     SceneResult,
     periodic_column_patches,
-    read_dumps,
     rel_err,
     scratch_case,
     write_common_dicts,
@@ -88,14 +88,15 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         )
         run_tool(case, ["blockMesh"])
         solver = run_solver(case, p.n_procs)
-        frames = read_dumps(case)
+        frames = read_liggghts_dumps(str(case / "DEM" / "post" / "dump*.liggghts"))
 
     speeds = []
-    for step, f in frames:
-        if step * p.dt_dem < WINDOW_START:
+    for f in frames:
+        if f.timestep * p.dt_dem < WINDOW_START:
             continue
-        middle = (f["z"] > MIDDLE[0] * height) & (f["z"] < MIDDLE[1] * height)
-        speeds.append(-float(np.mean(f["vz"][middle])))
+        z = f.positions[:, 2]
+        middle = (z > MIDDLE[0] * height) & (z < MIDDLE[1] * height)
+        speeds.append(-float(np.mean(f.velocities[middle, 2])))
     measured = float(np.mean(speeds))
     re_t = p.rho_f * p.dp * u_t / p.mu
     n_rz = richardson_zaki_exponent(re_t)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.liggghts.scripts import single_particles, write_box_script
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, box_block_mesh
 from stirtank_orchestrator.physics.references import settling_history, terminal_velocity
@@ -23,7 +24,6 @@ from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,
     SceneResult,
-    read_dumps,
     rel_err,
     scratch_case,
     write_common_dicts,
@@ -73,11 +73,11 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         )
         run_tool(case, ["blockMesh"])
         solver = run_solver(case, p.n_procs)
-        frames = read_dumps(case)
+        frames = read_liggghts_dumps(str(case / "DEM" / "post" / "dump*.liggghts"))
 
-    times = np.array([step * p.dt_dem for step, _ in frames])
-    vz = np.array([-f["vz"][0] for _, f in frames])
-    z = np.array([f["z"][0] for _, f in frames])
+    times = np.array([f.timestep * p.dt_dem for f in frames])
+    vz = np.array([-f.velocities[0, 2] for f in frames])
+    z = np.array([f.positions[0, 2] for f in frames])
     window = times >= times[-1] - AVERAGE_WINDOW
     measured = float(vz[window].mean())
     if z[-1] < p.dp:

@@ -1,0 +1,52 @@
+"""``constant/couplingProperties``: what the coupled solver reads (``openfoam_solver/README.md``).
+
+Why one writer: the stirred-tank case (``case.foam``) and the verification scenes
+(``verify.common``) both write this file; each once spelled its keywords itself, so a key the
+solver gained could reach one and not the other. Every keyword of the template is a
+parameter here, named as in ``case_templates/constant/couplingProperties``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from stirtank_orchestrator.openfoam.dictionaries import write_dict
+
+#: the LIGGGHTS input script the solver runs, in the case folder
+LIGGGHTS_SCRIPT = "in.liggghts"
+
+
+def write_coupling_properties(
+    case: Path, *, dem_time_step: float, rho_fluid: float, reference_diameter: float,
+    model_type: str, implicit_particle_drag: bool, drag_model: str, void_fraction_model: str,
+    voidfraction_min: float, force_models: str, model_coeffs: str,
+    insertion: tuple[str, float] | None, smoothing_length: float, max_courant: float,
+    min_voidfraction_raw: float, max_lost_particles: int, ddt_voidfraction: bool = True,
+    liggghts_script: str = LIGGGHTS_SCRIPT,
+) -> Path:
+    """Write ``case/constant/couplingProperties``.
+
+    ``force_models``: the force models' names, space-separated; ``model_coeffs``: lines for
+    the models' switches and coefficients (``spinCoupling``, ``MagnusCoeffs``,
+    ``dragVelocity``, ``forceLog``), written as given; ``insertion``: (the LIGGGHTS insertion
+    fix's ID, the time after which the solver drops it), or None when the script inserts
+    nothing; the last three are the solver's stability checks (``checks { ... }``).
+    """
+    if insertion is None:
+        block = "// no insertion fix: the particles are created in the script"
+    else:
+        fix, end = insertion
+        block = ("// dropped by the solver at the first coupling step past endTime [s]\n"
+                 f"insertion\n{{\n    fix             {fix};\n"
+                 f"    endTime         {end!r};\n}}")
+    return write_dict(
+        case, "constant/couplingProperties",
+        liggghts_script=liggghts_script, dem_time_step=dem_time_step, rho_fluid=rho_fluid,
+        reference_diameter=reference_diameter, model_type=model_type,
+        ddt_voidfraction=ddt_voidfraction, implicit_particle_drag=implicit_particle_drag,
+        drag_model=drag_model, void_fraction_model=void_fraction_model,
+        voidfraction_min=voidfraction_min, force_models=force_models,
+        model_coeffs=model_coeffs, insertion=block, smoothing_length=smoothing_length,
+        max_courant=max_courant, min_voidfraction_raw=min_voidfraction_raw,
+        max_lost_particles=max_lost_particles,
+    )
