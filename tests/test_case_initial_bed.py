@@ -43,3 +43,41 @@ def test_fresh_script_packs_the_whole_charge_once_and_resume_does_not(bed, tmp_p
     resumed = write_script(tmp_path, spec, geo, pl, ["tank"], restart="DEM/restart/r").read_text()
     assert "insert/" not in resumed and "read_restart" in resumed
     assert "run 4000" not in resumed
+
+
+# the charge spread through the liquid at t = 0 (``schedule.initial_suspension``) ------------
+@pytest.fixture
+def suspended():
+    spec = scene_spec("suspended", {"schedule": {"initial_suspension": True}})
+    return spec, TankGeometry.from_spec(spec), plan(spec)
+
+
+def test_suspension_fills_the_liquid_outside_the_mrf_zone(suspended):
+    """Two slabs of the annulus between shaft and baffles: below and above the rotating
+    zone (no bead placed inside a blade or the hub), 1.5 d_p clear of bottom and top."""
+    from stirtank_orchestrator.case.dem import suspension_regions
+
+    spec, geo, _ = suspended
+    d, mrf = spec.particles.diameter, spec.mrf
+    (lo0, lo1), (hi0, hi1) = suspension_regions(spec, geo)
+    assert lo0 == pytest.approx(1.5 * d) and hi1 == pytest.approx(geo.liquid_height - 1.5 * d)
+    assert lo1 == pytest.approx(geo.clearance - 0.5 * mrf.height - 1.5 * d)
+    assert hi0 == pytest.approx(geo.clearance + 0.5 * mrf.height + 1.5 * d)
+
+
+def test_suspension_script_places_the_charge_once_and_resume_does_not(suspended, tmp_path):
+    spec, geo, pl = suspended
+    fresh = write_script(tmp_path, spec, geo, pl, ["tank"]).read_text()
+    pack = [ln for ln in fresh.splitlines() if "insert/pack" in ln]
+    assert len(pack) == 1 and f"particles_in_region {pl.n_particles} " in pack[0]
+    assert "region ins union 2 sus0 sus1" in fresh and "insert/rate" not in fresh
+    resumed = write_script(tmp_path, spec, geo, pl, ["tank"], restart="DEM/restart/r").read_text()
+    assert "insert/" not in resumed and "read_restart" in resumed
+
+
+def test_suspension_excludes_a_packed_bed():
+    from stirtank_orchestrator.spec import SpecError
+
+    with pytest.raises(SpecError, match="initial_suspension and initial_bed_fraction"):
+        scene_spec("both", {"schedule": {"initial_suspension": True,
+                                         "initial_bed_fraction": 0.2}})

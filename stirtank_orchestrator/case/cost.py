@@ -118,7 +118,7 @@ def mean_beads(spec: CaseSpec) -> float:
     s, n = spec.schedule, plan(spec).n_particles
     if s.end_time <= 0 or n == 0:
         return 0.0
-    if s.initial_bed_fraction > 0:
+    if s.all_in_at_start:
         return float(n)
     start, end = s.insertion_start, s.insertion_start + s.insertion_duration
     in_window = max(0.0, min(end, s.end_time) - start)

@@ -86,11 +86,47 @@ def _bed(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
     return lines
 
 
+def suspension_regions(spec: CaseSpec, geo: TankGeometry) -> list[tuple[float, float]]:
+    """(z0, z1) slabs of the annulus a suspended start fills: the liquid below and above
+    the MRF zone (no bead inside a blade or the hub), 1.5 d_p clear of bottom and top."""
+    d = spec.particles.diameter
+    lo, hi = 1.5 * d, geo.liquid_height - 1.5 * d
+    if spec.impeller is None or spec.mrf is None:
+        return [(lo, hi)]
+    gap_lo = spec.impeller.clearance - 0.5 * spec.mrf.height - 1.5 * d
+    gap_hi = spec.impeller.clearance + 0.5 * spec.mrf.height + 1.5 * d
+    return [(z0, z1) for z0, z1 in ((lo, gap_lo), (gap_hi, hi)) if z1 > z0]
+
+
+def _suspension(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
+    """The whole charge placed once through the liquid, in before the first step."""
+    r_in, r_out, _, _ = insertion_band(spec, geo)
+    lines, names = [], []
+    for i, (z0, z1) in enumerate(suspension_regions(spec, geo)):
+        outer = f"sus{i}_out" if r_in > 0 else f"sus{i}"
+        lines.append(f"region {outer} cylinder z 0.0 0.0 {r_out!r} {z0!r} {z1!r} units box")
+        if r_in > 0:  # clear of the shaft
+            lines += [f"region sus{i}_in cylinder z 0.0 0.0 {r_in!r} {z0!r} {z1!r} side out "
+                      "units box",
+                      f"region sus{i} intersect 2 sus{i}_out sus{i}_in"]
+        names.append(f"sus{i}")
+    if len(names) > 1:
+        lines.append(f"region ins union {len(names)} {' '.join(names)}")
+    else:
+        lines.append(f"region ins intersect 1 {names[0]}")
+    return lines + [
+        f"fix {INSERTION_FIX} all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
+        "maxattempt 1000 insert_every once overlapcheck yes all_in yes "
+        f"vel constant 0.0 0.0 0.0 particles_in_region {plan.n_particles} region ins",
+    ]
+
+
 def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = False) -> str:
     p, s = spec.particles, spec.schedule
-    if s.initial_bed_fraction > 0 and resumed:
-        # the bed was complete at t = 0: a restart holds it, packing again would double it
-        return "# the bed packed at t = 0 is in the restart file"
+    if s.all_in_at_start and resumed:
+        # the charge was complete at t = 0: a restart holds it, placing it again would
+        # double it
+        return "# the charge placed at t = 0 is in the restart file"
     r_in, r_out, z0, z1 = insertion_band(spec, geo)
     lines = [f"region ins_out cylinder z 0.0 0.0 {r_out!r} {z0!r} {z1!r} units box"]
     if r_in > 0:
@@ -119,6 +155,8 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = Fa
     ]
     if s.initial_bed_fraction > 0:
         return "\n".join(template + _bed(spec, geo, plan))
+    if s.initial_suspension:
+        return "\n".join(template + _suspension(spec, geo, plan))
     lines += template + [
         f"fix {INSERTION_FIX} all insert/rate/region seed {SEEDS[2]} distributiontemplate pdd "
         f"nparticles {plan.n_particles} particlerate {rate!r} insert_every {every} "

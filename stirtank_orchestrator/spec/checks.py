@@ -130,23 +130,24 @@ def numerics_issues(spec: CaseSpec) -> list[Issue]:
                          "one of them", "keep pressure_gradient"))
     if not pl.coupled:
         return out
-    if s.insertion_start >= s.end_time:
-        out.append(Issue("schedule.insertion_start", s.insertion_start,
-                         "particles would start entering after the run ends",
-                         f"< end_time = {s.end_time:g} s",
-                         "lower insertion_start or raise end_time"))
-    elif s.insertion_start + s.insertion_duration > s.end_time:
-        out.append(Issue("schedule.insertion_duration", s.insertion_duration,
-                         "insertion window ends after the run",
-                         f"<= end_time - insertion_start = "
-                         f"{s.end_time - s.insertion_start:g} s", "lengthen end_time"))
-    top = spec.tank.liquid_height
-    floor = (spec.impeller.clearance + 0.5 * spec.mrf.height) if spec.mrf and spec.impeller \
-        else 0.0
-    if not 2 * p.diameter < s.insertion_depth < top - floor:
-        out.append(Issue("schedule.insertion_depth", s.insertion_depth,
-                         "insertion band must hold a particle and stay above the impeller",
-                         f"({2 * p.diameter:g}, {top - floor:.4g}) m", "a few cm"))
+    if not s.all_in_at_start:  # the band is used: its window and depth must fit
+        if s.insertion_start >= s.end_time:
+            out.append(Issue("schedule.insertion_start", s.insertion_start,
+                             "particles would start entering after the run ends",
+                             f"< end_time = {s.end_time:g} s",
+                             "lower insertion_start or raise end_time"))
+        elif s.insertion_start + s.insertion_duration > s.end_time:
+            out.append(Issue("schedule.insertion_duration", s.insertion_duration,
+                             "insertion window ends after the run",
+                             f"<= end_time - insertion_start = "
+                             f"{s.end_time - s.insertion_start:g} s", "lengthen end_time"))
+        top = spec.tank.liquid_height
+        floor = (spec.impeller.clearance + 0.5 * spec.mrf.height) if spec.mrf and spec.impeller \
+            else 0.0
+        if not 2 * p.diameter < s.insertion_depth < top - floor:
+            out.append(Issue("schedule.insertion_depth", s.insertion_depth,
+                             "insertion band must hold a particle and stay above the impeller",
+                             f"({2 * p.diameter:g}, {top - floor:.4g}) m", "a few cm"))
     if pl.x_t >= MAX_X_T:
         out.append(_charge_issue(spec, pl.x_t, pl.liquid_volume))
     return out

@@ -272,6 +272,25 @@ class Schedule(Section):
         0.0, "the bed packed at t = 0 first settles under gravity, DEM only, for", "s",
         "0 (as packed) | ~0.1 s (a 2 mm bed comes to rest near 0.5-0.6 solids)",
         ge=0, le=1.0)
+    initial_suspension: StrictBool = _f(
+        False, "the whole charge spread through the liquid at t = 0 (outside the MRF zone"
+        " and clear of the walls) instead of entering through the band", "",
+        "false (thesis: insertion) | true: a suspension's start without the insertion ramp"
+        " (benchmarks of the suspended state, a quick look at a steady state)")
+
+    @model_validator(mode="after")
+    def _one_start(self) -> Schedule:
+        if self.initial_suspension and self.initial_bed_fraction > 0:
+            raise ValueError(
+                "initial_suspension and initial_bed_fraction > 0 exclude each other (the "
+                "charge starts either spread through the liquid or packed on the bottom); "
+                "hint: set initial_bed_fraction = 0")
+        return self
+
+    @property
+    def all_in_at_start(self) -> bool:
+        """The whole charge is placed before the first step (bed or suspension)."""
+        return self.initial_bed_fraction > 0 or self.initial_suspension
 
 
 class Ert(Section):

@@ -76,7 +76,7 @@ def measure(case: Path, spec: CaseSpec) -> list[Check]:
     last = frames[-1]
     s = spec.schedule
     # a run that ends inside its insertion window holds what was inserted so far
-    inserted_all = s.initial_bed_fraction > 0 or (
+    inserted_all = s.all_in_at_start or (
         s.insertion_start + s.insertion_duration <= s.end_time + 0.5 * spec.numerics.cfd_dt)
     expected = pl.n_particles if inserted_all else last.n
     non_finite = max(r["nNonFinite"] for r in rows) + sum(

@@ -108,6 +108,9 @@ CASES: tuple[Case, ...] = (
          "2.5e-5 s below the coupling interval, explicit drag", SMALL, ci=True),
     Case("small-particles-implicit", "remedy: implicit particle drag",
          {**SMALL, "models": IMPLICIT}, ci=True),
+    Case("suspended-start", "the charge spread through the liquid at t = 0 (outside the "
+         "MRF zone): every bead moving in the stirred flow from the first step",
+         {"schedule": {"initial_suspension": True}}, ci=True),
     Case("thesis-tank", "the thesis tank as shipped (thesis-550rpm: 45.7k cells, dt_CFD "
          "1e-3 s, 50 DEM steps): its first insertion batch after a 0.05 s liquid start",
          THESIS_TANK, ci=True, base="thesis-550rpm"),
