@@ -109,6 +109,10 @@ def test_mrf_omega_from_rpm_and_time_steps(demo):
     assert float(_foam_get(case, "constant/couplingProperties", "demTimeStep")) == 2e-5
     # the demo's coarse tet mesh needs 2e-4 s at the blade edges (the thesis case: 1e-3 s)
     assert float(_foam_get(case, "system/controlDict", "deltaT")) == 2e-4
+    # fields written with 17 significant digits: a double read back is the same double,
+    # so a restart continues from the state the solver had, not a rounded one
+    assert int(_foam_get(case, "system/controlDict", "writePrecision")) == 17
+    assert all(float(f"{x:.17g}") == x for x in (1 / 3, math.pi * 1e-7, 2.0 / 7e5))
 
 
 def test_impeller_mesh_turns_with_the_mrf_zone(demo):
