@@ -187,7 +187,7 @@ def insertion_end(spec: CaseSpec) -> float:
     before ``insertion_start + insertion_duration``, one coupling step more is the margin.
     """
     s = spec.schedule
-    if s.initial_bed_fraction > 0:
+    if s.all_in_at_start:  # packed or spread in the set-up run
         return 0.0
     return s.insertion_start + s.insertion_duration + spec.numerics.cfd_dt
 
