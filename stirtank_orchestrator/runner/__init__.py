@@ -1,1 +1,2 @@
-"""Launching OpenFOAM tools and the coupled solver (local processes; Slurm later)."""
+"""Running OpenFOAM tools and the coupled solver as local processes, checkpoints, progress
+lines and the case lock (Slurm arrays of whole cases: ``stirtank_orchestrator.sweep``)."""
