@@ -30,7 +30,8 @@ def _settling_case(folder: Path) -> Path:
     return folder
 
 
-@pytest.mark.parametrize("name", ["my case", "tab\there", "q'uote", 'd"q', "cost$5", "no#1"])
+@pytest.mark.parametrize("name", ["my case", "tab\there", "q'uote", 'd"q', "cost$5", "no#1",
+                                  "run[1]", "a*b"])
 @pytest.mark.parametrize("command", ["check", "mesh", "run"])
 def test_path_openfoam_would_alter_is_refused_naming_it(tmp_path, name, command):
     out = _stirtank("init", "--preset", "settling", str(tmp_path / name))

@@ -28,9 +28,9 @@ FORCE_NEEDS = {
 
 
 #: what OpenFOAM's fileName strips from a path (v1912 fileName::valid: whitespace and
-#: quotes; it then opens a different folder), and what LIGGGHTS' input parser reads as
-#: a comment or a variable
-PATH_BREAKERS = re.compile(r"[\s\"'#$]")
+#: quotes; it then opens a different folder), what LIGGGHTS' input parser reads as a
+#: comment or a variable, and glob's wildcards (dumps are found by pattern)
+PATH_BREAKERS = re.compile(r"[\s\"'#$*?\[\]]")
 
 
 def case_path_issues(case_dir: Path) -> list[Issue]:
@@ -46,7 +46,8 @@ def case_path_issues(case_dir: Path) -> list[Issue]:
     shown = ", ".join(repr(c) for c in bad)
     return [Issue("<case folder>", full, f"the path holds {shown}, which OpenFOAM drops "
                   "from a case path (it would open another folder) or LIGGGHTS reads as "
-                  "syntax", "a path without whitespace, quotes, '#' or '$'",
+                  "syntax (or a dump search as a wildcard)",
+                  "a path without whitespace, quotes, '#', '$', '*', '?', '[' or ']'",
                   "move or rename the folder, e.g. replace spaces by '_'")]
 
 
