@@ -56,7 +56,7 @@ def test_results_written_as_json_and_a_markdown_table(tmp_path):
     assert json.loads(js.read_text())["figures"][0]["value"] == 0.4
     text = md.read_text()
     assert "| `coupling_overhead` | demo | 0.4 | ≤ 0.15 | no |" in text
-    assert "| `parallel_efficiency_np2` | demo | 0.9 | ≥ 0.8 | yes |" in text
+    assert "| `parallel_efficiency_np2` | demo | 0.9 | ≥ 0.85 | yes |" in text
     assert "missing: module absent" in text and "cost-accuracy" in text
     assert markdown(results) == text
     assert met("coupling_overhead", 0.15) is True and met("other", 1.0) is None
@@ -112,5 +112,48 @@ def test_np2_hot_spot_names_the_phase_furthest_from_halving_first():
              "coupling_overhead": 0.1, "particle_steps_per_second_per_core": 2e6,
              "parallel_efficiency_np2": 0.6}
     (line,) = hot_spots(scene)
-    assert line.startswith("x: parallel efficiency 60% < 80 %")
+    assert line.startswith("x: parallel efficiency 60% < 85%")
     assert line.index("dem 0.1 -> 0.09") < line.index("fluid 0.1 -> 0.05")
+
+
+def test_coupling_share_is_the_coupling_phases_over_the_dem():
+    """locate + void fraction + forces + exchange = 0.01 + 0.03 + 0.005 + 0.005 = 0.05 s
+    over a DEM phase of 0.5 s: 10 %; the target is 15 % at 50 DEM steps, 50 % at 10."""
+    from stirtank_orchestrator.bench.metrics import coupling_share_of_dem
+
+    split = {k: {"seconds_per_step": v} for k, v in (
+        ("dem", 0.5), ("locate", 0.01), ("void_fraction", 0.03), ("forces", 0.005),
+        ("exchange", 0.005), ("fluid", 0.4))}
+    assert coupling_share_of_dem(split) == pytest.approx(0.1, rel=1e-12)
+    assert met("coupling_share_of_dem", 0.3, dem_steps=50) is False
+    assert met("coupling_share_of_dem", 0.3, dem_steps=10) is True
+
+
+def test_moving_scenes_are_the_preset_suspended_at_both_intervals():
+    from stirtank_orchestrator.bench.scenes import bench_spec
+    from stirtank_orchestrator.spec import from_preset, plan
+
+    preset = from_preset("thesis-550rpm")
+    for scene, steps in (("thesis-moving", 50), ("thesis-moving-10", 10)):
+        spec = bench_spec(scene, 20)
+        assert spec.schedule.initial_suspension and plan(spec).n_particles == 62904
+        assert plan(spec).dem_steps_per_cfd == steps
+        assert spec.models == preset.models and spec.numerics.mesh_level == "coarse"
+        assert spec.numerics.n_outer_correctors == preset.numerics.n_outer_correctors
+
+
+def test_rates_from_the_moving_scene_price_a_run():
+    """45,697 cells x 4 outer correctors in 0.5 s per step on 2 ranks: 182,788
+    cell-iterations per core and second; 62,904 beads x 50 steps in 0.5 s: 3.1e6."""
+    from stirtank_orchestrator.bench.run import machine_rates
+
+    split = {k: {"seconds_per_step": v} for k, v in (
+        ("dem", 0.5), ("locate", 0.02), ("void_fraction", 0.1), ("forces", 0.02),
+        ("exchange", 0.01), ("fluid", 0.5))}
+    scene = {"scene": "thesis-moving", "phase_split": split, "phase_split_np2": split,
+             "n_particles_in_window": 62904, "cells": 45697, "n_outer_correctors": 4,
+             "dem_steps_per_coupling_step": 50}
+    rates = machine_rates(scene)
+    assert rates["cfd_cell_iterations_per_core_s"] == pytest.approx(45697 * 4 / 1.0)
+    assert rates["dem_particle_steps_per_core_s"] == pytest.approx(62904 * 50 / 1.0)
+    assert rates["coupling_particles_per_core_s"] == pytest.approx(62904 / 0.3)

@@ -45,3 +45,16 @@ def phase_split(rows: Sequence[Mapping[str, float]]) -> dict[str, dict[str, floa
     n = max(len(rows), 1)
     return {name: {"seconds_per_step": t / n, "share": t / whole if whole > 0 else 0.0}
             for name, t in totals.items()}
+
+
+#: the coupling's own phases (what neither LIGGGHTS nor the fluid solver would do alone)
+COUPLING_PHASES = ("locate", "void_fraction", "forces", "exchange")
+
+
+def coupling_share_of_dem(split: Mapping[str, Mapping[str, float]]) -> float:
+    """The coupling's own work per step over the DEM's (issue 13: <= 15 % at 50 DEM steps
+    per coupling step, <= 50 % at 10)."""
+    dem = split["dem"]["seconds_per_step"]
+    if dem <= 0:
+        raise ValueError("no DEM time in the split")
+    return sum(split[k]["seconds_per_step"] for k in COUPLING_PHASES) / dem

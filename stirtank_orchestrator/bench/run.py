@@ -18,10 +18,12 @@ from stirtank_orchestrator.bench.profile import iteration_note
 from stirtank_orchestrator.bench.scenes import (
     INSERT_STEPS,
     QUICK_WINDOW,
+    SCENES,
     THESIS_WINDOW,
     WINDOW,
     bench_spec,
 )
+from stirtank_orchestrator.bench.tables import TARGETS
 from stirtank_orchestrator.runner.progress import read_coupling_log
 from stirtank_orchestrator.spec import plan
 
@@ -85,6 +87,9 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         "dem_alone_particle_steps_per_second": metrics.particle_steps_per_second_per_core(
             particles, dem_steps, med["dem"], 1),
         "phase_split": metrics.phase_split(split_rows),
+        "coupling_share_of_dem": metrics.coupling_share_of_dem(
+            metrics.phase_split(split_rows)),
+        "n_outer_correctors": spec.numerics.n_outer_correctors,
         "iterations": iterations, "iteration_note": note,
         **np2_figures,
     }
@@ -114,12 +119,14 @@ def hot_spots(scene: dict[str, Any]) -> list[str]:
         out.append(f"{name}: coupling overhead {scene['coupling_overhead']:.0%} > 15 %; "
                    f"coupling phases (locate + void fraction + forces + exchange) take "
                    f"{glue:.0%} of a step; largest phases: {shares}")
-    if scene["particle_steps_per_second_per_core"] < 1e6:
+    steps_goal = TARGETS["particle_steps_per_second_per_core"][0]
+    if scene["particle_steps_per_second_per_core"] < steps_goal:
         out.append(f"{name}: {scene['particle_steps_per_second_per_core']:.3g} particle-steps"
-                   f"/s/core < 1e6; LIGGGHTS alone does "
+                   f"/s/core < {steps_goal:g}; LIGGGHTS alone does "
                    f"{scene['dem_alone_particle_steps_per_second']:.3g}; largest phases: "
                    f"{shares}")
-    if scene.get("parallel_efficiency_np2", 1.0) < 0.8:
+    efficiency_goal = TARGETS["parallel_efficiency_np2"][0]
+    if scene.get("parallel_efficiency_np2", 1.0) < efficiency_goal:
         # what each phase loses against perfect halving, largest first
         two = scene.get("phase_split_np2", {})
         lost = sorted(((two[k]["seconds_per_step"] - v["seconds_per_step"] / 2, k)
@@ -127,21 +134,40 @@ def hot_spots(scene: dict[str, Any]) -> list[str]:
         worst = ", ".join(f"{k} {split[k]['seconds_per_step']:.3g} -> "
                           f"{two[k]['seconds_per_step']:.3g} s/step" for _, k in lost)
         out.append(f"{name}: parallel efficiency {scene['parallel_efficiency_np2']:.0%} < "
-                   f"80 %; np 1 -> np 2 (rank 0), the phases furthest from halving: {worst}")
+                   f"{efficiency_goal:.0%}; np 1 -> np 2 (rank 0), the phases furthest from "
+                   f"halving: {worst}")
     return out
+
+
+def machine_rates(scene: dict[str, Any]) -> dict[str, Any]:
+    """Per-core rates of the moving thesis scene at np 2 (``stirtank check``'s cost
+    estimate reads them from bench/rates.json): fluid cell-iterations, DEM particle-steps
+    and coupled particles per second and core."""
+    split = scene.get("phase_split_np2") or scene["phase_split"]
+    ranks = 2 if scene.get("phase_split_np2") else 1
+    beads, cells = scene["n_particles_in_window"], scene["cells"]
+    coupling = sum(split[k]["seconds_per_step"] for k in metrics.COUPLING_PHASES)
+    return {
+        "cfd_cell_iterations_per_core_s": cells * scene["n_outer_correctors"]
+        / (split["fluid"]["seconds_per_step"] * ranks),
+        "dem_particle_steps_per_core_s": beads * scene["dem_steps_per_coupling_step"]
+        / (split["dem"]["seconds_per_step"] * ranks),
+        "coupling_particles_per_core_s": beads / (coupling * ranks),
+        "source": f"make bench, scene {scene['scene']} at np {ranks}",
+    }
 
 
 def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str, Any]:
     from stirtank_orchestrator.ert.bench import ring_concentration_throughput
 
-    scenes = ["demo"] if quick else ["demo", "thesis"]
+    scenes = ["demo"] if quick else list(SCENES)
     repeats = 1 if quick else 3
     window = QUICK_WINDOW if quick else WINDOW
     results: dict[str, Any] = {"machine": machine(), "repeats": repeats, "quick": quick,
                                "scenes": {}, "figures": [], "phase_split": {}}
     for scene in scenes:
         # the thesis-size scene over a shorter window: its coupling steps take ~0.5 s
-        big = scene == "thesis"
+        big = scene.startswith("thesis")
         try:
             r = bench_scene(scene, work, repeats,
                             min(window, THESIS_WINDOW) if big else window, echo=echo)
@@ -151,17 +177,21 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
             continue
         results["scenes"][scene] = r
         results["phase_split"][scene] = r["phase_split"]
-        for key in ("coupling_overhead", "particle_steps_per_second_per_core",
-                    "parallel_efficiency_np2", "case_generation_s"):
+        for key in ("coupling_overhead", "coupling_share_of_dem",
+                    "particle_steps_per_second_per_core", "parallel_efficiency_np2",
+                    "case_generation_s"):
             if key in r:
-                results["figures"].append({"name": key, "scene": scene, "value": r[key]})
+                results["figures"].append({"name": key, "scene": scene, "value": r[key],
+                                           "dem_steps": r["dem_steps_per_coupling_step"]})
     post = ring_concentration_throughput(repeats=3)
     results["postprocess_particle_frames_per_second"] = {"scene": "thesis (62,904 "
                                                          "synthetic particles)", "value": post}
     results["figures"].append({"name": "postprocess_particle_frames_per_second",
                                "scene": "thesis", "value": post})
-    for key in ("coupling_overhead", "particle_steps_per_second_per_core",
-                "parallel_efficiency_np2"):
+    if "thesis-moving" in results["scenes"]:
+        results["rates"] = machine_rates(results["scenes"]["thesis-moving"])
+    for key in ("coupling_overhead", "coupling_share_of_dem",
+                "particle_steps_per_second_per_core", "parallel_efficiency_np2"):
         results[key] = {s: r[key] for s, r in results["scenes"].items() if key in r}
     rows, missing = _force_costs(work)
     results["force_costs"] = rows

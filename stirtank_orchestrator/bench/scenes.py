@@ -32,6 +32,13 @@ THESIS_WINDOW = 20  # shorter: 62,904 beads make each coupling step take seconds
 THESIS_BED_FRACTION = 0.28
 #: liquid spin-up before the particles (not timed)
 SPINUP = 0.02
+#: the moving scenes: the whole charge spread through the stirred liquid at t = 0
+#: (``schedule.initial_suspension``) after this spin-up, so every timed step moves all
+#: 62,904 beads in the impeller's flow, as the suspended phase of a thesis run does
+MOVING_SPINUP = 0.1
+#: the moving scenes' coupling intervals: the thesis's (50 DEM steps) and 10 DEM steps
+MOVING_CFD_DT = {"thesis-moving": 1.0e-3, "thesis-moving-10": 2.0e-4}
+SCENES = ("demo", "thesis", *MOVING_CFD_DT)
 
 
 def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
@@ -41,8 +48,24 @@ def _merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def _moving(scene: str, window: int) -> dict[str, Any]:
+    """thesis-550rpm as shipped (its mesh, models, PIMPLE and Courant limit) at the
+    scene's interval, the whole charge suspended at t = 0 after a short spin-up."""
+    dt = MOVING_CFD_DT[scene]
+    end = (INSERT_STEPS + window) * dt
+    return _merge(preset_data("thesis-550rpm"), {
+        "name": scene,
+        "particles": {"weight_fraction": None, "count": THESIS_COUNT},
+        "schedule": {"initial_flow": "transient", "spinup_time": MOVING_SPINUP,
+                     "initial_suspension": True, "end_time": end},
+        "numerics": {"cfd_dt": dt, "write_interval": end, "dump_interval": end}})
+
+
 def bench_spec(scene: str, window: int = WINDOW) -> CaseSpec:
-    """``demo`` or ``thesis`` (thesis-550rpm: 62,904 beads, ~45k cells)."""
+    """``demo``, ``thesis`` (thesis-550rpm: 62,904 beads packed on the bottom, ~45k
+    cells, 10 DEM steps per coupling step), or the moving thesis scenes."""
+    if scene in MOVING_CFD_DT:
+        return validate(_moving(scene, window), source=f"bench scene {scene}")
     end = (INSERT_STEPS + window) * CFD_DT
     timing = {
         "schedule": {"initial_flow": "transient", "spinup_time": SPINUP,
@@ -62,5 +85,5 @@ def bench_spec(scene: str, window: int = WINDOW) -> CaseSpec:
                              "particles": {"weight_fraction": None, "count": THESIS_COUNT},
                              "schedule": {"initial_bed_fraction": THESIS_BED_FRACTION}})
     else:
-        raise ValueError(f"bench scene {scene!r}: valid are 'demo', 'thesis'")
+        raise ValueError(f"bench scene {scene!r}: valid are {', '.join(SCENES)}")
     return validate(data, source=f"bench scene {scene}")

@@ -9,20 +9,32 @@ import json
 from pathlib import Path
 from typing import Any
 
-#: figure -> (target, True when larger is better)
+#: figure -> (target, True when larger is better); issue 13's for the coupled figures
 TARGETS = {"coupling_overhead": (0.15, False),
-           "particle_steps_per_second_per_core": (1e6, True),
-           "parallel_efficiency_np2": (0.8, True),
+           "coupling_share_of_dem": (0.15, False),
+           "particle_steps_per_second_per_core": (2e6, True),
+           "parallel_efficiency_np2": (0.85, True),
            "postprocess_particle_frames_per_second": (1e7, True)}
+#: at 10 DEM steps per coupling step the DEM does a fifth of the work per step: the
+#: coupling may take up to half of it
+COUPLING_SHARE_AT_10 = 0.5
+
+
+def target(name: str, dem_steps: float | None = None) -> tuple[float, bool] | None:
+    """The target of a figure (the coupling's share depends on the DEM steps per step)."""
+    if name == "coupling_share_of_dem" and dem_steps is not None and dem_steps < 50:
+        return COUPLING_SHARE_AT_10, False
+    return TARGETS.get(name)
 COST_ACCURACY = ("Error against run time: `stirtank sweep cost-accuracy` (sweeps issue) "
                  "measures the accuracy each speed lever costs.")
 
 
-def met(name: str, value: float) -> bool | None:
-    if name not in TARGETS:
+def met(name: str, value: float, dem_steps: float | None = None) -> bool | None:
+    goal = target(name, dem_steps)
+    if goal is None:
         return None
-    target, larger = TARGETS[name]
-    return value >= target if larger else value <= target
+    limit, larger = goal
+    return value >= limit if larger else value <= limit
 
 
 def _fmt(v: Any) -> str:
@@ -40,9 +52,9 @@ def markdown(results: dict[str, Any], cost_accuracy: dict[str, Any] | None = Non
         f"start ({m['note']}). Medians of {results['repeats']} runs.", "",
         "| figure | scene | value | target | met |", "|---|---|---|---|---|"]
     for row in results["figures"]:
-        target = TARGETS.get(row["name"])
-        ok = met(row["name"], row["value"])
-        goal = "" if target is None else ("≥ " if target[1] else "≤ ") + _fmt(target[0])
+        goal_of = target(row["name"], row.get("dem_steps"))
+        ok = met(row["name"], row["value"], row.get("dem_steps"))
+        goal = "" if goal_of is None else ("≥ " if goal_of[1] else "≤ ") + _fmt(goal_of[0])
         lines.append(f"| `{row['name']}` | {row['scene']} | {_fmt(row['value'])} | {goal} | "
                      f"{'' if ok is None else ('yes' if ok else 'no')} |")
     for scene, split in results.get("phase_split", {}).items():
@@ -80,6 +92,8 @@ def write(results: dict[str, Any], folder: Path) -> tuple[Path, Path]:
     folder.mkdir(parents=True, exist_ok=True)
     js, md = folder / "results.json", folder / "results.md"
     js.write_text(json.dumps(results, indent=2) + "\n")
+    if results.get("rates"):  # what `stirtank check` prices a run with
+        (folder / "rates.json").write_text(json.dumps(results["rates"], indent=2) + "\n")
     lever = folder / "cost_accuracy.json"
     md.write_text(markdown(results, json.loads(lever.read_text()) if lever.is_file() else None))
     return js, md
