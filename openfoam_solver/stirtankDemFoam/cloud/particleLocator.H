@@ -59,6 +59,11 @@ class particleLocator
 
 public:
 
+    const fvMesh& mesh() const
+    {
+        return mesh_;
+    }
+
     explicit particleLocator(const fvMesh& mesh)
     :
         mesh_(mesh),
@@ -164,15 +169,26 @@ public:
         return -1;
     }
 
-    //- Does the sphere (x, r) lie wholly inside cell? Distance to every face
-    //  plane at least r: the same face-plane test pointInCell(FACE_PLANES)
-    //  applies to a point, so a model that samples points inside the sphere
-    //  finds them all in this cell and can skip the per-point search
-    bool sphereInCell(const point& x, const scalar r, const label cell) const
+    //- The faces of cell that the sphere (x, r) centred in it crosses, with
+    //  the distance from the centre to each face's plane; false when one of
+    //  them is a processor or cyclic face (the part beyond belongs to a cell
+    //  of another rank or far away). Why: in a convex cell the part of a
+    //  sphere beyond one face plane is a spherical cap that lies against
+    //  that face alone when no other plane is crossed, and nearly so near an
+    //  edge, so the divided model needs no per-point search for it
+    bool crossedFaces
+    (
+        const point& x,
+        const scalar r,
+        const label cell,
+        DynamicList<label>& faces,
+        DynamicList<scalar>& depths
+    ) const
     {
+        faces.clear();
+        depths.clear();
         const point p(wrap(x));
-        const labelList& faces = mesh_.cells()[cell];
-        for (const label facei : faces)
+        for (const label facei : mesh_.cells()[cell])
         {
             const vector& Sf = mesh_.faceAreas()[facei];
             const scalar magSf = mag(Sf);
@@ -180,12 +196,24 @@ public:
             {
                 return false;
             }
-            // outward from this cell: Sf points out of the owner
-            const scalar sign = (mesh_.faceOwner()[facei] == cell) ? 1.0 : -1.0;
-            const scalar d = sign*(Sf & (mesh_.faceCentres()[facei] - p))/magSf;
+            const bool own = mesh_.faceOwner()[facei] == cell;
+            const scalar d =
+                (own ? 1.0 : -1.0)*(Sf & (mesh_.faceCentres()[facei] - p))/magSf;
             if (d < r)
             {
-                return false;
+                if
+                (
+                    !mesh_.isInternalFace(facei)
+                 && mesh_.boundaryMesh()
+                    [
+                        mesh_.boundaryMesh().whichPatch(facei)
+                    ].coupled()
+                )
+                {
+                    return false;
+                }
+                faces.append(facei);
+                depths.append(d);
             }
         }
         return true;

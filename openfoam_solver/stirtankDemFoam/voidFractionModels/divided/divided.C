@@ -7,6 +7,7 @@
 #include "addToRunTimeSelectionTable.H"
 #include "couplingTools.H"
 #include "DynamicList.H"
+#include "mathematicalConstants.H"
 
 namespace Foam
 {
@@ -66,12 +67,52 @@ Foam::scalar Foam::voidFractionModels::divided::add
 ) const
 {
     const scalar Vp = sphereVolume(radius);
-    // Most particles lie wholly inside their cell (cells are several
-    // diameters): every lattice point would land there, so skip the searches
-    if (cell >= 0 && locator_.sphereInCell(x, radius, cell))
+    if (cell >= 0)
     {
-        solidVolume[cell] += Vp;
-        return Vp;
+        // Most particles lie wholly inside their cell (cells are several
+        // diameters) or cross a few of its faces: the part beyond a face is a
+        // spherical cap of height h = r - depth, given to the cell across it
+        // (kept in the cell at a wall: a bead pressed into a wall holds its
+        // volume there). Near an edge two caps overlap in a small wedge that
+        // belongs to a third cell: both neighbours get it and the cell gives
+        // it up twice, so the total stays Vp. The
+        // lattice (a few points per particle) is left for particles at a
+        // processor or cyclic face, whose other side another rank fills
+        if (locator_.crossedFaces(x, radius, cell, faces_, depths_))
+        {
+            const fvMesh& mesh = locator_.mesh();
+            // the cap beyond each crossed internal face (0 for a wall face)
+            caps_.setSize(faces_.size());
+            scalar given = 0;
+            forAll(faces_, i)
+            {
+                const scalar h = min(max(radius - depths_[i], scalar(0)), 2*radius);
+                caps_[i] =
+                    mesh.isInternalFace(faces_[i])
+                  ? constant::mathematical::pi*sqr(h)*(3*radius - h)/3
+                  : 0;
+                given += caps_[i];
+            }
+            // caps summing past Vp: a cell far smaller than the particle,
+            // left to the points
+            if (given <= Vp)
+            {
+                forAll(faces_, i)
+                {
+                    if (caps_[i] > 0)
+                    {
+                        const label facei = faces_[i];
+                        const label nb =
+                            mesh.faceOwner()[facei] == cell
+                          ? mesh.faceNeighbour()[facei]
+                          : mesh.faceOwner()[facei];
+                        solidVolume[nb] += caps_[i];
+                    }
+                }
+                solidVolume[cell] += Vp - given;
+                return Vp;
+            }
+        }
     }
     // A particle held by another rank (or by none) reaches this rank's cells
     // only across a processor face: the others have nothing here

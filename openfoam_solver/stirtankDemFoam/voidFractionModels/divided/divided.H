@@ -6,11 +6,16 @@ Class
     Foam::voidFractionModels::divided
 
 Description
-    The particle is cut into equal-volume pieces represented by the points
+    A particle wholly inside its cell goes to that cell; one that crosses
+    faces of it gives the spherical cap beyond each internal face to the
+    cell across (exact in convex cells for one face; near an edge two caps
+    overlap in a small wedge that both neighbours get and the cell gives up
+    twice, so the total stays the particle's volume) and keeps the caps beyond walls; one at a processor
+    or cyclic face is cut into equal-volume pieces represented by the points
     of a cubic lattice (pointsPerDiameter per diameter, default 3) that lie
-    inside the sphere; each piece goes to the cell holding its point. A
-    particle straddling cell faces is then shared between the cells, so
-    cells down to about two diameters keep a meaningful void fraction.
+    inside the sphere, each piece going to the cell holding its point. A particle straddling cell faces is then shared between the
+    cells, so cells down to about two diameters keep a meaningful void
+    fraction.
 
 \*---------------------------------------------------------------------------*/
 
@@ -19,6 +24,7 @@ Description
 
 #include "voidFractionModel.H"
 #include "vectorList.H"
+#include "DynamicList.H"
 
 namespace Foam
 {
@@ -31,6 +37,12 @@ class divided
 {
         //- Lattice offsets in units of the radius, inside the unit sphere
         List<vector> offsets_;
+
+        //- Scratch space for the faces a particle crosses (no allocation
+        //  per particle)
+        mutable DynamicList<label> faces_;
+        mutable DynamicList<scalar> depths_;
+        mutable DynamicList<scalar> caps_;
 
 public:
 
