@@ -81,3 +81,54 @@ def test_read_only_case_folder_is_refused_before_meshing(tmp_path, monkeypatch):
     assert f"{case}: Read-only file system" in result.output and "hint:" in result.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c"]  # no staging folder left
     assert sorted(p.name for p in case.iterdir()) == ["case.toml"]
+
+
+#: every command that reads a folder or file given by the user, with the argv that points
+#: it at ``{bad}`` (a path that fails as the fault asks)
+COMMAND_ARGV = {
+    "check": ["check", "{bad}"], "mesh": ["mesh", "{bad}"], "run": ["run", "{bad}"],
+    "post": ["post", "{bad}"], "report": ["report", "{bad}", "--no-render"],
+    "validate": ["validate", "{bad}", "--out", "{out}"], "status": ["status", "{bad}"],
+    "sweep": ["sweep", "{bad}/sweep.toml", "--dry-run"],
+    "stability": ["stability", "--only", "base", "--json", "{bad}/x/s.json"],
+    "verify": ["verify", "settling", "--set", "dp"],
+    "init": ["init", "{bad}/f/d"],
+}
+
+
+def _fault(tmp_path: Path, kind: str) -> Path:
+    """A folder whose case file is not UTF-8, is missing, or a path through a file."""
+    if kind == "missing":
+        return tmp_path / "nowhere"
+    d = tmp_path / "bad"
+    d.mkdir()
+    if kind == "not-utf8":
+        (d / "case.toml").write_bytes(b'name = "x\xff"\n')
+        (d / "sweep.toml").write_bytes(b'name = "x\xff"\n')
+        (d / "sweep.json").write_bytes(b'{"name": "\xff"}')
+    else:  # "file": a file where a folder is expected
+        d.rmdir()
+        d.write_text("not a folder")
+    return d
+
+
+#: init writes a new case: a missing folder is made, not a fault; a file in the way is
+FAULTS_PER_COMMAND = [(c, k) for c in sorted(COMMAND_ARGV)
+                      for k in ("missing", "not-utf8", "file")
+                      if c != "init" or k == "file"]
+
+
+@pytest.mark.parametrize(("command", "kind"), FAULTS_PER_COMMAND)
+def test_every_command_refuses_a_bad_path_in_one_line(tmp_path, command, kind):
+    """Each command, pointed at a missing path, a non-UTF-8 file or a file where a folder
+    belongs, ends with a non-zero exit and a message, never a traceback."""
+    from click.testing import CliRunner
+
+    from stirtank_orchestrator.cli import main
+
+    bad = _fault(tmp_path, kind)
+    argv = [a.format(bad=bad, out=tmp_path / "out") for a in COMMAND_ARGV[command]]
+    result = CliRunner().invoke(main, argv)
+    assert result.exit_code in (1, 2, 3), (command, kind, result.output)
+    assert isinstance(result.exception, SystemExit), (command, kind, result.exception)
+    assert "Traceback" not in result.output and result.output.strip(), result.output
