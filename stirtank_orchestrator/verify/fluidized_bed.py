@@ -48,6 +48,8 @@ CELLS_ACROSS = 2
 EPS_MF = 0.42  # loose random packing, for sizing U_mf only
 AVERAGE_WINDOW = 0.6  # fluidized: long, the bed bubbles
 FIXED_WINDOW = 0.1  # fixed bed: the end, once settled
+#: layers above this void fraction (less than 0.1 % solid) are not the bed
+BED_LAYER_EPS = 0.999
 
 
 def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
@@ -118,7 +120,10 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     ergun = float(sum(_layer_gradient(p, u0, e) * cell for e in layers if e < 1.0 - 1e-12))
     reference = weight if fluidized else ergun
     name = "bed_weight_per_area" if fluidized else "ergun_pressure_drop"
-    bed = layers < 1 - 1e-9
+    # a layer is part of the bed when it holds a measurable solid fraction: beads resting
+    # on the distributor reach the layer below by their contact overlap (micrometres),
+    # which the divided model's caps record as a trace of solid (1 - eps ~ 1e-6)
+    bed = layers < BED_LAYER_EPS
     return SceneResult(
         scene="fluidized-bed",
         parameters={**asdict(p), "particles": n, "end_time": end, "superficial_velocity": u0,
