@@ -406,7 +406,16 @@ void Foam::demCoupling::locate(const int maxTag)
         }
         // A particle moves a small part of a cell per coupling step: its last
         // cell, or one next to it, holds it
-        cells_[i] = locator_.findNear(point(x_[i][0], x_[i][1], x_[i][2]), cells_[i]);
+        const point p(x_[i][0], x_[i][1], x_[i][2]);
+        const label last = cells_[i];
+        cells_[i] = locator_.findNear(p, last);
+        // findNear gives up on a point beyond a wall face of the last cell: a
+        // bead at a blade tip (2.5 m/s, a blade cell per step) can be past the
+        // thin blade in a fluid cell on its other side, so search in full
+        if (cells_[i] < 0 && last >= 0)
+        {
+            cells_[i] = locator_.find(p, last);
+        }
         if (cells_[i] >= 0)
         {
             ++found;
