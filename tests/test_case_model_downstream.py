@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from dump_files import H, R, write_dump
 
 import stirtank_orchestrator
 from stirtank_orchestrator import contracts
@@ -29,21 +30,11 @@ from stirtank_orchestrator.ert.post import (
 )
 from stirtank_orchestrator.spec import load, plan
 
-R, H = 0.1255, 0.251
 STEPS = (1000, 2000, 3000, 4000)
 FRACTION = 0.3
 RAYLEIGH_CASE = f'name = "rf"\n[numerics]\ndem_dt_rayleigh_fraction = {FRACTION}\n'
 OPTS = PostOptions(virtual_ert=False, n_window=2)
 PACKAGE = Path(stirtank_orchestrator.__file__).resolve().parent
-
-
-def _dump(path: Path, step: int, pos: np.ndarray) -> None:
-    rows = "\n".join(f"{i + 1} 1 {x!r} {y!r} {z!r} 0 0 0 0 0 0 0.001"
-                     for i, (x, y, z) in enumerate(pos.tolist()))
-    path.write_text(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(pos)}\n"
-                    f"ITEM: BOX BOUNDS ff ff ff\n{-R} {R}\n{-R} {R}\n0 {H}\n"
-                    "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n"
-                    + rows + "\n")
 
 
 def make_case(folder: Path, case: str | None, n: int = 300) -> Path:
@@ -55,7 +46,7 @@ def make_case(folder: Path, case: str | None, n: int = 300) -> Path:
         r = (R - 0.001) * np.sqrt(rng.random(n))
         th = 2 * np.pi * rng.random(n)
         z = 0.001 + (H - 0.002) * rng.random(n)
-        _dump(dem / f"dump{step}.liggghts", step,
+        write_dump(dem / f"dump{step}.liggghts", step,
               np.column_stack([r * np.cos(th), r * np.sin(th), z]))
     if case is not None:
         (folder / contracts.CASE_FILE).write_text(case)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from dump_files import H, R, write_dump
 
 from stirtank_orchestrator.ert import ErtLayout
 from stirtank_orchestrator.ert.post import (
@@ -22,22 +23,9 @@ from stirtank_orchestrator.ert.readers import find_dumps
 from stirtank_orchestrator.ert.store import read_results
 
 N = 4000
-R, H = 0.1255, 0.251
 STEP = 2500  # DEM steps between dumps: 0.05 s at 2e-5 s
 N_FRAMES, SETTLED, WINDOW = 20, 4, 10
 OPTS = PostOptions(n_window=WINDOW)
-
-
-def write_dump(path: Path, step: int, pos: np.ndarray) -> None:
-    rows = "\n".join(
-        f"{i + 1} 1 {float(x)!r} {float(y)!r} {float(z)!r} 0 0 0 0 0 0 0.001"
-        for i, (x, y, z) in enumerate(pos)
-    )
-    path.write_text(
-        f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(pos)}\n"
-        f"ITEM: BOX BOUNDS ff ff ff\n{-R} {R}\n{-R} {R}\n0 {H}\n"
-        "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n" + rows + "\n"
-    )
 
 
 def make_run(

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from click.testing import CliRunner
+from dump_files import H, R, write_dump
 from PIL import Image
 
 from stirtank_orchestrator.ert.post import PostOptions, post_process, write_outputs
@@ -28,19 +29,9 @@ from stirtank_orchestrator.report.table9 import fmt
 from stirtank_orchestrator.runner.local import foam_env
 from stirtank_orchestrator.spec.io import write_preset
 
-R, H = 0.1255, 0.251
 STEP = 2500
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 OMEGA = 2.0  # rad/s of the fixture's solid-body rotation
-
-
-def _dump(path: Path, step: int, pos: np.ndarray) -> None:
-    rows = "\n".join(f"{i + 1} 1 {x!r} {y!r} {z!r} 0 0 0 0 0 0 0.001"
-                     for i, (x, y, z) in enumerate(pos.tolist()))
-    path.write_text(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(pos)}\n"
-                    f"ITEM: BOX BOUNDS ff ff ff\n{-R} {R}\n{-R} {R}\n0 {H}\n"
-                    "ITEM: ATOMS id type x y z vx vy vz omegax omegay omegaz radius\n"
-                    + rows + "\n")
 
 
 def make_member(folder: Path, *, n: int, frames: int, lift: float, seed: int,
@@ -54,7 +45,7 @@ def make_member(folder: Path, *, n: int, frames: int, lift: float, seed: int,
         th = 2 * np.pi * rng.random(n)
         top = 0.01 if f < 2 else lift * H - 0.002
         z = 0.001 + top * rng.random(n)
-        _dump(dem / f"dump{(f + 1) * STEP}.liggghts", (f + 1) * STEP,
+        write_dump(dem / f"dump{(f + 1) * STEP}.liggghts", (f + 1) * STEP,
               np.column_stack([r * np.cos(th), r * np.sin(th), z]))
     write_preset("demo", folder)
     (folder / "run.json").write_text(json.dumps({
@@ -451,7 +442,7 @@ def test_results_of_another_format_cost_one_section_not_the_report(run_dir, tmp_
 def test_post_flag_post_processes_runs_that_have_dumps_only(tmp_path):
     run = make_member(tmp_path / "raw", n=300, frames=4, lift=0.7, seed=7, wall_s=10.0,
                       procs=1, virtual_ert=False, post=False)
-    _dump(run / "DEM" / "post" / "dump0.liggghts", 0, np.zeros((0, 3)))  # before insertion
+    write_dump(run / "DEM" / "post" / "dump0.liggghts", 0, np.zeros((0, 3)))  # before insertion
     before = build_report(run, tmp_path / "a", render=False)
     assert any("stirtank post" in m for m in before.missing)
     assert not (run / "post" / "results.h5").exists()
