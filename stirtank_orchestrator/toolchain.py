@@ -70,11 +70,11 @@ OPTIONAL = ("Slurm", "3-D renders")
 PROBE_TIMEOUT_S = 60
 
 
-def _probe(cmd: list[str]) -> tuple[bool, str]:
+def _probe(cmd: list[str], env: dict[str, str] | None = None) -> tuple[bool, str]:
     """(exit status 0, last line of its output) of a short command."""
     try:
         out = subprocess.run(cmd, capture_output=True, text=True, timeout=PROBE_TIMEOUT_S,
-                             check=False)
+                             check=False, env=env)
     except OSError as err:
         return False, str(err)
     except subprocess.TimeoutExpired:
@@ -122,8 +122,8 @@ def offscreen_render(python: tuple[str, ...] = ()) -> Check:
     fix = ("pip install 'stirtank-orchestrator[viz]'; on a machine without a display VTK "
            "needs an off-screen OpenGL: apt-get install libosmesa6 libgl1 (or run under "
            "xvfb-run); the report then says why the 3-D views are missing")
-    os.environ.setdefault("PYVISTA_OFF_SCREEN", "true")
-    ok, said = _probe([*python, "-c", _RENDER_PROBE])
+    env = {"PYVISTA_OFF_SCREEN": "true", **os.environ}  # as the report's render child
+    ok, said = _probe([*python, "-c", _RENDER_PROBE], env=env)
     return Check(name, ok, said if ok else f"cannot draw: {said}", fix)
 
 

@@ -75,6 +75,7 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         "parallel_efficiency_np2": metrics.parallel_efficiency(med["coupled_np1"],
                                                                med["coupled_np2"], 2)}
     dem_steps = window * n
+    split = metrics.phase_split(split_rows)
     return {
         "scene": scene, "n_particles_planned": pl.n_particles,
         "n_particles_in_window": particles, "cells": written.mesh.cells,
@@ -86,9 +87,8 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
             particles, dem_steps, med["coupled_np1"], 1),
         "dem_alone_particle_steps_per_second": metrics.particle_steps_per_second_per_core(
             particles, dem_steps, med["dem"], 1),
-        "phase_split": metrics.phase_split(split_rows),
-        "coupling_share_of_dem": metrics.coupling_share_of_dem(
-            metrics.phase_split(split_rows)),
+        "phase_split": split,
+        "coupling_share_of_dem": metrics.coupling_share_of_dem(split),
         "n_outer_correctors": spec.numerics.n_outer_correctors,
         "iterations": iterations, "iteration_note": note,
         **np2_figures,

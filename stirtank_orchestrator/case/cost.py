@@ -65,20 +65,23 @@ class CostEstimate:
 
     def line(self) -> str:
         cells = f"{self.cells:,} cells" + ("" if self.cells_measured else " (estimated)")
-        return (f"estimated cost at --np {self.n_procs}: wall {_hours(self.wall_s)} "
-                f"(initial flow {_hours(self.initial_flow_s)}, coupled "
-                f"{_hours(self.coupled_s)}), {self.core_hours:.3g} core-hours; {cells}; "
+        return (f"estimated cost at --np {self.n_procs}: wall {duration_text(self.wall_s)} "
+                f"(initial flow {duration_text(self.initial_flow_s)}, coupled "
+                f"{duration_text(self.coupled_s)}), {self.core_hours:.3g} core-hours; {cells}; "
                 f"rates: {self.rates_source}")
 
     def warning(self) -> str | None:
         if self.wall_s <= WARN_WALL_H * 3600:
             return None
-        return (f"this run is estimated at {_hours(self.wall_s)} of wall time on "
+        return (f"this run is estimated at {duration_text(self.wall_s)} of wall time on "
                 f"{self.n_procs} rank(s) (over {WARN_WALL_H:g} h): check schedule.end_time"
                 ", the mesh and --np, or run it on Slurm (stirtank sweep --backend slurm)")
 
 
-def _hours(seconds: float) -> str:
+def duration_text(seconds: float) -> str:
+    """A duration for people: seconds, minutes, hours or days ("—" when unknown)."""
+    if not math.isfinite(seconds):
+        return "—"
     if seconds < 60:
         return f"{seconds:.0f} s"
     if seconds < 3600:

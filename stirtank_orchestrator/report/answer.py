@@ -14,6 +14,7 @@ from collections.abc import Mapping
 from html import escape
 from typing import Any
 
+from stirtank_orchestrator.case.cost import duration_text
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM
 from stirtank_orchestrator.report.html import Page
 from stirtank_orchestrator.report.inputs import RunData
@@ -39,12 +40,6 @@ def _num(value: Any) -> float:
 
 def _f(value: float, digits: int = 3, unit: str = "") -> str:
     return "—" if not math.isfinite(value) else f"{value:.{digits}g}{unit}"
-
-
-def _hours(seconds: float) -> str:
-    if not math.isfinite(seconds):
-        return "—"
-    return f"{seconds / 60:.3g} min" if seconds < 3600 else f"{seconds / 3600:.3g} h"
 
 
 def headline_numbers(run: RunData) -> dict[str, float]:
@@ -118,10 +113,10 @@ def _cost(page: Page, run: RunData) -> None:
     parts = [f"simulated {_f(_num(rec.get('simulated_time')), 4, ' s')} of "
              f"{_f(_num(rec.get('end_time')), 4, ' s')} ({rec.get('status', '?')}) on "
              f"{rec.get('n_procs', '?')} rank(s)",
-             f"wall {_hours(wall)} (initial flow {_hours(flow)}, coupled solver "
-             f"{_hours(solver)})",
+             f"wall {duration_text(wall)} (initial flow {duration_text(flow)}, coupled solver "
+             f"{duration_text(solver)})",
              f"{_f(core / 3600, 3)} core-hours"]
     if est:
-        parts.append(f"estimated beforehand: wall {_hours(_num(est.get('wall_s')))}, "
+        parts.append(f"estimated beforehand: wall {duration_text(_num(est.get('wall_s')))}, "
                      f"{_f(_num(est.get('core_hours')), 3)} core-hours")
     page.p("Run time and cost: " + "; ".join(parts) + ".")
