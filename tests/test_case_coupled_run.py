@@ -9,8 +9,10 @@ import sys
 import numpy as np
 import pytest
 
-from stirtank_orchestrator.case.foam import insertion_end
+from stirtank_orchestrator.case.insertion import batches, last_batch_time
 from stirtank_orchestrator.ert.readers import read_liggghts_dumps
+from stirtank_orchestrator.geometry.tank import TankGeometry
+from stirtank_orchestrator.spec import plan
 from stirtank_orchestrator.spec.io import load
 
 pytestmark = [pytest.mark.slow, pytest.mark.solver]
@@ -53,14 +55,19 @@ def test_short_coupled_stirred_tank_run_keeps_every_bead_and_feels_the_fluid(tmp
     assert rows[-1, 0] == pytest.approx(0.03)
     n_particles, n_lost = rows[-1, 1], rows[:, 2]
     assert n_particles == N_BEADS  # all inserted, none deleted
-    # the insertion fix is dropped one coupling step after the band's window (it costs
-    # LIGGGHTS work on every run), and only once every bead is in
-    end = insertion_end(load(case / "case.toml"))
-    assert end == pytest.approx(0.01 + 2e-4)
+    # each batch's fix lives for the one DEM run that reaches its step: the log names
+    # every batch once, each wholly in, and the counts reach the charge by the window's end
+    spec = load(case / "case.toml")
+    planned = batches(spec, TankGeometry.from_spec(spec), plan(spec))
     log = (case / "log.stirtankDemFoam").read_text()
-    dropped = [float(t) for t in re.findall(r"Insertion over \(t = ([0-9.eE+-]+) s\)", log)]
-    assert dropped == [pytest.approx(end)]
-    assert rows[rows[:, 0] <= end + 1e-12, 1].max() == N_BEADS
+    done = re.findall(r"^Insertion:((?: ins\d+ \(step \d+, \d+\))+): (\d+) of (\d+) beads in",
+                      log, re.M)
+    logged = [m for d in done for m in re.findall(r"(ins\d+) \(step (\d+), (\d+)\)", d[0])]
+    assert logged == [(b.fix, str(b.step), str(b.count)) for b in planned]
+    assert all(int(a) == int(b) for _, a, b in done)
+    end = last_batch_time(spec, TankGeometry.from_spec(spec), plan(spec))
+    assert end < 0.01
+    assert rows[rows[:, 0] <= end + 1e-3 + 1e-12, 1].max() == N_BEADS
     # and the beads keep falling after it (an unfix between 'run ... pre no' commands left
     # LIGGGHTS' fix lists stale and froze them: the solver sets LIGGGHTS up again)
     frames = read_liggghts_dumps(str(case / "DEM" / "post" / "dump*.liggghts"))

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from stirtank_orchestrator.case.dem import write_script, write_walls
+from stirtank_orchestrator.case.insertion import batches
 from stirtank_orchestrator.geometry.surfaces import chord_sag, dem_segments
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.spec import plan
@@ -20,7 +21,8 @@ from stirtank_orchestrator.spec.presets import preset_data
 
 G = 9.81
 V0 = 2.0  # m/s outward and 2 m/s up (y > 0) or down (y < 0): every wall gets hit
-STEPS = 4000  # 0.08 s at 2e-5 s: several crossings of the settling tank
+STEPS = 6000  # 0.12 s at 2e-5 s: several crossings of the settling tank, and in the
+# demo tank a bead thrown down from the band reaches the bottom without help (0.31 m)
 DUMP = 4  # steps between frames: a wall contact lasts ~10 steps
 
 
@@ -49,6 +51,8 @@ def _throw(case: Path, spec) -> np.ndarray:
     case.mkdir()
     script = write_script(case, spec, geo, pl, write_walls(case, spec, geo)).read_text()
     lines = [ln for ln in script.splitlines() if not ln.startswith(("fix cfd", "dump"))]
+    # the insertion batches the coupled solver would define (LIGGGHTS alone here)
+    lines += [b.command for b in batches(spec, geo, pl)]
     lines += [
         f"run {DUMP * math.ceil(0.003 / pl.dem_dt / DUMP)}",  # every bead in, at rest
         "variable r atom sqrt(x*x+y*y)",
@@ -162,4 +166,6 @@ def test_a_reused_mesh_gets_fresh_walls_not_an_older_case_s(tmp_path):
     assert sorted(p.name for p in (case / "meshes").glob("*.stl")) == ["baffles.stl",
                                                                       "impeller.stl"]
     script = (case / "in.liggghts").read_text()
-    assert "tank.stl" not in script and "nparticles 60 " in script
+    assert "tank.stl" not in script
+    coupling = (case / "constant" / "couplingProperties").read_text()
+    assert sum(int(n) for n in re.findall(r"^\s+count\s+(\d+);", coupling, re.M)) == 60

@@ -137,7 +137,10 @@ def test_liggghts_script_is_ready_for_the_solver(demo):
     assert 0.0 < 0.1255 - tube < 0.5 * demo[1].particles.diameter  # the mesh's chords
     assert "primitive type 1 zplane 0.0\n" in script
     n = plan(demo[1]).n_particles
-    assert f"nparticles {n} " in script
+    coupling = (demo[0] / "constant" / "couplingProperties").read_text()
+    # every bead in the solver's insertion batches, none in the script
+    assert sum(int(c) for c in re.findall(r"^\s+count\s+(\d+);", coupling, re.M)) == n
+    assert "insert/" not in script
     assert sorted(p.name for p in (demo[0] / "meshes").glob("*.stl")) == ["baffles.stl",
                                                                          "impeller.stl"]
 

@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from stirtank_orchestrator.case.dem import bed_height, insertion_band, write_script
+from stirtank_orchestrator.case.dem import bed_height, write_script
+from stirtank_orchestrator.case.insertion import SETUP_STEP, batches, insertion_band
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.spec import plan
 from stirtank_orchestrator.stability.matrix import DENSE_BED
@@ -65,14 +66,30 @@ def test_suspension_fills_the_liquid_outside_the_mrf_zone(suspended):
     assert hi0 == pytest.approx(geo.clearance + 0.5 * mrf.height + 1.5 * d)
 
 
-def test_suspension_script_places_the_charge_once_and_resume_does_not(suspended, tmp_path):
+def test_suspension_is_one_batch_at_the_set_up_step_and_resume_places_none(suspended,
+                                                                          tmp_path):
+    """The solver packs the charge into the two slabs at its set-up step (one fix, dropped
+    after it); neither script inserts, and a resume's checkpoint is past that step."""
     spec, geo, pl = suspended
     fresh = write_script(tmp_path, spec, geo, pl, ["tank"]).read_text()
-    pack = [ln for ln in fresh.splitlines() if "insert/pack" in ln]
-    assert len(pack) == 1 and f"particles_in_region {pl.n_particles} " in pack[0]
-    assert "region ins union 2 sus0 sus1" in fresh and "insert/rate" not in fresh
+    assert "region ins union 2 sus0 sus1" in fresh and "insert/" not in fresh
+    (only,) = batches(spec, geo, pl)
+    assert only.step == SETUP_STEP and only.count == pl.n_particles
+    assert "insert/pack" in only.command and "insert_every once" in only.command
+    assert f"particles_in_region {pl.n_particles} " in only.command
+    assert only.command.endswith("region ins")
     resumed = write_script(tmp_path, spec, geo, pl, ["tank"], restart="DEM/restart/r").read_text()
     assert "insert/" not in resumed and "read_restart" in resumed
+    assert "region ins union 2 sus0 sus1" in resumed
+
+
+def test_a_settled_bed_is_the_scripts_and_an_unsettled_one_the_solvers(bed):
+    spec, geo, pl = bed
+    assert batches(spec, geo, pl) == []  # packed and settled in the script
+    quick = scene_spec("bed", {**DENSE_BED, "schedule": {**DENSE_BED["schedule"],
+                                                          "initial_bed_settle": 0.0}})
+    (only,) = batches(quick, TankGeometry.from_spec(quick), plan(quick))
+    assert only.step == SETUP_STEP and "particles_in_region 4000 " in only.command
 
 
 def test_suspension_excludes_a_packed_bed():

@@ -166,5 +166,6 @@ def test_thesis_case_files_carry_the_thesis_numbers(thesis_case):
     assert round(omega, 2) == 57.60
     assert FoamFile(case / "constant/couplingProperties")["demTimeStep"] == 2e-5
     assert FoamFile(case / "system/controlDict")["deltaT"] == 1e-3
-    n = int(re.search(r"nparticles (\d+) ", (case / "in.liggghts").read_text()).group(1))
+    coupling = (case / "constant" / "couplingProperties").read_text()
+    n = sum(int(c) for c in re.findall(r"^\s+count\s+(\d+);", coupling, re.M))
     assert abs(n / 62_904 - 1) < 0.02

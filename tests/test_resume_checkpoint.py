@@ -5,6 +5,7 @@ the planned count without inserting anything twice, time continues from the chec
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -39,7 +40,9 @@ def _dump(path: Path) -> np.ndarray:
     """Rows of one LIGGGHTS dump, sorted by id: id type x y z ... radius."""
     lines = path.read_text().splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
-    rows = np.array([[float(v) for v in line.split()] for line in lines[start:]])
+    width = len(lines[start - 1].split()) - 2  # "ITEM: ATOMS id type x ..."
+    rows = np.array([[float(v) for v in line.split()] for line in lines[start:]]).reshape(
+        -1, width)
     return rows[np.argsort(rows[:, 0])]
 
 
@@ -155,17 +158,17 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
     again = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, check=False)
     assert again.returncode == 0 and "nothing to resume" in again.stdout
 
-    # a checkpoint after the insertion ended: the resume script defines no insertion
-    # (LIGGGHTS 3.8 refuses a finished one read back from a restart at its next write)
-    from stirtank_orchestrator.case.resume import prepare_resume
-    from stirtank_orchestrator.spec import load
-
-    prepare_resume(case, load(case), "0.4", particles=N_PLANNED)
+    # neither script inserts: the solver defines each batch's fix when its step comes and
+    # skips the batches at or before the checkpoint's step (its log says how many)
     script = (case / "in.liggghts.resume").read_text()
-    assert "read_restart    DEM/restart/liggghts.restart.0.4" in script
-    assert "create_box" not in script and "insert/rate/region" not in script
-    prepare_resume(case, load(case), name, particles=n_stop)
-    assert "insert/rate/region" in (case / "in.liggghts.resume").read_text()
+    assert f"read_restart    DEM/restart/liggghts.restart.{name}" in script
+    assert "create_box" not in script and "insert/" not in script
+    skipped = re.search(r"^Insertion: (\d+) batch\(es\) before step (\d+) already in",
+                        log.read_text(), re.M)
+    assert skipped and int(skipped.group(2)) == step
+    coupling = (case / "constant" / "couplingProperties").read_text()
+    steps = [int(s) for s in re.findall(r"^\s+step\s+(\d+);", coupling, re.M)]
+    assert int(skipped.group(1)) == sum(s <= step for s in steps) > 0
 
 
 def _run(case: Path, *extra: str) -> subprocess.CompletedProcess[str]:
@@ -299,3 +302,129 @@ def test_a_killed_run_leaves_a_heartbeat_and_resume_counts_its_wall_time(tmp_pat
     assert killed["simulated_time"] <= report["resumed_from"] < LONG_END - 0.5
     # the lost segment's wall time up to its last heartbeat is in the total
     assert report["wall_time_s"] >= killed["wall_time_s"] + report["segment_wall_time_s"] - 1e-6
+
+
+def _written_record(case: Path, spec_json: dict) -> None:
+    from stirtank_orchestrator.contracts import STATE_FILE, WRITTEN_SPEC_FILE
+
+    (case / WRITTEN_SPEC_FILE).parent.mkdir(parents=True)
+    (case / WRITTEN_SPEC_FILE).write_text(json.dumps(spec_json))
+    (case / STATE_FILE).write_text(json.dumps({"case_key": "from-an-older-formula"}))
+
+
+def test_a_field_the_schema_gained_at_its_default_is_no_change_on_resume(tmp_path):
+    """A case written before the schema grew a key records no value for it; holding the
+    key's default, the spec is the one the case was written from (resume continues), and
+    a real change, or the new key away from its default, is named."""
+    from stirtank_orchestrator.case.writer import changed_keys
+    from stirtank_orchestrator.spec import CaseSpec
+
+    spec = CaseSpec.model_validate(preset_data("demo"))
+    older = spec.model_dump(mode="json")
+    del older["schedule"]["initial_suspension"]  # a key added after the case was written
+    _written_record(tmp_path, older)
+    assert changed_keys(tmp_path, spec) == []
+    moved = spec.model_copy(update={"schedule": spec.schedule.model_copy(
+        update={"end_time": spec.schedule.end_time + 1.0})})
+    assert changed_keys(tmp_path, moved) == ["schedule.end_time"]
+    charged = spec.model_copy(update={"schedule": spec.schedule.model_copy(
+        update={"initial_suspension": True, "initial_bed_fraction": 0.0})})
+    assert changed_keys(tmp_path, charged) == ["schedule.initial_suspension"]
+
+
+# a resumed run is the same run ------------------------------------------------------------
+SAME_END = 0.25  # s: the last batch enters at 0.181 s, every bead moves on for 0.07 s more
+NUDGE = 1e-17  # m: a few ulp of a bead's x (~2 cm), the round-off one bead may carry
+
+
+def _same_run_case(case: Path) -> None:
+    _tiny_case(case)
+    text = (case / "case.toml").read_text()
+    text = re.sub(r"^end_time = .*$", f"end_time = {SAME_END}", text, flags=re.M)
+    # batches at DEM steps 50 + 1000 k, each a dump step (dumps every 50 steps)
+    text = re.sub(r"^(insertion_duration = .*)$", r"\1\ninsertion_start = 0.001", text,
+                  flags=re.M)
+    # dumps that hold a double exactly: beads compared bit for bit
+    text = re.sub(r"^(dump_interval = .*)$", r"\1\ndump_digits = 17", text, flags=re.M)
+    (case / "case.toml").write_text(text)
+
+
+def _dumps(case: Path) -> dict[int, np.ndarray]:
+    out = {}
+    for f in (case / "DEM" / "post").glob("dump*.liggghts"):
+        out[int(f.name[4:-9])] = _dump(f)
+    return out
+
+
+def _nudged_resume(case: Path, n_procs: int, name: str) -> None:
+    """Continue ``case`` from checkpoint ``name`` as ``stirtank run --resume`` does, with
+    bead 1 moved by NUDGE in x as it is read back: the spread one round-off grows into."""
+    from stirtank_orchestrator.case.resume import prepare_resume
+    from stirtank_orchestrator.runner.checkpoint import prune_after
+    from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_tool, solver_path
+    from stirtank_orchestrator.spec import load
+
+    prune_after(case, name)
+    prepare_resume(case, load(case), name)
+    script = case / "in.liggghts.resume"
+    # (displace_atoms refuses a restart's per-atom state; LIGGGHTS prints the sum with 15
+    # digits, which rounds it by up to ~1e-17 m more: the same order)
+    script.write_text(script.read_text() + f"variable nudged equal x[1]+{NUDGE!r}\n"
+                      "set atom 1 x ${nudged}\n")
+    solver = str(solver_path())
+    args = ([solver] if n_procs == 1 else
+            ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), solver, "-parallel"])
+    run_tool(case, args, log_name="stirtankDemFoam.nudged")
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+@pytest.mark.parametrize("n_procs", [1, 2])
+def test_a_resumed_run_is_the_uninterrupted_run(tmp_path, n_procs):
+    """Uninterrupted (A), stopped by SIGUSR1 mid-insertion and resumed (B), and B's
+    checkpoint resumed with one bead nudged by ~1e-17 m, a few ulp (C). Every batch after
+    the checkpoint enters where it enters in A, bit for bit (its fix is made fresh with its
+    own seed; the dump at its step holds it after one step of free fall). The beads go on
+    as in A to within what that one round-off becomes over the same 0.18 s: the largest
+    A-B distance at the end is no larger than the largest B-C one (the issue's measure).
+    Measured: A-B 0 at np 1 and 2 (the resume is exact), B-C ~1.1e-17 m. Before the fixes,
+    A-B was 4.7 mm (10-digit fields), then 1.7-4.7 um: the set-up after a restart summed
+    the forces with the new fluid force where the running DEM had the old one, and d(eps)/dt
+    was reset on the first resumed step."""
+    a, b = tmp_path / "a", tmp_path / "b"
+    _same_run_case(a)
+    _same_run_case(b)
+    whole = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(a),
+                            "--np", str(n_procs)], capture_output=True, text=True, check=False)
+    assert whole.returncode == 0, whole.stdout[-2000:] + whole.stderr[-2000:]
+    code, out = _start_and_signal(b, n_procs, signal.SIGUSR1, STOP_AFTER)
+    assert code == 4, out[-3000:]
+    name = f"{json.loads((b / 'run.json').read_text())['simulated_time']:g}"
+    c = tmp_path / "c"
+    shutil.copytree(b, c, symlinks=True)
+    resumed = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(b),
+                              "--np", str(n_procs), "--resume"], capture_output=True,
+                             text=True, check=False)
+    assert resumed.returncode == 0, resumed.stdout[-2000:] + resumed.stderr[-2000:]
+    _nudged_resume(c, n_procs, name)
+
+    da, db, dc = _dumps(a), _dumps(b), _dumps(c)
+    step_stop, step_end = round(float(name) / DEM_DT), round(SAME_END / DEM_DT)
+    coupling = (a / "constant" / "couplingProperties").read_text()
+    batch_steps = [int(s) for s in re.findall(r"^\s+step\s+(\d+);", coupling, re.M)]
+    after = [s for s in batch_steps if s > step_stop]
+    assert len(after) >= 3 and all(s % round(CFD_DT / DEM_DT) == 0 for s in after)
+    n_before = {s: len(da[s - 50]) for s in after}  # beads in before each batch
+    for s in after:
+        new_a, new_b = da[s][n_before[s]:], db[s][n_before[s]:]
+        assert len(new_a) == len(new_b) > 0
+        np.testing.assert_array_equal(new_b[:, :5], new_a[:, :5])  # id, type, x, y, z
+    ends = [d[step_end] for d in (da, db, dc)]
+    for e in ends:
+        assert sorted(e[:, 0]) == list(range(1, N_PLANNED + 1))
+    d_ab = float(np.max(np.linalg.norm(ends[0][:, 2:5] - ends[1][:, 2:5], axis=1)))
+    d_bc = float(np.max(np.linalg.norm(ends[1][:, 2:5] - ends[2][:, 2:5], axis=1)))
+    print(f"np {n_procs}: checkpoint at {name} s; at {SAME_END} s max |A-B| {d_ab:.3g} m, "
+          f"max |B-C| {d_bc:.3g} m (one {NUDGE:g} m nudge)")
+    assert d_bc > 0  # the nudge reached the end
+    assert d_ab <= d_bc

@@ -249,6 +249,7 @@ def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
         RESUMABLE_CHANGES,
         changed_keys,
         extend_end_time,
+        record_written,
     )
     from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
 
@@ -261,6 +262,9 @@ def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
         return True
     changed = changed_keys(case_dir, spec)
     procs = _procs_changed(case_dir, n_procs)
+    if changed == [] and not procs:  # same values; only the schema or its key grew
+        record_written(case_dir, spec)
+        return False
     if changed and set(changed) <= set(RESUMABLE_CHANGES) and not procs:
         extend_end_time(case_dir, spec)
         click.echo(f"--resume: end_time moved to {spec.schedule.end_time:g} s")

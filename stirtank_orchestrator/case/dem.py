@@ -17,7 +17,8 @@ import json
 import math
 from pathlib import Path
 
-from stirtank_orchestrator.case.foam import GRAVITY, INSERTION_FIX, omega_period, vec
+from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
+from stirtank_orchestrator.case.insertion import INSERTION_FIX, insertion_band, packed_in_script
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import liggghts_walls
 from stirtank_orchestrator.geometry.tank import TANK, TankGeometry
@@ -35,21 +36,6 @@ from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
 MESH_DIR = "meshes"
 #: what ``write_walls`` measured (the tube radius), beside the wall files
 WALLS_FILE = "walls.json"
-#: each insertion batch may fill at most this fraction of the insertion band
-BATCH_FILL = 0.05
-#: the number of insertion batches over the window (at least)
-MIN_BATCHES = 10
-
-
-def insertion_band(spec: CaseSpec, geo: TankGeometry) -> tuple[float, float, float, float]:
-    """(r_in, r_out, z0, z1) of the annular band particles are inserted in."""
-    d = spec.particles.diameter
-    r_out = (geo.baffle_inner if geo.n_baffles else geo.radius) - 1.5 * d
-    r_in = geo.shaft_radius + 1.5 * d if geo.stirred else 0.0
-    z1 = geo.liquid_height - 1.5 * d
-    return r_in, r_out, geo.liquid_height - spec.schedule.insertion_depth, z1
-
-
 def bed_height(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> float:
     """Height [m] of the bed packed at t = 0: the charge at ``initial_bed_fraction`` over
     the bottom annulus the band spans (0 without a bed)."""
@@ -63,27 +49,28 @@ def bed_height(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> float:
 
 
 def _bed(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
-    """The whole charge packed once in a bottom cylinder, in before the first step.
+    """The bottom cylinder the whole charge is packed in, in before the first step.
 
     ``particles_in_region`` rather than ``volumefraction_region``: the count stays the
     plan's exactly, and the region's height (``bed_height``) makes it the asked fraction.
+    A bed that settles is packed and settled here; one that does not is the solver's one
+    set-up batch (``case.insertion``).
     """
     _, r_out, _, _ = insertion_band(spec, geo)
     top = bed_height(spec, geo, plan)
-    lines = [
-        f"region ins cylinder z 0.0 0.0 {r_out!r} 0.0 {top!r} units box",
+    lines = [f"region ins cylinder z 0.0 0.0 {r_out!r} 0.0 {top!r} units box"]
+    if not packed_in_script(spec):
+        return lines
+    # random trial packs no denser than ~0.32: a dry fall under gravity, before the
+    # coupling's fixes exist, settles it; the step counter restarts so t = 0 is still the
+    # coupled run's first step (dumps, restarts)
+    steps = round(spec.schedule.initial_bed_settle / plan.dem_dt)
+    return lines + [
         f"fix {INSERTION_FIX} all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
         "maxattempt 1000 insert_every once overlapcheck yes all_in yes "
         f"vel constant 0.0 0.0 0.0 particles_in_region {plan.n_particles} region ins",
-    ]
-    steps = round(spec.schedule.initial_bed_settle / plan.dem_dt)
-    if steps > 0:
-        # random trial packs no denser than ~0.32: a dry fall under gravity, before the
-        # coupling's fixes exist, settles it; the step counter restarts so t = 0 is
-        # still the coupled run's first step (dumps, restarts)
-        lines += ["fix settle all nve/sphere", f"run {steps}", "unfix settle",
-                  f"unfix {INSERTION_FIX}", "reset_timestep 0"]
-    return lines
+        "fix settle all nve/sphere", f"run {steps}", "unfix settle",
+        f"unfix {INSERTION_FIX}", "reset_timestep 0"]
 
 
 def suspension_regions(spec: CaseSpec, geo: TankGeometry) -> list[tuple[float, float]]:
@@ -114,38 +101,17 @@ def _suspension(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
         lines.append(f"region ins union {len(names)} {' '.join(names)}")
     else:
         lines.append(f"region ins intersect 1 {names[0]}")
-    return lines + [
-        f"fix {INSERTION_FIX} all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
-        "maxattempt 1000 insert_every once overlapcheck yes all_in yes "
-        f"vel constant 0.0 0.0 0.0 particles_in_region {plan.n_particles} region ins",
-    ]
+    return lines
 
 
 def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = False) -> str:
+    """The region the beads enter and their template; the solver defines the batches'
+    fixes (``case.insertion``), so a resumed script is the same but for a settled bed."""
     p, s = spec.particles, spec.schedule
-    if s.all_in_at_start and resumed:
-        # the charge was complete at t = 0: a restart holds it, placing it again would
-        # double it
-        return "# the charge placed at t = 0 is in the restart file"
-    r_in, r_out, z0, z1 = insertion_band(spec, geo)
-    lines = [f"region ins_out cylinder z 0.0 0.0 {r_out!r} {z0!r} {z1!r} units box"]
-    if r_in > 0:
-        lines.append(f"region ins_in cylinder z 0.0 0.0 {r_in!r} {z0!r} {z1!r} side out "
-                     "units box")
-        lines.append("region ins intersect 2 ins_out ins_in")
-    else:
-        lines[0] = lines[0].replace("ins_out", "ins", 1)
-    band = math.pi * (r_out**2 - r_in**2) * (z1 - z0)
+    if packed_in_script(spec) and resumed:
+        # the bed packed before t = 0 is in the restart file; packing again would double it
+        return "# the bed packed before t = 0 is in the restart file"
     v_one = math.pi * p.diameter**3 / 6.0
-    steps = max(1, round(s.insertion_duration / plan.dem_dt))
-    batches = max(MIN_BATCHES, math.ceil(plan.n_particles * v_one / (BATCH_FILL * band)))
-    every = max(1, steps // batches)
-    rate = plan.n_particles / s.insertion_duration
-    # LIGGGHTS refuses a start at the current step: no keyword for "at once"
-    step = round(s.insertion_start / plan.dem_dt)
-    # on resume the restart file holds the insertion's own schedule; a start step in the
-    # past would be refused
-    start = f"start {step} " if step > 1 and not resumed else ""
     template = [
         f"fix pts all particletemplate/sphere {SEEDS[0]} atom_type 1 density constant "
         f"{p.density!r} radius constant {0.5 * p.diameter!r} "
@@ -157,12 +123,15 @@ def _insertion(spec: CaseSpec, geo: TankGeometry, plan: Plan, resumed: bool = Fa
         return "\n".join(template + _bed(spec, geo, plan))
     if s.initial_suspension:
         return "\n".join(template + _suspension(spec, geo, plan))
-    lines += template + [
-        f"fix {INSERTION_FIX} all insert/rate/region seed {SEEDS[2]} distributiontemplate pdd "
-        f"nparticles {plan.n_particles} particlerate {rate!r} insert_every {every} "
-        f"{start}overlapcheck yes all_in yes vel constant 0.0 0.0 0.0 region ins",
-    ]
-    return "\n".join(lines)
+    r_in, r_out, z0, z1 = insertion_band(spec, geo)
+    lines = [f"region ins_out cylinder z 0.0 0.0 {r_out!r} {z0!r} {z1!r} units box"]
+    if r_in > 0:
+        lines.append(f"region ins_in cylinder z 0.0 0.0 {r_in!r} {z0!r} {z1!r} side out "
+                     "units box")
+        lines.append("region ins intersect 2 ins_out ins_in")
+    else:
+        lines[0] = lines[0].replace("ins_out", "ins", 1)
+    return "\n".join(lines + template)
 
 
 def write_walls(case: Path, spec: CaseSpec, geo: TankGeometry) -> list[str]:
@@ -214,17 +183,14 @@ def _walls(geo: TankGeometry, plan: Plan, stl: list[str], tube: float) -> str:
 
 
 def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
-                 stl: list[str], restart: str | None = None, insert: bool = True) -> Path:
+                 stl: list[str], restart: str | None = None) -> Path:
     """``case/in.liggghts`` for the case; ``stl`` names the mesh wall files in ``meshes/``
     (``write_walls``).
 
     With ``restart`` (a LIGGGHTS restart file, relative to the case) the script reads the
-    particles back instead of creating the box, and goes to ``in.liggghts.resume``: the
-    insertion fix, defined again with the same ID, takes its state (particles inserted so
-    far) from the restart file, so insertion continues and nothing is inserted twice.
-    ``insert=False`` (every particle was in before the checkpoint) leaves the fix out:
-    LIGGGHTS 3.8 refuses a finished insertion read back from a restart at the next
-    ``write_restart`` ("'start' step can not be before current step").
+    particles back instead of creating the box, and goes to ``in.liggghts.resume``. The
+    insertion batches are the solver's (``case.insertion``): it skips those before the
+    checkpoint's step, so nothing is inserted twice, and the others draw as they would have.
     """
     p, n = spec.particles, spec.numerics
     pad = 2.0 * p.diameter
@@ -236,6 +202,9 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
     every = max(1, round(n.dump_interval / plan.dem_dt))
     dump = (f"dump dmp all custom {every} DEM/post/dump*.liggghts "
             "id type x y z vx vy vz omegax omegay omegaz radius")
+    if n.dump_digits > 6:  # LIGGGHTS' default is %g (6 digits)
+        real = f"%.{n.dump_digits}g"
+        dump += f'\ndump_modify dmp format "%d %d {" ".join([real] * 10)}"'
     text = render(
         LIGGGHTS_TEMPLATES / "stirred_tank.in", box=box, skin=0.5 * p.diameter,
         youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio,
@@ -244,8 +213,7 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
         rolling_friction=p.rolling_friction, dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
         walls=_walls(geo, plan, stl, tube_radius(case, geo)), n_particles=plan.n_particles,
         insertion_duration=spec.schedule.insertion_duration,
-        insertion=(_insertion(spec, geo, plan, resumed=restart is not None) if insert else
-                   "# every particle was inserted before the checkpoint"),
+        insertion=_insertion(spec, geo, plan, resumed=restart is not None),
         force_variant=force_fix_options(spec.models.implicit_particle_drag,
                                         spec.models.spin_coupling),
         dump=dump,

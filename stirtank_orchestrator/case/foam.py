@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from stirtank_orchestrator.case.insertion import batches
 from stirtank_orchestrator.geometry.tank import (
     BAFFLES,
     BOTTOM,
@@ -27,7 +28,6 @@ from stirtank_orchestrator.spec.derived import Plan
 from stirtank_orchestrator.spec.model import CaseSpec
 
 #: the LIGGGHTS insertion fix's ID (case.dem writes it; the solver drops it when done)
-INSERTION_FIX = "ins"
 #: turbulence intensity and length scale (fraction of D) of the initial k and epsilon
 INITIAL_INTENSITY = 0.05
 INITIAL_LENGTH = 0.07
@@ -153,7 +153,7 @@ def write_constant(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
                    non_rotating_patches="", origin="0 0 0", axis=vec(geo.axis),
                    omega=round(plan.omega, 6))
     if coupled:
-        write_coupling(case, spec, plan)
+        write_coupling(case, spec, geo, plan)
 
 
 def force_models(spec: CaseSpec) -> list[str]:
@@ -176,23 +176,7 @@ def model_coeffs(spec: CaseSpec) -> str:
     return text
 
 
-def insertion_end(spec: CaseSpec) -> float:
-    """Time [s] by which the insertion fix has put in its last particle.
-
-    Why the solver is told: LIGGGHTS' insertion fix keeps costing after its last particle
-    is in, on every step and more on every ``run`` command (LIGGGHTS alone, the thesis's
-    62,904 beads, 100 x ``run 10``: 19.3 s CPU with it, 12.2 s without), so the solver
-    unfixes it then (and sets LIGGGHTS up again: see ``LiggghtsBridge::unfix``).
-    The bed is packed in the solver's one-step set-up run; the band's last batch enters
-    before ``insertion_start + insertion_duration``, one coupling step more is the margin.
-    """
-    s = spec.schedule
-    if s.all_in_at_start:  # packed or spread in the set-up run
-        return 0.0
-    return s.insertion_start + s.insertion_duration + spec.numerics.cfd_dt
-
-
-def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
+def write_coupling(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan) -> None:
     m, n = spec.models, spec.numerics
     write_dict(case, "constant/g", gx=0.0, gy=0.0, gz=-GRAVITY)
     write_coupling_properties(
@@ -205,7 +189,7 @@ def write_coupling(case: Path, spec: CaseSpec, plan: Plan) -> None:
         # flux-rebuilt one (dragVelocity flux, the box fluidized-bed scene's choice on hexes)
         # diverged on the generator's tetrahedra (fluidized-bed preset: Co 160 at step 2)
         model_coeffs=model_coeffs(spec),
-        insertion=(INSERTION_FIX, insertion_end(spec)),
+        insertion=batches(spec, geo, plan),
         smoothing_length=m.smoothing_length,
         max_courant=n.max_courant,
         min_voidfraction_raw=0.05, max_lost_particles=max(0, plan.n_particles // 1000),

@@ -11,6 +11,7 @@ import re
 from pathlib import Path
 
 from stirtank_orchestrator.case.dem import MESH_DIR, write_script
+from stirtank_orchestrator.case.foam import write_coupling
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX, is_coupled
 from stirtank_orchestrator.spec import CaseSpec, plan
@@ -35,19 +36,15 @@ def prepare_fresh(case: Path) -> None:
         use_script(case, FRESH_SCRIPT)
 
 
-def prepare_resume(case: Path, spec: CaseSpec, time_name: str,
-                   particles: int | None = None) -> None:
-    """Write ``in.liggghts.resume`` reading the DEM checkpoint of ``time_name``.
-
-    ``particles``: how many the checkpoint holds (from the coupling log); when that is the
-    planned count, insertion is over and the script defines no insertion.
-    """
+def prepare_resume(case: Path, spec: CaseSpec, time_name: str) -> None:
+    """Write ``in.liggghts.resume`` reading the DEM checkpoint of ``time_name``, and the
+    couplingProperties of this version (its insertion batches: the solver skips those the
+    checkpoint's step has passed)."""
     if not is_coupled(case):
         return
     restart = (RESTART_DIR / (RESTART_PREFIX + time_name)).as_posix()
     stl = sorted(p.stem for p in (case / MESH_DIR).glob("*.stl"))
-    pl = plan(spec)
-    done = particles is not None and particles >= pl.n_particles
-    out = write_script(case, spec, TankGeometry.from_spec(spec), pl, stl, restart=restart,
-                       insert=not done)
+    pl, geo = plan(spec), TankGeometry.from_spec(spec)
+    write_coupling(case, spec, geo, pl)
+    out = write_script(case, spec, geo, pl, stl, restart=restart)
     use_script(case, out.name)

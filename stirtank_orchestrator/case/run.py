@@ -318,9 +318,7 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
     else:
         prune_after(case, start_name)
         seg.history = coupling_rows_until(case, start_name)
-        last = seg.history[1][-1].split() if seg.history[1] else []
-        prepare_resume(case, spec, start_name,
-                       particles=int(float(last[1])) if len(last) > 1 else None)
+        prepare_resume(case, spec, start_name)
         report["initial_flow"] = seg.previous.get("initial_flow", {"method": "resumed"})
         start = float(start_name)
         echo(f"resuming from the checkpoint at t = {start_name} s")

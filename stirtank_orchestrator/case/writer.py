@@ -76,15 +76,43 @@ def _flat(data: object, prefix: str = "") -> dict[str, object]:
     return out
 
 
+_NO_DEFAULT = object()
+
+
+def _field_default(spec: CaseSpec, dotted: str) -> object:
+    """The schema's default (as JSON) of the key ``dotted``; a sentinel when it has none."""
+    *path, name = dotted.split(".")
+    parent: object = spec
+    for part in path:
+        parent = getattr(parent, part, None)
+    fields = getattr(type(parent), "model_fields", {})
+    if name not in fields or fields[name].is_required():
+        return _NO_DEFAULT
+    value = fields[name].get_default(call_default_factory=True)
+    return value.model_dump(mode="json") if hasattr(value, "model_dump") else value
+
+
 def changed_keys(case: Path, spec: CaseSpec) -> list[str] | None:
     """Keys whose value differs from the spec the case was written from; None when the
-    case does not say what it was written from (written by an older version)."""
+    case does not say what it was written from (written by an older version).
+
+    A key the record lacks that ``spec`` holds at its schema default is no change: the
+    schema grew a field since the case was written, and the run is the one it was."""
     try:
         old = json.loads((case / WRITTEN_SPEC_FILE).read_text())
     except (OSError, ValueError):
         return None
     a, b = _flat(old), _flat(spec.model_dump(mode="json"))
-    return sorted(k for k in a.keys() | b.keys() if a.get(k) != b.get(k))
+    grown = {k for k in b.keys() - a.keys() if _field_default(spec, k) == b[k]}
+    return sorted(k for k in (a.keys() | b.keys()) - grown if a.get(k) != b.get(k))
+
+
+def record_written(case: Path, spec: CaseSpec) -> None:
+    """The case's record says it was written from ``spec`` (its key and its values)."""
+    data = json.loads((case / STATE_FILE).read_text())
+    data["case_key"] = case_key(spec)
+    (case / STATE_FILE).write_text(json.dumps(data, indent=2))
+    (case / WRITTEN_SPEC_FILE).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
 
 
 def extend_end_time(case: Path, spec: CaseSpec) -> None:
@@ -98,10 +126,7 @@ def extend_end_time(case: Path, spec: CaseSpec) -> None:
     if n != 1:
         raise RuntimeError(f"{control}: no endTime entry to move")
     control.write_text(new)
-    data = json.loads((case / STATE_FILE).read_text())
-    data["case_key"] = case_key(spec)
-    (case / STATE_FILE).write_text(json.dumps(data, indent=2))
-    (case / WRITTEN_SPEC_FILE).write_text(json.dumps(spec.model_dump(mode="json"), indent=2))
+    record_written(case, spec)
 
 
 def is_current(case: Path, spec: CaseSpec) -> bool:

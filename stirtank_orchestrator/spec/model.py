@@ -210,6 +210,9 @@ class Numerics(Section):
                                   "thesis rule: > 5 d_p", gt=0)
     write_interval: Time = _f(0.5, "fluid fields + LIGGGHTS restart every", "s", "", gt=0)
     dump_interval: Time = _f(0.05, "particle dumps (for ERT) every", "s", "", gt=0)
+    dump_digits: int = _f(6, "significant digits of the particle dumps", "",
+                          "6 (1 um in a 0.3 m tank; ERT needs no more) | 17 (exact: "
+                          "comparing runs bead by bead)", ge=6, le=17)
     max_courant: float = _f(2.0, "stop the run above this Courant number", "",
                             "1-5", gt=0, le=50)
     n_correctors: int = _f(2, "PIMPLE pressure correctors", "", "2", ge=1, le=10)

@@ -185,7 +185,7 @@ def write_common_dicts(case: Path, p: SceneParameters, write_every: int, functio
         implicit_particle_drag=p.implicit_particle_drag, drag_model=p.drag,
         void_fraction_model=p.void_fraction_model, voidfraction_min=0.3,
         force_models=force_models, model_coeffs=extra_coupling,
-        insertion=None,  # the scenes' scripts create their particles
+        insertion=(),  # the scenes' scripts create their particles
         smoothing_length=p.smoothing_length,
         **c,
     )

@@ -11,9 +11,12 @@
 #include "atom.h"
 #include "update.h"
 #include "modify.h"
+#include "fix.h"
+#include "force.h"
 
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 #include <vector>
 
 namespace stirtank
@@ -70,9 +73,16 @@ void LiggghtsBridge::run(int nSteps)
 }
 
 
-bool LiggghtsBridge::hasFix(const std::string& id) const
+void LiggghtsBridge::define(const std::string& cmd)
 {
-    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->modify->find_fix(id.c_str()) >= 0;
+    command(cmd);
+    setupNext_ = true;
+}
+
+
+long LiggghtsBridge::step() const
+{
+    return long(static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->update->ntimestep);
 }
 
 
@@ -128,6 +138,57 @@ void LiggghtsBridge::pull(const char* name, const char* type, double**& data) co
 void LiggghtsBridge::push(const char* name, const char* type, double** data) const
 {
     data_of_to_liggghts(name, type, lmp_, static_cast<void*>(data), "double");
+}
+
+
+void LiggghtsBridge::pushFluidForce(double** drag, double** Ksl, double** uf) const
+{
+    auto* lmp = static_cast<LAMMPS_NS::LAMMPS*>(lmp_);
+    LAMMPS_NS::Modify& modify = *lmp->modify;
+    LAMMPS_NS::Atom& atom = *lmp->atom;
+    const int iDrag = modify.find_fix("dragforce");
+    const bool implicit = Ksl && uf;
+    const int iK = implicit ? modify.find_fix("Ksl") : -1;
+    const int iU = implicit ? modify.find_fix("uf") : -1;
+    const int n = atom.nlocal;
+    // what the last post_force added to f: Ksl (uf - v) at the half-step
+    // velocity (v - dt/2 f/m now) plus the explicit dragforce
+    std::vector<double> old(3*n, 0.0);
+    const double halfDt = 0.5*lmp->update->dt*lmp->force->ftm2v;
+    for (int i = 0; i < n; ++i)
+    {
+        for (int d = 0; d < 3; ++d)
+        {
+            double f = iDrag >= 0 ? modify.fix[iDrag]->array_atom[i][d] : 0.0;
+            if (iK >= 0 && iU >= 0)
+            {
+                const double vHalf = atom.v[i][d] - halfDt*atom.f[i][d]/atom.rmass[i];
+                f += modify.fix[iK]->vector_atom[i]
+                    *(modify.fix[iU]->array_atom[i][d] - vHalf);
+            }
+            old[3*i + d] = f;
+        }
+    }
+    push("dragforce", "vector-atom", drag);
+    if (implicit)
+    {
+        push("Ksl", "scalar-atom", Ksl);
+        push("uf", "vector-atom", uf);
+    }
+    // ... and what a set-up would add now, at the full-step velocity
+    for (int i = 0; i < n; ++i)
+    {
+        for (int d = 0; d < 3; ++d)
+        {
+            double f = iDrag >= 0 ? modify.fix[iDrag]->array_atom[i][d] : 0.0;
+            if (iK >= 0 && iU >= 0)
+            {
+                f += modify.fix[iK]->vector_atom[i]
+                    *(modify.fix[iU]->array_atom[i][d] - atom.v[i][d]);
+            }
+            atom.f[i][d] += f - old[3*i + d];
+        }
+    }
 }
 
 } // namespace stirtank

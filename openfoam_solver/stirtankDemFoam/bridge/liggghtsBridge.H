@@ -31,6 +31,7 @@ class LiggghtsBridge
     //  was removed
     bool setupNext_;
 
+
 public:
 
     //- Start LIGGGHTS on comm, log to logFile, and read the input script
@@ -52,8 +53,12 @@ public:
     //- Advance the DEM by nSteps (set-up on the first call and after unfix)
     void run(int nSteps);
 
-    //- Does the script (still) define the fix with this ID?
-    bool hasFix(const std::string& id) const;
+    //- Define a fix (or any command that changes LIGGGHTS' set-up): the
+    //  next run sets up again, as after unfix
+    void define(const std::string& cmd);
+
+    //- The DEM step LIGGGHTS is at
+    long step() const;
 
     //- Remove a fix. Why not command("unfix ..."): a "run ... pre no" keeps
     //  the fix lists LIGGGHTS built at its last set-up, and after an unfix
@@ -81,6 +86,16 @@ public:
 
     //- Hand a per-particle property to LIGGGHTS (summed over ranks)
     void push(const char* name, const char* type, double** data) const;
+
+    //- Hand the fluid's force for the next coupling step to LIGGGHTS (the
+    //  explicit dragforce; Ksl and uf too for the implicit variant, else
+    //  null) and put it into the forces the next step's first half kick
+    //  reads. Why: those forces were summed in the last step with the old
+    //  fluid force, while a set-up (a resume, an insertion batch) sums them
+    //  anew with the new one; without this the two differ by dt/2 dF/m, and
+    //  a resumed run is not the uninterrupted one. The drag is then also
+    //  held exactly constant over the coupling interval.
+    void pushFluidForce(double** drag, double** Ksl, double** uf) const;
 };
 
 } // namespace stirtank

@@ -129,6 +129,12 @@ Foam::demCoupling::demCoupling
     rawMinCell_(-1),
     minVoidfraction_(1),
     firstStep_(true),
+    resumed_
+    (
+        voidfraction.readOpt() == IOobject::MUST_READ
+     && mesh_.time().startTime().value() > 0
+    ),
+    checkpointMaxTag_(0),
     sumForce_(Zero),
     sumReacting_(Zero),
     sumFluidSource_(Zero),
@@ -258,13 +264,21 @@ Foam::demCoupling::demCoupling
             dict.getOrDefault<fileName>("liggghtsLog", "log.liggghts")
         )
     );
-    const dictionary& insertion = dict.subOrEmptyDict("insertion");
-    insertionFix_ = insertion.getOrDefault<word>("fix", word::null);
-    insertionEnd_ = insertion.getOrDefault<scalar>("endTime", 0);
+    insertion_.reset
+    (
+        new insertionSchedule(dict.subOrEmptyDict("insertion"), dem_->step())
+    );
+    if (resumed_)
+    {
+        checkpointMaxTag_ = dem_->maxTag();
+        Info<< "Resumed at DEM step " << dem_->step() << " with "
+            << label(dem_->nParticles()) << " beads; the first step's old void"
+            << " fraction is the checkpoint's" << endl;
+    }
 
     // Pulling before any run crashes LIGGGHTS: one set-up step now, and the
     // first coupling step runs one step less to stay in time with the fluid
-    dem_->run(1);
+    runDem(1);
 
     const scalar dtScript = dem_->timestep();
     if (mag(dtScript - dtDem) > 1e-9*dtDem)
@@ -882,28 +896,12 @@ void Foam::demCoupling::logParticleForces(const UList<particleSample>& held)
 }
 
 
-void Foam::demCoupling::dropFinishedInsertion()
+void Foam::demCoupling::runDem(const label n)
 {
-    if (insertionFix_.empty())
-    {
-        return;
-    }
-    const Time& runTime = mesh_.time();
-    const scalar dt = runTime.deltaTValue();
-    // this coupling step's DEM run starts at t - dt
-    if (runTime.value() - dt < insertionEnd_ - 1e-6*dt)
-    {
-        return;
-    }
-    // absent if the script dropped it itself, or a resumed script left it
-    // out (every particle in before the checkpoint)
-    if (dem_->hasFix(insertionFix_))
-    {
-        dem_->unfix(insertionFix_);
-        Info<< "Insertion over (t = " << insertionEnd_ << " s): LIGGGHTS fix "
-            << insertionFix_ << " dropped" << endl;
-    }
-    insertionFix_.clear();
+    const label before = label(dem_->nParticles());
+    insertion_->defineDue(*dem_, label(dem_->step()), n);
+    dem_->run(n);
+    insertion_->dropDone(*dem_, before);
 }
 
 
@@ -915,10 +913,9 @@ void Foam::demCoupling::evolve()
     const label n = firstStep_ ? demSteps_ - 1 : demSteps_;
     const bool startStep = firstStep_;
     firstStep_ = false;
-    dropFinishedInsertion();
     if (n > 0)
     {
-        dem_->run(n);
+        runDem(n);
     }
     times_.dem = secondsSince(t0);
 
@@ -942,9 +939,19 @@ void Foam::demCoupling::evolve()
     times_.locate = secondsSince(t0);
 
     t0 = clock_type::now();
-    // Particles present at the start were not inserted during the step
-    computeVoidfraction(maxTag, !startStep);
-    if (startStep)
+    if (startStep && resumed_)
+    {
+        // The checkpoint's beads were there at the old time: those LIGGGHTS
+        // holds now with a tag it had then; any newer one was inserted
+        present_.setSize(min(label(maxTag), checkpointMaxTag_));
+        forAll(present_, i)
+        {
+            present_[i] = r_[i][0] > 0 && finiteVec(x_[i]);
+        }
+    }
+    // A fresh start's beads were not inserted during its first step
+    computeVoidfraction(maxTag, !startStep || resumed_);
+    if (startStep && !resumed_)
     {
         // Particles present at the start were not "inserted" during the step:
         // no d(eps)/dt from the initial eps = 1
@@ -962,12 +969,12 @@ void Foam::demCoupling::evolve()
     t0 = clock_type::now();
     if (maxTag > 0)
     {
-        dem_->push("dragforce", "vector-atom", fPush_);
-        if (implicitParticles_)
-        {
-            dem_->push("Ksl", "scalar-atom", KPush_);
-            dem_->push("uf", "vector-atom", ufPush_);
-        }
+        dem_->pushFluidForce
+        (
+            fPush_,
+            implicitParticles_ ? KPush_ : nullptr,
+            implicitParticles_ ? ufPush_ : nullptr
+        );
         if (spinCoupling_)
         {
             dem_->push("hdtorque", "vector-atom", torquePush_);
@@ -1010,7 +1017,9 @@ void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds
 void Foam::demCoupling::writeRestart(const fileName& file)
 {
     mkDir(file.path());
-    dem_->command("write_restart " + file);
+    // write_restart re-initialises LIGGGHTS and moves atoms between ranks
+    // without rebuilding the neighbour lists: the next run must set up again
+    dem_->define("write_restart " + file);
     forAll(forces_, fi)
     {
         forces_[fi].writeState(file.path(), mesh_.time().timeName());

@@ -58,6 +58,7 @@ Description
 #include "IOdictionary.H"
 #include "OFstream.H"
 #include "liggghtsBridge.H"
+#include "insertionSchedule.H"
 #include "particleLocator.H"
 #include "couplingFields.H"
 #include "dragModel.H"
@@ -150,12 +151,13 @@ private:
     label rawMinCell_;
     scalar minVoidfraction_;
     bool firstStep_;
-    //- The LIGGGHTS insertion fix and the time its last particle is in:
-    //  the fix costs LIGGGHTS work on every step and every run command long
-    //  after that (LIGGGHTS alone, 62,904 beads, 100 x "run 10": 19.3 s CPU
-    //  with it, 12.2 s without), so it is dropped ("" once done)
-    word insertionFix_;
-    scalar insertionEnd_;
+    //- A run continued from a checkpoint: the void fraction read back is
+    //  the last step's (the old time of the first step), and the beads with
+    //  a tag up to checkpointMaxTag_ were in before it
+    bool resumed_;
+    label checkpointMaxTag_;
+    //- The insertion batches still to come (a LIGGGHTS fix each)
+    autoPtr<insertionSchedule> insertion_;
     vector sumForce_;
     vector sumReacting_;
     vector sumFluidSource_;
@@ -177,8 +179,8 @@ private:
     tmp<scalarField> voidfractionOf(const scalarField& solidVolume) const;
     void computeVoidfraction(int maxTag, bool shiftOldTime);
 
-    //- Unfix the insertion fix at the first coupling step past its end
-    void dropFinishedInsertion();
+    //- Advance LIGGGHTS n steps, inserting the batches due in them
+    void runDem(label n);
     void computeForces(int maxTag);
     void logParticleForces(const UList<particleSample>& held);
     void sumFluidSource();
