@@ -240,3 +240,59 @@ def test_slurm_warning_signal_checkpoints_the_member_and_the_sweep_resumes_it(sl
     assert run["status"] == "complete" and run["resumed_from"] == pytest.approx(stop)
     assert run["n_procs"] == 2 and run["particles_final"] == 40
     assert _status(out)[MEMBERS[0]]["state"] == "complete"
+
+
+LIMITED_END = 12.0  # s simulated: ~4-8 min of work on one rank, past a 3 min limit
+LIMIT = "00:03:00"
+
+
+def test_a_member_stopped_by_its_time_limit_checkpoints_and_the_sweep_completes_it(slurm,
+                                                                                  tmp_path):
+    """The real time limit. A first short segment (stopped by the warning signal at once)
+    measures the member's checkpoint time; with it the lead (2 x checkpoint + 10 s) lets
+    --time 00:03:00 pass the pre-flight's floor (2 x (lead + 60 s)). Slurm then sends USR1
+    ahead of the limit by itself: the member checkpoints before it is killed (`interrupted`,
+    a checkpoint at the time reached, the elapsed time under the limit), and the re-run
+    sweep resumes it to the end, with every bead."""
+    sweep_file = tmp_path / "long.toml"
+    sweep_file.write_text(SWEEP.replace('["DiFelice", "Gidaspow", "SyamlalOBrien"]',
+                                        '["DiFelice"]').replace(f"end_time = {END}",
+                                                                f"end_time = {LIMITED_END}"))
+    out = tmp_path / "long"
+    case = out / "members" / MEMBERS[0]
+    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--np", "1", "--out", str(out),
+                "--json")
+    assert proc.returncode == 0, proc.stderr
+    job = json.loads(proc.stdout)["job_id"]
+    deadline = time.time() + 180
+    while _last_time(case) < CANCEL_AFTER:
+        assert time.time() < deadline, _status(out)
+        time.sleep(0.05)
+    subprocess.run(["scancel", "--signal=USR1", "--batch", f"{job}_0"], check=True)
+    _drain(job)
+    first = json.loads((case / "run.json").read_text())
+    assert first["status"] == "interrupted" and 0 < first["checkpoint_seconds"] < 30
+
+    t0 = time.time()
+    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--np", "1", "--out", str(out),
+                "--time", LIMIT, "--json")
+    assert proc.returncode == 0, proc.stderr
+    job = json.loads(proc.stdout)["job_id"]
+    _drain(job, timeout=300)
+    elapsed = time.time() - t0
+    run = json.loads((case / "run.json").read_text())
+    assert run["status"] == "interrupted", run
+    assert "SIGUSR1" in run["error"]  # Slurm's warning, not the kill at the limit
+    stop = run["simulated_time"]
+    assert first["simulated_time"] < stop < LIMITED_END
+    assert (case / "DEM" / "restart" / f"liggghts.restart.{stop:g}").is_file()
+    assert (case / f"{stop:g}" / "U").is_file()
+    assert elapsed < 180 + 30  # ended by the signal before the limit (+ queue slack)
+
+    proc = _cli("sweep", str(sweep_file), "--backend", "slurm", "--np", "1", "--out", str(out),
+                "--json")
+    assert json.loads(proc.stdout)["launched"] == [MEMBERS[0]]
+    _drain(json.loads(proc.stdout)["job_id"], timeout=600)
+    run = json.loads((case / "run.json").read_text())
+    assert run["status"] == "complete" and run["resumed_from"] == pytest.approx(stop)
+    assert run["particles_final"] == 40 and run["simulated_time"] == pytest.approx(LIMITED_END)

@@ -17,7 +17,7 @@ fvVectorMatrix& UEqn = tUEqn.ref();
 if (coupling.valid())
 {
     UEqn += fvm::Sp(coupling->Ksl(), U) - coupling->KslUs() - coupling->fReaction();
-    if (modelType == "B")
+    if (form == vansForm::B)
     {
         // -grad(p_total) + eps g = -grad(p) - (1 - eps) g (p without the head)
         UEqn += (1 - voidfraction)*dimensionedVector("g", dimAcceleration, gravity);

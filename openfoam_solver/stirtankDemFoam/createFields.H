@@ -76,7 +76,7 @@ autoPtr<incompressible::turbulenceModel> turbulence
 // The coupling: LIGGGHTS, models and exchange fields
 vector gravity(Zero);
 autoPtr<demCoupling> coupling;
-word modelType("A");
+vansForm form = vansForm::A;
 bool ddtVoidfraction = false;
 if (coupled)
 {
@@ -91,7 +91,7 @@ if (coupled)
     (
         new demCoupling(couplingDict(), U, phi, p, voidfraction, gravity, rhoF, rhoF*nuF)
     );
-    modelType = coupling->modelType();
+    form = coupling->form();
     ddtVoidfraction = couplingDict().getOrDefault<bool>("ddtVoidfraction", true);
 }
 
@@ -104,7 +104,7 @@ const volScalarField unity
     dimensionedScalar("one", dimless, 1.0),
     voidfractionTypes
 );
-const volScalarField& pressureWeight = modelType == "A" ? voidfraction : unity;
+const volScalarField& pressureWeight = form == vansForm::A ? voidfraction : unity;
 
 stabilityMonitor monitor
 (

@@ -57,6 +57,9 @@ public:
     //  next run sets up again, as after unfix
     void define(const std::string& cmd);
 
+    //- Make the next run set LIGGGHTS up again
+    void setUpNextRun() { setupNext_ = true; }
+
     //- The DEM step LIGGGHTS is at
     long step() const;
 

@@ -57,7 +57,7 @@ Foam::demCoupling::demCoupling
 :
     mesh_(U.mesh()),
     dict_(dict),
-    modelType_(dict.getOrDefault<word>("modelType", "A")),
+    form_(vansFormNames().getOrDefault("modelType", dict, vansForm::A)),
     implicitParticles_(dict.getOrDefault<bool>("implicitParticleDrag", false)),
     fluxVelocity_
     (
@@ -147,12 +147,6 @@ Foam::demCoupling::demCoupling
             << "dragVelocity " << dragVelocity << " is not flux or cell"
             << exit(FatalIOError);
     }
-    if (modelType_ != "A" && modelType_ != "B")
-    {
-        FatalIOErrorInFunction(dict)
-            << "modelType " << modelType_ << " is not A or B (thesis Eq. 10-14)"
-            << exit(FatalIOError);
-    }
     if (voidfractionMin_ <= 0 || voidfractionMin_ >= 1)
     {
         FatalIOErrorInFunction(dict)
@@ -187,7 +181,7 @@ Foam::demCoupling::demCoupling
     forAll(names, i)
     {
         forces_.set(i, forceModel::New(names[i], dict, fields_));
-        reacts_[i] = forces_[i].reactsOnFluid(modelType_);
+        reacts_[i] = forces_[i].reactsOnFluid(form_);
         needsOmega_ = needsOmega_ || forces_[i].needsOmega();
         needsAcceleration_ =
             needsAcceleration_ || forces_[i].needsParticleAcceleration();
@@ -287,7 +281,7 @@ Foam::demCoupling::demCoupling
             << "demTimeStep " << dtDem << " differs from the LIGGGHTS script's"
             << " timestep " << dtScript << exit(FatalIOError);
     }
-    Info<< "Coupling every " << demSteps_ << " DEM steps, model " << modelType_
+    Info<< "Coupling every " << demSteps_ << " DEM steps, model " << vansFormNames()[form_]
         << (implicitParticles_ ? ", implicit particle drag" : "") << endl;
 
     if (Pstream::master())
@@ -721,15 +715,18 @@ void Foam::demCoupling::computeForces(const int maxTag)
         forces_[fi].update(held, maxTag);
     }
 
-    std::memset(fPush_[0], 0, sizeof(double)*3*maxTag);
-    if (implicitParticles_)
+    if (maxTag > 0)  // no arrays without particles
     {
-        std::memset(KPush_[0], 0, sizeof(double)*maxTag);
-        std::memset(ufPush_[0], 0, sizeof(double)*3*maxTag);
-    }
-    if (spinCoupling_)
-    {
-        std::memset(torquePush_[0], 0, sizeof(double)*3*maxTag);
+        std::memset(fPush_[0], 0, sizeof(double)*3*maxTag);
+        if (implicitParticles_)
+        {
+            std::memset(KPush_[0], 0, sizeof(double)*maxTag);
+            std::memset(ufPush_[0], 0, sizeof(double)*3*maxTag);
+        }
+        if (spinCoupling_)
+        {
+            std::memset(torquePush_[0], 0, sizeof(double)*3*maxTag);
+        }
     }
 
     scalarField& Ksl = Ksl_.primitiveFieldRef();
@@ -960,10 +957,9 @@ void Foam::demCoupling::evolve()
     times_.voidfraction = secondsSince(t0);
 
     t0 = clock_type::now();
-    if (maxTag > 0)
-    {
-        computeForces(maxTag);
-    }
+    // also without particles: the exchange fields go to zero and the models
+    // drop the state of particles that have left (Basset histories)
+    computeForces(maxTag);
     times_.forces = secondsSince(t0);
 
     t0 = clock_type::now();
@@ -1017,9 +1013,14 @@ void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds
 void Foam::demCoupling::writeRestart(const fileName& file)
 {
     mkDir(file.path());
+    dem_->command("write_restart " + file);
     // write_restart re-initialises LIGGGHTS and moves atoms between ranks
     // without rebuilding the neighbour lists: the next run must set up again
-    dem_->define("write_restart " + file);
+    // (not in an emptied box: LIGGGHTS' set-up then fails on a zero sort bin)
+    if (dem_->nParticles() > 0)
+    {
+        dem_->setUpNextRun();
+    }
     forAll(forces_, fi)
     {
         forces_[fi].writeState(file.path(), mesh_.time().timeName());

@@ -59,6 +59,7 @@ Description
 #include "OFstream.H"
 #include "liggghtsBridge.H"
 #include "insertionSchedule.H"
+#include "vansForm.H"
 #include "particleLocator.H"
 #include "couplingFields.H"
 #include "dragModel.H"
@@ -84,7 +85,7 @@ private:
 
     const fvMesh& mesh_;
     const IOdictionary& dict_;
-    const word modelType_;
+    const vansForm form_;
     const bool implicitParticles_;
     //- dragVelocity flux: particles see the velocity rebuilt from the face
     //  fluxes and the fluid a deferred correction to match (sharp eps jumps
@@ -216,7 +217,7 @@ public:
     const volVectorField& KslUs() const { return KslUs_; }
     const volVectorField& fReaction() const { return fReaction_; }
 
-    const word& modelType() const { return modelType_; }
+    vansForm form() const { return form_; }
     label demSteps() const { return demSteps_; }
     label nParticles() const { return nParticles_; }
     label nLost() const { return nLost_; }

@@ -39,9 +39,9 @@ public:
         return -s.volume()*fields_.rhoF()*fields_.g();
     }
 
-    virtual bool reactsOnFluid(const word& modelType) const
+    virtual bool reactsOnFluid(const vansForm form) const
     {
-        return modelType == "B";
+        return form == vansForm::B;
     }
 };
 

@@ -18,6 +18,7 @@ Description
 #ifndef forceModel_H
 #define forceModel_H
 
+#include "vansForm.H"
 #include "dictionary.H"
 #include "autoPtr.H"
 #include "runTimeSelectionTables.H"
@@ -84,8 +85,8 @@ public:
     virtual void writeState(const fileName& dir, const word& timeName) const
     {}
 
-    //- Does the fluid take the opposite force in VANS form modelType?
-    virtual bool reactsOnFluid(const word& modelType) const = 0;
+    //- Does the fluid take the opposite force in this VANS form?
+    virtual bool reactsOnFluid(const vansForm form) const = 0;
 
     //- Does the model read the particle spin?
     virtual bool needsOmega() const

@@ -52,9 +52,9 @@ public:
 
     virtual vector force(const particleSample& s) const;
 
-    virtual bool reactsOnFluid(const word& modelType) const
+    virtual bool reactsOnFluid(const vansForm form) const
     {
-        return modelType == "B";
+        return form == vansForm::B;
     }
 };
 

@@ -49,7 +49,7 @@ public:
 
     virtual vector force(const particleSample& s) const;
 
-    virtual bool reactsOnFluid(const word&) const
+    virtual bool reactsOnFluid(const vansForm) const
     {
         return true;
     }

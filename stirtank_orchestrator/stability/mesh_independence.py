@@ -1,0 +1,135 @@
+"""The thesis tank's liquid flow on its three meshes: power and pumping numbers, Eq. 66.
+
+Why: the thesis judged its CFD-DEM on the grid-independent mesh (§4.3.2: coarse ~45k,
+medium ~263k, fine ~468k cells; the medium one was accepted because its velocity NRMSD
+against the fine one was under 2.5 % and its torque within 1.5 %). Our thesis run uses
+the coarse mesh; this study says what that costs in the liquid flow the beads see,
+before any bead: the steady MRF flow of the thesis preset (no particles) on each
+``mesh_level``, its impeller torque, Np and Nq beside the published values, and the
+Eq. 66 NRMSD of U_z and |U| of each mesh against the finest. The comparison is over the
+whole liquid: every cell centre of the coarser mesh takes the finest mesh's value of its
+nearest cell centre (the fine cells are 2.3x smaller than the coarse ones, so the
+nearest-centre error is far below the differences judged).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import time
+from contextlib import redirect_stdout
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from stirtank_orchestrator.case.impeller_numbers import _cell_data
+from stirtank_orchestrator.case.run import INIT_DIR, develop_flow
+from stirtank_orchestrator.case.writer import write_case
+from stirtank_orchestrator.ert.readers import read_foam_field
+from stirtank_orchestrator.spec import CaseSpec
+from stirtank_orchestrator.spec.presets import preset_data
+from stirtank_orchestrator.stability.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
+from stirtank_orchestrator.stability.scene import _merge
+
+LEVELS = ("coarse", "medium", "fine")
+#: SIMPLE iterations per mesh: the residuals must fall 3 orders (issue 12) and the
+#: torque settle over the last 20 %
+ITERATIONS = 2000
+
+
+def level_spec(level: str, iterations: int = ITERATIONS) -> CaseSpec:
+    """The thesis preset, no particles, its liquid flow solved steady on ``level``."""
+    data = _merge(preset_data("thesis-550rpm"), {
+        "particles": {"count": 0, "weight_fraction": None},
+        "schedule": {"initial_flow": "steady", "steady_iterations": iterations},
+        "numerics": {"mesh_level": level, "mesh_size": None},
+    })
+    data["name"] = f"thesis-flow-{level}"
+    return CaseSpec.model_validate(data)
+
+
+def _latest(folder: Path) -> str:
+    times = [(float(d.name), d.name) for d in folder.iterdir()
+             if d.is_dir() and d.name.replace(".", "", 1).isdigit()]
+    return max(times)[1]
+
+
+def solve_level(work: Path, level: str, n_procs: int, iterations: int) -> dict[str, object]:
+    """Write, mesh and solve one level; its record and (cell centres, U)."""
+    spec = level_spec(level, iterations)
+    case = work / level
+    t0 = time.perf_counter()
+    with redirect_stdout(io.StringIO()):
+        write_case(case, spec, n_procs)
+    mesh_s = time.perf_counter() - t0
+    lines: list[str] = []
+    record = develop_flow(case, spec, n_procs, lines.append)
+    init = case / INIT_DIR
+    last = _latest(init)
+    centres, _ = _cell_data(init, last)
+    u = read_foam_field(init / last / "U").reshape(-1, 3)
+    np.save(work / f"{level}-C.npy", centres)
+    np.save(work / f"{level}-U.npy", u)
+    return {"level": level, "cells": len(centres), "mesh_seconds": round(mesh_s, 1),
+            "initial_flow": record, "log": lines}
+
+
+def compare_to(ref_centres: np.ndarray, ref_u: np.ndarray, centres: np.ndarray,
+               u: np.ndarray) -> dict[str, float]:
+    """Eq. 66 NRMSD of U_z and |U| on ``centres``, the reference taken at the nearest of
+    its own cell centres."""
+    _, nearest = cKDTree(ref_centres).query(centres)
+    ref = ref_u[nearest]
+    return {"nrmsd_Uz": nrmsd(u[:, 2], ref[:, 2]),
+            "nrmsd_U": nrmsd(np.linalg.norm(u, axis=1), np.linalg.norm(ref, axis=1))}
+
+
+def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
+          iterations: int = ITERATIONS) -> dict[str, object]:
+    """Every level, then each against the finest (Eq. 66, torque)."""
+    work.mkdir(parents=True, exist_ok=True)
+    rows = {}
+    for level in levels:
+        done = work / f"{level}.json"
+        if done.is_file():  # a study stopped part-way picks up where it was
+            rows[level] = json.loads(done.read_text())
+            continue
+        rows[level] = solve_level(work, level, n_procs, iterations)
+        done.write_text(json.dumps(rows[level], indent=2))
+    finest = levels[-1]
+    ref_c, ref_u = np.load(work / f"{finest}-C.npy"), np.load(work / f"{finest}-U.npy")
+    ref_torque = rows[finest]["initial_flow"]["impeller"]["torque"]
+    against = {}
+    for level in levels[:-1]:
+        diff = compare_to(ref_c, ref_u, np.load(work / f"{level}-C.npy"),
+                          np.load(work / f"{level}-U.npy"))
+        diff["torque"] = abs(rows[level]["initial_flow"]["impeller"]["torque"] / ref_torque - 1)
+        diff["within"] = (diff["nrmsd_Uz"] <= NRMSD_LIMIT and diff["nrmsd_U"] <= NRMSD_LIMIT
+                          and diff["torque"] <= TORQUE_LIMIT)
+        against[level] = diff
+    table = {level: {"cells": r["cells"],
+                     "power_number": r["initial_flow"]["impeller"]["power_number"],
+                     "pumping_number": r["initial_flow"]["impeller"]["pumping_number"],
+                     "torque": r["initial_flow"]["impeller"]["torque"],
+                     "torque_drift": r["initial_flow"]["impeller"]["torque_drift"],
+                     "residual_drop": r["initial_flow"]["check"]["residual_drop"],
+                     "converged": r["initial_flow"].get("converged"),
+                     "solve_seconds": r["initial_flow"]["seconds"]}
+             for level, r in rows.items()}
+    return {"levels": table, f"against_{finest}": against, "n_procs": n_procs,
+            "iterations": iterations,
+            "limits": {"nrmsd": NRMSD_LIMIT, "torque": TORQUE_LIMIT, "source": "thesis §4.3.2"},
+            "published": rows[levels[0]]["initial_flow"]["impeller"]["published"]}
+
+
+# python -m stirtank_orchestrator.stability.mesh_independence WORK [OUT.json]
+if __name__ == "__main__":
+    import sys
+
+    work_dir = Path(sys.argv[1])
+    result = study(work_dir)
+    text = json.dumps(result, indent=2)
+    print(text)
+    if len(sys.argv) > 2:
+        Path(sys.argv[2]).write_text(text + "\n")
