@@ -23,10 +23,11 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from stirtank_orchestrator.case.impeller_numbers import _cell_data
+from stirtank_orchestrator.case.impeller_numbers import _cell_data, impeller_numbers
 from stirtank_orchestrator.case.run import INIT_DIR, develop_flow
 from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.ert.readers import read_foam_field
+from stirtank_orchestrator.runner.local import ToolError
 from stirtank_orchestrator.spec import CaseSpec
 from stirtank_orchestrator.spec.presets import preset_data
 from stirtank_orchestrator.stability.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
@@ -64,9 +65,16 @@ def solve_level(work: Path, level: str, n_procs: int, iterations: int) -> dict[s
         write_case(case, spec, n_procs)
     mesh_s = time.perf_counter() - t0
     lines: list[str] = []
-    record = develop_flow(case, spec, n_procs, lines.append)
     init = case / INIT_DIR
-    last = _latest(init)
+    try:
+        record = develop_flow(case, spec, n_procs, lines.append)
+        last = _latest(init)
+    except ToolError as err:  # a flow short of the check is still measured, and says so
+        last = _latest(init)
+        numbers = impeller_numbers(init, last, spec, steady=True)
+        record = {"method": "steady", "failed": str(err), "converged": False,
+                  "check": {"residual_drop": {}},
+                  "impeller": numbers.to_dict() if numbers else {}}
     centres, _ = _cell_data(init, last)
     u = read_foam_field(init / last / "U").reshape(-1, 3)
     np.save(work / f"{level}-C.npy", centres)
@@ -115,7 +123,8 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
                      "torque_drift": r["initial_flow"]["impeller"]["torque_drift"],
                      "residual_drop": r["initial_flow"]["check"]["residual_drop"],
                      "converged": r["initial_flow"].get("converged"),
-                     "solve_seconds": r["initial_flow"]["seconds"]}
+                     "solve_seconds": r["initial_flow"].get("seconds"),
+                     "failed": r["initial_flow"].get("failed")}
              for level, r in rows.items()}
     return {"levels": table, f"against_{finest}": against, "n_procs": n_procs,
             "iterations": iterations,
