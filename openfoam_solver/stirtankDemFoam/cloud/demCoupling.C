@@ -284,41 +284,10 @@ Foam::demCoupling::demCoupling
     Info<< "Coupling every " << demSteps_ << " DEM steps, model " << vansFormNames()[form_]
         << (implicitParticles_ ? ", implicit particle drag" : "") << endl;
 
-    if (Pstream::master())
+    log_.reset(new couplingLog(mesh_.time()));
+    if (forceLog_ > 0)
     {
-        mkDir(mesh_.time().globalPath()/"postProcessing");
-        log_.reset
-        (
-            new OFstream(mesh_.time().globalPath()/"postProcessing"/"coupling.dat")
-        );
-        log_().precision(12);
-        log_()
-            << "# time nParticles nLost nNonFinite minVoidfractionRaw"
-            << " minVoidfraction sumFx sumFy sumFz courant"
-            << " tDEM tLocate tVoidfraction tForces tExchange tFluid"
-            << " sumReactingFx sumReactingFy sumReactingFz"
-            << " sumFluidSourcex sumFluidSourcey sumFluidSourcez"
-            << " sumFluidSolvedx sumFluidSolvedy sumFluidSolvedz" << nl;
-        if (forceLog_ > 0)
-        {
-            forceLogFile_.reset
-            (
-                new OFstream
-                (
-                    mesh_.time().globalPath()/"postProcessing"/"particleForces.dat"
-                )
-            );
-            forceLogFile_().precision(12);
-            OFstream& os = forceLogFile_();
-            os  << "# time id x y z Ufx Ufy Ufz vx vy vz omegax omegay omegaz"
-                << " curlUx curlUy curlUz dvdtx dvdty dvdtz"
-                << " laplacianUx laplacianUy laplacianUz dragx dragy dragz";
-            for (const word& n : names)
-            {
-                os  << ' ' << n << "x " << n << "y " << n << 'z';
-            }
-            os  << " torquex torquey torquez" << nl;
-        }
+        forceLogFile_.reset(new particleForceLog(mesh_.time(), names));
     }
 }
 
@@ -870,26 +839,7 @@ void Foam::demCoupling::logParticleForces(const UList<particleSample>& held)
     }
     Pstream::listCombineGather(rows, plusEqOp<vector>());
     Pstream::listCombineGather(seen, plusEqOp<label>());
-    if (!forceLogFile_.valid())
-    {
-        return;
-    }
-    OFstream& os = forceLogFile_();
-    for (label i = 0; i < n; ++i)
-    {
-        if (!seen[i])
-        {
-            continue;
-        }
-        os  << mesh_.time().timeName() << ' ' << i + 1;
-        for (label k = 0; k < width; ++k)
-        {
-            const vector& v = rows[i*width + k]/seen[i];
-            os  << ' ' << v.x() << ' ' << v.y() << ' ' << v.z();
-        }
-        os  << nl;
-    }
-    os.flush();
+    forceLogFile_->write(mesh_.time().timeName(), rows, seen, width);
 }
 
 
@@ -982,9 +932,25 @@ void Foam::demCoupling::evolve()
 
 void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds) const
 {
+    couplingRow row;
+    row.nParticles = nParticles_;
+    row.nLost = nLost_;
+    row.nNonFinite = nNonFinite_;
+    row.minVoidfractionRaw = rawMinVoidfraction_;
+    row.minVoidfraction = minVoidfraction_;
+    row.sumForce = sumForce_;
+    row.courant = courant;
+    row.tDem = times_.dem;
+    row.tLocate = times_.locate;
+    row.tVoidfraction = times_.voidfraction;
+    row.tForces = times_.forces;
+    row.tExchange = times_.exchange;
+    row.tFluid = fluidSeconds;
+    row.sumReacting = sumReacting_;
+    row.sumFluidSource = sumFluidSource_;
     // The source the fluid took at the end of its solve (implicit Ksl U_new):
     // the difference to sumFluidSource is the implicit drag's lag, order K dU
-    const vector solved = gSum
+    row.sumFluidSolved = gSum
     (
         rhoF_*mesh_.V()
        *(
@@ -992,21 +958,7 @@ void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds
           - Ksl_.primitiveField()*fields_.U().primitiveField()
         )
     );
-    if (!log_.valid())
-    {
-        return;
-    }
-    log_()
-        << mesh_.time().timeName() << ' ' << nParticles_ << ' ' << nLost_ << ' '
-        << nNonFinite_ << ' ' << rawMinVoidfraction_ << ' ' << minVoidfraction_ << ' '
-        << sumForce_.x() << ' ' << sumForce_.y() << ' ' << sumForce_.z() << ' '
-        << courant << ' ' << times_.dem << ' ' << times_.locate << ' '
-        << times_.voidfraction << ' ' << times_.forces << ' '
-        << times_.exchange << ' ' << fluidSeconds << ' '
-        << sumReacting_.x() << ' ' << sumReacting_.y() << ' ' << sumReacting_.z()
-        << ' ' << sumFluidSource_.x() << ' ' << sumFluidSource_.y() << ' '
-        << sumFluidSource_.z() << ' ' << solved.x() << ' ' << solved.y() << ' '
-        << solved.z() << endl;
+    log_->write(mesh_.time().timeName(), row);
 }
 
 

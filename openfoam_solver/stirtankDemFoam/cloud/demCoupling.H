@@ -60,6 +60,7 @@ Description
 #include "liggghtsBridge.H"
 #include "insertionSchedule.H"
 #include "vansForm.H"
+#include "couplingLog.H"
 #include "particleLocator.H"
 #include "couplingFields.H"
 #include "dragModel.H"
@@ -164,8 +165,8 @@ private:
     vector sumFluidSource_;
     phaseTimes times_;
 
-    mutable autoPtr<OFstream> log_;
-    mutable autoPtr<OFstream> forceLogFile_;
+    autoPtr<couplingLog> log_;
+    autoPtr<particleForceLog> forceLogFile_;
 
     void allocate(int maxTag);
     labelList heldAnywhere(const int maxTag) const;
