@@ -16,6 +16,8 @@ import subprocess
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import write_system
+from stirtank_orchestrator.case.insertion import batches
+from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.local import run_solver
 from stirtank_orchestrator.spec import CaseSpec, plan
 
@@ -83,13 +85,16 @@ def _liggghts(case: Path, script: list[str], name: str) -> float:
 
 def dem_alone(case: Path, spec: CaseSpec) -> tuple[float, int]:
     """(CPU seconds, DEM steps) of the window in LIGGGHTS alone, serial: the case's own
-    script (particles, walls, turning impeller) without the two coupling fixes."""
+    script (particles, walls, turning impeller) without the two coupling fixes, plus the
+    insertion batches."""
     pl = plan(spec)
     n = round(spec.numerics.cfd_dt / pl.dem_dt)
     insert = n  # the first coupling step, as in the coupled window (bench.scenes)
     window = round(spec.schedule.end_time / spec.numerics.cfd_dt) * n - insert
     script = [ln for ln in (case / "in.liggghts").read_text().splitlines()
               if not ln.startswith("fix cfd")]
+    # the insertion batches the coupled solver defines (all at once here: same beads)
+    script += [b.command for b in batches(spec, TankGeometry.from_spec(spec), pl)]
     head = _liggghts(case, [*script, f"run {insert}"], "dem-insert")
     whole = _liggghts(case, [*script, f"run {insert}", f"run {window}"], "dem")
     if not _LOOP.findall((case / "log.dem").read_text()):
