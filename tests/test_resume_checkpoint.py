@@ -428,3 +428,63 @@ def test_a_resumed_run_is_the_uninterrupted_run(tmp_path, n_procs):
           f"max |B-C| {d_bc:.3g} m (one {NUDGE:g} m nudge)")
     assert d_bc > 0  # the nudge reached the end
     assert d_ab <= d_bc
+
+
+def _stirred_tiny(case: Path) -> None:
+    """The demo tank on a coarse mesh with 40 beads: a mesh, a steady initial flow."""
+    data = preset_data("demo")
+    data["particles"] = {"count": N_PLANNED}
+    data["schedule"].update(end_time=0.01, insertion_duration=0.005, steady_iterations=400)
+    data["numerics"].update(mesh_size=0.03, write_interval=0.01, dump_interval=0.01)
+    case.mkdir()
+    (case / "case.toml").write_text(tomli_w.dumps(data))
+
+
+def _signal_when(case: Path, ready, signum: int, *extra: str) -> tuple[int, str]:
+    proc = subprocess.Popen([sys.executable, "-m", "stirtank_orchestrator.cli", "run",
+                             str(case), "--np", "1", *extra], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 240
+    while time.time() < deadline and proc.poll() is None and not ready():
+        time.sleep(0.02)
+    assert proc.poll() is None, proc.communicate()[0][-3000:]
+    os.kill(proc.pid, signum)
+    out, _ = proc.communicate(timeout=240)
+    return proc.returncode, out
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_a_stop_while_meshing_or_in_the_initial_flow_is_recorded_and_resumable(tmp_path):
+    """SIGTERM while the case is meshed and written, SIGINT while simpleFoam develops the
+    flow: both exit 4 with run.json `interrupted` naming the stage, leave no half-written
+    case or half-developed 0/, and the next `--resume` runs the case to its end."""
+    case = tmp_path / "stirred"
+    _stirred_tiny(case)
+    staging = lambda: any(tmp_path.glob(".stirred.tmp-*"))  # noqa: E731
+    code, out = _signal_when(case, staging, signal.SIGTERM)
+    assert code == 4, out[-3000:]
+    run = json.loads((case / "run.json").read_text())
+    assert run["status"] == "interrupted" and "SIGTERM" in run["error"]
+    assert "meshing" in run["error"]
+    assert not any(tmp_path.glob(".stirred.tmp-*"))  # the staging folder went
+    assert not (case / "constant").exists()  # nothing of the case half-written
+
+    flow_log = case / "initial-flow" / "log.simpleFoam"
+    solving = lambda: flow_log.is_file() and "Time = 20\n" in flow_log.read_text()  # noqa: E731
+    # the stopped run says "continue with --resume": with no checkpoint yet it starts over
+    code, out = _signal_when(case, solving, signal.SIGINT, "--resume")
+    assert code == 4, out[-3000:]
+    run = json.loads((case / "run.json").read_text())
+    assert run["status"] == "interrupted" and "SIGINT" in run["error"]
+    assert "initial flow" in run["error"]
+    # 0/ still holds the written fields: nothing half-developed was copied in
+    assert (case / "0" / "U").read_text() == (case / "0.orig" / "U").read_text()
+
+    done = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case),
+                           "--np", "1", "--resume"], capture_output=True, text=True,
+                          check=False)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    final = json.loads((case / "run.json").read_text())
+    assert final["status"] == "complete" and final["particles_final"] == N_PLANNED
+    assert final["initial_flow"]["method"] == "steady"

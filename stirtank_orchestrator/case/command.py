@@ -92,10 +92,13 @@ def init_command(preset: str, force: bool, case_dir: Path) -> None:
 
 
 def _write(case_dir: Path, spec: CaseSpec, n_procs: int):
+    from stirtank_orchestrator.case.run import Interrupted
     from stirtank_orchestrator.case.writer import write_case
 
     try:
         return write_case(case_dir, spec, n_procs=n_procs)
+    except Interrupted:  # a stop signal, not a failure: the caller exits 4
+        raise
     except (ToolError, RuntimeError) as err:
         click.echo(f"error: {err}", err=True)
         sys.exit(3)

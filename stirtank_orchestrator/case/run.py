@@ -186,23 +186,31 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
     (case / DIVERGENCE_FILE).unlink(missing_ok=True)
     # the caller may hold the progress: it then knows the time reached also on a failure
     progress = progress or Progress(start_time=start, end_time=end, sim_time=start)
-    with log.open("w") as out:
+    # the handlers switch before the child starts (raised in the middle of Popen, the
+    # stop was swallowed by a fork hook); a stop while it starts ends it: it has nothing
+    # to checkpoint yet, and its own handler may not be set
+    with log.open("w") as out, forward_signals() as signals:
         proc = subprocess.Popen(args, cwd=case, env=foam_env(), stdout=out,
                                 stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                 start_new_session=True, pass_fds=pass_fds,
                                 preexec_fn=die_with_parent(CHECKPOINT_SIGNAL))
-        with forward_signals(proc) as signals:
-            last = 0.0
-            while proc.poll() is None:
-                time.sleep(0.5)
-                progress.update(log)
-                if time.perf_counter() - last >= PROGRESS_EVERY:
-                    line = progress.fresh_line()
-                    if line is not None:
-                        echo("  " + line)
-                    last = time.perf_counter()
-                    if heartbeat is not None:
-                        heartbeat(progress)
+        if signals.received is not None:  # stopped before the child could checkpoint
+            proc.kill()
+            proc.wait()
+            raise Interrupted(f"interrupted by {signal.Signals(signals.received).name} as "
+                              f"{Path(app).name} started")
+        signals.attach(proc)
+        last = 0.0
+        while proc.poll() is None:
+            time.sleep(0.5)
+            progress.update(log)
+            if time.perf_counter() - last >= PROGRESS_EVERY:
+                line = progress.fresh_line()
+                if line is not None:
+                    echo("  " + line)
+                last = time.perf_counter()
+                if heartbeat is not None:
+                    heartbeat(progress)
     progress.update(log)
     line = progress.fresh_line()
     if line is not None:  # the last line once, not again when nothing moved since
@@ -409,7 +417,7 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
 
     SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1)
 
-    def __init__(self, proc: subprocess.Popen[bytes]):
+    def __init__(self, proc: subprocess.Popen[bytes] | None = None):
         self.proc = proc
         self.saved: dict[int, object] = {}
         self.received: int | None = None
@@ -419,8 +427,12 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
         self.received = signum
         if self.received_at is None:
             self.received_at = time.perf_counter()
-        if self.proc.poll() is None:
+        if self.proc is not None and self.proc.poll() is None:
             self.proc.send_signal(CHECKPOINT_SIGNAL)
+
+    def attach(self, proc: subprocess.Popen[bytes]) -> None:
+        """The child has started: from now on a stop signal becomes its checkpoint."""
+        self.proc = proc
 
     def __enter__(self) -> forward_signals:
         try:
