@@ -49,10 +49,18 @@ def run_member(sweep: Path, name: str, n_procs: int) -> int:
     with (case / RUN_LOG).open("a") as log:
         log.write(f"# {time.strftime('%Y-%m-%d %H:%M:%S')} {backend} job {job}\n")
         log.flush()
-        proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT,
-                                stdin=subprocess.DEVNULL)
-        with forward_signals(proc):
-            rc = proc.wait()
+        # forwarding is on before the child starts; a stop while it starts ends it (it
+        # has not run anything to checkpoint, and its own handlers may not be set)
+        with forward_signals() as signals:
+            proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT,
+                                    stdin=subprocess.DEVNULL)
+            if signals.received is not None:
+                proc.kill()
+                proc.wait()
+                rc = EXIT_INTERRUPTED
+            else:
+                signals.attach(proc)
+                rc = proc.wait()
     run = read_run(case)
     if rc == 0 and run.get("status") == "complete":
         write_marker(sweep, name, "complete", job_id=job, backend=backend)
