@@ -194,12 +194,11 @@ def _run_logged(case: Path, app: str, n_procs: int, end: float,
                                 stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                 start_new_session=True, pass_fds=pass_fds,
                                 preexec_fn=die_with_parent(CHECKPOINT_SIGNAL))
-        if signals.received is not None:  # stopped before the child could checkpoint
+        if signals.attach(proc):  # stopped before the child could checkpoint
             proc.kill()
             proc.wait()
             raise Interrupted(f"interrupted by {signal.Signals(signals.received).name} as "
                               f"{Path(app).name} started")
-        signals.attach(proc)
         last = 0.0
         while proc.poll() is None:
             time.sleep(0.5)
@@ -430,9 +429,11 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
         if self.proc is not None and self.proc.poll() is None:
             self.proc.send_signal(CHECKPOINT_SIGNAL)
 
-    def attach(self, proc: subprocess.Popen[bytes]) -> None:
-        """The child has started: from now on a stop signal becomes its checkpoint."""
+    def attach(self, proc: subprocess.Popen[bytes]) -> bool:
+        """The child has started: from now on a stop signal becomes its checkpoint. True
+        when a stop came before (the caller ends the child: it has nothing to save)."""
         self.proc = proc
+        return self.received is not None
 
     def __enter__(self) -> forward_signals:
         try:

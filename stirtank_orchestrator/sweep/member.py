@@ -54,12 +54,11 @@ def run_member(sweep: Path, name: str, n_procs: int) -> int:
         with forward_signals() as signals:
             proc = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT,
                                     stdin=subprocess.DEVNULL)
-            if signals.received is not None:
+            if signals.attach(proc):
                 proc.kill()
                 proc.wait()
                 rc = EXIT_INTERRUPTED
             else:
-                signals.attach(proc)
                 rc = proc.wait()
     run = read_run(case)
     if rc == 0 and run.get("status") == "complete":
