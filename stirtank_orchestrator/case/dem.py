@@ -18,7 +18,13 @@ import math
 from pathlib import Path
 
 from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
-from stirtank_orchestrator.case.insertion import INSERTION_FIX, insertion_band, packed_in_script
+from stirtank_orchestrator.case.insertion import (
+    INSERTION_FIX,
+    SETUP_STEP,
+    insertion_band,
+    pack_command,
+    packed_in_script,
+)
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import liggghts_walls
 from stirtank_orchestrator.geometry.tank import TANK, TankGeometry
@@ -66,9 +72,7 @@ def _bed(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[str]:
     # coupled run's first step (dumps, restarts)
     steps = round(spec.schedule.initial_bed_settle / plan.dem_dt)
     return lines + [
-        f"fix {INSERTION_FIX} all insert/pack seed {SEEDS[2]} distributiontemplate pdd "
-        "maxattempt 1000 insert_every once overlapcheck yes all_in yes "
-        f"vel constant 0.0 0.0 0.0 particles_in_region {plan.n_particles} region ins",
+        pack_command(INSERTION_FIX, SEEDS[2], plan.n_particles, SETUP_STEP),
         "fix settle all nve/sphere", f"run {steps}", "unfix settle",
         f"unfix {INSERTION_FIX}", "reset_timestep 0"]
 

@@ -27,7 +27,6 @@ from stirtank_orchestrator.openfoam.dictionaries import render_to, write_dict, w
 from stirtank_orchestrator.spec.derived import Plan
 from stirtank_orchestrator.spec.model import CaseSpec
 
-#: the LIGGGHTS insertion fix's ID (case.dem writes it; the solver drops it when done)
 #: turbulence intensity and length scale (fraction of D) of the initial k and epsilon
 INITIAL_INTENSITY = 0.05
 INITIAL_LENGTH = 0.07

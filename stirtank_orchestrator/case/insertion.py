@@ -9,7 +9,7 @@ the DEM run that reaches the batch's step, and dropped after it, draws the same 
 in the uninterrupted run and in any resumed one: a resume changes nothing it depends on.
 Dropping it also spares LIGGGHTS the finished fix's cost on every later ``run``.
 
-The bands's batches follow the thesis's schedule (a rate over ``insertion_duration``); a
+The band's batches follow the thesis's schedule (a rate over ``insertion_duration``); a
 charge placed at t = 0 (``initial_suspension``, or a bed without a settling fall) is one
 batch at the solver's set-up step. A bed that settles is packed and settled in the script.
 """
@@ -76,7 +76,8 @@ def batch_seed(k: int) -> int:
     return n
 
 
-def _pack(fix: str, seed: int, count: int, step: int) -> str:
+def pack_command(fix: str, seed: int, count: int, step: int) -> str:
+    """One ``insert/pack`` of ``count`` beads into region ``ins`` at DEM step ``step``."""
     return (f"fix {fix} all insert/pack seed {seed} distributiontemplate pdd maxattempt 1000 "
             f"insert_every once start {step} {OVERLAP} particles_in_region {count} "
             "region ins")
@@ -94,7 +95,8 @@ def batches(spec: CaseSpec, geo: TankGeometry, plan: Plan) -> list[Batch]:
     if packed_in_script(spec) or n_beads == 0:
         return []
     if s.all_in_at_start:
-        return [Batch("ins0", SETUP_STEP, n_beads, _pack("ins0", SEEDS[2], n_beads, SETUP_STEP))]
+        pack = pack_command("ins0", SEEDS[2], n_beads, SETUP_STEP)
+        return [Batch("ins0", SETUP_STEP, n_beads, pack)]
     r_in, r_out, z0, z1 = insertion_band(spec, geo)
     band = math.pi * (r_out**2 - r_in**2) * (z1 - z0)
     v_one = math.pi * spec.particles.diameter**3 / 6.0

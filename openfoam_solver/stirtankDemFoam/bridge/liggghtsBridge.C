@@ -76,7 +76,7 @@ void LiggghtsBridge::run(int nSteps)
 void LiggghtsBridge::define(const std::string& cmd)
 {
     command(cmd);
-    setupNext_ = true;
+    setUpNextRun();
 }
 
 
@@ -146,27 +146,31 @@ void LiggghtsBridge::pushFluidForce(double** drag, double** Ksl, double** uf) co
     auto* lmp = static_cast<LAMMPS_NS::LAMMPS*>(lmp_);
     LAMMPS_NS::Modify& modify = *lmp->modify;
     LAMMPS_NS::Atom& atom = *lmp->atom;
-    const int iDrag = modify.find_fix("dragforce");
     const bool implicit = Ksl && uf;
-    const int iK = implicit ? modify.find_fix("Ksl") : -1;
-    const int iU = implicit ? modify.find_fix("uf") : -1;
+    LAMMPS_NS::Fix* fDrag = modify.fix[modify.find_fix("dragforce")];
+    LAMMPS_NS::Fix* fK = implicit ? modify.fix[modify.find_fix("Ksl")] : nullptr;
+    LAMMPS_NS::Fix* fU = implicit ? modify.fix[modify.find_fix("uf")] : nullptr;
+    // what couple/cfd/force adds to f in post_force at particle velocity v:
+    // the explicit dragforce, plus Ksl (uf - v) for the implicit variant
+    const auto fluidForce = [&](int i, int d, double v)
+    {
+        double f = fDrag->array_atom[i][d];
+        if (implicit)
+        {
+            f += fK->vector_atom[i]*(fU->array_atom[i][d] - v);
+        }
+        return f;
+    };
     const int n = atom.nlocal;
-    // what the last post_force added to f: Ksl (uf - v) at the half-step
-    // velocity (v - dt/2 f/m now) plus the explicit dragforce
+    // the last post_force saw the half-step velocity, v - dt/2 f/m now
     std::vector<double> old(3*n, 0.0);
     const double halfDt = 0.5*lmp->update->dt*lmp->force->ftm2v;
     for (int i = 0; i < n; ++i)
     {
         for (int d = 0; d < 3; ++d)
         {
-            double f = iDrag >= 0 ? modify.fix[iDrag]->array_atom[i][d] : 0.0;
-            if (iK >= 0 && iU >= 0)
-            {
-                const double vHalf = atom.v[i][d] - halfDt*atom.f[i][d]/atom.rmass[i];
-                f += modify.fix[iK]->vector_atom[i]
-                    *(modify.fix[iU]->array_atom[i][d] - vHalf);
-            }
-            old[3*i + d] = f;
+            old[3*i + d] =
+                fluidForce(i, d, atom.v[i][d] - halfDt*atom.f[i][d]/atom.rmass[i]);
         }
     }
     push("dragforce", "vector-atom", drag);
@@ -175,18 +179,12 @@ void LiggghtsBridge::pushFluidForce(double** drag, double** Ksl, double** uf) co
         push("Ksl", "scalar-atom", Ksl);
         push("uf", "vector-atom", uf);
     }
-    // ... and what a set-up would add now, at the full-step velocity
+    // ... and a set-up would add the new force at the full-step velocity
     for (int i = 0; i < n; ++i)
     {
         for (int d = 0; d < 3; ++d)
         {
-            double f = iDrag >= 0 ? modify.fix[iDrag]->array_atom[i][d] : 0.0;
-            if (iK >= 0 && iU >= 0)
-            {
-                f += modify.fix[iK]->vector_atom[i]
-                    *(modify.fix[iU]->array_atom[i][d] - atom.v[i][d]);
-            }
-            atom.f[i][d] += f - old[3*i + d];
+            atom.f[i][d] += fluidForce(i, d, atom.v[i][d]) - old[3*i + d];
         }
     }
 }

@@ -31,7 +31,6 @@ class LiggghtsBridge
     //  was removed
     bool setupNext_;
 
-
 public:
 
     //- Start LIGGGHTS on comm, log to logFile, and read the input script

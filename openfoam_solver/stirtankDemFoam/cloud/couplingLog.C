@@ -56,9 +56,9 @@ void Foam::couplingLog::write(const word& timeName, const couplingRow& r) const
     os  << timeName << ' ' << r.nParticles << ' ' << r.nLost << ' ' << r.nNonFinite
         << ' ' << r.minVoidfractionRaw << ' ' << r.minVoidfraction;
     v(os, r.sumForce);
-    os  << ' ' << r.courant << ' ' << r.tDem << ' ' << r.tLocate << ' '
-        << r.tVoidfraction << ' ' << r.tForces << ' ' << r.tExchange << ' '
-        << r.tFluid;
+    os  << ' ' << r.courant << ' ' << r.times.dem << ' ' << r.times.locate << ' '
+        << r.times.voidfraction << ' ' << r.times.forces << ' ' << r.times.exchange
+        << ' ' << r.tFluid;
     v(os, r.sumReacting);
     v(os, r.sumFluidSource);
     v(os, r.sumFluidSolved);

@@ -28,6 +28,13 @@ SourceFiles
 namespace Foam
 {
 
+//- Wall seconds of one coupling step's phases
+struct phaseTimes
+{
+    scalar dem = 0, locate = 0, voidfraction = 0, forces = 0, exchange = 0;
+};
+
+
 //- One coupling step's figures, a row of coupling.dat
 struct couplingRow
 {
@@ -38,9 +45,8 @@ struct couplingRow
     scalar minVoidfraction = 1;
     vector sumForce = Zero;
     scalar courant = 0;
-    // wall seconds of the step's phases
-    scalar tDem = 0, tLocate = 0, tVoidfraction = 0, tForces = 0, tExchange = 0,
-        tFluid = 0;
+    phaseTimes times;
+    scalar tFluid = 0;
     vector sumReacting = Zero;
     vector sumFluidSource = Zero;
     vector sumFluidSolved = Zero;

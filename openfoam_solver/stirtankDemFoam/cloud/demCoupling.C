@@ -940,11 +940,7 @@ void Foam::demCoupling::writeLog(const scalar courant, const scalar fluidSeconds
     row.minVoidfraction = minVoidfraction_;
     row.sumForce = sumForce_;
     row.courant = courant;
-    row.tDem = times_.dem;
-    row.tLocate = times_.locate;
-    row.tVoidfraction = times_.voidfraction;
-    row.tForces = times_.forces;
-    row.tExchange = times_.exchange;
+    row.times = times_;
     row.tFluid = fluidSeconds;
     row.sumReacting = sumReacting_;
     row.sumFluidSource = sumFluidSource_;

@@ -74,15 +74,6 @@ namespace Foam
 
 class demCoupling
 {
-public:
-
-    //- Wall time spent per phase of the coupling step [s]
-    struct phaseTimes
-    {
-        scalar dem = 0, locate = 0, voidfraction = 0, forces = 0, exchange = 0;
-    };
-
-private:
 
     const fvMesh& mesh_;
     const IOdictionary& dict_;
@@ -163,6 +154,7 @@ private:
     vector sumForce_;
     vector sumReacting_;
     vector sumFluidSource_;
+    //- Wall time spent per phase of the coupling step [s]
     phaseTimes times_;
 
     autoPtr<couplingLog> log_;

@@ -38,47 +38,39 @@ Foam::insertionSchedule::insertionSchedule
             ++skipped;
             continue;
         }
-        pending_.append(b);
+        batches_.append(b);
     }
     if (skipped)
     {
         Info<< "Insertion: " << skipped << " batch(es) before step "
-            << currentStep << " already in, " << pending_.size()
+            << currentStep << " already in, " << batches_.size()
             << " to come" << endl;
     }
 }
 
 
-bool Foam::insertionSchedule::defineDue
+void Foam::insertionSchedule::defineDue
 (
     stirtank::LiggghtsBridge& dem,
     const label currentStep,
     const label nSteps
 )
 {
-    label i = 0;
-    while (i < pending_.size() && pending_[i].step <= currentStep + nSteps)
+    defined_ = next_;
+    while (next_ < batches_.size() && batches_[next_].step <= currentStep + nSteps)
     {
+        const batch& b = batches_[next_];
         // LIGGGHTS refuses a start at or before the current step
-        if (pending_[i].step <= currentStep)
+        if (b.step <= currentStep)
         {
             FatalErrorInFunction
-                << "insertion batch " << pending_[i].fix << " at step "
-                << pending_[i].step << " was missed (now at step "
-                << currentStep << ")" << exit(FatalError);
+                << "insertion batch " << b.fix << " at step " << b.step
+                << " was missed (now at step " << currentStep << ")"
+                << exit(FatalError);
         }
-        dem.define(pending_[i].command);
-        defined_.append(pending_[i]);
-        ++i;
+        dem.define(b.command);
+        ++next_;
     }
-    if (i)
-    {
-        // the batches are in step order: those defined are the first i
-        SubList<batch> rest(pending_, pending_.size() - i, i);
-        DynamicList<batch> left(rest);
-        pending_.transfer(left);
-    }
-    return i > 0;
 }
 
 
@@ -88,19 +80,20 @@ void Foam::insertionSchedule::dropDone
     const label particlesBefore
 )
 {
-    if (defined_.empty())
+    if (defined_ == next_)
     {
         return;
     }
+    const SubList<batch> done(batches_, next_ - defined_, defined_);
     label asked = 0;
-    for (const batch& b : defined_)
+    for (const batch& b : done)
     {
         dem.unfix(b.fix);
         asked += b.count;
     }
     const label now = label(dem.nParticles());
     Info<< "Insertion:";
-    for (const batch& b : defined_)
+    for (const batch& b : done)
     {
         Info<< ' ' << b.fix << " (step " << b.step << ", " << b.count << ')';
     }
@@ -112,5 +105,5 @@ void Foam::insertionSchedule::dropDone
             << "the band took " << now - particlesBefore << " of " << asked
             << " beads (crowded: LIGGGHTS found no room for the rest)" << endl;
     }
-    defined_.clear();
+    defined_ = next_;
 }

@@ -53,11 +53,13 @@ class insertionSchedule
         string command;
     };
 
-    //- Batches still to insert, in step order
-    DynamicList<batch> pending_;
+    //- The batches after the step the run started from, in step order
+    DynamicList<batch> batches_;
 
-    //- Fixes defined for the DEM run in progress, with their counts
-    DynamicList<batch> defined_;
+    //- [defined_, next_): the batches whose fixes the DEM run in progress
+    //  holds; from next_ on: those still to come
+    label defined_ = 0;
+    label next_ = 0;
 
 public:
 
@@ -65,16 +67,12 @@ public:
     insertionSchedule(const dictionary& insertionDict, label currentStep);
 
     //- Define the fixes of the batches that enter in the DEM run of
-    //  nSteps steps from currentStep; true when any was defined (LIGGGHTS
-    //  must then set up again before the run)
-    bool defineDue(stirtank::LiggghtsBridge& dem, label currentStep, label nSteps);
+    //  nSteps steps from currentStep (LIGGGHTS then sets up again)
+    void defineDue(stirtank::LiggghtsBridge& dem, label currentStep, label nSteps);
 
     //- After the run: drop the fixes defineDue made, and log each batch
     //  against the beads LIGGGHTS holds (particlesBefore: before the run)
     void dropDone(stirtank::LiggghtsBridge& dem, label particlesBefore);
-
-    //- Batches not inserted yet
-    label nPending() const { return pending_.size(); }
 };
 
 } // namespace Foam
