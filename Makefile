@@ -51,4 +51,4 @@ bench: all
 	$(PYTHON) -m stirtank_orchestrator.bench  # BENCH_QUICK=1: demo only, one repeat
 
 clean:
-	rm -rf build/bin openfoam_solver/stirtankDemFoam/Make/linux64*
+	rm -rf build/bin build/lib openfoam_solver/*/Make/linux64* openfoam_solver/*/lnInclude

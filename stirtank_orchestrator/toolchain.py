@@ -15,6 +15,8 @@ from stirtank_orchestrator.templates import REPO_ROOT
 BUILD = REPO_ROOT / "build"
 HEADERS = BUILD / "openfoam-src" / ".prepared"
 SOLVER = BUILD / "bin" / "stirtankDemFoam"
+#: the model library the solver links (found through its run path, ``bin/../lib``)
+MODELS = BUILD / "lib" / "libstirtankDemModels.so"
 
 
 @dataclass(frozen=True)
@@ -55,6 +57,8 @@ def checks() -> list[Check]:
               "make toolchain"),
         Check("coupled solver stirtankDemFoam", SOLVER.is_file(),
               str(SOLVER) if SOLVER.is_file() else "not built", "make solver"),
+        Check("model library libstirtankDemModels", MODELS.is_file(),
+              str(MODELS) if MODELS.is_file() else "not built", "make solver"),
         Check("Slurm (sbatch)", shutil.which("sbatch") is not None,
               shutil.which("sbatch") or "missing (only for --backend slurm)",
               "apt-get install slurm-wlm munge"),

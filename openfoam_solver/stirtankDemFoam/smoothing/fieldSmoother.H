@@ -21,7 +21,7 @@ Description
 #ifndef fieldSmoother_H
 #define fieldSmoother_H
 
-#include "fvCFD.H"
+#include "volFields.H"
 
 namespace Foam
 {
@@ -34,54 +34,19 @@ class fieldSmoother
 
 public:
 
-    fieldSmoother(const fvMesh& mesh, const dictionary& dict, const scalar dRef)
-    :
-        mesh_(mesh),
-        L2_("L2", dimArea, 0.0),
-        solverDict_()
-    {
-        const dictionary& sd = dict.subOrEmptyDict("smoothing");
-        const scalar lengthInD = sd.getOrDefault<scalar>("length", 0);
-        if (lengthInD < 0)
-        {
-            FatalIOErrorInFunction(sd)
-                << "smoothing length " << lengthInD
-                << " must be >= 0 (particle diameters)" << exit(FatalIOError);
-        }
-        L2_.value() = sqr(lengthInD*dRef);
-        solverDict_.add("solver", word("PCG"));
-        solverDict_.add("preconditioner", word("DIC"));
-        solverDict_.add("tolerance", sd.getOrDefault<scalar>("tolerance", 1e-12));
-        solverDict_.add("relTol", scalar(0));
-        if (active())
-        {
-            Info<< "    smoothing over " << lengthInD << " diameters ("
-                << Foam::sqrt(L2_.value()) << " m)" << endl;
-        }
-    }
+    //- Smoothing length from dict's smoothing { length; } in diameters of
+    //  dRef [m]
+    fieldSmoother(const fvMesh& mesh, const dictionary& dict, const scalar dRef);
 
     bool active() const
     {
         return L2_.value() > 0;
     }
 
+    //- Smooth f in place (nothing when off); kept for scalar and vector
+    //  fields, the only ones the coupling smooths
     template<class Type>
-    void smooth(GeometricField<Type, fvPatchField, volMesh>& f) const
-    {
-        if (!active())
-        {
-            return;
-        }
-        const GeometricField<Type, fvPatchField, volMesh> f0("f0", f);
-        fvMatrix<Type> eqn
-        (
-            fvm::Sp(dimensionedScalar("one", dimless, 1), f)
-          - fvm::laplacian(L2_, f, "laplacian(smoothing)")
-         ==
-            f0
-        );
-        eqn.solve(solverDict_);
-    }
+    void smooth(GeometricField<Type, fvPatchField, volMesh>& f) const;
 };
 
 } // namespace Foam

@@ -1,0 +1,120 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+
+Class
+    Foam::voidfractionField
+
+Description
+    The fluid's void fraction built from the beads each coupling step: the
+    run-time selected model spreads each bead's volume over cells, cells
+    smaller than a bead pass on what they cannot hold (packingLimiter), then
+    the optional smoothing and the lower bound. Keeps the raw minimum (after
+    the cap, before smoothing and the bound) that the stability check
+    judges.
+
+    Inserted and removed beads: a bead LIGGGHTS inserts during a coupling
+    step did not move in from anywhere, so it displaces no fluid; one deleted
+    (an outlet, a region) did not move away. Their volume must not enter
+    continuity's d(eps)/dt, else one batch is a volume source of its whole
+    solid volume in one step (Courant spikes, pressure blow-up). So the
+    old-time eps is shifted by exactly the new (removed) beads' share of
+    eps: d(eps)/dt then carries only the motion of beads that were there at
+    both ends of the step. Chosen over ramping a new bead's volume in over a
+    few steps because it is exact in one step, has no tuning and leaves the
+    drag and eps of the new bead right at once. Beads are told apart by tag,
+    present or not at the previous coupling step.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef voidfractionField_H
+#define voidfractionField_H
+
+#include "volFields.H"
+#include "demExchange.H"
+#include "voidFractionModel.H"
+#include "fieldSmoother.H"
+#include "packingLimiter.H"
+
+namespace Foam
+{
+
+class voidfractionField
+{
+    const fvMesh& mesh_;
+    volScalarField& voidfraction_;
+    const scalar voidfractionMin_;
+    autoPtr<voidFractionModel> model_;
+    const fieldSmoother& smoother_;
+    //- Caps each cell's solid fraction, passing the excess on (small cells)
+    packingLimiter packing_;
+
+    // Last coupling step's beads by tag, for insertion and removal
+    boolList present_;
+    List<point> xPrev_;
+    scalarList rPrev_;
+    labelList cellsPrev_;
+    label nInserted_;
+    label nRemoved_;
+
+    scalar rawMin_;
+    label rawMinCell_;
+    scalar min_;
+
+    //- Solid volume per cell of the beads picked by use
+    tmp<scalarField> solidVolume
+    (
+        const boolList& use,
+        const UList<point>& x,
+        const UList<scalar>& r,
+        const labelList& cells
+    ) const;
+
+    //- Capped per cell, smoothed and bounded, exactly as the fluid sees it
+    tmp<scalarField> voidfractionOf(const scalarField& solidVolume) const;
+
+    //- Shift the old time(s) by shift, within the bounds
+    void shiftOldTime(const scalarField& shift);
+
+public:
+
+    voidfractionField
+    (
+        const dictionary& dict,
+        const particleLocator& locator,
+        const fieldSmoother& smoother,
+        volScalarField& voidfraction
+    );
+
+    //- The void fraction of the beads in cells; with shiftOldTime the beads
+    //  inserted or removed since the last call leave d(eps)/dt alone
+    void update
+    (
+        const demExchange& beads,
+        const labelList& cells,
+        bool shiftOldTime
+    );
+
+    //- A run resumed from a checkpoint: its beads (tags up to maxTag) were
+    //  in at the old time, so a later tag is an insertion
+    void presentAtCheckpoint(const demExchange& beads, label maxTag);
+
+    //- A fresh start: no d(eps)/dt from the initial eps = 1
+    void startFromCurrent();
+
+    //- The field the fluid solves with
+    const volScalarField& field() const { return voidfraction_; }
+    scalar voidfractionMin() const { return voidfractionMin_; }
+    //- Minimum after the cap, before smoothing and the lower bound
+    scalar rawMin() const { return rawMin_; }
+    label rawMinCell() const { return rawMinCell_; }
+    //- Minimum as the fluid sees it
+    scalar fluidMin() const { return min_; }
+    //- Beads that appeared (disappeared) since the last update
+    label nInserted() const { return nInserted_; }
+    label nRemoved() const { return nRemoved_; }
+};
+
+} // namespace Foam
+
+#endif

@@ -1,0 +1,275 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+\*---------------------------------------------------------------------------*/
+
+#include "particleLocator.H"
+#include "cyclicPolyPatch.H"
+#include "processorPolyPatch.H"
+#include "Random.H"
+
+namespace
+{
+
+//- An octree over the given faces of mesh (null when there are none)
+Foam::autoPtr<Foam::indexedOctree<Foam::treeDataFace>> faceTree
+(
+    const Foam::fvMesh& mesh,
+    const Foam::labelList& faces
+)
+{
+    using namespace Foam;
+    if (faces.empty())
+    {
+        return nullptr;
+    }
+    Random rnd(123);
+    return autoPtr<indexedOctree<treeDataFace>>::New
+    (
+        treeDataFace(true, mesh, faces),
+        treeBoundBox(mesh.points()).extend(rnd, 1e-4),
+        8, 10, 3.0
+    );
+}
+
+} // namespace
+
+
+Foam::particleLocator::particleLocator(const fvMesh& mesh)
+:
+    mesh_(mesh),
+    // Face planes, not the default tet decomposition: every cell this
+    // solver meets is convex (gmsh tets, blockMesh hexes), where the plane
+    // test is exact, and the octree's point-in-cell tests by tets were
+    // 7 % of a rank's time on the thesis run (the divided model's points)
+    search_(mesh, polyMesh::FACE_PLANES),
+    bounds_(mesh.points(), false),
+    globalBounds_(mesh.points(), true),
+    periodic_(false)
+{
+    // A little slack so points on the boundary are not rejected
+    bounds_.inflate(1e-6);
+    DynamicList<label> processorFaces;
+    DynamicList<label> wallFaces;
+    for (const polyPatch& pp : mesh.boundaryMesh())
+    {
+        if (isA<cyclicPolyPatch>(pp) && pp.size())
+        {
+            const vector n = pp.faceNormals()[0];
+            for (direction d = 0; d < 3; ++d)
+            {
+                periodic_[d] = periodic_[d] || mag(n[d]) > 1 - 1e-6;
+            }
+        }
+        if (isA<processorPolyPatch>(pp))
+        {
+            processorFaces.append(identity(pp.size(), pp.start()));
+        }
+        else if (!pp.coupled())
+        {
+            wallFaces.append(identity(pp.size(), pp.start()));
+        }
+    }
+    for (direction d = 0; d < 3; ++d)
+    {
+        reduce(periodic_[d], orOp<bool>());
+    }
+    processorFaces_ = faceTree(mesh, processorFaces);
+    wallFaces_ = faceTree(mesh, wallFaces);
+}
+
+
+Foam::point Foam::particleLocator::wrap(const point& p) const
+{
+    point q(p);
+    for (direction d = 0; d < 3; ++d)
+    {
+        if (periodic_[d])
+        {
+            const scalar lo = globalBounds_.min()[d];
+            const scalar span = globalBounds_.max()[d] - lo;
+            q[d] = lo + (q[d] - lo) - span*std::floor((q[d] - lo)/span);
+        }
+    }
+    return q;
+}
+
+
+bool Foam::particleLocator::reachesFromOutside
+(
+    const point& x,
+    const scalar r
+) const
+{
+    if (!processorFaces_.valid())
+    {
+        return false;
+    }
+    const point p(wrap(x));
+    if (!bounds_.overlaps(p, sqr(r)))
+    {
+        return false;
+    }
+    return processorFaces_->findNearest(p, sqr(r)).hit();
+}
+
+
+Foam::label Foam::particleLocator::findNearWall
+(
+    const point& x,
+    const scalar tol,
+    scalar& distance
+) const
+{
+    // The distance to the face itself, not to its plane with an in-plane
+    // allowance: a bead centre 9 um inside a thesis blade, over the edge of
+    // two coplanar triangles, was 3.37 mm in-plane from the centre of the
+    // one found (sqrt(area) + r = 3.34 mm) and was counted lost
+    distance = GREAT;
+    if (!wallFaces_.valid())
+    {
+        return -1;
+    }
+    const point p(wrap(x));
+    if (!bounds_.overlaps(p, sqr(tol)))
+    {
+        return -1;
+    }
+    const pointIndexHit hit = wallFaces_->findNearest(p, sqr(tol));
+    if (!hit.hit())
+    {
+        return -1;
+    }
+    distance = mag(hit.hitPoint() - p);
+    const label facei = wallFaces_->shapes().faceLabels()[hit.index()];
+    return mesh_.faceOwner()[facei];
+}
+
+
+bool Foam::particleLocator::crossedFaces
+(
+    const point& x,
+    const scalar r,
+    const label cell,
+    DynamicList<label>& faces,
+    DynamicList<scalar>& depths
+) const
+{
+    faces.clear();
+    depths.clear();
+    const point p(wrap(x));
+    for (const label facei : mesh_.cells()[cell])
+    {
+        const vector& Sf = mesh_.faceAreas()[facei];
+        const scalar magSf = mag(Sf);
+        if (magSf < VSMALL)
+        {
+            return false;
+        }
+        const bool own = mesh_.faceOwner()[facei] == cell;
+        const scalar d =
+            (own ? 1.0 : -1.0)*(Sf & (mesh_.faceCentres()[facei] - p))/magSf;
+        if (d < r)
+        {
+            if
+            (
+                !mesh_.isInternalFace(facei)
+             && mesh_.boundaryMesh()
+                [
+                    mesh_.boundaryMesh().whichPatch(facei)
+                ].coupled()
+            )
+            {
+                return false;
+            }
+            faces.append(facei);
+            depths.append(d);
+        }
+    }
+    return true;
+}
+
+
+Foam::label Foam::particleLocator::findNear
+(
+    const point& x,
+    const label cell
+) const
+{
+    if (cell < 0)
+    {
+        return find(x, cell);
+    }
+    const point p(wrap(x));
+    bool inside = true;
+    // Beyond a wall or processor face of the cell: the point is outside this
+    // rank's fluid there, and meshSearch's walk and octree (the costliest
+    // part of the divided model on the thesis mesh) would only confirm it,
+    // or find a cell across a thin blade that the bead does not reach
+    bool beyondOwnBoundary = false;
+    for (const label facei : mesh_.cells()[cell])
+    {
+        const bool own = mesh_.faceOwner()[facei] == cell;
+        const scalar s =
+            (p - mesh_.faceCentres()[facei]) & mesh_.faceAreas()[facei];
+        if ((own ? s : -s) <= 0)
+        {
+            continue;
+        }
+        inside = false;
+        if (!mesh_.isInternalFace(facei))
+        {
+            const polyPatch& pp =
+                mesh_.boundaryMesh()[mesh_.boundaryMesh().whichPatch(facei)];
+            // cyclic faces wrap: the point may be in a cell far away
+            beyondOwnBoundary =
+                beyondOwnBoundary
+             || !pp.coupled() || isA<processorPolyPatch>(pp);
+        }
+        else
+        {
+            const label nb =
+                own
+              ? mesh_.faceNeighbour()[facei]
+              : mesh_.faceOwner()[facei];
+            if (mesh_.pointInCell(p, nb, polyMesh::FACE_PLANES))
+            {
+                return nb;
+            }
+        }
+    }
+    if (inside)
+    {
+        return cell;
+    }
+    // Near an edge or a corner: the cells that share a point with cell
+    for (const label pointi : mesh_.cellPoints()[cell])
+    {
+        for (const label c : mesh_.pointCells()[pointi])
+        {
+            if (c != cell && mesh_.pointInCell(p, c, polyMesh::FACE_PLANES))
+            {
+                return c;
+            }
+        }
+    }
+    return beyondOwnBoundary ? -1 : find(x, cell);
+}
+
+
+Foam::label Foam::particleLocator::find(const point& x, const label seed) const
+{
+    const point p(wrap(x));
+    if (!bounds_.contains(p))
+    {
+        return -1;
+    }
+    if (seed >= 0 && mesh_.pointInCell(p, seed, polyMesh::FACE_PLANES))
+    {
+        return seed;
+    }
+    // The walk from the seed stops at walls (shaft, blades, baffles are
+    // holes in the fluid): then search the octree
+    const label walked = seed >= 0 ? search_.findCell(p, seed, true) : -1;
+    return walked >= 0 ? walked : search_.findCell(p, -1, true);
+}

@@ -1,0 +1,103 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+
+Class
+    Foam::particleLocator
+
+Description
+    Finds the local cell holding a point, fast for particles that moved
+    little: the last known cell is tried first, then a walk from it, then
+    the octree (the walk alone fails behind internal walls). Points outside
+    this rank's bounding box are rejected without a search (every rank sees
+    every particle).
+
+    Axes closed by cyclic patches are periodic: LIGGGHTS lets a particle
+    stray past the box between re-neighbourings, so points are wrapped
+    into the global box along those axes before the search.
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef particleLocator_H
+#define particleLocator_H
+
+#include "fvMesh.H"
+#include "meshSearch.H"
+#include "boundBox.H"
+#include "indexedOctree.H"
+#include "treeDataFace.H"
+
+namespace Foam
+{
+
+class particleLocator
+{
+    const fvMesh& mesh_;
+    meshSearch search_;
+    boundBox bounds_;
+    boundBox globalBounds_;
+    FixedList<bool, 3> periodic_;
+    //- This rank's processor-boundary faces (none in a serial run)
+    autoPtr<indexedOctree<treeDataFace>> processorFaces_;
+    //- This rank's wall faces (every non-coupled boundary face)
+    autoPtr<indexedOctree<treeDataFace>> wallFaces_;
+
+    point wrap(const point& p) const;
+
+public:
+
+    explicit particleLocator(const fvMesh& mesh);
+
+    const fvMesh& mesh() const
+    {
+        return mesh_;
+    }
+
+    //- Can the sphere (x, r), centred in no local cell, still overlap a
+    //  local cell? Only through one of this rank's processor faces (walls
+    //  aside): every rank sees every particle, and on each the divided
+    //  model would otherwise search 19 points of every particle whose
+    //  sphere is inside its (ragged, overlapping) bounding box
+    bool reachesFromOutside(const point& x, const scalar r) const;
+
+    //- A point just outside the fluid (a particle pressed into a wall by a
+    //  contact, a faceted wall between DEM and fluid, or a bead crossing a
+    //  frozen MRF blade that its rotating DEM twin has left) belongs to the
+    //  wall cell: the owner of this rank's nearest wall face, if that face
+    //  is within tol of the point. -1 if there is none; distance gets the
+    //  point's distance to that face (so that ranks can agree on one)
+    label findNearWall(const point& x, const scalar tol, scalar& distance) const;
+
+    //- The faces of cell that the sphere (x, r) centred in it crosses, with
+    //  the distance from the centre to each face's plane; false when one of
+    //  them is a processor or cyclic face (the part beyond belongs to a cell
+    //  of another rank or far away). Why: in a convex cell the part of a
+    //  sphere beyond one face plane is a spherical cap that lies against
+    //  that face alone when no other plane is crossed, and nearly so near an
+    //  edge, so the divided model needs no per-point search for it
+    bool crossedFaces
+    (
+        const point& x,
+        const scalar r,
+        const label cell,
+        DynamicList<label>& faces,
+        DynamicList<scalar>& depths
+    ) const;
+
+    //- Local cell holding a point near cell (a point within a particle
+    //  radius of a centre in cell, or a particle that was in cell a coupling
+    //  step ago): cell itself, else the neighbour across a face whose plane
+    //  the point lies beyond, else the general search. Why: the divided
+    //  model samples points around every particle that is not wholly inside
+    //  its cell; nearly all of them lie in the cell or one face away or in a
+    //  cell sharing one of its points; meshSearch's walk and octree cost far
+    //  more
+    label findNear(const point& x, const label cell) const;
+
+    //- Local cell holding p, or -1; seed is a cell that may hold it
+    label find(const point& x, const label seed) const;
+};
+
+} // namespace Foam
+
+#endif
