@@ -12,11 +12,11 @@ from __future__ import annotations
 
 # A case folder (``stirtank init`` / ``check`` / ``mesh`` / ``run`` / ``post``) -------------
 
-#: the user's case file (TOML), read through ``stirtank_orchestrator.spec.load`` only
+#: the user's case file (TOML), read through ``stirtank_orchestrator.case_model.load`` only
 CASE_FILE = "case.toml"
 #: what ``stirtank run`` did: status, times reached, wall time, cost (written at every stop)
 RUN_FILE = "run.json"
-#: the derived numbers the case was written with (``spec.plan``) plus the mesh's cells
+#: the derived numbers the case was written with (``case_model.plan``) plus the mesh's cells
 PLAN_FILE = "plan.json"
 #: the solver's own diagnosis when its stability checks stopped it (exit status 3)
 DIVERGENCE_FILE = "divergence.json"

@@ -12,16 +12,16 @@ code imported belongs lower.
 
 from __future__ import annotations
 
-#: lowest first; a unit is a subpackage (``spec``) or a top-level module (``contracts``),
+#: lowest first; a unit is a subpackage (``case_model``) or a top-level module (``contracts``),
 #: ``__init__`` being the package's own (the version)
 LAYERS: tuple[tuple[str, ...], ...] = (
     # file names, template rendering, the version, this list: import nothing of the package
     ("__init__", "contracts", "layers", "templates"),
     # the case model and plan, physical laws, mixing indexes: numbers, no files
-    ("spec", "physics", "indexes"),
+    ("case_model", "physics", "indexes"),
     # what turns numbers into files and processes: tank geometry, OpenFOAM and LIGGGHTS
     # writers, process launching, the numerical limits, the toolchain doctor
-    ("geometry", "openfoam", "liggghts", "runner", "preflight", "toolchain"),
+    ("geometry", "openfoam", "liggghts", "runner", "numerical_limits", "toolchain"),
     # meshes; ERT post-processing (reads what a run wrote)
     ("mesh", "ert"),
     # one case (write, mesh, run, resume); the verification scenes

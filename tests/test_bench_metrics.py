@@ -84,9 +84,9 @@ def test_thesis_bench_scene_holds_the_whole_charge_in_a_bed_below_the_blades():
     import math
 
     from stirtank_orchestrator.bench.scenes import THESIS_BED_FRACTION, bench_spec
-    from stirtank_orchestrator.case.dem import bed_height, insertion_band
+    from stirtank_orchestrator.case.liggghts_script import bed_height, insertion_band
+    from stirtank_orchestrator.case_model import plan
     from stirtank_orchestrator.geometry.tank import TankGeometry
-    from stirtank_orchestrator.spec import plan
 
     spec = bench_spec("thesis", 20)
     pl = plan(spec)
@@ -102,7 +102,7 @@ def test_thesis_bench_scene_holds_the_whole_charge_in_a_bed_below_the_blades():
 
 def test_np2_hot_spot_names_the_phase_furthest_from_halving_first():
     """dem 0.10 -> 0.09 s loses 0.04 s against 0.05; fluid 0.10 -> 0.05 loses nothing."""
-    from stirtank_orchestrator.bench.run import hot_spots
+    from stirtank_orchestrator.bench.suite import hot_spots
 
     def split(dem: float, fluid: float) -> dict:
         return {"dem": {"seconds_per_step": dem, "share": 0.5},
@@ -131,7 +131,7 @@ def test_coupling_share_is_the_coupling_phases_over_the_dem():
 
 def test_moving_scenes_are_the_preset_suspended_at_both_intervals():
     from stirtank_orchestrator.bench.scenes import bench_spec
-    from stirtank_orchestrator.spec import from_preset, plan
+    from stirtank_orchestrator.case_model import from_preset, plan
 
     preset = from_preset("thesis-550rpm")
     for scene, steps in (("thesis-moving", 50), ("thesis-moving-10", 10)):
@@ -145,7 +145,7 @@ def test_moving_scenes_are_the_preset_suspended_at_both_intervals():
 def test_rates_from_the_moving_scene_price_a_run():
     """45,697 cells x 4 outer correctors in 0.5 s per step on 2 ranks: 182,788
     cell-iterations per core and second; 62,904 beads x 50 steps in 0.5 s: 3.1e6."""
-    from stirtank_orchestrator.bench.run import machine_rates
+    from stirtank_orchestrator.bench.suite import machine_rates
 
     split = {k: {"seconds_per_step": v} for k, v in (
         ("dem", 0.5), ("locate", 0.02), ("void_fraction", 0.1), ("forces", 0.02),

@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from stirtank_orchestrator.case.insertion import batches, last_batch_time
+from stirtank_orchestrator.case_model import plan
+from stirtank_orchestrator.case_model.io import load
 from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.spec import plan
-from stirtank_orchestrator.spec.io import load
 
 pytestmark = [pytest.mark.slow, pytest.mark.solver]
 

@@ -11,13 +11,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from stirtank_orchestrator.case.dem import write_script, write_walls
 from stirtank_orchestrator.case.insertion import batches
+from stirtank_orchestrator.case.liggghts_script import write_script, write_walls
+from stirtank_orchestrator.case_model import plan
+from stirtank_orchestrator.case_model.io import validate
+from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.geometry.surfaces import chord_sag, dem_segments
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.spec import plan
-from stirtank_orchestrator.spec.io import validate
-from stirtank_orchestrator.spec.presets import preset_data
 
 G = 9.81
 V0 = 2.0  # m/s outward and 2 m/s up (y > 0) or down (y < 0): every wall gets hit

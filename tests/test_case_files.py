@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 
 from stirtank_orchestrator.case.writer import write_case
+from stirtank_orchestrator.case_model import SpecError, from_preset, loads, plan
+from stirtank_orchestrator.case_model.io import dumps
 from stirtank_orchestrator.runner.local import foam_env
-from stirtank_orchestrator.spec import SpecError, from_preset, loads, plan
-from stirtank_orchestrator.spec.io import dumps
 
 
 @pytest.fixture(scope="module")
@@ -82,7 +82,7 @@ def test_openfoam_reads_every_dictionary(demo, settling, single_phase, fluidized
 def test_openfoam_reads_the_steady_initial_flow_dictionaries(demo, tmp_path):
     from foamlib import FoamFile
 
-    from stirtank_orchestrator.case.foam import write_system
+    from stirtank_orchestrator.case.openfoam_files import write_system
 
     case, spec = demo
     write_system(tmp_path, spec, n_procs=1, steady=True)

@@ -6,10 +6,10 @@ import math
 
 import pytest
 
-from stirtank_orchestrator.case.dem import bed_height, write_script
 from stirtank_orchestrator.case.insertion import SETUP_STEP, batches, insertion_band
+from stirtank_orchestrator.case.liggghts_script import bed_height, write_script
+from stirtank_orchestrator.case_model import plan
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.spec import plan
 from stirtank_orchestrator.stability.matrix import DENSE_BED
 from stirtank_orchestrator.stability.scene import scene_spec
 
@@ -56,7 +56,7 @@ def suspended():
 def test_suspension_fills_the_liquid_outside_the_mrf_zone(suspended):
     """Two slabs of the annulus between shaft and baffles: below and above the rotating
     zone (no bead placed inside a blade or the hub), 1.5 d_p clear of bottom and top."""
-    from stirtank_orchestrator.case.dem import suspension_regions
+    from stirtank_orchestrator.case.liggghts_script import suspension_regions
 
     spec, geo, _ = suspended
     d, mrf = spec.particles.diameter, spec.mrf
@@ -93,7 +93,7 @@ def test_a_settled_bed_is_the_scripts_and_an_unsettled_one_the_solvers(bed):
 
 
 def test_suspension_excludes_a_packed_bed():
-    from stirtank_orchestrator.spec import SpecError
+    from stirtank_orchestrator.case_model import SpecError
 
     with pytest.raises(SpecError, match="initial_suspension and initial_bed_fraction"):
         scene_spec("both", {"schedule": {"initial_suspension": True,

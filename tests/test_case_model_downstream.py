@@ -21,6 +21,7 @@ from dump_files import H, R, write_dump
 
 import stirtank_orchestrator
 from stirtank_orchestrator import contracts
+from stirtank_orchestrator.case_model import load, plan
 from stirtank_orchestrator.ert.post import (
     DEFAULT_DEM_DT,
     PostOptions,
@@ -28,7 +29,6 @@ from stirtank_orchestrator.ert.post import (
     summary_text,
     write_outputs,
 )
-from stirtank_orchestrator.spec import load, plan
 
 STEPS = (1000, 2000, 3000, 4000)
 FRACTION = 0.3
@@ -167,8 +167,8 @@ def _sources() -> list[Path]:
     return sorted(PACKAGE.rglob("*.py"))
 
 
-def test_no_raw_toml_read_and_no_case_file_literal_outside_contracts_and_spec_io():
-    allowed = {PACKAGE / "contracts.py", PACKAGE / "spec" / "io.py"}
+def test_no_raw_toml_read_and_no_case_file_literal_outside_contracts_and_case_model_io():
+    allowed = {PACKAGE / "contracts.py", PACKAGE / "case_model" / "io.py"}
     literal = re.compile(r"""["']case\.toml["']""")
     found = []
     for path in _sources():
@@ -199,10 +199,10 @@ def test_contracts_is_the_lowest_layer_and_old_names_still_import():
     imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
     assert all(isinstance(n, ast.ImportFrom) and n.module == "__future__" for n in imports)
 
-    from stirtank_orchestrator.case.run import RUN_FILE
+    from stirtank_orchestrator.case.launch import RUN_FILE
     from stirtank_orchestrator.case.writer import STATE_DIR
+    from stirtank_orchestrator.case_model import CASE_FILE
     from stirtank_orchestrator.report.inputs import RESULTS_FILE, STATE_FILE, SWEEP_FILE
-    from stirtank_orchestrator.spec import CASE_FILE
     from stirtank_orchestrator.sweep.state import MANIFEST, MEMBERS_DIR
 
     assert (CASE_FILE, RUN_FILE, RESULTS_FILE, STATE_FILE) == (

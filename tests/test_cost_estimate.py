@@ -15,9 +15,9 @@ from stirtank_orchestrator.case.cost import (
     machine_rates,
     mean_beads,
 )
-from stirtank_orchestrator.spec import from_preset, plan
-from stirtank_orchestrator.spec.io import validate
-from stirtank_orchestrator.spec.presets import preset_data
+from stirtank_orchestrator.case_model import from_preset, plan
+from stirtank_orchestrator.case_model.io import validate
+from stirtank_orchestrator.case_model.presets import preset_data
 
 RATES = {"cfd_cell_iterations_per_core_s": 1e5, "dem_particle_steps_per_core_s": 1e6,
          "coupling_particles_per_core_s": 1e5, "source": "test"}

@@ -2,11 +2,11 @@
 
 import pytest
 
-from stirtank_orchestrator.case.foam import force_models, model_coeffs
+from stirtank_orchestrator.case.openfoam_files import force_models, model_coeffs
 from stirtank_orchestrator.case.preflight import preflight
+from stirtank_orchestrator.case_model import from_preset
 from stirtank_orchestrator.liggghts.scripts import force_fix_options
 from stirtank_orchestrator.runner.local import ToolError
-from stirtank_orchestrator.spec import from_preset
 from stirtank_orchestrator.verify import saffman
 
 
@@ -59,7 +59,7 @@ def test_solver_refuses_magnus_without_spin_coupling(tmp_path):
 
 
 def test_unknown_force_key_and_form_list_the_valid_ones():
-    from stirtank_orchestrator.spec import SpecError, loads
+    from stirtank_orchestrator.case_model import SpecError, loads
 
     with pytest.raises(SpecError) as err:
         loads("[models]\nlift = true\n")

@@ -6,9 +6,9 @@ import shutil
 import numpy as np
 import pytest
 
+from stirtank_orchestrator.case_model import from_preset, plan
 from stirtank_orchestrator.geometry.stl import read_ascii_stl, write_ascii_stl
-from stirtank_orchestrator.mesh.foam_mesh import parse_check_mesh
-from stirtank_orchestrator.spec import from_preset, plan
+from stirtank_orchestrator.mesh.polymesh import parse_check_mesh
 
 THESIS_COARSE_CELLS = 45_238
 CELL_TOLERANCE = 0.10  # the 10 %

@@ -77,7 +77,7 @@ def import_graph(root: Path) -> Graph:
 
 
 def unit(module: str) -> str:
-    """``stirtank_orchestrator.spec.io`` -> ``spec``; the package itself -> ``__init__``."""
+    """``stirtank_orchestrator.case_model.io`` -> ``case_model``; the package -> ``__init__``."""
     parts = module.split(".")
     return parts[1] if len(parts) > 1 else "__init__"
 
@@ -199,11 +199,11 @@ def test_no_import_cycle_between_modules(graph):
 
 
 def test_the_checker_sees_the_imports_it_must(graph):
-    # function-level (bench/run.py), ``from pkg import module`` (runner/lock.py), package
-    # ``__init__`` re-exports (spec)
-    assert "stirtank_orchestrator.bench.tables" in graph["stirtank_orchestrator.bench.run"]
+    # function-level (bench/suite.py), ``from pkg import module`` (runner/lock.py), package
+    # ``__init__`` re-exports (case_model)
+    assert "stirtank_orchestrator.bench.tables" in graph["stirtank_orchestrator.bench.suite"]
     assert "stirtank_orchestrator.contracts" in graph["stirtank_orchestrator.runner.lock"]
-    assert "stirtank_orchestrator.spec.io" in graph["stirtank_orchestrator.spec"]
+    assert "stirtank_orchestrator.case_model.io" in graph["stirtank_orchestrator.case_model"]
     assert unit_graph(graph)["contracts"] == set()
 
 
@@ -211,32 +211,32 @@ def test_the_checker_sees_the_imports_it_must(graph):
 
 #: (what is planted, file of the copy, code appended to it, a line the checker must print)
 PLANTS = [
-    ("the case model importing ERT (the old spec/checks.py), inside a function",
-     "spec/checks.py",
+    ("the case model importing ERT (the old case_model/checks.py), inside a function",
+     "case_model/checks.py",
      "def _planted():\n    from stirtank_orchestrator.ert.layout import ErtLayout\n",
-     "stirtank_orchestrator.spec.checks:{line} imports stirtank_orchestrator.ert.layout: "
-     "spec (layer 1) may only import layers below it, ert is in layer 3"),
+     "stirtank_orchestrator.case_model.checks:{line} imports stirtank_orchestrator.ert.layout: "
+     "case_model (layer 1) may only import layers below it, ert is in layer 3"),
     ("the same, as the unit cycle it closes",
-     "spec/checks.py",
+     "case_model/checks.py",
      "from stirtank_orchestrator.ert.layout import ErtLayout\n",
-     "unit cycle: ert -> spec -> ert"),
+     "unit cycle: case_model -> ert -> case_model"),
     ("a mesher importing the case writer (the old mesh/snappy.py)",
      "mesh/snappy.py",
-     "from stirtank_orchestrator.case.foam import render_to\n",
-     "stirtank_orchestrator.mesh.snappy:{line} imports stirtank_orchestrator.case.foam: "
+     "from stirtank_orchestrator.case.openfoam_files import render_to\n",
+     "stirtank_orchestrator.mesh.snappy:{line} imports stirtank_orchestrator.case.openfoam_files: "
      "mesh (layer 3) may only import layers below it, case is in layer 4"),
     ("a relative import from the lowest module",
      "contracts.py",
-     "def _planted():\n    from .case import foam\n",
-     "stirtank_orchestrator.contracts:{line} imports stirtank_orchestrator.case.foam"),
+     "def _planted():\n    from .case import openfoam_files\n",
+     "stirtank_orchestrator.contracts:{line} imports stirtank_orchestrator.case.openfoam_files"),
     ("a peer import (same layer)",
      "verify/common.py",
      "import stirtank_orchestrator.case.writer\n",
      "verify (layer 4) may only import layers below it, case is in its own layer"),
     ("a module cycle inside one unit (the old bench/cost_accuracy.py), inside a function",
      "bench/cost_accuracy.py",
-     "def _planted():\n    from stirtank_orchestrator.bench.run import machine\n",
-     "module cycle: stirtank_orchestrator.bench.cost_accuracy -> stirtank_orchestrator.bench.run"
+     "def _planted():\n    from stirtank_orchestrator.bench.suite import machine\n",
+     "module cycle: stirtank_orchestrator.bench.cost_accuracy -> stirtank_orchestrator.bench.suite"
      " -> stirtank_orchestrator.bench.tables -> stirtank_orchestrator.bench.cost_accuracy"),
     ("a new subpackage in no layer",
      "planted/__init__.py",
@@ -273,10 +273,10 @@ def test_the_checker_fails_on_a_planted_break(clean_copy, tmp_path, what, rel, c
 
 
 def test_a_synthetic_graph_shows_its_cycle_and_its_back_import():
-    graph: Graph = {"stirtank_orchestrator.contracts": {"stirtank_orchestrator.spec.io": 3},
-                    "stirtank_orchestrator.spec.io": {"stirtank_orchestrator.contracts": 1}}
-    layers = (("contracts",), ("spec",))
+    graph: Graph = {"stirtank_orchestrator.contracts": {"stirtank_orchestrator.case_model.io": 3},
+                    "stirtank_orchestrator.case_model.io": {"stirtank_orchestrator.contracts": 1}}
+    layers = (("contracts",), ("case_model",))
     assert layer_breaks(graph, layers) == [
-        "stirtank_orchestrator.contracts:3 imports stirtank_orchestrator.spec.io: contracts "
-        "(layer 0) may only import layers below it, spec is in layer 1"]
-    assert cycles(unit_graph(graph)) == [["contracts", "spec", "contracts"]]
+        "stirtank_orchestrator.contracts:3 imports stirtank_orchestrator.case_model.io: contracts "
+        "(layer 0) may only import layers below it, case_model is in layer 1"]
+    assert cycles(unit_graph(graph)) == [["case_model", "contracts", "case_model"]]

@@ -19,10 +19,10 @@ from stirtank_orchestrator.case.insertion import (
     batches,
     last_batch_time,
 )
+from stirtank_orchestrator.case_model import CaseSpec, plan
+from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.openfoam.coupling import write_coupling_properties
-from stirtank_orchestrator.spec import CaseSpec, plan
-from stirtank_orchestrator.spec.presets import preset_data
 
 
 @pytest.fixture

@@ -8,11 +8,11 @@ import re
 import numpy as np
 import pytest
 
+from stirtank_orchestrator.case_model import from_preset, loads, plan
+from stirtank_orchestrator.case_model.derived import internals_volume
+from stirtank_orchestrator.case_model.io import dumps
 from stirtank_orchestrator.geometry.surfaces import box, cylinder, rim_edges, snappy_surfaces
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.spec import from_preset, loads, plan
-from stirtank_orchestrator.spec.derived import internals_volume
-from stirtank_orchestrator.spec.io import dumps
 
 #: the tank wall is a 96-gon: its area is (n / 2 pi) sin(2 pi / n) = 0.9993 of the circle;
 #: snapping adds less than that again, so 0.5 % is several times the expected error

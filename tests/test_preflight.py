@@ -5,7 +5,9 @@ import math
 import pytest
 
 from stirtank_orchestrator.case.preflight import case_setup, preflight
+from stirtank_orchestrator.case_model import from_preset, plan
 from stirtank_orchestrator.liggghts.scripts import contact_range_command
+from stirtank_orchestrator.numerical_limits import PreflightError, check, judge
 from stirtank_orchestrator.physics.references import terminal_velocity
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
@@ -13,8 +15,6 @@ from stirtank_orchestrator.physics.stability import (
     particle_response_time,
     rayleigh_time_step,
 )
-from stirtank_orchestrator.preflight import PreflightError, check, judge
-from stirtank_orchestrator.spec import from_preset, plan
 from stirtank_orchestrator.verify.common import SceneParameters
 
 BASE = SceneParameters(cell_size=0.01)

@@ -21,13 +21,13 @@ from click.testing import CliRunner
 from dump_files import H, R, write_dump
 from PIL import Image
 
+from stirtank_orchestrator.case_model.io import write_preset
 from stirtank_orchestrator.ert.post import PostOptions, post_process, write_outputs
 from stirtank_orchestrator.ert.store import read_results
 from stirtank_orchestrator.report.build import build_report
 from stirtank_orchestrator.report.command import report_command
 from stirtank_orchestrator.report.table9 import fmt
 from stirtank_orchestrator.runner.local import foam_env
-from stirtank_orchestrator.spec.io import write_preset
 
 STEP = 2500
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -400,7 +400,7 @@ def test_bad_verification_record_is_refused_before_writing(run_dir, tmp_path):
 def test_report_of_the_shipped_table8_sweep_layout(tmp_path):
     """The sweep engineer's real layout (sweep.json, member case files, state markers)."""
     from stirtank_orchestrator.sweep.expand import write_sweep
-    from stirtank_orchestrator.sweep.spec import load_sweep
+    from stirtank_orchestrator.sweep.sweep_file import load_sweep
 
     root = write_sweep(load_sweep("thesis-table8"), tmp_path / "t8")
     for i, (name, lift) in enumerate((("1C", 0.6), ("2A", 0.5), ("3A", 0.7))):

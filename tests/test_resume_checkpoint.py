@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 import tomli_w
 
+from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
-from stirtank_orchestrator.spec.presets import preset_data
 
 N_PLANNED = 40
 END, INSERT, CFD_DT, DEM_DT = 0.4, 0.2, 1.0e-3, 2.0e-5
@@ -317,7 +317,7 @@ def test_a_field_the_schema_gained_at_its_default_is_no_change_on_resume(tmp_pat
     key's default, the spec is the one the case was written from (resume continues), and
     a real change, or the new key away from its default, is named."""
     from stirtank_orchestrator.case.writer import changed_keys
-    from stirtank_orchestrator.spec import CaseSpec
+    from stirtank_orchestrator.case_model import CaseSpec
 
     spec = CaseSpec.model_validate(preset_data("demo"))
     older = spec.model_dump(mode="json")
@@ -360,9 +360,9 @@ def _nudged_resume(case: Path, n_procs: int, name: str) -> None:
     """Continue ``case`` from checkpoint ``name`` as ``stirtank run --resume`` does, with
     bead 1 moved by NUDGE in x as it is read back: the spread one round-off grows into."""
     from stirtank_orchestrator.case.resume import prepare_resume
+    from stirtank_orchestrator.case_model import load
     from stirtank_orchestrator.runner.checkpoint import prune_after
     from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_tool, solver_path
-    from stirtank_orchestrator.spec import load
 
     prune_after(case, name)
     prepare_resume(case, load(case), name)

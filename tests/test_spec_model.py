@@ -4,9 +4,9 @@ import math
 
 import pytest
 
-from stirtank_orchestrator.spec import SpecError, dumps, from_preset, loads, plan
-from stirtank_orchestrator.spec.io import validate
-from stirtank_orchestrator.spec.presets import preset_data, preset_names
+from stirtank_orchestrator.case_model import SpecError, dumps, from_preset, loads, plan
+from stirtank_orchestrator.case_model.io import validate
+from stirtank_orchestrator.case_model.presets import preset_data, preset_names
 
 THESIS_PARTICLES = 62_904
 PARTICLE_TOLERANCE = 0.02  # the issue's +-2 %: the thesis's own volume is not stated

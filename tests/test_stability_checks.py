@@ -6,7 +6,7 @@ import pytest
 
 from stirtank_orchestrator.stability.checks import DENSEST_PACKING, Check, speed_bound
 from stirtank_orchestrator.stability.matrix import CASES, by_name
-from stirtank_orchestrator.stability.run import VERDICTS
+from stirtank_orchestrator.stability.matrix_run import VERDICTS
 from stirtank_orchestrator.stability.scene import SCALE, scene_spec
 from stirtank_orchestrator.stability.table import BEGIN, END, markdown, replace_in_readme
 

@@ -15,7 +15,7 @@ from stirtank_orchestrator.physics.stability import (
     rayleigh_time_step,
 )
 from stirtank_orchestrator.stability.matrix import CASES
-from stirtank_orchestrator.stability.run import run_matrix
+from stirtank_orchestrator.stability.matrix_run import run_matrix
 from stirtank_orchestrator.stability.scene import BASE_CELL, SCALE
 
 pytestmark = [pytest.mark.slow, pytest.mark.solver]

@@ -10,10 +10,10 @@ from stirtank_orchestrator.bench.cost_accuracy import lever, markdown, rows
 from stirtank_orchestrator.bench.tables import markdown as bench_markdown
 from stirtank_orchestrator.bench.tables import write
 from stirtank_orchestrator.case.preflight import preflight
-from stirtank_orchestrator.spec import plan
-from stirtank_orchestrator.spec.io import validate
+from stirtank_orchestrator.case_model import plan
+from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.stability.scene import SCALE, _scaled_geometry
-from stirtank_orchestrator.sweep.spec import load_sweep, shipped_names
+from stirtank_orchestrator.sweep.sweep_file import load_sweep, shipped_names
 
 # member -> the one key it moves from the reference (and its value)
 LEVERS = {

@@ -11,8 +11,8 @@ import pytest
 from stirtank_orchestrator.sweep.expand import write_sweep
 from stirtank_orchestrator.sweep.local import pool_size
 from stirtank_orchestrator.sweep.slurm import BATCH_SCRIPT, sbatch_argv, signal_lead
-from stirtank_orchestrator.sweep.spec import SweepError, load_sweep
 from stirtank_orchestrator.sweep.state import sweep_status, to_launch, write_marker
+from stirtank_orchestrator.sweep.sweep_file import SweepError, load_sweep
 
 # Table 8 (REFERENCE.md): each case's change from the base 1C
 TABLE8 = {

@@ -6,7 +6,7 @@ Measured here: NRMSD of U_z 0.7 %, spin-up torque 0.3 %, bead velocity 1.3 %."""
 
 import pytest
 
-from stirtank_orchestrator.spec import from_preset
+from stirtank_orchestrator.case_model import from_preset
 from stirtank_orchestrator.stability.interval import PRESET_DT, compare
 
 pytestmark = [pytest.mark.slow, pytest.mark.solver]

@@ -18,7 +18,7 @@ import time
 import numpy as np
 import pytest
 
-from stirtank_orchestrator.spec.io import load
+from stirtank_orchestrator.case_model.io import load
 
 pytestmark = [pytest.mark.slow, pytest.mark.solver]
 

@@ -1,5 +1,5 @@
 """``python -m stirtank_orchestrator.bench`` (what ``make bench`` runs)."""
 
-from stirtank_orchestrator.bench.run import main
+from stirtank_orchestrator.bench.suite import main
 
 main()

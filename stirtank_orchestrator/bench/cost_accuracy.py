@@ -57,8 +57,8 @@ def cpu_seconds(case: Path) -> float:
 
 
 def _member(run: Any) -> dict[str, Any]:
+    from stirtank_orchestrator.case_model import load, plan
     from stirtank_orchestrator.report.accuracy import run_cost
-    from stirtank_orchestrator.spec import load, plan
 
     wall, core, sim, _ = run_cost(run.run)
     name, value = lever(run.settings)

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from stirtank_orchestrator.spec import CaseSpec
-from stirtank_orchestrator.spec.io import validate
-from stirtank_orchestrator.spec.presets import preset_data
+from stirtank_orchestrator.case_model import CaseSpec
+from stirtank_orchestrator.case_model.io import validate
+from stirtank_orchestrator.case_model.presets import preset_data
 
 CFD_DT = 2.0e-4  # the demo's step (1e-3 s diverges at the blade edges of the tet mesh)
 #: the window starts after this many coupling steps (the first one holds the set-up)

@@ -15,11 +15,11 @@ import shutil
 import subprocess
 from pathlib import Path
 
-from stirtank_orchestrator.case.foam import write_system
 from stirtank_orchestrator.case.insertion import batches
+from stirtank_orchestrator.case.openfoam_files import write_system
+from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.local import run_solver
-from stirtank_orchestrator.spec import CaseSpec, plan
 
 _STEP = re.compile(r"^Time = ([-+\d.eE]+)\s*$.*?^ExecutionTime = ([\d.eE+-]+) s", re.M | re.S)
 _LOOP = re.compile(r"^Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps", re.M)

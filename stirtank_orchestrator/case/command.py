@@ -13,10 +13,10 @@ from pathlib import Path
 
 import click
 
+from stirtank_orchestrator.case_model import CaseSpec, SpecError, load, plan
+from stirtank_orchestrator.case_model.presets import PRESETS, preset_names
 from stirtank_orchestrator.contracts import CASE_FILE, MESH_FILE, RUN_FILE
 from stirtank_orchestrator.runner.local import DEFAULT_NP, ToolError
-from stirtank_orchestrator.spec import CaseSpec, SpecError, load, plan
-from stirtank_orchestrator.spec.presets import PRESETS, preset_names
 
 DirPath = click.Path(file_okay=False, path_type=Path)
 
@@ -77,7 +77,7 @@ def init_command(preset: str, force: bool, case_dir: Path) -> None:
 
     Example: stirtank init --preset demo d && stirtank run d
     """
-    from stirtank_orchestrator.spec.io import write_preset
+    from stirtank_orchestrator.case_model.io import write_preset
 
     if (case_dir / CASE_FILE).exists() and not force:
         click.echo(f"error: {case_dir / CASE_FILE} exists; use --force to overwrite", err=True)
@@ -92,7 +92,7 @@ def init_command(preset: str, force: bool, case_dir: Path) -> None:
 
 
 def _write(case_dir: Path, spec: CaseSpec, n_procs: int):
-    from stirtank_orchestrator.case.run import Interrupted
+    from stirtank_orchestrator.case.launch import Interrupted
     from stirtank_orchestrator.case.writer import write_case
 
     try:
@@ -177,7 +177,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
 
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """
-    from stirtank_orchestrator.case.run import Interrupted, run_case
+    from stirtank_orchestrator.case.launch import Interrupted, run_case
     from stirtank_orchestrator.runner.lock import CaseLocked, case_lock
 
     if resume and overwrite:
@@ -216,7 +216,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
 
 
 def _write_interruptible(case_dir: Path, spec: CaseSpec, n_procs: int):
-    from stirtank_orchestrator.case.run import stop_signals_interrupt
+    from stirtank_orchestrator.case.launch import stop_signals_interrupt
 
     with stop_signals_interrupt(["meshing and writing the case"]):
         return _write(case_dir, spec, n_procs)

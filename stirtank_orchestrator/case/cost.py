@@ -17,8 +17,8 @@ import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.contracts import PLAN_FILE
-from stirtank_orchestrator.spec import CaseSpec, plan
 from stirtank_orchestrator.templates import REPO_ROOT
 
 #: per core, measured on the thesis run (validation/thesis-550rpm, np 2, 2-core Xeon,

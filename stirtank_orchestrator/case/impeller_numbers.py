@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.case.foam import TORQUE_FUNCTION
+from stirtank_orchestrator.case.openfoam_files import TORQUE_FUNCTION
+from stirtank_orchestrator.case_model.derived import blade_half_height
+from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.runner.local import run_tool
-from stirtank_orchestrator.spec.derived import blade_half_height
-from stirtank_orchestrator.spec.model import CaseSpec
 
 #: 4-blade 45 deg pitched-blade turbine, W/D = 0.2, turbulent: Hemrajani & Tatterson,
 #: "Mechanically stirred vessels", Handbook of Industrial Mixing (Wiley, 2004), Table 6-2

@@ -19,10 +19,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from stirtank_orchestrator.case_model.derived import Plan
+from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.liggghts.scripts import SEEDS
-from stirtank_orchestrator.spec.derived import Plan
-from stirtank_orchestrator.spec.model import CaseSpec
 
 #: the LIGGGHTS fix ID of the script's one-off insertion (a bed packed and settled there)
 INSERTION_FIX = "ins"

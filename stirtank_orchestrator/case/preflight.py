@@ -1,7 +1,7 @@
 """Pre-flight checks of a case before any process starts (``stirtank check``).
 
 The numerical limits (DEM step, contacts, cells per particle, response time) are the ones
-of ``stirtank_orchestrator.preflight``, applied to the case through :func:`case_setup`.
+of ``stirtank_orchestrator.numerical_limits``, applied to the case through :func:`case_setup`.
 
 Why separate from validation: the case file may be valid TOML and physically sane, yet
 ask for a model the solver does not have yet, or need a tool that is not installed.
@@ -14,11 +14,11 @@ import re
 import shutil
 from pathlib import Path
 
+from stirtank_orchestrator.case_model import CaseSpec, Issue, plan
+from stirtank_orchestrator.numerical_limits import Setup, judge
 from stirtank_orchestrator.physics.references import terminal_velocity
 from stirtank_orchestrator.physics.stability import collision_speed, impeller_dissipation
-from stirtank_orchestrator.preflight import Setup, judge
 from stirtank_orchestrator.runner.local import ToolError, solver_path
-from stirtank_orchestrator.spec import CaseSpec, Issue, plan
 
 #: spec key of a force -> (spec key of what it needs, why)
 FORCE_NEEDS = {
@@ -127,7 +127,7 @@ def case_setup(spec: CaseSpec) -> Setup:
         voidfraction_min=m.voidfraction_min, keys=keys)
 
 
-#: the generator's neighbour skin over d_p and box padding in d_p (case/dem.py)
+#: the generator's neighbour skin over d_p and box padding in d_p (case/liggghts_script.py)
 DEM_SKIN = 0.5
 DEM_PAD = 2.0
 

@@ -10,11 +10,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from stirtank_orchestrator.case.dem import MESH_DIR, write_script
-from stirtank_orchestrator.case.foam import write_coupling
+from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script
+from stirtank_orchestrator.case.openfoam_files import write_coupling
+from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX, is_coupled
-from stirtank_orchestrator.spec import CaseSpec, plan
 
 FRESH_SCRIPT = "in.liggghts"
 _SCRIPT_ENTRY = re.compile(r'^(liggghtsScript\s+)"[^"]*";', re.M)

@@ -22,8 +22,10 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from stirtank_orchestrator.case.dem import MESH_DIR, write_script, write_walls
-from stirtank_orchestrator.case.foam import write_constant, write_fields, write_system
+from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script, write_walls
+from stirtank_orchestrator.case.openfoam_files import write_constant, write_fields, write_system
+from stirtank_orchestrator.case_model import CaseSpec, plan
+from stirtank_orchestrator.case_model.io import dumps
 from stirtank_orchestrator.contracts import (
     CASE_FILE,
     CASE_STATE_DIR,
@@ -33,9 +35,7 @@ from stirtank_orchestrator.contracts import (
     WRITTEN_SPEC_FILE,
 )
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.mesh.foam_mesh import MeshCheck, check_mesh, gmsh_to_foam
-from stirtank_orchestrator.spec import CaseSpec, plan
-from stirtank_orchestrator.spec.io import dumps
+from stirtank_orchestrator.mesh.polymesh import MeshCheck, check_mesh, gmsh_to_foam
 
 STATE_DIR = CASE_STATE_DIR  # the writer's own folder in a case (contracts.py)
 #: the keys whose change forces a new mesh

@@ -14,7 +14,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from stirtank_orchestrator.spec.ert_rules import check_ert_layout
+from stirtank_orchestrator.case_model.ert_rules import check_ert_layout
 
 RingSpacing = Literal["equal-width", "equal-area"]
 

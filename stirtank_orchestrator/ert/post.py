@@ -27,6 +27,8 @@ import click
 import numpy as np
 from pydantic import ValidationError
 
+from stirtank_orchestrator.case_model import CaseSpec, SpecError, load, plan, read_raw
+from stirtank_orchestrator.case_model.model import Ert, Tank
 from stirtank_orchestrator.contracts import CASE_FILE, PLAN_FILE, RESULTS_FILE, SUMMARY_FILE
 from stirtank_orchestrator.ert.experiment import (
     DEFAULT_RPM,
@@ -48,8 +50,6 @@ from stirtank_orchestrator.indexes import (
     relative_error,
     time_averaged_indexes,
 )
-from stirtank_orchestrator.spec import CaseSpec, SpecError, load, plan, read_raw
-from stirtank_orchestrator.spec.model import Ert, Tank
 
 DEFAULT_DUMP_GLOB = "DEM/post/dump*.liggghts"
 DEFAULT_DEM_DT = 2e-5  # thesis Table 7

@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from stirtank_orchestrator.spec.derived import blade_box, blade_half_height, blade_tip_radius
-from stirtank_orchestrator.spec.model import CaseSpec
+from stirtank_orchestrator.case_model.derived import blade_box, blade_half_height, blade_tip_radius
+from stirtank_orchestrator.case_model.model import CaseSpec
 
 #: patch names shared by the CFD mesh, the fields and the LIGGGHTS walls
 TANK, BAFFLES, IMPELLER, SHAFT, TOP = "tank", "baffles", "impeller", "shaft", "top"

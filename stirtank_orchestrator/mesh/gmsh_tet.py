@@ -15,9 +15,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.geometry.occ import build
 from stirtank_orchestrator.geometry.tank import IMPELLER, ROTOR, SHAFT, STATOR, TankGeometry
-from stirtank_orchestrator.spec.model import CaseSpec
 
 #: bulk cell size / tank diameter for each level, calibrated on the thesis tank (gmsh 4.15,
 #: one thread): 0.0142 m -> 45,697 cells, 0.0076 m -> 262,510, 0.0062 m -> 470,488

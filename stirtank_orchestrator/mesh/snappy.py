@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import mrf_cylinder, rim_edges, snappy_surfaces
 from stirtank_orchestrator.geometry.tank import (
@@ -29,11 +30,10 @@ from stirtank_orchestrator.geometry.tank import (
     TOP,
     TankGeometry,
 )
-from stirtank_orchestrator.mesh.foam_mesh import set_patch_types
 from stirtank_orchestrator.mesh.gmsh_tet import bulk_size
+from stirtank_orchestrator.mesh.polymesh import set_patch_types
 from stirtank_orchestrator.openfoam.dictionaries import render_to
 from stirtank_orchestrator.runner.local import run_tool
-from stirtank_orchestrator.spec.model import CaseSpec
 
 MRF_SURFACE = "mrf"
 BOX = "box"  # the box's bottom (and its sides, cut away); merged into the tank wall

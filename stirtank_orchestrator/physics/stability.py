@@ -1,6 +1,6 @@
 """Time and length scales that decide whether a CFD-DEM set-up can hold (thesis §2.3, §4.2).
 
-Pure functions; the pre-flight checks (``stirtank_orchestrator.preflight``) turn them into
+Pure functions; the pre-flight checks (``stirtank_orchestrator.numerical_limits``) turn them into
 refusals and warnings.
 """
 

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from stirtank_orchestrator.case_model import SpecError, load, read_raw
 from stirtank_orchestrator.contracts import (
     CASE_FILE,
     MARKERS_DIR,
@@ -21,7 +22,6 @@ from stirtank_orchestrator.contracts import (
     STATE_FILE,
     SWEEP_FILE,
 )
-from stirtank_orchestrator.spec import SpecError, load, read_raw
 
 SWEEP_STATE_DIR = MARKERS_DIR  # where sweep/state.py writes the members' markers
 

@@ -51,7 +51,7 @@ def _flow_time(run: Path) -> tuple[Path, str, bool] | None:
 def _tank(run: Path) -> list[float] | None:
     """[radius, liquid height] of the validated case, for the outline in the particle
     picture; None without a case file or with a refused one."""
-    from stirtank_orchestrator.spec import SpecError, load
+    from stirtank_orchestrator.case_model import SpecError, load
 
     try:
         tank = load(run).tank

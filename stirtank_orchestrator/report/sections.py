@@ -43,7 +43,7 @@ FLOW_KEYS = (("method", "method", ""), ("seconds", "wall time", "s"),
 
 def _unit(section: str, key: str) -> str:
     """The unit the case file's field carries (``stirtank init`` writes the same)."""
-    from stirtank_orchestrator.spec.model import CaseSpec
+    from stirtank_orchestrator.case_model.model import CaseSpec
 
     info = CaseSpec.model_fields.get(section)
     model = getattr(info, "annotation", None)

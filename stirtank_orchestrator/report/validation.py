@@ -17,11 +17,11 @@ from typing import Any
 
 import click
 
-from stirtank_orchestrator.case.run import read_run
+from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.case_model import load, plan
 from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RESULTS_FILE
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
 from stirtank_orchestrator.runner.progress import read_coupling_log
-from stirtank_orchestrator.spec import load, plan
 
 #: coupling.dat's phase columns -> summary names
 PHASES = {"tDEM": "dem", "tLocate": "locate", "tVoidfraction": "void_fraction",

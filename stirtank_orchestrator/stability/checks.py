@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
+from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.contracts import RUN_FILE
 from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.runner.progress import read_coupling_log
-from stirtank_orchestrator.spec import CaseSpec, plan
 
 #: the densest packing of equal spheres (Kepler): solids above 74 % of a cell is garbage
 DENSEST_PACKING = math.pi / (3 * math.sqrt(2))

@@ -33,7 +33,7 @@ def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: in
 
     Example: stirtank stability --only base --only youngs-1GPa-raw --json s.json
     """
-    from stirtank_orchestrator.stability.run import run_matrix
+    from stirtank_orchestrator.stability.matrix_run import run_matrix
     from stirtank_orchestrator.stability.table import markdown, replace_in_readme, write_json
 
     try:

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from stirtank_orchestrator.case.impeller_numbers import torque_history
-from stirtank_orchestrator.case.run import run_case
+from stirtank_orchestrator.case.launch import run_case
 from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.ert.readers import read_foam_field, read_liggghts_dumps
 from stirtank_orchestrator.runner.progress import read_coupling_log

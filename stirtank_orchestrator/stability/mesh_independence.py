@@ -24,12 +24,12 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from stirtank_orchestrator.case.impeller_numbers import _cell_data, impeller_numbers
-from stirtank_orchestrator.case.run import INIT_DIR, develop_flow
+from stirtank_orchestrator.case.launch import INIT_DIR, develop_flow
 from stirtank_orchestrator.case.writer import write_case
+from stirtank_orchestrator.case_model import CaseSpec
+from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.ert.readers import read_foam_field
 from stirtank_orchestrator.runner.local import ToolError
-from stirtank_orchestrator.spec import CaseSpec
-from stirtank_orchestrator.spec.presets import preset_data
 from stirtank_orchestrator.stability.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
 from stirtank_orchestrator.stability.scene import _merge
 

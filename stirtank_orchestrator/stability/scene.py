@@ -10,8 +10,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from stirtank_orchestrator.spec import CaseSpec
-from stirtank_orchestrator.spec.io import validate
+from stirtank_orchestrator.case_model import CaseSpec
+from stirtank_orchestrator.case_model.io import validate
 
 #: every length of the thesis tank is multiplied by this
 SCALE = 0.4
@@ -65,7 +65,7 @@ def scene_spec(name: str, overrides: dict[str, Any], base: str | None = None) ->
     """The validated case of one matrix entry (a refused value raises SpecError);
     ``base``: a preset the overrides go on instead of the scaled tank."""
     if base is not None:
-        from stirtank_orchestrator.spec.presets import preset_data
+        from stirtank_orchestrator.case_model.presets import preset_data
 
         data = _merge(preset_data(base), {"name": name, **overrides})
     else:

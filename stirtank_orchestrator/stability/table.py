@@ -10,7 +10,7 @@ import platform
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.stability.run import VERDICTS
+from stirtank_orchestrator.stability.matrix_run import VERDICTS
 
 BEGIN, END = "<!-- stability-table:begin -->", "<!-- stability-table:end -->"
 

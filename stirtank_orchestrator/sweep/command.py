@@ -15,13 +15,13 @@ import click
 
 from stirtank_orchestrator.runner.local import DEFAULT_NP
 from stirtank_orchestrator.sweep.safety import UnsafeError, check_name, check_path
-from stirtank_orchestrator.sweep.spec import Sweep, SweepError, load_sweep, shipped_names
 from stirtank_orchestrator.sweep.state import (
     MemberStatus,
     sweep_status,
     to_launch,
     write_marker,
 )
+from stirtank_orchestrator.sweep.sweep_file import Sweep, SweepError, load_sweep, shipped_names
 
 
 def _refuse(message: str) -> None:

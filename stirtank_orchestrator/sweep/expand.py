@@ -12,11 +12,11 @@ import json
 from pathlib import Path
 from typing import Any
 
+from stirtank_orchestrator.case_model import dumps, loads
 from stirtank_orchestrator.contracts import CASE_FILE, MEMBERS_DIR, SWEEP_FILE
-from stirtank_orchestrator.spec import dumps, loads
 from stirtank_orchestrator.sweep.safety import check_name, check_path
-from stirtank_orchestrator.sweep.spec import Sweep, SweepError
 from stirtank_orchestrator.sweep.state import member_dir, read_marker, write_marker
+from stirtank_orchestrator.sweep.sweep_file import Sweep, SweepError
 
 
 def manifest(sweep: Sweep) -> dict[str, Any]:

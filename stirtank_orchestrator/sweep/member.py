@@ -15,7 +15,7 @@ import sys
 import time
 from pathlib import Path
 
-from stirtank_orchestrator.case.run import forward_signals, read_run
+from stirtank_orchestrator.case.launch import forward_signals, read_run
 from stirtank_orchestrator.runner.local import DEFAULT_NP
 from stirtank_orchestrator.sweep.safety import check_name, check_path
 from stirtank_orchestrator.sweep.state import member_dir, read_marker, write_marker

@@ -19,6 +19,7 @@ import numpy as np
 
 from stirtank_orchestrator.ert.readers import foam_time_dirs, read_foam_field
 from stirtank_orchestrator.liggghts.scripts import packed_particles, write_box_script
+from stirtank_orchestrator.numerical_limits import check as preflight
 from stirtank_orchestrator.openfoam.dictionaries import box_block_mesh, write_field
 from stirtank_orchestrator.physics.drag import DRAG_LAWS
 from stirtank_orchestrator.physics.references import (
@@ -27,7 +28,6 @@ from stirtank_orchestrator.physics.references import (
     minimum_fluidization_velocity,
     terminal_velocity,
 )
-from stirtank_orchestrator.preflight import check as preflight
 from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,

@@ -20,6 +20,7 @@ from scipy.optimize import brentq
 
 from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.liggghts.scripts import packed_particles, write_box_script
+from stirtank_orchestrator.numerical_limits import check as preflight
 from stirtank_orchestrator.openfoam.dictionaries import box_block_mesh
 from stirtank_orchestrator.physics.drag import drag_coefficient
 from stirtank_orchestrator.physics.references import (
@@ -27,7 +28,6 @@ from stirtank_orchestrator.physics.references import (
     richardson_zaki_velocity,
     terminal_velocity,
 )
-from stirtank_orchestrator.preflight import check as preflight
 from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,

@@ -17,9 +17,9 @@ import numpy as np
 
 from stirtank_orchestrator.ert.readers import read_liggghts_dumps
 from stirtank_orchestrator.liggghts.scripts import single_particles, write_box_script
+from stirtank_orchestrator.numerical_limits import check as preflight
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, box_block_mesh
 from stirtank_orchestrator.physics.references import settling_history, terminal_velocity
-from stirtank_orchestrator.preflight import check as preflight
 from stirtank_orchestrator.runner.local import run_solver, run_tool
 from stirtank_orchestrator.verify.common import (
     SceneParameters,

@@ -2,9 +2,9 @@
 
 Why pydantic with ``extra="forbid"``: a misspelt key must be refused, not silently
 ignored (a typo in ``rolling_friction`` would otherwise run the thesis default). Every
-field states its unit, its allowed range and a hint; ``spec.errors`` turns pydantic's
+field states its unit, its allowed range and a hint; ``case_model.errors`` turns pydantic's
 errors into messages that name the TOML key path. Checks that involve more than one
-section (impeller inside the tank, time-step ratio ...) live in ``spec.checks``.
+section (impeller inside the tank, time-step ratio ...) live in ``case_model.checks``.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, StrictBool, model_validator
 
-from stirtank_orchestrator.spec.units import (
+from stirtank_orchestrator.case_model.units import (
     Angle,
     Density,
     Length,

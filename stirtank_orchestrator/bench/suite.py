@@ -24,13 +24,13 @@ from stirtank_orchestrator.bench.scenes import (
     bench_spec,
 )
 from stirtank_orchestrator.bench.tables import TARGETS
+from stirtank_orchestrator.case_model import plan
 from stirtank_orchestrator.runner.progress import read_coupling_log
-from stirtank_orchestrator.spec import plan
 
 
 def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = True,
                 echo: Any = print) -> dict[str, Any]:
-    from stirtank_orchestrator.case.run import develop_flow
+    from stirtank_orchestrator.case.launch import develop_flow
     from stirtank_orchestrator.case.writer import write_case
 
     spec = bench_spec(scene, window)
@@ -158,7 +158,7 @@ def machine_rates(scene: dict[str, Any]) -> dict[str, Any]:
 
 
 def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str, Any]:
-    from stirtank_orchestrator.ert.bench import ring_concentration_throughput
+    from stirtank_orchestrator.ert.throughput import ring_concentration_throughput
 
     scenes = ["demo"] if quick else list(SCENES)
     repeats = 1 if quick else 3

@@ -20,11 +20,12 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from stirtank_orchestrator.case.foam import TORQUE_FUNCTION, turbulent, write_system
 from stirtank_orchestrator.case.impeller_numbers import ImpellerNumbers, impeller_numbers
 from stirtank_orchestrator.case.initial_flow import FlowVerdict, judge
+from stirtank_orchestrator.case.openfoam_files import TORQUE_FUNCTION, turbulent, write_system
 from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
 from stirtank_orchestrator.case.writer import restore_initial_fields
+from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE, RUN_FILE
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
@@ -44,7 +45,6 @@ from stirtank_orchestrator.runner.local import (
 )
 from stirtank_orchestrator.runner.lock import case_lock, die_with_parent
 from stirtank_orchestrator.runner.progress import Progress, read_coupling_log
-from stirtank_orchestrator.spec import CaseSpec, plan
 
 INIT_DIR = "initial-flow"
 PROGRESS_EVERY = 5.0  # s of wall time between progress lines

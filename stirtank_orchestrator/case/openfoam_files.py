@@ -13,6 +13,8 @@ import math
 from pathlib import Path
 
 from stirtank_orchestrator.case.insertion import batches
+from stirtank_orchestrator.case_model.derived import Plan
+from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.geometry.tank import (
     BAFFLES,
     BOTTOM,
@@ -24,8 +26,6 @@ from stirtank_orchestrator.geometry.tank import (
 )
 from stirtank_orchestrator.openfoam.coupling import write_coupling_properties
 from stirtank_orchestrator.openfoam.dictionaries import render_to, write_dict, write_field
-from stirtank_orchestrator.spec.derived import Plan
-from stirtank_orchestrator.spec.model import CaseSpec
 
 #: turbulence intensity and length scale (fraction of D) of the initial k and epsilon
 INITIAL_INTENSITY = 0.05

@@ -18,12 +18,12 @@ except ModuleNotFoundError:  # pragma: no cover - Python 3.10
 import tomli_w
 from pydantic import BaseModel, ValidationError
 
+from stirtank_orchestrator.case_model.checks import cross_issues
+from stirtank_orchestrator.case_model.errors import Issue, SpecError, issues_from_validation
+from stirtank_orchestrator.case_model.model import SECTIONS, CaseSpec
+from stirtank_orchestrator.case_model.presets import PRESETS, preset_data
+from stirtank_orchestrator.case_model.units import BASE_UNIT
 from stirtank_orchestrator.contracts import CASE_FILE
-from stirtank_orchestrator.spec.checks import cross_issues
-from stirtank_orchestrator.spec.errors import Issue, SpecError, issues_from_validation
-from stirtank_orchestrator.spec.model import SECTIONS, CaseSpec
-from stirtank_orchestrator.spec.presets import PRESETS, preset_data
-from stirtank_orchestrator.spec.units import BASE_UNIT
 
 
 def validate(data: dict[str, Any], source: str = "case file") -> CaseSpec:

@@ -32,9 +32,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.spec import CaseSpec, SpecError
-from stirtank_orchestrator.spec.io import parse, validate
-from stirtank_orchestrator.spec.presets import preset_data, preset_names
+from stirtank_orchestrator.case_model import CaseSpec, SpecError
+from stirtank_orchestrator.case_model.io import parse, validate
+from stirtank_orchestrator.case_model.presets import preset_data, preset_names
 from stirtank_orchestrator.sweep.safety import check_name
 
 SHIPPED = Path(__file__).resolve().parent / "shipped"
@@ -191,7 +191,7 @@ def load_sweep(file_or_name: str) -> Sweep:
     """Read, expand and validate a sweep file (or a shipped sweep by name)."""
     path = resolve(file_or_name)
     source = str(path)
-    try:  # the one TOML reader of the package (spec.io)
+    try:  # the one TOML reader of the package (case_model.io)
         raw = parse(path.read_text(), source)
     except SpecError as err:
         raise SweepError(f"{source}: {err.issues[0].problem}") from None

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
-from stirtank_orchestrator.spec.model import CaseSpec, Impeller, Particles
+from stirtank_orchestrator.case_model.model import CaseSpec, Impeller, Particles
 
 #: blade boxes start this fraction of the hub radius inside the hub (a clean fuse)
 BLADE_ROOT_IN_HUB = 0.5

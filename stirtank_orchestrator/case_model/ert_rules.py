@@ -1,6 +1,6 @@
 """The rule an ERT layout (planes, slabs, rings in a tank) must satisfy.
 
-Why here and not in ``ert/``: the case file's checks (``spec.checks``) refuse a layout that
+Why here and not in ``ert/``: the case file's checks (``case_model.checks``) refuse a layout that
 ``stirtank post`` would refuse, with the same words, before anything runs; ``spec`` sits
 below ``ert`` (``stirtank_orchestrator.layers``), so the rule lives in ``spec`` and
 :class:`stirtank_orchestrator.ert.layout.ErtLayout` applies it when it is built.

@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import math
 
-from stirtank_orchestrator.spec.derived import (
+from stirtank_orchestrator.case_model.derived import (
     blade_half_height,
     blade_tip_radius,
     plan,
 )
-from stirtank_orchestrator.spec.errors import Issue
-from stirtank_orchestrator.spec.ert_rules import check_ert_layout
-from stirtank_orchestrator.spec.model import CaseSpec
+from stirtank_orchestrator.case_model.errors import Issue
+from stirtank_orchestrator.case_model.ert_rules import check_ert_layout
+from stirtank_orchestrator.case_model.model import CaseSpec
 
 #: the solver requires cfd_dt/dem_dt to be a whole number; the thesis keeps it in this range
 DT_RATIO_RANGE = (10, 1000)

@@ -17,7 +17,6 @@ import json
 import math
 from pathlib import Path
 
-from stirtank_orchestrator.case.foam import GRAVITY, omega_period, vec
 from stirtank_orchestrator.case.insertion import (
     INSERTION_FIX,
     SETUP_STEP,
@@ -25,6 +24,9 @@ from stirtank_orchestrator.case.insertion import (
     pack_command,
     packed_in_script,
 )
+from stirtank_orchestrator.case.openfoam_files import GRAVITY, omega_period, vec
+from stirtank_orchestrator.case_model.derived import Plan
+from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import liggghts_walls
 from stirtank_orchestrator.geometry.tank import TANK, TankGeometry
@@ -35,8 +37,6 @@ from stirtank_orchestrator.liggghts.scripts import (
     force_fix_options,
 )
 from stirtank_orchestrator.mesh.inscribed import inscribed_radius
-from stirtank_orchestrator.spec.derived import Plan
-from stirtank_orchestrator.spec.model import CaseSpec
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
 
 MESH_DIR = "meshes"

@@ -15,11 +15,11 @@ from contextlib import redirect_stdout
 from pathlib import Path
 from typing import Any
 
+from stirtank_orchestrator.case.launch import run_case
 from stirtank_orchestrator.case.preflight import case_setup, preflight
-from stirtank_orchestrator.case.run import run_case
 from stirtank_orchestrator.case.writer import STATE_DIR, mesh_key, write_case
-from stirtank_orchestrator.preflight import judge
-from stirtank_orchestrator.spec import CaseSpec, SpecError, plan
+from stirtank_orchestrator.case_model import CaseSpec, SpecError, plan
+from stirtank_orchestrator.numerical_limits import judge
 from stirtank_orchestrator.stability.checks import measure
 from stirtank_orchestrator.stability.matrix import Case
 from stirtank_orchestrator.stability.scene import scene_data, scene_spec

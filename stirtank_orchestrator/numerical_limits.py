@@ -39,6 +39,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from stirtank_orchestrator.case_model.errors import Issue
 from stirtank_orchestrator.physics.drag import drag_coefficient
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
@@ -46,7 +47,6 @@ from stirtank_orchestrator.physics.stability import (
     particle_response_time,
     rayleigh_time_step,
 )
-from stirtank_orchestrator.spec.errors import Issue
 
 RAYLEIGH_FRACTION_MAX = 0.5
 STEPS_PER_CONTACT_MIN = 10
