@@ -180,6 +180,15 @@ def test_no_raw_toml_read_and_no_case_file_literal_outside_contracts_and_case_mo
     assert not found, "\n".join(found)
 
 
+def test_the_case_file_name_appears_only_in_the_contracts_and_the_case_reader():
+    """Not even in prose or help text: the rest say "the case file" or use CASE_FILE."""
+    allowed = {PACKAGE / "contracts.py", PACKAGE / "case_model" / "io.py"}
+    found = [f"{path.relative_to(PACKAGE)}:{n}"
+             for path in _sources() if path not in allowed
+             for n, line in enumerate(path.read_text().splitlines(), 1) if "case.toml" in line]
+    assert not found, found
+
+
 def test_no_module_spells_a_contract_file_name_as_a_string():
     """Code paths name the files through contracts.py (prose may say them in longer text)."""
     names = {v for k, v in vars(contracts).items() if k.isupper() and "." in v}

@@ -64,19 +64,19 @@ def _preflight_or_exit(spec: CaseSpec, need_solver: bool) -> None:
         sys.exit(2)
 
 
-@click.command("init")
+@click.command("init", help=f"""Write a commented case file DIR/{CASE_FILE} from a preset.
+
+    Exit status: 0 written, 2 {CASE_FILE} exists (use --force) or is refused.
+
+    Example: stirtank init --preset demo d && stirtank run d
+    """)
 @click.option("--preset", type=click.Choice(preset_names()), default="demo", show_default=True,
               help="Starting point: " + "; ".join(f"{k}: {v[0].split(':')[0]}"
                                                   for k, v in PRESETS.items()))
-@click.option("--force", is_flag=True, help="Overwrite an existing case.toml.")
+@click.option("--force", is_flag=True, help=f"Overwrite an existing {CASE_FILE}.")
 @click.argument("case_dir", type=DirPath)
 def init_command(preset: str, force: bool, case_dir: Path) -> None:
-    """Write a commented case file DIR/case.toml from a preset.
-
-    Exit status: 0 written, 2 case.toml exists (use --force) or is refused.
-
-    Example: stirtank init --preset demo d && stirtank run d
-    """
+    """``stirtank init`` (its help text is the decorator's: it names the case file)."""
     from stirtank_orchestrator.case_model.io import write_preset
 
     if (case_dir / CASE_FILE).exists() and not force:
@@ -273,8 +273,8 @@ def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
         click.echo(f"--resume: end_time moved to {spec.schedule.end_time:g} s")
         return False
     what = (f"--np (the checkpoint is decomposed for {_written_procs(case_dir)} ranks)"
-            if procs else f"case.toml keys {', '.join(changed)}" if changed
-            else "case.toml (this case was written by an older version that does not "
+            if procs else f"{CASE_FILE} keys {', '.join(changed)}" if changed
+            else f"{CASE_FILE} (this case was written by an older version that does not "
                  "record its keys)")
     click.echo(f"error: --resume: {what} changed since the checkpoint at t = {checkpoint}; "
                f"only {', '.join(RESUMABLE_CHANGES)} may change on a resume; hint: undo the "

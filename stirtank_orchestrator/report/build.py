@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RUN_FILE
+from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RUN_FILE, SWEEP_FILE
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, experiment_reference
 from stirtank_orchestrator.report import sections, sweep_figures
 from stirtank_orchestrator.report.accuracy import (
@@ -227,8 +227,8 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
     if kind == "verify":
         files = _verify_files(target)
         if not files:
-            raise ValueError(f"{target}: no case.toml, run.json, sweep.json or verification "
-                             "JSON here; hint: point at a case or sweep folder")
+            raise ValueError(f"{target}: no {CASE_FILE}, {RUN_FILE}, {SWEEP_FILE} or "
+                             "verification JSON here; hint: point at a case or sweep folder")
         records = [load_verify(p) for p in files] + records
     out = out or (target.parent if target.is_file() else target) / REPORT_DIR
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -132,7 +132,7 @@ def post_if_missing(path: Path) -> str | None:
 
 def load_run(path: Path, name: str | None = None, settings: dict[str, Any] | None = None,
              post: bool = False) -> RunData:
-    """Read case.toml, run.json, post/results.h5 and the sweep state marker if present;
+    """Read the case file, run.json, post/results.h5 and the sweep state marker if present;
     with ``post``, post-process first where dumps exist and results do not."""
     from stirtank_orchestrator.ert.store import read_results  # h5py: only when reporting
 

@@ -1,4 +1,4 @@
-"""Lay a sweep out on disk: ``sweep.json``, ``members/<name>/case.toml``, markers.
+"""Lay a sweep out on disk: ``sweep.json``, ``members/<name>/`` case files, markers.
 
 Why refuse a changed member instead of overwriting it: a member folder may hold hours of
 results; a sweep file edited afterwards must not silently turn them into results of a
