@@ -1,6 +1,6 @@
 """The machine a benchmark ran on: CPU, cores and load, recorded beside every figure.
 
-Why its own module: the bench (``bench.run``) and the lever table
+Why its own module: the bench (``bench.suite``) and the lever table
 (``bench.cost_accuracy``) both record it, and the bench's tables render the lever table;
 here neither needs the other.
 """

@@ -2,7 +2,7 @@
 
 Why: before any bead goes in, a mixing engineer checks the impeller against the
 literature. The power number Np = 2 pi N M / (rho N^3 D^5) comes from the torque M on the
-rotating walls (OpenFOAM's ``forces`` function, case.foam.impeller_torque); the pumping
+rotating walls (OpenFOAM's ``forces`` function, case.openfoam_files.impeller_torque); the pumping
 number Nq = Q / (N D^3) from the downward flow Q through the impeller's swept disc just
 below the blades. A torque that still drifts says the flow is not developed yet.
 """

@@ -1,7 +1,7 @@
 """Tetrahedral mesh of the liquid with gmsh: MSH 2.2 ASCII for gmshToFoam.
 
 The LIGGGHTS walls are not the CFD boundary's triangles (thousands: LIGGGHTS' mesh fixes
-cost time per triangle): ``case.dem.write_walls`` writes coarse analytic ones for either
+cost time per triangle): ``case.liggghts_script.write_walls`` writes coarse analytic ones for either
 mesher.
 
 Size control: a bulk size away from the impeller and a finer size near impeller and

@@ -107,7 +107,7 @@ def write_edge_mesh(path: Path, points: np.ndarray, edges: np.ndarray) -> Path:
 
 def snappy_mesh(case: Path, spec: CaseSpec) -> dict[str, object]:
     """Mesh ``case`` with blockMesh + snappyHexMesh; return info (the LIGGGHTS walls are
-    ``case.dem.write_walls``'s, as for gmsh)."""
+    ``case.liggghts_script.write_walls``'s, as for gmsh)."""
     t0 = time.perf_counter()
     geo = TankGeometry.from_spec(spec)
     h = bulk_size(spec)

@@ -1,6 +1,6 @@
 """``constant/couplingProperties``: what the coupled solver reads (``openfoam_solver/README.md``).
 
-Why one writer: the stirred-tank case (``case.foam``) and the verification scenes
+Why one writer: the stirred-tank case (``case.openfoam_files``) and the verification scenes
 (``verify.common``) both write this file; each once spelled its keywords itself, so a key the
 solver gained could reach one and not the other. Every keyword of the template is a
 parameter here, named as in ``case_templates/constant/couplingProperties``.
