@@ -149,6 +149,12 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
     rows = np.loadtxt(case / "postProcessing" / "coupling.dat", ndmin=2)
     np.testing.assert_allclose(np.diff(rows[:, 0]), CFD_DT, rtol=1e-6)
     assert rows[0, 0] == pytest.approx(CFD_DT) and rows[-1, 0] == pytest.approx(END)
+    # steps and solver wall time count both segments, each segment's beside them
+    assert report["steps"] == len(rows) == first["steps"] + report["segment_steps"]
+    # (to 1 ms: the first segment's figure is the solver's elapsed time as the resume read
+    # it, a few microseconds from the one its own report printed)
+    assert report["solver_wall_time_s"] == pytest.approx(
+        first["solver_wall_time_s"] + report["segment_solver_wall_time_s"], abs=1e-3)
     # insertion went on from where it stopped to the planned count, nothing twice
     assert rows[-1, 1] == N_PLANNED and report["particles_final"] == N_PLANNED
     final = _dump(case / "DEM" / "post" / f"dump{round(END / DEM_DT)}.liggghts")

@@ -395,7 +395,10 @@ def _finish_report(case: Path, report: dict[str, object], previous: dict[str, ob
     earlier = previous if report["resumed_from"] is not None else {}
     if progress is not None:
         report["simulated_time"] = max(progress.sim_time, _num(report, "simulated_time"))
-        report.update(steps=progress.steps, solver_wall_time_s=progress.elapsed,
+        # steps and solver wall time over every segment, this segment's beside them
+        report.update(steps=progress.steps + int(_num(earlier, "steps")),
+                      solver_wall_time_s=progress.elapsed + _num(earlier, "solver_wall_time_s"),
+                      segment_steps=progress.steps, segment_solver_wall_time_s=progress.elapsed,
                       max_courant=max(progress.max_courant, _num(earlier, "max_courant")))
     report.update(
         particles_final=int(rows[-1]["nParticles"]) if rows else (
