@@ -10,9 +10,8 @@
 #   LIB = $(STIRTANK_USER_LIB)/lib<name>
 # which is DIR/lib. Needs `make solver` first.
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${STIRTANK_BUILD:-$ROOT/build}"
-FOAM_SRC_DIR="$BUILD/openfoam-src/OpenFOAM-v1912"
+# shellcheck source=wmake_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/wmake_env.sh"
 if [ $# -ne 1 ] || [ ! -f "$1/Make/files" ]; then
   echo "usage: $0 DIR (DIR/Make/files must exist)" >&2
   exit 2
@@ -26,19 +25,6 @@ export STIRTANK_MODELS="$ROOT/openfoam_solver/stirtankDemModels"
 export STIRTANK_LIB="$BUILD/lib" STIRTANK_USER_LIB="$DIR/lib"
 mkdir -p "$STIRTANK_USER_LIB"
 
-set +eu
-export WM_MPLIB=SYSTEMOPENMPI WM_PROJECT_DIR="$FOAM_SRC_DIR"
-# shellcheck disable=SC1091
-source "$FOAM_SRC_DIR/etc/bashrc" WM_MPLIB=SYSTEMOPENMPI >/dev/null 2>&1
-set -eu
-
-cd "$DIR"
-set +e
-wmake -s libso 2>&1 | grep -v "^    ln: "
-status=${PIPESTATUS[0]}
-set -e
-if [ "$status" -ne 0 ]; then
-  echo "[models] wmake failed in $DIR (status $status)" >&2
-  exit "$status"
-fi
+foam_env
+run_wmake models "$DIR" libso
 echo "[models] built $(ls "$STIRTANK_USER_LIB"/*.so | tr '\n' ' ')"

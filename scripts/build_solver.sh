@@ -6,9 +6,8 @@
 # build/bin/stirtankDemFoam, which links it (rpath $ORIGIN/../lib: keep bin/ and lib/
 # side by side when copying the solver).
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-BUILD="${STIRTANK_BUILD:-$ROOT/build}"
-FOAM_SRC_DIR="$BUILD/openfoam-src/OpenFOAM-v1912"
+# shellcheck source=wmake_env.sh
+source "$(dirname "${BASH_SOURCE[0]}")/wmake_env.sh"
 export STIRTANK_BIN="$BUILD/bin" STIRTANK_LIB="$BUILD/lib"
 mkdir -p "$STIRTANK_BIN" "$STIRTANK_LIB"
 
@@ -17,24 +16,8 @@ if [ ! -f "$BUILD/openfoam-src/.prepared" ]; then
   exit 2
 fi
 
-set +eu
-export WM_MPLIB=SYSTEMOPENMPI WM_PROJECT_DIR="$FOAM_SRC_DIR"
-# shellcheck disable=SC1091
-source "$FOAM_SRC_DIR/etc/bashrc" WM_MPLIB=SYSTEMOPENMPI >/dev/null 2>&1
-set -eu
-
-build() {  # build() DIR TARGET: wmake TARGET in openfoam_solver/DIR
-  cd "$ROOT/openfoam_solver/$1"
-  set +e
-  wmake -s $2 2>&1 | grep -v "^    ln: "
-  local status=${PIPESTATUS[0]}
-  set -e
-  if [ "$status" -ne 0 ]; then
-    echo "[solver] wmake failed in openfoam_solver/$1 (status $status)" >&2
-    exit "$status"
-  fi
-}
-build stirtankDemModels libso
+foam_env
+run_wmake solver "$ROOT/openfoam_solver/stirtankDemModels" libso
 echo "[solver] built $STIRTANK_LIB/libstirtankDemModels.so"
-build stirtankDemFoam ""
+run_wmake solver "$ROOT/openfoam_solver/stirtankDemFoam"
 echo "[solver] built $STIRTANK_BIN/stirtankDemFoam"

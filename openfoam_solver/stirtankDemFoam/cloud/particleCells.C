@@ -32,15 +32,7 @@ Foam::labelList Foam::particleCells::heldAnywhere() const
 void Foam::particleCells::locate(const demExchange& beads)
 {
     const label n = beads.size();
-    if (cells_.size() != n)
-    {
-        const label old = cells_.size();
-        cells_.setSize(max(n, label(0)));
-        for (label i = old; i < n; ++i)
-        {
-            cells_[i] = -1;
-        }
-    }
+    cells_.setSize(n, -1);  // a new tag has no last cell
     label found = 0;
     nParticles_ = 0;
     nNonFinite_ = 0;

@@ -217,17 +217,17 @@ void Foam::voidfractionField::update
 
 void Foam::voidfractionField::shiftOldTime(const scalarField& shift)
 {
-    volScalarField& eps0 = voidfraction_.oldTime();
-    eps0.primitiveFieldRef() =
-        min(max(eps0.primitiveField() + shift, voidfractionMin_), scalar(1));
-    eps0.correctBoundaryConditions();
+    const auto shifted = [&](volScalarField& eps)
+    {
+        eps.primitiveFieldRef() =
+            min(max(eps.primitiveField() + shift, voidfractionMin_), scalar(1));
+        eps.correctBoundaryConditions();
+    };
+    shifted(voidfraction_.oldTime());
     if (voidfraction_.nOldTimes() > 1)
     {
         // Second-order time schemes read eps two steps back as well
-        volScalarField& eps00 = eps0.oldTime();
-        eps00.primitiveFieldRef() =
-            min(max(eps00.primitiveField() + shift, voidfractionMin_), scalar(1));
-        eps00.correctBoundaryConditions();
+        shifted(voidfraction_.oldTime().oldTime());
     }
 }
 
