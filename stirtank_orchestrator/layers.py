@@ -15,8 +15,9 @@ from __future__ import annotations
 #: lowest first; a unit is a subpackage (``case_model``) or a top-level module (``contracts``),
 #: ``__init__`` being the package's own (the version)
 LAYERS: tuple[tuple[str, ...], ...] = (
-    # file names, template rendering, the version, this list: import nothing of the package
-    ("__init__", "contracts", "layers", "templates"),
+    # file names, exit statuses, template rendering, the version, this list: import nothing
+    # of the package
+    ("__init__", "contracts", "exit_status", "layers", "templates"),
     # the case model and plan, physical laws, mixing indexes: numbers, no files
     ("case_model", "physics", "indexes"),
     # what turns numbers into files and processes: tank geometry, OpenFOAM and LIGGGHTS

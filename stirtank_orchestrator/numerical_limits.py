@@ -40,6 +40,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from stirtank_orchestrator.case_model.errors import Issue
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.physics.drag import drag_coefficient
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
@@ -243,7 +244,7 @@ def _response(s: Setup, out: Judgement) -> None:
 # ---- verification scenes (``--set`` names) ---------------------------------------------
 
 
-class PreflightError(ValueError):
+class PreflightError(BadInput):
     """One or more refusals; the message lists each with its fix."""
 
     def __init__(self, issues: list[Issue]):

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import click
 
+from stirtank_orchestrator.exit_status import Failed, StatusCommand
 from stirtank_orchestrator.templates import REPO_ROOT
 
 BUILD = REPO_ROOT / "build"
@@ -131,7 +132,7 @@ def offscreen_render(python: tuple[str, ...] = ()) -> Check:
     return Check(name, ok, said if ok else f"cannot draw: {said}", fix)
 
 
-@click.command("doctor")
+@click.command("doctor", cls=StatusCommand)
 @click.option("--json", "as_json", is_flag=True, help="Print the checks as JSON.")
 def doctor_command(as_json: bool) -> None:
     """Report the toolchain: OpenFOAM, headers, LIGGGHTS, MPI, the solver, Slurm, renders.
@@ -150,5 +151,6 @@ def doctor_command(as_json: bool) -> None:
                                        else "MISSING")
             line = f"[{mark}] {c.name}: {c.found}"
             click.echo(line if c.ok else f"{line}\n          fix: {c.fix}")
-    needed = [c for c in found if not c.name.startswith(OPTIONAL)]
-    raise SystemExit(0 if all(c.ok for c in needed) else 1)
+    gaps = [c.name for c in found if not c.ok and not c.name.startswith(OPTIONAL)]
+    if gaps:
+        raise Failed(f"the toolchain lacks: {', '.join(gaps)} (each fix is above)")

@@ -8,7 +8,6 @@ solver failed, 4 the run stopped on a signal after writing a checkpoint (continu
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import click
@@ -16,26 +15,22 @@ import click
 from stirtank_orchestrator.case_model import CaseSpec, SpecError, load, plan
 from stirtank_orchestrator.case_model.presets import PRESETS, preset_names
 from stirtank_orchestrator.contracts import CASE_FILE, MESH_FILE, RUN_FILE
-from stirtank_orchestrator.runner.local import DEFAULT_NP, ToolError
+from stirtank_orchestrator.exit_status import BadInput, StatusCommand
+from stirtank_orchestrator.runner.local import DEFAULT_NP
 
 DirPath = click.Path(file_okay=False, path_type=Path)
 
 
 def _load(case_dir: Path, to_run: bool = True) -> CaseSpec:
-    """The case file, refused (exit 2) with every problem; ``to_run``: also the folder's
-    path, which OpenFOAM must be able to open unchanged."""
-    try:
-        spec = load(case_dir)
-    except SpecError as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(2)
+    """The case file, refused (:class:`SpecError`, exit 2) with every problem; ``to_run``:
+    also the folder's path, which OpenFOAM must be able to open unchanged."""
+    spec = load(case_dir)
     if to_run:
         from stirtank_orchestrator.case.preflight import case_path_issues
 
         bad = case_path_issues(case_dir)
         if bad:
-            click.echo(f"error: {SpecError(bad, str(case_dir))}", err=True)
-            sys.exit(2)
+            raise SpecError(bad, str(case_dir))
     return spec
 
 
@@ -60,11 +55,11 @@ def _preflight_or_exit(spec: CaseSpec, need_solver: bool) -> None:
     for w in warnings:
         click.echo(f"warning: {w}", err=True)
     if issues:
-        click.echo(f"error: {SpecError(issues, 'pre-flight')}", err=True)
-        sys.exit(2)
+        raise SpecError(issues, "pre-flight")
 
 
-@click.command("init", help=f"""Write a commented case file DIR/{CASE_FILE} from a preset.
+@click.command("init", cls=StatusCommand,
+               help=f"""Write a commented case file DIR/{CASE_FILE} from a preset.
 
     Exit status: 0 written, 2 {CASE_FILE} exists (use --force) or is refused.
 
@@ -80,8 +75,7 @@ def init_command(preset: str, force: bool, case_dir: Path) -> None:
     from stirtank_orchestrator.case_model.io import write_preset
 
     if (case_dir / CASE_FILE).exists() and not force:
-        click.echo(f"error: {case_dir / CASE_FILE} exists; use --force to overwrite", err=True)
-        sys.exit(2)
+        raise BadInput(f"{case_dir / CASE_FILE} exists; use --force to overwrite")
     out = write_preset(preset, case_dir)
     click.echo(f"wrote {out} (preset {preset})")
     _print_plan(_load(case_dir, to_run=False))
@@ -92,19 +86,12 @@ def init_command(preset: str, force: bool, case_dir: Path) -> None:
 
 
 def _write(case_dir: Path, spec: CaseSpec, n_procs: int):
-    from stirtank_orchestrator.case.launch import Interrupted
     from stirtank_orchestrator.case.writer import write_case
 
-    try:
-        return write_case(case_dir, spec, n_procs=n_procs)
-    except Interrupted:  # a stop signal, not a failure: the caller exits 4
-        raise
-    except (ToolError, RuntimeError) as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(3)
+    return write_case(case_dir, spec, n_procs=n_procs)
 
 
-@click.command("mesh")
+@click.command("mesh", cls=StatusCommand)
 @click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
               show_default=True,
               help="MPI ranks to decompose the case for.")
@@ -125,7 +112,7 @@ def mesh_command(n_procs: int, case_dir: Path) -> None:
                f"{m.max_non_orthogonality:.3g}, max skewness {m.max_skewness:.3g})")
 
 
-@click.command("check")
+@click.command("check", cls=StatusCommand)
 @click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
               show_default=True, help="MPI ranks the cost estimate is for.")
 @click.argument("case_dir", type=DirPath)
@@ -154,7 +141,7 @@ def check_command(n_procs: int, case_dir: Path) -> None:
     click.echo("pre-flight: OK")
 
 
-@click.command("run")
+@click.command("run", cls=StatusCommand)
 @click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
               show_default=True,
               help="MPI ranks for the solver.")
@@ -178,12 +165,10 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """
     from stirtank_orchestrator.case.launch import Interrupted, run_case
-    from stirtank_orchestrator.runner.lock import CaseLocked, case_lock
+    from stirtank_orchestrator.runner.lock import case_lock
 
     if resume and overwrite:
-        click.echo("error: --resume continues the earlier run, --overwrite deletes it: "
-                   "give one", err=True)
-        sys.exit(2)
+        raise BadInput("--resume continues the earlier run, --overwrite deletes it: give one")
     spec = _load(case_dir)
     _print_plan(spec)
     _preflight_or_exit(spec, need_solver=True)
@@ -199,17 +184,9 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
             (case_dir / RUN_FILE).write_text(json.dumps(
                 {"status": "interrupted", "error": str(err), "simulated_time": 0.0,
                  "n_procs": n_procs}, indent=2))
-        click.echo(f"stopped: {err}", err=True)
-        sys.exit(4)
-    except CaseLocked as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(2)
-    except RuntimeError as err:  # ToolError and its DivergenceError included
-        click.echo(f"error: {err}", err=True)
-        sys.exit(3)
+        raise
     if report.get("status") == "interrupted":
-        click.echo(f"stopped: {report['error']}", err=True)
-        sys.exit(4)
+        raise Interrupted(report["error"])
     click.echo(f"done: initial flow {report['initial_flow']['method']}, "
                f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
                f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / RUN_FILE}")
@@ -234,11 +211,9 @@ def _ready_to_run(case_dir: Path, spec: CaseSpec, n_procs: int, resume: bool,
         if not overwrite:
             shown = ", ".join(earlier[:8]) + (f" and {len(earlier) - 8} more"
                                               if len(earlier) > 8 else "")
-            click.echo(f"error: {case_dir} holds an earlier run's results ({shown}); "
-                       "a fresh run would delete them. hint: --resume continues that run, "
-                       "--overwrite deletes them and starts again, or init a new folder",
-                       err=True)
-            sys.exit(2)
+            raise BadInput(f"{case_dir} holds an earlier run's results ({shown}); a fresh "
+                           "run would delete them. hint: --resume continues that run, "
+                           "--overwrite deletes them and starts again, or init a new folder")
         delete_results(case_dir)
     stale = not is_current(case_dir, spec) or _procs_changed(case_dir, n_procs)
     if resume and stale:
@@ -259,8 +234,7 @@ def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
     try:
         checkpoint = latest_checkpoint(case_dir, n_procs)
     except CheckpointError as err:
-        click.echo(f"error: --resume: {err}", err=True)
-        sys.exit(2)
+        raise CheckpointError(f"--resume: {err}") from err
     if checkpoint is None:  # nothing to continue: the run starts from the beginning
         return True
     changed = changed_keys(case_dir, spec)
@@ -276,10 +250,9 @@ def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
             if procs else f"{CASE_FILE} keys {', '.join(changed)}" if changed
             else f"{CASE_FILE} (this case was written by an older version that does not "
                  "record its keys)")
-    click.echo(f"error: --resume: {what} changed since the checkpoint at t = {checkpoint}; "
-               f"only {', '.join(RESUMABLE_CHANGES)} may change on a resume; hint: undo the "
-               "change, or run with --overwrite to start again", err=True)
-    sys.exit(2)
+    raise BadInput(f"--resume: {what} changed since the checkpoint at t = {checkpoint}; only "
+                   f"{', '.join(RESUMABLE_CHANGES)} may change on a resume; hint: undo the "
+                   "change, or run with --overwrite to start again")
 
 
 def _written_procs(case_dir: Path) -> str:

@@ -27,6 +27,7 @@ from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
 from stirtank_orchestrator.case.writer import restore_initial_fields
 from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE, RUN_FILE
+from stirtank_orchestrator.exit_status import StoppedAtCheckpoint
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
     coupling_rows_until,
@@ -451,7 +452,7 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
             signal.signal(s, handler)  # type: ignore[arg-type]
 
 
-class Interrupted(RuntimeError):
+class Interrupted(StoppedAtCheckpoint):
     """A stop signal ended a stage; the message says which signal and where."""
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script
 from stirtank_orchestrator.case.openfoam_files import write_coupling
 from stirtank_orchestrator.case_model import CaseSpec, plan
+from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX, is_coupled
 
@@ -26,7 +27,7 @@ def use_script(case: Path, script: str) -> None:
     text = path.read_text()
     new, n = _SCRIPT_ENTRY.subn(lambda m: f'{m.group(1)}"{script}";', text)
     if n != 1:
-        raise RuntimeError(f"{path}: no liggghtsScript entry to point at {script}")
+        raise RunFailed(f"{path}: no liggghtsScript entry to point at {script}")
     if new != text:
         path.write_text(new)
 

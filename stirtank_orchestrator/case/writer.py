@@ -34,6 +34,7 @@ from stirtank_orchestrator.contracts import (
     STATE_FILE,
     WRITTEN_SPEC_FILE,
 )
+from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.mesh.polymesh import MeshCheck, check_mesh, gmsh_to_foam
 
@@ -124,7 +125,7 @@ def extend_end_time(case: Path, spec: CaseSpec) -> None:
     new, n = re.subn(r"^(endTime\s+)[^;]+;", rf"\g<1>{spec.schedule.end_time!r};", text,
                      flags=re.M)
     if n != 1:
-        raise RuntimeError(f"{control}: no endTime entry to move")
+        raise RunFailed(f"{control}: no endTime entry to move")
     control.write_text(new)
     record_written(case, spec)
 
@@ -193,8 +194,8 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
         mesh_info = _mesh(tmp, spec)
     check = check_mesh(tmp)
     if not check.ok:
-        raise RuntimeError(f"checkMesh failed {check.failed_checks} check(s) on the new mesh; "
-                           f"see {case / 'log.checkMesh'} after a fix, or coarsen the mesh")
+        raise RunFailed(f"checkMesh failed {check.failed_checks} check(s) on the new mesh; "
+                        f"see {case / 'log.checkMesh'} after a fix, or coarsen the mesh")
     mesh_info["check"] = check.to_dict()
     write_constant(tmp, spec, geo, pl, coupled=pl.coupled)
     write_fields(tmp, spec, geo, pl)

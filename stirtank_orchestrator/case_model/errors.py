@@ -13,6 +13,8 @@ from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
+from stirtank_orchestrator.exit_status import BadInput
+
 
 @dataclass(frozen=True)
 class Issue:
@@ -33,7 +35,7 @@ class Issue:
         return text
 
 
-class SpecError(ValueError):
+class SpecError(BadInput):
     """The case file was refused; ``issues`` holds every problem found."""
 
     def __init__(self, issues: Sequence[Issue], source: str = "case file"):

@@ -44,6 +44,7 @@ from stirtank_orchestrator.ert.rings import (
     validate_particles,
 )
 from stirtank_orchestrator.ert.steady import detect_steady_state
+from stirtank_orchestrator.exit_status import Failed, StatusCommand
 from stirtank_orchestrator.indexes import (
     INDEX_NAMES,
     mixing_indexes,
@@ -430,7 +431,7 @@ def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: st
     return h5
 
 
-@click.command("post")
+@click.command("post", cls=StatusCommand)
 @click.argument("run_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("--dumps", "dump_glob", default=DEFAULT_DUMP_GLOB, show_default=True,
               help="Glob of LIGGGHTS dump files, relative to RUN_DIR.")
@@ -476,7 +477,7 @@ def post_command(run_dir: Path, **kw: Any) -> None:
         if results is None:
             return
         h5 = write_outputs(run_dir, results, read_case(run_dir).text)
-    except ValueError as exc:
-        raise click.ClickException(str(exc)) from exc
+    except ValueError as exc:  # refused or failed: the status is 1 either way (docs/cli.md)
+        raise Failed(str(exc)) from exc
     click.echo(summary_text(results), nl=False)
     click.echo(f"wrote {h5} and {Path(run_dir) / SUMMARY_FILE}")

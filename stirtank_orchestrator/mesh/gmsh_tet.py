@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from stirtank_orchestrator.case_model.model import CaseSpec
+from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.geometry.occ import build
 from stirtank_orchestrator.geometry.tank import IMPELLER, ROTOR, SHAFT, STATOR, TankGeometry
 
@@ -76,9 +77,9 @@ def generate(spec: CaseSpec, out_dir: Path, threads: int = 1) -> GmshMesh:
         msh = out_dir / "mesh.msh"
         gmsh.write(str(msh))
         if ROTOR not in model.volumes and geo.stirred:
-            raise RuntimeError("gmsh: the MRF zone produced no rotor volume")
+            raise RunFailed("gmsh: the MRF zone produced no rotor volume")
         if STATOR not in model.volumes:
-            raise RuntimeError("gmsh: no stator volume")
+            raise RunFailed("gmsh: no stator volume")
     finally:
         gmsh.finalize()
     return GmshMesh(msh, n_tets, model.liquid_volume, h, time.perf_counter() - t0)

@@ -19,6 +19,7 @@ import numpy as np
 
 from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RUN_FILE, SWEEP_FILE
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, experiment_reference
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.report import sections, sweep_figures
 from stirtank_orchestrator.report.accuracy import (
     CostRow,
@@ -217,8 +218,8 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
     """Write ``out``/report.html (default ``target``/report) and its PNGs; with ``post``,
     run `stirtank post` first on runs that have dumps but no results."""
     if not target.exists():
-        raise ValueError(f"RUN_OR_SWEEP = {str(target)!r} does not exist; give a case "
-                         "folder, a sweep folder or a `stirtank verify --json` file")
+        raise BadInput(f"RUN_OR_SWEEP = {str(target)!r} does not exist; give a case "
+                       "folder, a sweep folder or a `stirtank verify --json` file")
     records = [load_verify(p) for p in verify]
     exp_rings = _experiment_rings(experiment_csv)
     kind = ("sweep" if target.is_dir() and is_sweep(target) else
@@ -227,8 +228,8 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
     if kind == "verify":
         files = _verify_files(target)
         if not files:
-            raise ValueError(f"{target}: no {CASE_FILE}, {RUN_FILE}, {SWEEP_FILE} or "
-                             "verification JSON here; hint: point at a case or sweep folder")
+            raise BadInput(f"{target}: no {CASE_FILE}, {RUN_FILE}, {SWEEP_FILE} or "
+                           "verification JSON here; hint: point at a case or sweep folder")
         records = [load_verify(p) for p in files] + records
     out = out or (target.parent if target.is_file() else target) / REPORT_DIR
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import click
 
+from stirtank_orchestrator.exit_status import Failed, StatusCommand
 
-@click.command("report")
+
+@click.command("report", cls=StatusCommand)
 @click.argument("target", metavar="RUN_OR_SWEEP", type=click.Path(path_type=Path))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Output folder for report.html and its PNGs [RUN_OR_SWEEP/report].")
@@ -44,12 +45,8 @@ def report_command(target: Path, out: Path | None, verify: tuple[Path, ...],
     try:
         rep = build_report(target, out, verify=verify, experiment_csv=experiment_csv,
                            render=not no_render, post=post)
-    except ValueError as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(2)
-    except (OSError, RuntimeError) as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(1)
+    except (OSError, RuntimeError) as err:  # the input was accepted: drawing failed
+        raise Failed(str(err)) from err
     if as_json:
         click.echo(json.dumps(rep.to_mapping(), indent=2))
         return

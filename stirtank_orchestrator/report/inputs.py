@@ -22,6 +22,7 @@ from stirtank_orchestrator.contracts import (
     STATE_FILE,
     SWEEP_FILE,
 )
+from stirtank_orchestrator.exit_status import BadInput
 
 SWEEP_STATE_DIR = MARKERS_DIR  # where sweep/state.py writes the members' markers
 
@@ -168,19 +169,19 @@ def load_sweep(path: Path, post: bool = False) -> SweepData:
     problems: list[str] = []
     manifest = _read_json(path / SWEEP_FILE, problems)
     if manifest is None:
-        raise ValueError(f"{path / SWEEP_FILE}: {problems[0] if problems else 'missing'}")
+        raise BadInput(f"{path / SWEEP_FILE}: {problems[0] if problems else 'missing'}")
     members_raw = manifest.get("members")
     if not isinstance(members_raw, list):
-        raise ValueError(f"{path / SWEEP_FILE}: 'members' must be a list (got "
-                         f"{type(members_raw).__name__}); see docs/contracts.md")
+        raise BadInput(f"{path / SWEEP_FILE}: 'members' must be a list (got "
+                       f"{type(members_raw).__name__}); see docs/contracts.md")
     members = []
     for i, m in enumerate(members_raw):
         if not isinstance(m, dict) or "name" not in m:
-            raise ValueError(f"{path / SWEEP_FILE}: members[{i}] needs a 'name'")
+            raise BadInput(f"{path / SWEEP_FILE}: members[{i}] needs a 'name'")
         rel = Path(str(m.get("dir", f"{MEMBERS_DIR}/{m['name']}")))
         if rel.is_absolute() or ".." in rel.parts:
-            raise ValueError(f"{path / SWEEP_FILE}: members[{i}].dir = {str(rel)!r} must be a "
-                             "relative path inside the sweep folder")
+            raise BadInput(f"{path / SWEEP_FILE}: members[{i}].dir = {str(rel)!r} must be a "
+                           "relative path inside the sweep folder")
         folder = path / rel
         if folder.is_dir():
             run = load_run(folder, str(m["name"]), m.get("settings") or {}, post=post)
@@ -200,9 +201,9 @@ def load_verify(path: Path) -> dict[str, Any]:
     problems: list[str] = []
     data = _read_json(path, problems)
     if data is None:
-        raise ValueError(problems[0] if problems else f"{path}: no such file")
+        raise BadInput(problems[0] if problems else f"{path}: no such file")
     for key in ("scene", "relative_error", "wall_time_s"):
         if key not in data:
-            raise ValueError(f"{path}: verification record lacks {key!r}; write it with "
-                             "`stirtank verify SCENE --json FILE`")
+            raise BadInput(f"{path}: verification record lacks {key!r}; write it with "
+                           "`stirtank verify SCENE --json FILE`")
     return data

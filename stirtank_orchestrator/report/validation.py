@@ -21,6 +21,7 @@ from stirtank_orchestrator.case.launch import read_run
 from stirtank_orchestrator.case_model import load, plan
 from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RESULTS_FILE
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
+from stirtank_orchestrator.exit_status import Failed, StatusCommand
 from stirtank_orchestrator.runner.progress import read_coupling_log
 
 #: coupling.dat's phase columns -> summary names
@@ -163,7 +164,7 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
     """summary.json, summary.md and the report's PNGs into ``out``."""
     target = out / "summary.json"
     if target.exists() and not overwrite:
-        raise click.ClickException(f"{target} exists; pass --overwrite to replace it")
+        raise Failed(f"{target} exists; pass --overwrite to replace it")
     summary = validation_summary(case)
     out.mkdir(parents=True, exist_ok=True)
     tmp = out / "summary.json.tmp"
@@ -176,7 +177,7 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
     return target
 
 
-@click.command("validate")
+@click.command("validate", cls=StatusCommand)
 @click.argument("case_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
               help="Folder for summary.json, summary.md and the report's PNGs.")

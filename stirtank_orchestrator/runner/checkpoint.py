@@ -13,6 +13,7 @@ import shutil
 from pathlib import Path
 
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE, POST_DIR, REPORT_DIR, RUN_FILE
+from stirtank_orchestrator.exit_status import BadInput
 
 RESTART_DIR = Path("DEM") / "restart"
 RESTART_PREFIX = "liggghts.restart."
@@ -21,7 +22,7 @@ BASSET_PREFIX = "basset."
 COUPLING_LOG = Path("postProcessing") / "coupling.dat"
 
 
-class CheckpointError(RuntimeError):
+class CheckpointError(BadInput):
     """The case's checkpoints cannot be continued as asked."""
 
 

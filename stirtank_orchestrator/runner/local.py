@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE
+from stirtank_orchestrator.exit_status import ExitStatus, RunFailed
 from stirtank_orchestrator.templates import REPO_ROOT
 
 DEBIAN_FOAM_ETC = Path("/usr/share/openfoam")
@@ -24,7 +25,7 @@ MPI_ROOT_FLAGS = ["--allow-run-as-root", "--oversubscribe"]
 DEFAULT_NP = 2
 
 
-class ToolError(RuntimeError):
+class ToolError(RunFailed):
     """An OpenFOAM tool or the solver failed; the message holds its log tail."""
 
 
@@ -69,7 +70,7 @@ def run_tool(case: Path, args: Sequence[str], log_name: str | None = None) -> fl
     wall = time.perf_counter() - t0
     if rc != 0:
         tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
-        diverged = divergence_error(case, args[0]) if rc == 3 else None
+        diverged = divergence_error(case, args[0]) if rc == ExitStatus.RUN_FAILED else None
         if diverged is not None:
             raise diverged
         raise ToolError(f"{args[0]} failed with status {rc} in {case}; log {log}:\n{tail}")

@@ -19,12 +19,13 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from stirtank_orchestrator import contracts
+from stirtank_orchestrator.exit_status import BadInput
 
 LOCK_FILE = Path(contracts.LOCK_FILE)
 _PR_SET_PDEATHSIG = 1
 
 
-class CaseLocked(RuntimeError):
+class CaseLocked(BadInput):
     """Another run (or a solver left from one) still works in this case."""
 
 

@@ -6,16 +6,16 @@ diverged or crashed), 2 bad input.
 
 from __future__ import annotations
 
-import sys
 import tempfile
 from pathlib import Path
 
 import click
 
+from stirtank_orchestrator.exit_status import BadInput, Failed, StatusCommand
 from stirtank_orchestrator.stability.matrix import CASES, by_name
 
 
-@click.command("stability")
+@click.command("stability", cls=StatusCommand)
 @click.option("--json", "json_path", type=click.Path(dir_okay=False, path_type=Path),
               help="Write every case's verdict, criterion, figures and wall time here.")
 @click.option("--only", multiple=True, metavar="NAME",
@@ -36,15 +36,9 @@ def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: in
     from stirtank_orchestrator.stability.matrix_run import run_matrix
     from stirtank_orchestrator.stability.table import markdown, replace_in_readme, write_json
 
-    try:
-        cases = by_name(list(only))
-    except ValueError as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(2)
+    cases = by_name(list(only))
     if json_path is not None and not json_path.parent.is_dir():
-        click.echo(f"error: --json {json_path}: folder {json_path.parent} does not exist",
-                   err=True)
-        sys.exit(2)
+        raise BadInput(f"--json {json_path}: folder {json_path.parent} does not exist")
     with tempfile.TemporaryDirectory(prefix="stirtank-stability-") as tmp:
         work = keep if keep is not None else Path(tmp)
         records = run_matrix(cases, work, n_procs=n_procs, echo=click.echo)
@@ -54,6 +48,4 @@ def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: in
         click.echo(f"warning: {readme} has no stability-table markers", err=True)
     defects = [r["name"] for r in records if r["verdict"] not in ("stable", "refused")]
     if defects:
-        click.echo(f"error: defects (neither stable nor refused): {', '.join(defects)}",
-                   err=True)
-        sys.exit(1)
+        raise Failed(f"defects (neither stable nor refused): {', '.join(defects)}")

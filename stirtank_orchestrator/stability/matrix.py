@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from stirtank_orchestrator.exit_status import BadInput
+
 #: numerics that let the DEM step follow the Rayleigh limit (the stiff-contact remedy)
 RAYLEIGH_STEP = {"dem_dt": None, "dem_dt_rayleigh_fraction": 0.3}
 BIG_BEADS = {"insertion_depth": 0.045}
@@ -124,5 +126,5 @@ def by_name(names: list[str] | None = None) -> list[Case]:
     index = {c.name: c for c in CASES}
     unknown = [n for n in names if n not in index]
     if unknown:
-        raise ValueError(f"--only {', '.join(unknown)}: unknown case; valid: {sorted(index)}")
+        raise BadInput(f"--only {', '.join(unknown)}: unknown case; valid: {sorted(index)}")
     return [index[n] for n in names]

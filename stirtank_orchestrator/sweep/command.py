@@ -8,25 +8,20 @@ member failed (local) or sbatch refused the job.
 from __future__ import annotations
 
 import json
-import sys
 from pathlib import Path
 
 import click
 
+from stirtank_orchestrator.exit_status import BadInput, RunFailed, StatusCommand
 from stirtank_orchestrator.runner.local import DEFAULT_NP
-from stirtank_orchestrator.sweep.safety import UnsafeError, check_name, check_path
+from stirtank_orchestrator.sweep.safety import check_name, check_path
 from stirtank_orchestrator.sweep.state import (
     MemberStatus,
     sweep_status,
     to_launch,
     write_marker,
 )
-from stirtank_orchestrator.sweep.sweep_file import Sweep, SweepError, load_sweep, shipped_names
-
-
-def _refuse(message: str) -> None:
-    click.echo(f"error: {message}", err=True)
-    sys.exit(2)
+from stirtank_orchestrator.sweep.sweep_file import Sweep, load_sweep, shipped_names
 
 
 def _refusals(sweep: Sweep) -> dict[str, str]:
@@ -47,9 +42,10 @@ def _preflight(sweep: Sweep, skip_refused: bool) -> dict[str, str]:
     Returns member -> refusal for the members left out (only with ``skip_refused``)."""
     refused = _refusals(sweep)
     if refused and (not skip_refused or len(refused) == len(sweep.members)):
-        _refuse(f"sweep {sweep.name}: {len(refused)} member(s) refused by the pre-flight\n"
-                + "\n".join(f"  - member {n}: {p}" for n, p in refused.items())
-                + ("\nhint: --skip-refused launches the others" if not skip_refused else ""))
+        raise BadInput(f"sweep {sweep.name}: {len(refused)} member(s) refused by the "
+                       "pre-flight\n"
+                       + "\n".join(f"  - member {n}: {p}" for n, p in refused.items())
+                       + ("\nhint: --skip-refused launches the others" if not skip_refused else ""))
     return refused
 
 
@@ -75,7 +71,7 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
             click.echo(f"    REFUSED {m['refused']}")
 
 
-@click.command("sweep")
+@click.command("sweep", cls=StatusCommand)
 @click.argument("sweep_file")
 @click.option("--backend", type=click.Choice(["local", "slurm"]), default="local",
               show_default=True, help="local: a process pool (cores // np members at a "
@@ -121,19 +117,16 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
 
             # the same lead sbatch will get: a limit too short to checkpoint is refused now
             signal_lead(time_limit_seconds(time_limit), measured_checkpoint(folder))
-    except (SweepError, UnsafeError, ValueError) as err:
-        _refuse(f"{err}" + ("" if Path(sweep_file).exists() or "/" in sweep_file else
-                            f" (shipped sweeps: {', '.join(shipped_names())})"))
+    except ValueError as err:  # the sweep file, a name, or a time limit too short
+        raise BadInput(f"{err}" + ("" if Path(sweep_file).exists() or "/" in sweep_file else
+                                   f" (shipped sweeps: {', '.join(shipped_names())})")) from err
     if dry_run:
         _dry_run(sweep, as_json)
         return
     refused = _preflight(sweep, skip_refused)
     from stirtank_orchestrator.sweep.expand import write_sweep
 
-    try:
-        folder = write_sweep(sweep, folder)
-    except (SweepError, UnsafeError) as err:
-        _refuse(str(err))
+    folder = write_sweep(sweep, folder)
     rows = sweep_status(folder)
     todo = [n for n in to_launch(rows) if n not in refused]
     for name in to_launch(rows):  # a finished or running member keeps its marker
@@ -146,16 +139,11 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
         click.echo(f"sweep {sweep.name} in {folder}: {len(todo)} to run, {len(kept)} "
                    "finished or in flight (kept)"
                    + (f", {len(refused)} refused: {', '.join(refused)}" if refused else ""))
-    rc = 0
+    failed: list[str] = []
     if todo and backend == "slurm":
-        from stirtank_orchestrator.sweep.slurm import SlurmError, submit
+        from stirtank_orchestrator.sweep.slurm import submit
 
-        try:
-            summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition,
-                                       time_limit)
-        except SlurmError as err:
-            click.echo(f"error: {err}", err=True)
-            sys.exit(3)
+        summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition, time_limit)
         if not as_json:
             click.echo(f"submitted array job {summary['job_id']} ({len(todo)} element(s));"
                        f" follow it with: stirtank status {folder}")
@@ -164,13 +152,15 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
 
         results = run_local(folder, todo, n_procs, echo=(lambda _: None) if as_json
                             else click.echo)
-        rc = 0 if all(v == 0 for v in results.values()) else 3
+        failed = [name for name, rc in results.items() if rc != 0]
     if as_json:
         summary["members"] = [s.to_dict() for s in sweep_status(folder)]
         click.echo(json.dumps(summary, indent=2))
     elif backend == "local" and todo:
         _table(sweep_status(folder))
-    sys.exit(rc)
+    if failed:
+        raise RunFailed(f"{len(failed)} member(s) did not complete: {', '.join(failed)}; "
+                        f"see stirtank status {folder}")
 
 
 def _fmt(value: float | None, unit: str = "") -> str:
@@ -186,7 +176,7 @@ def _table(rows: list[MemberStatus]) -> None:
                    f"  {(r.error or '').splitlines()[0][:80] if r.error else ''}")
 
 
-@click.command("status")
+@click.command("status", cls=StatusCommand)
 @click.argument("sweep_dir", type=click.Path(file_okay=False, path_type=Path))
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
 def status_command(sweep_dir: Path, as_json: bool) -> None:
@@ -200,7 +190,7 @@ def status_command(sweep_dir: Path, as_json: bool) -> None:
     try:
         rows = sweep_status(sweep_dir)
     except FileNotFoundError as err:
-        _refuse(str(err))
+        raise BadInput(str(err)) from err
     if as_json:
         click.echo(json.dumps([r.to_dict() for r in rows], indent=2))
         return

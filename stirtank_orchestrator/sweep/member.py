@@ -16,12 +16,12 @@ import time
 from pathlib import Path
 
 from stirtank_orchestrator.case.launch import forward_signals, read_run
+from stirtank_orchestrator.exit_status import BadInput, ExitStatus, StatusError, status_of
 from stirtank_orchestrator.runner.local import DEFAULT_NP
 from stirtank_orchestrator.sweep.safety import check_name, check_path
 from stirtank_orchestrator.sweep.state import member_dir, read_marker, write_marker
 
 RUN_LOG = "log.stirtank-run"
-EXIT_INTERRUPTED = 4  # stirtank run: stopped on a signal after a checkpoint
 
 
 def job_id() -> tuple[str, str]:
@@ -39,7 +39,7 @@ def run_member(sweep: Path, name: str, n_procs: int) -> int:
     check_name(name, "member name")
     case = member_dir(sweep, name)
     if not case.is_dir():
-        raise SystemExit(f"error: member {name}: no folder {case}")
+        raise BadInput(f"member {name}: no folder {case}")
     backend, job = job_id()
     extra = {k: v for k, v in read_marker(sweep, name).items() if k == "submitted"}
     write_marker(sweep, name, "running", job_id=job, backend=backend, pid=os.getpid(),
@@ -57,13 +57,13 @@ def run_member(sweep: Path, name: str, n_procs: int) -> int:
             if signals.attach(proc):
                 proc.kill()
                 proc.wait()
-                rc = EXIT_INTERRUPTED
+                rc = ExitStatus.CHECKPOINTED
             else:
                 rc = proc.wait()
     run = read_run(case)
     if rc == 0 and run.get("status") == "complete":
         write_marker(sweep, name, "complete", job_id=job, backend=backend)
-    elif rc == EXIT_INTERRUPTED or run.get("status") == "interrupted":
+    elif rc == ExitStatus.CHECKPOINTED or run.get("status") == "interrupted":
         write_marker(sweep, name, "interrupted", job_id=job, backend=backend,
                      error=run.get("error") or "stopped on a signal")
     else:
@@ -80,7 +80,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("name")
     parser.add_argument("--np", dest="n_procs", type=int, default=DEFAULT_NP)
     args = parser.parse_args(argv)
-    return run_member(args.sweep, args.name, args.n_procs)
+    try:
+        return run_member(args.sweep, args.name, args.n_procs)
+    except StatusError as exc:  # a refusal: the same status and line as stirtank's
+        status, line = status_of(exc)
+        print(line, file=sys.stderr)
+        return int(status)
 
 
 if __name__ == "__main__":

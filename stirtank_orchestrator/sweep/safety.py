@@ -11,11 +11,13 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from stirtank_orchestrator.exit_status import BadInput
+
 SAFE_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9._-]*$")
 MAX_NAME = 100
 
 
-class UnsafeError(ValueError):
+class UnsafeError(BadInput):
     """A name or path that is refused."""
 
 

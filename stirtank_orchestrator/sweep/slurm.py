@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 from stirtank_orchestrator.contracts import MEMBERS_DIR, RUN_FILE
+from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.sweep.safety import check_name
 from stirtank_orchestrator.sweep.state import write_marker
 
@@ -37,7 +38,7 @@ LEAD_MARGIN_S = 10
 EARLY_DELIVERY_S = 60
 
 
-class SlurmError(RuntimeError):
+class SlurmError(RunFailed):
     """sbatch is missing or refused the job."""
 
 

@@ -35,6 +35,7 @@ from typing import Any
 from stirtank_orchestrator.case_model import CaseSpec, SpecError
 from stirtank_orchestrator.case_model.io import parse, validate
 from stirtank_orchestrator.case_model.presets import preset_data, preset_names
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.sweep.safety import check_name
 
 SHIPPED = Path(__file__).resolve().parent / "shipped"
@@ -49,7 +50,7 @@ TOP_KEYS = {"name", "description", "experiment", "reference", "base", "axes", "v
             "labels"}
 
 
-class SweepError(ValueError):
+class SweepError(BadInput):
     """The sweep file was refused; the message names the member and the key path."""
 
 

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 from pathlib import Path
 
 import click
 
-from stirtank_orchestrator.runner.local import ToolError
+from stirtank_orchestrator.exit_status import Failed, StatusCommand
 from stirtank_orchestrator.verify.registry import SCENES, run_scene
 
 
@@ -23,7 +22,7 @@ def _parse_sets(values: tuple[str, ...]) -> dict[str, str]:
     return out
 
 
-@click.command("verify")
+@click.command("verify", cls=StatusCommand)
 @click.argument("scene", type=click.Choice(sorted(SCENES)))
 @click.option("--set", "sets", multiple=True, metavar="KEY=VALUE",
               help="Override a scene parameter, e.g. --set dp=0.003 --set drag=Gidaspow.")
@@ -39,15 +38,7 @@ def verify_command(scene: str, sets: tuple[str, ...], json_path: Path | None,
 
     Example: stirtank verify settling --set dp=0.003 --json out.json
     """
-    try:
-        overrides = _parse_sets(sets)
-        result = run_scene(scene, overrides, keep)
-    except ValueError as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(2)
-    except (ToolError, RuntimeError) as err:
-        click.echo(f"error: {err}", err=True)
-        sys.exit(3)
+    result = run_scene(scene, _parse_sets(sets), keep)
     text = result.to_json()
     if json_path:
         json_path.parent.mkdir(parents=True, exist_ok=True)
@@ -62,4 +53,5 @@ def verify_command(scene: str, sets: tuple[str, ...], json_path: Path | None,
         click.echo(f"{scene}: {key} relative error {err:+.3%}{bound} -> {verdict}")
     if not json_path:
         click.echo(text)
-    sys.exit(0 if result.passed else 1)
+    if not result.passed:
+        raise Failed(f"{scene}: target missed")

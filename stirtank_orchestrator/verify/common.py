@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.liggghts.scripts import Contact
 from stirtank_orchestrator.openfoam.coupling import write_coupling_properties
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, write_dict, write_field
@@ -54,7 +55,7 @@ class SceneParameters:
         changes: dict[str, object] = {}
         for key, raw in overrides.items():
             if key not in known:
-                raise ValueError(f"--set {key}: unknown parameter; valid: {sorted(known)}")
+                raise BadInput(f"--set {key}: unknown parameter; valid: {sorted(known)}")
             kind = type(getattr(self, key))
             try:
                 if kind is bool:
@@ -62,7 +63,7 @@ class SceneParameters:
                 else:
                     changes[key] = kind(raw)
             except ValueError:
-                raise ValueError(f"--set {key}={raw}: expected a {kind.__name__}") from None
+                raise BadInput(f"--set {key}={raw}: expected a {kind.__name__}") from None
         return replace(self, **changes).validated()
 
     def validated(self) -> SceneParameters:
@@ -70,35 +71,35 @@ class SceneParameters:
         positive = ("dp", "rho_p", "rho_f", "mu", "dt_dem", "dt_cfd", "cell_size",
                     "youngs_modulus")
         if not (self.end_time >= 0 and math.isfinite(self.end_time)):
-            raise ValueError(f"end_time = {self.end_time}: must be >= 0 (0: the scene decides)")
+            raise BadInput(f"end_time = {self.end_time}: must be >= 0 (0: the scene decides)")
         for name in positive:
             value = getattr(self, name)
             if not (value > 0 and math.isfinite(value)):
-                raise ValueError(f"{name} = {value}: must be a finite number > 0")
+                raise BadInput(f"{name} = {value}: must be a finite number > 0")
         if self.drag not in DRAG_LAWS:
-            raise ValueError(f"drag = {self.drag!r}: valid laws are {sorted(DRAG_LAWS)}")
+            raise BadInput(f"drag = {self.drag!r}: valid laws are {sorted(DRAG_LAWS)}")
         if self.model_type not in ("A", "B"):
-            raise ValueError(f"model_type = {self.model_type!r}: must be 'A' or 'B'")
+            raise BadInput(f"model_type = {self.model_type!r}: must be 'A' or 'B'")
         if self.void_fraction_model not in ("centre", "divided"):
-            raise ValueError(
+            raise BadInput(
                 f"void_fraction_model = {self.void_fraction_model!r}: 'centre' or 'divided'"
             )
         ratio = self.dt_cfd / self.dt_dem
         if abs(ratio - round(ratio)) > 1e-6 * ratio or not 10 <= round(ratio) <= 1000:
-            raise ValueError(
+            raise BadInput(
                 f"dt_cfd/dt_dem = {ratio:.6g}: must be a whole number in [10, 1000]; "
                 "change dt_cfd or dt_dem"
             )
         if not 0 < self.restitution <= 1:
-            raise ValueError(f"restitution = {self.restitution}: allowed (0, 1]")
+            raise BadInput(f"restitution = {self.restitution}: allowed (0, 1]")
         if not 0 < self.u_over_umf <= 20:
-            raise ValueError(f"u_over_umf = {self.u_over_umf}: allowed (0, 20]")
+            raise BadInput(f"u_over_umf = {self.u_over_umf}: allowed (0, 20]")
         if not 0.5 <= self.voidfraction < 1:
-            raise ValueError(f"voidfraction = {self.voidfraction}: allowed [0.5, 1)")
+            raise BadInput(f"voidfraction = {self.voidfraction}: allowed [0.5, 1)")
         if self.particles < 0:
-            raise ValueError(f"particles = {self.particles}: must be >= 0 (0: scene default)")
+            raise BadInput(f"particles = {self.particles}: must be >= 0 (0: scene default)")
         if self.n_procs < 1:
-            raise ValueError(f"n_procs = {self.n_procs}: must be >= 1")
+            raise BadInput(f"n_procs = {self.n_procs}: must be >= 1")
         return self
 
     @property

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from pathlib import Path
 
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.verify import (
     basset,
     fluidized_bed,
@@ -47,5 +48,5 @@ def run_scene(name: str, overrides: dict[str, str], keep: Path | None = None) ->
     try:
         scene, defaults, _ = SCENES[name]
     except KeyError:
-        raise ValueError(f"unknown scene {name!r}; valid: {sorted(SCENES)}") from None
+        raise BadInput(f"unknown scene {name!r}; valid: {sorted(SCENES)}") from None
     return scene(defaults.with_overrides(overrides), keep)

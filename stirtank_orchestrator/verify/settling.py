@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from stirtank_orchestrator.ert.readers import read_liggghts_dumps
+from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.liggghts.scripts import single_particles, write_box_script
 from stirtank_orchestrator.numerical_limits import check as preflight
 from stirtank_orchestrator.openfoam.dictionaries import BOX_FACES, Patch, box_block_mesh
@@ -81,7 +82,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     window = times >= times[-1] - AVERAGE_WINDOW
     measured = float(vz[window].mean())
     if z[-1] < p.dp:
-        raise RuntimeError("settling: the particle reached the bottom; the column is too short")
+        raise RunFailed("settling: the particle reached the bottom; the column is too short")
     result = SceneResult(
         scene="settling",
         parameters={**asdict(p), "end_time": end, "column_height": hi[2], "start": start},

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from stirtank_orchestrator.ert.readers import foam_time_dirs, read_foam_field
+from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.openfoam.dictionaries import write_dict
 from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_solver, run_tool
 from stirtank_orchestrator.templates import CASE_TEMPLATES, render
@@ -145,10 +146,10 @@ def final_velocity(case: Path, end: float, n_cells: int) -> np.ndarray:
     last = foam_time_dirs(case, "U")[-1]
     t = float(last.name)
     if not math.isclose(t, end, rel_tol=1e-9):
-        raise RuntimeError(f"{case}: last time written is {t}, expected {end}")
+        raise RunFailed(f"{case}: last time written is {t}, expected {end}")
     u = read_foam_field(last / "U", n_cells=n_cells)
     if u.shape != (n_cells, 3):
-        raise RuntimeError(f"{last / 'U'}: {u.shape[0]} cells, mesh has {n_cells}")
+        raise RunFailed(f"{last / 'U'}: {u.shape[0]} cells, mesh has {n_cells}")
     return u
 
 
@@ -158,7 +159,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     end = p.end_time if p.end_time > 0 else DEFAULTS.end_time
     n_steps = round(end / p.dt_cfd)
     if n_steps < 1 or not math.isclose(n_steps * p.dt_cfd, end, rel_tol=1e-9):
-        raise ValueError(f"end_time = {end}: must be a whole number of dt_cfd = {p.dt_cfd}")
+        raise BadInput(f"end_time = {end}: must be a whole number of dt_cfd = {p.dt_cfd}")
     p = replace(p, end_time=end)
     geo = geometry(p)
 
@@ -170,7 +171,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
         build_mesh(ref, geo)
         n_paddle = _patch_faces(ref, "paddle")
         if n_paddle == 0:
-            raise RuntimeError("single-phase-mrf: createBaffles made no paddle faces")
+            raise RunFailed("single-phase-mrf: createBaffles made no paddle faces")
         write_fields(ref)
         shutil.copytree(ref, own)
         wall_ref = run_pimple_foam(ref, p.n_procs)
@@ -183,7 +184,7 @@ def run(params: SceneParameters, keep: Path | None = None) -> SceneResult:
     speed = np.linalg.norm(u_ref, axis=1)
     peak = float(speed.max())
     if not peak > 0:
-        raise RuntimeError("single-phase-mrf: pimpleFoam's velocity is zero everywhere")
+        raise RunFailed("single-phase-mrf: pimpleFoam's velocity is zero everywhere")
     diff = float(np.linalg.norm(u_own - u_ref, axis=1).max() / peak)
     tip = geo["omega"] * geo["paddle_radius"]
     return SceneResult(
