@@ -217,6 +217,22 @@ def test_sbatch_is_one_array_of_argv_items_around_the_fixed_script(tmp_path):
 
 
 
+def test_a_member_spans_the_nodes_asked_for_with_its_ranks_spread_over_them(tmp_path):
+    argv = sbatch_argv(tmp_path, "s", tmp_path / "list.txt", 2, 64, None, None, nodes=4)
+    assert "--nodes=4" in argv and "--ntasks=64" in argv and "--nodes=1" not in argv
+    assert "--nodes=1" in sbatch_argv(tmp_path, "s", tmp_path / "list.txt", 2, 8, None, None)
+
+
+def test_more_nodes_than_ranks_or_nodes_without_slurm_are_refused(tmp_path):
+    path = _sweep_file(tmp_path, '[axes]\ndrag = ["DiFelice"]\n')
+    for args in (["--backend", "slurm", "--np", "2", "--nodes", "3"],
+                 ["--backend", "local", "--np", "2", "--nodes", "2"]):
+        proc = _cli("sweep", str(path), *args, cwd=tmp_path)
+        assert proc.returncode == 2, proc.stderr
+        assert "--nodes = " in proc.stderr and "allowed" in proc.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
 def test_signal_lead_follows_the_measured_checkpoint(tmp_path):
     """A member that took 7.2 s to checkpoint makes the next submission's lead
     ceil(2 x 7.2) + 10 = 25 s; the largest member's time counts."""

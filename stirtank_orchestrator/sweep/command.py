@@ -15,6 +15,7 @@ import click
 from stirtank_orchestrator.exit_status import BadInput, RunFailed, StatusCommand
 from stirtank_orchestrator.runner.local import DEFAULT_NP
 from stirtank_orchestrator.sweep.safety import check_name, check_path
+from stirtank_orchestrator.sweep.slurm import check_nodes
 from stirtank_orchestrator.sweep.state import (
     MemberStatus,
     sweep_status,
@@ -79,6 +80,9 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
 @click.option("--np", "n_procs", type=click.IntRange(1, 4096), default=DEFAULT_NP,
               show_default=True,
               help="MPI ranks per member.")
+@click.option("--nodes", type=click.IntRange(1, 4096), default=1, show_default=True,
+              help="Slurm nodes per member: its --np ranks are spread over them (one MPI "
+              "job; the sweep folder must be on a shared file system).")
 @click.option("--partition", default=None, help="Slurm partition.")
 @click.option("--time", "time_limit", default=None, help="Slurm time limit per member, "
               "HH:MM:SS; the solver checkpoints shortly before it.")
@@ -88,7 +92,8 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
 @click.option("--skip-refused", is_flag=True, help="Launch the members the pre-flight "
               "accepts; mark the others failed with the refusal (stirtank status shows it).")
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
-def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | None,
+def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
+                  partition: str | None,
                   time_limit: str | None, out: Path | None, dry_run: bool,
                   skip_refused: bool, as_json: bool) -> None:
     """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
@@ -101,12 +106,17 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
     written or launched, 3 a member failed (local) or sbatch refused the job.
 
     Example: stirtank sweep thesis-table8 --dry-run --json;
-    stirtank sweep thesis-rpm --backend slurm --np 8 --time 12:00:00 --out rpm
+    stirtank sweep thesis-rpm --backend slurm --np 8 --time 12:00:00 --out rpm;
+    stirtank sweep thesis-table8 --backend slurm --np 64 --nodes 4 --time 24:00:00
     """
     try:
         sweep = load_sweep(sweep_file)
         if partition is not None:
             check_name(partition, "--partition")
+        if nodes > 1 and backend != "slurm":
+            raise BadInput(f"--nodes = {nodes}: only a Slurm member spans nodes; allowed "
+                           "with --backend local: 1; hint: --backend slurm")
+        check_nodes(nodes, n_procs)
         folder = check_path(out if out is not None else Path(sweep.name), "--out")
         if time_limit is not None:
             from stirtank_orchestrator.sweep.slurm import (
@@ -143,7 +153,8 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, partition: str | 
     if todo and backend == "slurm":
         from stirtank_orchestrator.sweep.slurm import submit
 
-        summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition, time_limit)
+        summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition, time_limit,
+                                   nodes)
         if not as_json:
             click.echo(f"submitted array job {summary['job_id']} ({len(todo)} element(s));"
                        f" follow it with: stirtank status {folder}")

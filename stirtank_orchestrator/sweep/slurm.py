@@ -20,7 +20,7 @@ import time
 from pathlib import Path
 
 from stirtank_orchestrator.contracts import MEMBERS_DIR, RUN_FILE
-from stirtank_orchestrator.exit_status import RunFailed
+from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.sweep.safety import check_name
 from stirtank_orchestrator.sweep.state import write_marker
 
@@ -88,13 +88,25 @@ def measured_checkpoint(sweep: Path) -> float | None:
     return max(times) if times else None
 
 
+def check_nodes(nodes: int, n_procs: int) -> int:
+    """``nodes`` if each of them gets at least one of the ``n_procs`` ranks."""
+    if not 1 <= nodes <= n_procs:
+        raise BadInput(f"--nodes = {nodes}: each node needs at least one of the --np "
+                       f"{n_procs} ranks; allowed: 1 to {n_procs}; hint: --np {nodes} or more, "
+                       "or fewer nodes")
+    return nodes
+
+
 def sbatch_argv(sweep: Path, sweep_name: str, list_file: Path, count: int, n_procs: int,
-                partition: str | None, time_limit: str | None) -> list[str]:
-    """The sbatch command as an argv list (nothing goes through a shell)."""
+                partition: str | None, time_limit: str | None, nodes: int = 1) -> list[str]:
+    """The sbatch command as an argv list (nothing goes through a shell). Each array
+    element is one MPI job of ``n_procs`` ranks over ``nodes`` nodes: the member's
+    ``mpirun`` takes its hosts from the allocation (the case folder must be on a file
+    system every node sees)."""
     limit = time_limit_seconds(time_limit) if time_limit else None
     argv = ["sbatch", "--parsable", f"--array=0-{count - 1}",
             f"--job-name=stirtank-{check_name(sweep_name, 'sweep name')}",
-            "--nodes=1", f"--ntasks={n_procs}", "--requeue",
+            f"--nodes={check_nodes(nodes, n_procs)}", f"--ntasks={n_procs}", "--requeue",
             f"--signal=B:USR1@{signal_lead(limit, measured_checkpoint(sweep))}",
             f"--output={sweep / SLURM_DIR / '%A_%a.out'}", f"--chdir={sweep}"]
     if partition:
@@ -106,7 +118,8 @@ def sbatch_argv(sweep: Path, sweep_name: str, list_file: Path, count: int, n_pro
 
 
 def submit(sweep: Path, sweep_name: str, names: list[str], n_procs: int,
-           partition: str | None = None, time_limit: str | None = None) -> str:
+           partition: str | None = None, time_limit: str | None = None,
+           nodes: int = 1) -> str:
     """Submit one array job for ``names``; mark them queued; return the array job id."""
     if shutil.which("sbatch") is None:
         raise SlurmError("sbatch not found: is this a Slurm login node? hint: "
@@ -118,7 +131,7 @@ def submit(sweep: Path, sweep_name: str, names: list[str], n_procs: int,
     list_file = folder / f"members-{time.strftime('%Y%m%d-%H%M%S')}-{time.time_ns() % 10**6}.txt"
     list_file.write_text("".join(f"{n}\n" for n in names))
     argv = sbatch_argv(sweep, sweep_name, list_file, len(names), n_procs, partition,
-                       time_limit)
+                       time_limit, nodes)
     proc = subprocess.run(argv, capture_output=True, text=True, check=False)
     if proc.returncode != 0:
         raise SlurmError(f"sbatch refused the job (status {proc.returncode}): "
