@@ -38,10 +38,11 @@ def test_cell_rule_matches_the_thesis_meshes_within_10_percent(level, cells):
 
 
 def test_beads_enter_at_a_steady_rate_then_stay():
-    """Insertion over 0-1 s of a 10 s run: on average N/2 over the first second, N over
-    the other nine, so 0.95 N."""
+    """Insertion over 0-1 s of a 7.1 s run: on average N/2 over the first second, N over
+    the other 6.1 s, so (0.5 + 6.1) / 7.1 N."""
     spec = from_preset("thesis-550rpm")
-    assert mean_beads(spec) == pytest.approx(0.95 * plan(spec).n_particles, rel=1e-12)
+    assert spec.schedule.end_time == 7.1
+    assert mean_beads(spec) == pytest.approx(6.6 / 7.1 * plan(spec).n_particles, rel=1e-12)
 
 
 def test_suspension_cost_grows_with_the_simulated_time():

@@ -24,9 +24,12 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
             "models": {"drag": "SyamlalOBrien", "pressure_gradient": True,
                        "virtual_mass": True, "saffman": True, "turbulence": "realizableKE",
                        "implicit_particle_drag": True},
+            # 1 s of insertion, then 6.1 s of suspension: the first thesis runs were
+            # steady from ~3.2 s, which leaves ~3.9 s (~78 dumps) to average; 7.1 s keeps
+            # the whole schedule within 3 h on 2 cores (validation/thesis-550rpm)
             "schedule": {"initial_flow": "transient", "spinup_time": 5.0,
                          "insertion_start": 0.0, "insertion_duration": 1.0,
-                         "end_time": 10.0},
+                         "end_time": 7.1},
             # the thesis's interval puts Courant ~6 at the blade tips of the coarse tet
             # mesh: four under-relaxed PIMPLE outer correctors keep each step converged
             # there (one corrector diverges at t = 0.001 s, Co 6.9)
