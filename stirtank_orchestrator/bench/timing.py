@@ -20,14 +20,9 @@ from stirtank_orchestrator.case.openfoam_files import write_system
 from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.local import run_solver
+from stirtank_orchestrator.runner.progress import execution_times
 
-_STEP = re.compile(r"^Time = ([-+\d.eE]+)\s*$.*?^ExecutionTime = ([\d.eE+-]+) s", re.M | re.S)
 _LOOP = re.compile(r"^Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
-
-
-def execution_times(log: Path) -> list[tuple[float, float]]:
-    """(simulated time, ExecutionTime) of every step in an OpenFOAM log."""
-    return [(float(t), float(e)) for t, e in _STEP.findall(log.read_text(errors="replace"))]
 
 
 def window_seconds(log: Path, t_start: float) -> float:

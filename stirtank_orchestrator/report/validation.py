@@ -19,7 +19,7 @@ import click
 
 from stirtank_orchestrator.case.launch import read_run
 from stirtank_orchestrator.case_model import load, plan
-from stirtank_orchestrator.contracts import CASE_FILE, REPORT_DIR, RESULTS_FILE
+from stirtank_orchestrator.contracts import CASE_FILE, FLOOR_FILE, REPORT_DIR, RESULTS_FILE
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
 from stirtank_orchestrator.exit_status import Failed, StatusCommand
 from stirtank_orchestrator.runner.progress import read_coupling_log
@@ -86,6 +86,12 @@ def results_record(case: Path) -> dict[str, Any]:
     return out
 
 
+def _floor(case: Path) -> dict[str, Any] | None:
+    """The run's cost floor (``case.floor``: DEM alone, CFD alone), if it was measured."""
+    path = case / FLOOR_FILE
+    return json.loads(path.read_text()) if path.is_file() else None
+
+
 def validation_summary(case: Path) -> dict[str, Any]:
     """Everything the summary holds, from the case's own files."""
     spec = load(case / CASE_FILE)
@@ -113,6 +119,7 @@ def validation_summary(case: Path) -> dict[str, Any]:
                         "total": _num(run.get("wall_time_s"))},
         "core_seconds": _num(run.get("core_seconds")),
         **results_record(case),
+        "floor": _floor(case),
         "thesis_1C": {"SI": thesis["SI"], "DI": thesis["DI"],
                       "relative_error_eq67_percent": thesis["relative_error"]},
     }
@@ -127,6 +134,18 @@ def _fmt(v: Any) -> str:
     if isinstance(v, (list, tuple)):
         return "–".join(_fmt(x) for x in v) + " s"
     return str(v)
+
+
+def _floor_line(f: dict[str, Any] | None) -> str:
+    if not f:
+        return "Cost floor (DEM alone, CFD alone): not measured (`python -m " \
+            "stirtank_orchestrator.case.floor CASE`)."
+    return (f"Cost floor over {f['coupling_steps']} coupling steps after t = "
+            f"{f['checkpoint']:g} s at np {f['n_procs']} (s per step): coupled "
+            f"{f['coupled_s_per_step']:.3g}, LIGGGHTS alone "
+            f"{f['dem_alone']['s_per_coupling_step']:.3g}, CFD alone "
+            f"{f['cfd_alone_s_per_step']:.3g}: coupled / floor {f['coupled_over_floor']:.2f} "
+            f"(goal <= {f['goal']:g}: {'met' if f['met'] else 'not met'}).")
 
 
 def summary_markdown(s: dict[str, Any]) -> str:
@@ -150,6 +169,7 @@ def summary_markdown(s: dict[str, Any]) -> str:
             f"{k} {_fmt(v)}" for k, v in s["wall_time_s"].items())
         + "; coupled step split (s, summed): " + ", ".join(
             f"{k} {_fmt(v)}" for k, v in s.get("phase_wall_time_s", {}).items()), "",
+        _floor_line(s.get("floor")), "",
         f"Impeller before the beads: Np {_fmt(s.get('power_number'))}, "
         f"Nq {_fmt(s.get('pumping_number'))} (published "
         f"{s['impeller'].get('published', {}).get('power_number', '—')}, "

@@ -17,6 +17,8 @@ _TIME = re.compile(r"^Time = ([-+\d.eE]+)\s*$", re.M)
 _COURANT = re.compile(r"^Courant Number max: ([-+\d.eEnaif]+)", re.M)
 _PARTICLES = re.compile(r"^Coupling: (\d+) particles", re.M)
 _RESIDUAL = re.compile(r"Solving for (\w+), Initial residual = ([-+\d.eE]+)")
+_EXECUTION = re.compile(r"^Time = ([-+\d.eE]+)\s*$.*?^ExecutionTime = ([\d.eE+-]+) s",
+                        re.M | re.S)
 #: the residuals a steady line shows (the others only lengthen it)
 SHOWN_RESIDUALS = ("Ux", "Uy", "Uz", "p", "k", "epsilon")
 
@@ -157,3 +159,10 @@ def read_coupling_log(path: Path) -> list[dict[str, float]]:
         if len(parts) == len(names):
             rows.append({n: float(v) for n, v in zip(names, parts, strict=True)})
     return rows
+
+
+def execution_times(log: Path) -> list[tuple[float, float]]:
+    """(simulated time, ExecutionTime) of every step in an OpenFOAM log: the CPU seconds of
+    rank 0 (a waiting MPI rank busy-polls, so at np 2 close to its wall time)."""
+    return [(float(t), float(e))
+            for t, e in _EXECUTION.findall(log.read_text(errors="replace"))]

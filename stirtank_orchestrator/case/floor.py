@@ -1,0 +1,190 @@
+"""The floor under a run's cost: LIGGGHTS alone and the fluid alone, per coupling step.
+
+Why: a coupled step can cost no less than its DEM and its fluid solve; what it costs above
+their sum is the coupling's price (the thesis study's goal: coupled <= 1.3 x the floor).
+All three come from the run itself, on its particles, mesh and step:
+
+- the fluid alone is the run's liquid spin-up (the same solver, mesh, step and correctors,
+  without beads): the median CPU seconds per step over its last 0.5 s;
+- LIGGGHTS alone restarts from one of the run's checkpoints of the suspended charge and
+  runs its own script without the two coupling fixes for a stretch of coupling intervals.
+  The fluid's pull is replaced by a linear drag that gives a bead its settling velocity in
+  still liquid (``fix viscous``), so the charge stays spread through the tank over the
+  stretch instead of falling freely onto the bottom;
+- coupled is the run's own coupling log over the same stretch after the same checkpoint
+  (the sum of its phases, median per step).
+
+``python -m stirtank_orchestrator.case.floor CASE`` writes ``CASE/floor.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import shutil
+import statistics
+import sys
+from pathlib import Path
+from typing import Any
+
+from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script
+from stirtank_orchestrator.case_model import CaseSpec, load, plan
+from stirtank_orchestrator.contracts import FLOOR_DIR, FLOOR_FILE
+from stirtank_orchestrator.exit_status import BadInput, RunFailed
+from stirtank_orchestrator.geometry.tank import TankGeometry
+from stirtank_orchestrator.physics.references import G, terminal_velocity
+from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX
+from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_tool
+from stirtank_orchestrator.runner.progress import execution_times, read_coupling_log
+
+#: the coupling log's per-step phases; their sum is a coupled step
+PHASES = ("tDEM", "tLocate", "tVoidfraction", "tForces", "tExchange", "tFluid")
+#: coupled <= GOAL x (DEM alone + CFD alone)
+GOAL = 1.3
+#: the spin-up's last seconds whose steps give the fluid alone
+CFD_WINDOW_S = 0.5
+_LOOP = re.compile(r"^Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
+_FIX = re.compile(r"^(fix\s+cfd\S*|dump\s|dump_modify\s)")
+
+
+def settling_drag(spec: CaseSpec) -> tuple[float, float]:
+    """(gamma [kg/s] of ``fix viscous``, settling velocity [m/s]): a bead of the case's
+    size and density falling through still liquid at its drag law's terminal velocity
+    under LIGGGHTS' full gravity settles at that velocity, m g = gamma v_t."""
+    p, f = spec.particles, spec.fluid
+    v_t = terminal_velocity(spec.models.drag, 1.0, p.diameter, p.density, f.density,
+                            f.viscosity)
+    mass = p.density * math.pi * p.diameter**3 / 6.0
+    return mass * G / v_t, v_t
+
+
+def dem_alone_script(resume_script: str, gamma: float, steps: int) -> str:
+    """The case's resume script with the coupling fixes and dumps taken out, the settling
+    drag in, and one ``run`` of ``steps`` DEM steps."""
+    kept = [ln for ln in resume_script.splitlines() if not _FIX.match(ln)]
+    return "\n".join([*kept, "", "# the floor: LIGGGHTS alone, the fluid's pull replaced by "
+                      "a settling drag", f"fix settle all viscous {gamma!r}",
+                      f"run {steps}", ""])
+
+
+def checkpoints(case: Path) -> list[str]:
+    """The DEM checkpoints' time names, earliest first."""
+    names = [p.name.removeprefix(RESTART_PREFIX)
+             for p in (case / RESTART_DIR).glob(RESTART_PREFIX + "*")]
+    return sorted(names, key=float)
+
+
+def coupled_rows(case: Path, start: float, steps: int, dt: float) -> list[dict[str, float]]:
+    """The coupling log's rows of the ``steps`` steps after ``start`` (the last record of a
+    step counts, when a resumed segment wrote it again)."""
+    by_time = {round(r["time"] / dt): r for r in read_coupling_log(
+        case / "postProcessing" / "coupling.dat")}
+    first = round(start / dt) + 1
+    return [by_time[i] for i in range(first, first + steps) if i in by_time]
+
+
+def pick_checkpoint(case: Path, steps: int, dt: float, chosen: str | None) -> str:
+    """``chosen``, else the latest checkpoint the coupling log covers for ``steps`` steps."""
+    names = checkpoints(case)
+    if chosen is not None:
+        if chosen not in names:
+            raise BadInput(f"--checkpoint = {chosen!r}: no DEM checkpoint of that time; "
+                           f"allowed: {', '.join(names) or 'none'}")
+        return chosen
+    covered = [n for n in names if len(coupled_rows(case, float(n), steps, dt)) == steps]
+    if not covered:
+        raise BadInput(f"{case}: no DEM checkpoint with {steps} logged coupling steps after "
+                       f"it (checkpoints: {', '.join(names) or 'none'}); hint: --steps fewer")
+    return covered[-1]
+
+
+def cfd_alone(case: Path) -> float:
+    """Median CPU seconds per step of the spin-up's last :data:`CFD_WINDOW_S` seconds."""
+    log = case / "initial-flow" / "log.stirtankDemFoam"
+    steps = execution_times(log) if log.is_file() else []
+    if len(steps) < 3:
+        raise BadInput(f"{log}: no transient spin-up log to time the fluid alone by")
+    end = steps[-1][0]
+    deltas = [b[1] - a[1] for a, b in zip(steps, steps[1:], strict=False)
+              if b[0] > end - CFD_WINDOW_S]
+    return statistics.median(deltas)
+
+
+def dem_alone(case: Path, spec: CaseSpec, checkpoint: str, steps: int, n_procs: int,
+              work: Path) -> dict[str, Any]:
+    """Run LIGGGHTS alone from ``checkpoint`` in ``work``; its loop seconds per coupling
+    step."""
+    if work.exists():
+        shutil.rmtree(work)
+    (work / RESTART_DIR).mkdir(parents=True)
+    (work / MESH_DIR).symlink_to((case / MESH_DIR).resolve(), target_is_directory=True)
+    restart = RESTART_DIR / (RESTART_PREFIX + checkpoint)
+    (work / restart).symlink_to((case / restart).resolve())
+    pl = plan(spec)
+    stl = sorted(p.stem for p in (case / MESH_DIR).glob("*.stl"))
+    resume = write_script(work, spec, TankGeometry.from_spec(spec), pl, stl,
+                          restart=restart.as_posix())
+    n_dem = round(pl.dem_steps_per_cfd) * steps
+    gamma, v_t = settling_drag(spec)
+    (work / "in.floor").write_text(dem_alone_script(resume.read_text(), gamma, n_dem))
+    dem_args = [shutil.which("liggghts") or "liggghts", "-in", "in.floor",
+                "-log", "log.floor.liggghts", "-screen", "log.floor.screen"]
+    mpi = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs)] if n_procs > 1 else []
+    run_tool(work, [*mpi, *dem_args], log_name="floor")
+    loops = _LOOP.findall((work / "log.floor.liggghts").read_text(errors="replace"))
+    if not loops:
+        raise RunFailed(f"{work / 'log.floor.liggghts'}: no 'Loop time' line")
+    seconds, procs, done = float(loops[-1][0]), int(loops[-1][1]), int(loops[-1][2])
+    if done != n_dem or procs != n_procs:
+        raise RunFailed(f"LIGGGHTS alone ran {done} steps on {procs} procs, asked {n_dem} "
+                        f"on {n_procs}")
+    return {"s_per_coupling_step": seconds / steps, "dem_steps": n_dem,
+            "settling_drag_gamma": gamma, "settling_velocity": v_t}
+
+
+def floor(case: Path, steps: int = 200, checkpoint: str | None = None,
+          n_procs: int | None = None) -> dict[str, Any]:
+    """The floor record of a run (what :data:`FLOOR_FILE` holds)."""
+    spec = load(case)
+    dt = spec.numerics.cfd_dt
+    procs = int(n_procs or read_run(case).get("n_procs") or 1)
+    chosen = pick_checkpoint(case, steps, dt, checkpoint)
+    rows = coupled_rows(case, float(chosen), steps, dt)
+    coupled = statistics.median(sum(r[k] for k in PHASES) for r in rows)
+    dem = dem_alone(case, spec, chosen, steps, procs, case / FLOOR_DIR)
+    cfd = cfd_alone(case)
+    total = dem["s_per_coupling_step"] + cfd
+    return {
+        "checkpoint": float(chosen), "coupling_steps": len(rows), "n_procs": procs,
+        "particles": int(statistics.median(r["nParticles"] for r in rows)),
+        "coupled_s_per_step": coupled,
+        "coupled_dem_s_per_step": statistics.median(r["tDEM"] for r in rows),
+        "coupled_fluid_s_per_step": statistics.median(r["tFluid"] for r in rows),
+        "dem_alone": dem, "cfd_alone_s_per_step": cfd,
+        "coupled_over_floor": coupled / total, "goal": GOAL, "met": coupled <= GOAL * total,
+        "how": "coupled: median sum of the coupling log's phases over the steps after the "
+               "checkpoint; DEM alone: LIGGGHTS' loop time from that checkpoint, coupling "
+               "fixes out, settling drag in, same ranks; CFD alone: median ExecutionTime "
+               f"per step of the spin-up's last {CFD_WINDOW_S} s",
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m stirtank_orchestrator.case.floor",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("case", type=Path)
+    parser.add_argument("--steps", type=int, default=200, help="coupling steps timed")
+    parser.add_argument("--checkpoint", default=None, help="DEM checkpoint time name")
+    parser.add_argument("--np", dest="n_procs", type=int, default=None)
+    args = parser.parse_args(argv)
+    record = floor(args.case, args.steps, args.checkpoint, args.n_procs)
+    (args.case / FLOOR_FILE).write_text(json.dumps(record, indent=2) + "\n")
+    print(json.dumps(record, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

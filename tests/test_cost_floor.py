@@ -1,0 +1,100 @@
+"""The floor under a run's cost (case/floor.py): what is timed, and from which steps.
+
+The figures are timings and cannot be asserted; what can is that the floor times the right
+things: the settling drag that stands in for the fluid gives a bead its terminal velocity,
+the LIGGGHTS-alone script is the case's own without the coupling, the coupled steps are
+those after the chosen checkpoint (a step a resumed segment wrote again counted once), and
+the fluid alone is the spin-up's last 0.5 s.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from stirtank_orchestrator.case.floor import (
+    cfd_alone,
+    coupled_rows,
+    dem_alone_script,
+    pick_checkpoint,
+    settling_drag,
+)
+from stirtank_orchestrator.case_model import from_preset
+from stirtank_orchestrator.exit_status import BadInput
+from stirtank_orchestrator.physics.references import G, terminal_velocity
+
+COLUMNS = "time nParticles tDEM tLocate tVoidfraction tForces tExchange tFluid"
+
+
+def test_the_settling_drag_gives_a_bead_its_terminal_velocity():
+    """m g = gamma v_t under LIGGGHTS' full gravity, v_t the drag law's own at eps = 1."""
+    spec = from_preset("thesis-550rpm")
+    gamma, v_t = settling_drag(spec)
+    p, f = spec.particles, spec.fluid
+    assert v_t == terminal_velocity(spec.models.drag, 1.0, p.diameter, p.density, f.density,
+                                    f.viscosity)
+    mass = p.density * math.pi * p.diameter**3 / 6
+    assert gamma * v_t == pytest.approx(mass * G, rel=1e-12)
+    assert 0.1 < v_t < 0.4  # 2 mm glass in water settles at a few dm/s
+
+
+def test_liggghts_alone_is_the_case_script_without_the_coupling():
+    script = "\n".join([
+        "read_restart    DEM/restart/liggghts.restart.5",
+        "fix gravi all gravity 9.81 vector 0 0 -1",
+        "fix cfd all couple/cfd couple_every 1 mpi", "fix cfd2 all couple/cfd/force/implicit",
+        "fix integr all nve/sphere", "dump dmp all custom 2500 DEM/post/dump*.liggghts id x",
+        'dump_modify dmp format "%d"'])
+    out = dem_alone_script(script, 4.4e-4, 10_000).splitlines()
+    assert "couple/cfd" not in "\n".join(out) and not any(ln.startswith("dump") for ln in out)
+    assert out[:3] == ["read_restart    DEM/restart/liggghts.restart.5",
+                       "fix gravi all gravity 9.81 vector 0 0 -1", "fix integr all nve/sphere"]
+    assert "fix settle all viscous 0.00044" in out and out[-1] == "run 10000"
+
+
+def _coupling_log(case, rows):
+    folder = case / "postProcessing"
+    folder.mkdir(parents=True, exist_ok=True)
+    lines = ["# " + COLUMNS] + [" ".join(str(v) for v in r) for r in rows]
+    (folder / "coupling.dat").write_text("\n".join(lines) + "\n")
+
+
+def _restarts(case, *names):
+    folder = case / "DEM" / "restart"
+    folder.mkdir(parents=True)
+    for n in names:
+        (folder / f"liggghts.restart.{n}").write_text("")
+
+
+def test_coupled_steps_are_those_after_the_checkpoint_each_once(tmp_path):
+    """Steps 0.001-0.006; a resumed segment wrote 0.004-0.005 again (its numbers count).
+    The 3 steps after 0.003 are 0.004, 0.005, 0.006 (phase sums 2, 3, 1)."""
+    dt = 1e-3
+    first = [(i * dt, 10, 0.5, 0, 0, 0, 0, 0.5) for i in range(1, 6)]
+    again = [(0.004, 10, 1.0, 0, 0, 0, 0, 1.0), (0.005, 10, 1.5, 0, 0, 0, 0, 1.5),
+             (0.006, 10, 0.5, 0, 0, 0, 0, 0.5)]
+    _coupling_log(tmp_path, first + again)
+    rows = coupled_rows(tmp_path, 0.003, 3, dt)
+    assert [r["time"] for r in rows] == [0.004, 0.005, 0.006]
+    assert [r["tDEM"] + r["tFluid"] for r in rows] == [2.0, 3.0, 1.0]
+    _restarts(tmp_path, "0.002", "0.003", "0.005")
+    # 0.005 has only one logged step after it: the latest covered checkpoint is 0.003
+    assert pick_checkpoint(tmp_path, 3, dt, None) == "0.003"
+    with pytest.raises(BadInput, match="allowed: 0.002, 0.003, 0.005"):
+        pick_checkpoint(tmp_path, 3, dt, "0.004")
+    with pytest.raises(BadInput, match="no DEM checkpoint with 9 logged"):
+        pick_checkpoint(tmp_path, 9, dt, None)
+
+
+def test_the_fluid_alone_is_the_spin_ups_last_half_second(tmp_path):
+    """0.7 s a step until t = 4.5 s, 0.5 s after: the median of the last 0.5 s is 0.5."""
+    folder = tmp_path / "initial-flow"
+    folder.mkdir()
+    lines, cpu = [], 0.0
+    for i in range(1, 5001):
+        t = i * 1e-3
+        cpu += 0.7 if t <= 4.5 + 1e-9 else 0.5
+        lines += [f"Time = {t:.6g}", "", f"ExecutionTime = {cpu:.6f} s  ClockTime = 1 s", ""]
+    (folder / "log.stirtankDemFoam").write_text("\n".join(lines))
+    assert cfd_alone(tmp_path) == pytest.approx(0.5, abs=1e-6)
