@@ -12,7 +12,14 @@ from __future__ import annotations
 import shutil
 from pathlib import Path
 
-from stirtank_orchestrator.contracts import DIVERGENCE_FILE, POST_DIR, REPORT_DIR, RUN_FILE
+from stirtank_orchestrator.contracts import (
+    DIVERGENCE_FILE,
+    FLOOR_DIR,
+    FLOOR_FILE,
+    POST_DIR,
+    REPORT_DIR,
+    RUN_FILE,
+)
 from stirtank_orchestrator.exit_status import BadInput
 
 RESTART_DIR = Path("DEM") / "restart"
@@ -121,7 +128,7 @@ def prune_after(case: Path, name: str) -> list[Path]:
 
 #: what a run writes beside the generated case (besides time folders and processor*/)
 RUN_OUTPUTS = (RUN_FILE, DIVERGENCE_FILE, "postProcessing", POST_DIR, REPORT_DIR,
-               "initial-flow", "DEM/post", "DEM/restart")
+               "initial-flow", "DEM/post", "DEM/restart", FLOOR_FILE, FLOOR_DIR)
 
 
 def results_present(case: Path) -> list[str]:
