@@ -14,7 +14,7 @@ from stirtank_orchestrator.case.command import (
     mesh_command,
     run_command,
 )
-from stirtank_orchestrator.ert.post import post_command
+from stirtank_orchestrator.ert.command import post_command
 from stirtank_orchestrator.exit_status import StatusGroup, help_text
 from stirtank_orchestrator.report.command import report_command
 from stirtank_orchestrator.report.validation import validate_command

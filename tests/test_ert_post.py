@@ -11,9 +11,9 @@ from click.testing import CliRunner
 from dump_files import H, R, write_dump
 
 from stirtank_orchestrator.ert import ErtLayout
+from stirtank_orchestrator.ert.command import post_command
 from stirtank_orchestrator.ert.post import (
     PostOptions,
-    post_command,
     post_process,
     process_frames,
     summary_text,

@@ -16,7 +16,6 @@ import click
 import pytest
 from click.testing import CliRunner
 
-from stirtank_orchestrator.case.launch import Interrupted
 from stirtank_orchestrator.case_model.errors import Issue, SpecError
 from stirtank_orchestrator.cli import main
 from stirtank_orchestrator.exit_status import (
@@ -29,6 +28,7 @@ from stirtank_orchestrator.numerical_limits import PreflightError
 from stirtank_orchestrator.runner.checkpoint import CheckpointError
 from stirtank_orchestrator.runner.local import DivergenceError, ToolError
 from stirtank_orchestrator.runner.lock import CaseLocked
+from stirtank_orchestrator.runner.signals import Interrupted
 from stirtank_orchestrator.sweep.safety import UnsafeError
 from stirtank_orchestrator.sweep.slurm import SlurmError
 from stirtank_orchestrator.sweep.sweep_file import SweepError

@@ -164,8 +164,9 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
 
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume
     """
-    from stirtank_orchestrator.case.launch import Interrupted, run_case
+    from stirtank_orchestrator.case.launch import run_case
     from stirtank_orchestrator.runner.lock import case_lock
+    from stirtank_orchestrator.runner.signals import Interrupted
 
     if resume and overwrite:
         raise BadInput("--resume continues the earlier run, --overwrite deletes it: give one")
@@ -193,7 +194,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
 
 
 def _write_interruptible(case_dir: Path, spec: CaseSpec, n_procs: int):
-    from stirtank_orchestrator.case.launch import stop_signals_interrupt
+    from stirtank_orchestrator.runner.signals import stop_signals_interrupt
 
     with stop_signals_interrupt(["meshing and writing the case"]):
         return _write(case_dir, spec, n_procs)

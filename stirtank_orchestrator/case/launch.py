@@ -15,8 +15,7 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -27,7 +26,6 @@ from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
 from stirtank_orchestrator.case.writer import restore_initial_fields
 from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE, RUN_FILE
-from stirtank_orchestrator.exit_status import StoppedAtCheckpoint
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
     coupling_rows_until,
@@ -46,13 +44,18 @@ from stirtank_orchestrator.runner.local import (
 )
 from stirtank_orchestrator.runner.lock import case_lock, die_with_parent
 from stirtank_orchestrator.runner.progress import Progress, read_coupling_log
+from stirtank_orchestrator.runner.signals import (
+    CHECKPOINT_SIGNAL,
+    Interrupted,
+    forward_signals,
+    stop_signals_interrupt,
+)
 
 INIT_DIR = "initial-flow"
 PROGRESS_EVERY = 5.0  # s of wall time between progress lines
 #: SIGUSR1 makes the coupled solver write a checkpoint (fluid + DEM) and stop (Slurm
 #: sends it before the time limit); OpenFOAM's own switch, set on the command line
-CHECKPOINT_SIGNAL = signal.SIGUSR1
-STOP_SWITCH = ["-opt-switch", f"stopAtWriteNowSignal={int(signal.SIGUSR1)}"]
+STOP_SWITCH = ["-opt-switch", f"stopAtWriteNowSignal={int(CHECKPOINT_SIGNAL)}"]
 
 
 def _fields(spec: CaseSpec) -> list[str]:
@@ -410,66 +413,3 @@ def _finish_report(case: Path, report: dict[str, object], previous: dict[str, ob
         core_seconds=wall * n_procs + _num(earlier, "core_seconds"),
     )
     _write_run(case, report)
-
-
-class forward_signals:  # noqa: N801 - a context manager that reads like a function
-    """While a child runs, SIGINT, SIGTERM and SIGUSR1 to this process all become the
-    child's checkpoint signal (SIGUSR1: write now and stop), so Ctrl-C, a scheduler's
-    SIGTERM and Slurm's early warning end alike: checkpoint, then ``interrupted``. The
-    child runs in its own session, so a terminal's Ctrl-C reaches only this process."""
-
-    SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1)
-
-    def __init__(self, proc: subprocess.Popen[bytes] | None = None):
-        self.proc = proc
-        self.saved: dict[int, object] = {}
-        self.received: int | None = None
-        self.received_at: float | None = None  # perf_counter of the first signal
-
-    def _pass_on(self, signum: int, _frame: object) -> None:
-        self.received = signum
-        if self.received_at is None:
-            self.received_at = time.perf_counter()
-        if self.proc is not None and self.proc.poll() is None:
-            self.proc.send_signal(CHECKPOINT_SIGNAL)
-
-    def attach(self, proc: subprocess.Popen[bytes]) -> bool:
-        """The child has started: from now on a stop signal becomes its checkpoint. True
-        when a stop came before (the caller ends the child: it has nothing to save)."""
-        self.proc = proc
-        return self.received is not None
-
-    def __enter__(self) -> forward_signals:
-        try:
-            for s in self.SIGNALS:
-                self.saved[s] = signal.signal(s, self._pass_on)
-        except ValueError:  # not the main thread: leave the handlers alone
-            pass
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        for s, handler in self.saved.items():
-            signal.signal(s, handler)  # type: ignore[arg-type]
-
-
-class Interrupted(StoppedAtCheckpoint):
-    """A stop signal ended a stage; the message says which signal and where."""
-
-
-@contextmanager
-def stop_signals_interrupt(stage: list[str]) -> Iterator[None]:
-    """Outside a child (meshing, copying), SIGTERM and SIGUSR1 interrupt like Ctrl-C."""
-    def _raise(signum: int, _frame: object) -> None:
-        raise Interrupted(f"interrupted by {signal.Signals(signum).name} during {stage[0]}")
-
-    saved = {}
-    try:
-        for s in (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1):
-            saved[s] = signal.signal(s, _raise)
-    except ValueError:  # not the main thread
-        pass
-    try:
-        yield
-    finally:
-        for s, handler in saved.items():
-            signal.signal(s, handler)  # type: ignore[arg-type]

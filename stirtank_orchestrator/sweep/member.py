@@ -15,9 +15,10 @@ import sys
 import time
 from pathlib import Path
 
-from stirtank_orchestrator.case.launch import forward_signals, read_run
+from stirtank_orchestrator.case.launch import read_run
 from stirtank_orchestrator.exit_status import BadInput, ExitStatus, StatusError, status_of
 from stirtank_orchestrator.runner.local import DEFAULT_NP
+from stirtank_orchestrator.runner.signals import forward_signals
 from stirtank_orchestrator.sweep.safety import check_name, check_path
 from stirtank_orchestrator.sweep.state import member_dir, read_marker, write_marker
 
