@@ -8,20 +8,20 @@ from __future__ import annotations
 import click
 
 from stirtank_orchestrator import __version__
-from stirtank_orchestrator.case.command import (
+from stirtank_orchestrator.case.case_commands import (
     check_command,
     init_command,
     mesh_command,
     run_command,
 )
-from stirtank_orchestrator.ert.command import post_command
+from stirtank_orchestrator.ert.post_command import post_command
 from stirtank_orchestrator.exit_status import StatusGroup, help_text
-from stirtank_orchestrator.report.command import report_command
+from stirtank_orchestrator.report.report_command import report_command
 from stirtank_orchestrator.report.validation import validate_command
-from stirtank_orchestrator.stability.command import stability_command
-from stirtank_orchestrator.sweep.command import status_command, sweep_command
+from stirtank_orchestrator.stability.stability_command import stability_command
+from stirtank_orchestrator.sweep.sweep_commands import status_command, sweep_command
 from stirtank_orchestrator.toolchain import doctor_command
-from stirtank_orchestrator.verify.command import verify_command
+from stirtank_orchestrator.verify.verify_command import verify_command
 
 
 @click.group(cls=StatusGroup, context_settings={"help_option_names": ["-h", "--help"]},

@@ -7,7 +7,7 @@ import json
 import pytest
 from click.testing import CliRunner
 
-from stirtank_orchestrator.case.command import check_command
+from stirtank_orchestrator.case.case_commands import check_command
 from stirtank_orchestrator.case.cost import (
     STARTUP_S,
     estimate,
