@@ -19,6 +19,7 @@ from stirtank_orchestrator.case.floor import (
     dem_alone_script,
     pick_checkpoint,
     settling_drag,
+    steps_logged,
 )
 from stirtank_orchestrator.case_model import from_preset
 from stirtank_orchestrator.exit_status import BadInput
@@ -75,16 +76,17 @@ def test_coupled_steps_are_those_after_the_checkpoint_each_once(tmp_path):
     again = [(0.004, 10, 1.0, 0, 0, 0, 0, 1.0), (0.005, 10, 1.5, 0, 0, 0, 0, 1.5),
              (0.006, 10, 0.5, 0, 0, 0, 0, 0.5)]
     _coupling_log(tmp_path, first + again)
-    rows = coupled_rows(tmp_path, 0.003, 3, dt)
+    by_step = steps_logged(tmp_path, dt)
+    rows = coupled_rows(by_step, 0.003, 3, dt)
     assert [r["time"] for r in rows] == [0.004, 0.005, 0.006]
     assert [r["tDEM"] + r["tFluid"] for r in rows] == [2.0, 3.0, 1.0]
     _restarts(tmp_path, "0.002", "0.003", "0.005")
     # 0.005 has only one logged step after it: the latest covered checkpoint is 0.003
-    assert pick_checkpoint(tmp_path, 3, dt, None) == "0.003"
+    assert pick_checkpoint(tmp_path, by_step, 3, dt, None) == "0.003"
     with pytest.raises(BadInput, match="allowed: 0.002, 0.003, 0.005"):
-        pick_checkpoint(tmp_path, 3, dt, "0.004")
+        pick_checkpoint(tmp_path, by_step, 3, dt, "0.004")
     with pytest.raises(BadInput, match="no DEM checkpoint with 9 logged"):
-        pick_checkpoint(tmp_path, 9, dt, None)
+        pick_checkpoint(tmp_path, by_step, 9, dt, None)
 
 
 def test_the_fluid_alone_is_the_spin_ups_last_half_second(tmp_path):

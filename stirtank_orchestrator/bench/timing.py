@@ -9,7 +9,6 @@ of a run through the window minus that of a run that stops where the window star
 
 from __future__ import annotations
 
-import re
 import resource
 import shutil
 import subprocess
@@ -20,9 +19,7 @@ from stirtank_orchestrator.case.openfoam_files import write_system
 from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.local import run_solver
-from stirtank_orchestrator.runner.progress import execution_times
-
-_LOOP = re.compile(r"^Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
+from stirtank_orchestrator.runner.progress import LIGGGHTS_LOOP, execution_times
 
 
 def window_seconds(log: Path, t_start: float) -> float:
@@ -92,6 +89,6 @@ def dem_alone(case: Path, spec: CaseSpec) -> tuple[float, int]:
     script += [b.command for b in batches(spec, TankGeometry.from_spec(spec), pl)]
     head = _liggghts(case, [*script, f"run {insert}"], "dem-insert")
     whole = _liggghts(case, [*script, f"run {insert}", f"run {window}"], "dem")
-    if not _LOOP.findall((case / "log.dem").read_text()):
+    if not LIGGGHTS_LOOP.findall((case / "log.dem").read_text()):
         raise RuntimeError(f"{case / 'log.dem'}: no 'Loop time' line")
     return max(whole - head, 1e-9), window

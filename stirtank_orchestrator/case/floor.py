@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import re
 import shutil
 import statistics
@@ -35,18 +34,21 @@ from stirtank_orchestrator.case_model import CaseSpec, load, plan
 from stirtank_orchestrator.contracts import FLOOR_DIR, FLOOR_FILE
 from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
+from stirtank_orchestrator.physics.forces import sphere_volume
 from stirtank_orchestrator.physics.references import G, terminal_velocity
 from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX
 from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_tool
-from stirtank_orchestrator.runner.progress import execution_times, read_coupling_log
+from stirtank_orchestrator.runner.progress import (
+    COUPLING_PHASES,
+    LIGGGHTS_LOOP,
+    execution_times,
+    read_coupling_log,
+)
 
-#: the coupling log's per-step phases; their sum is a coupled step
-PHASES = ("tDEM", "tLocate", "tVoidfraction", "tForces", "tExchange", "tFluid")
 #: coupled <= GOAL x (DEM alone + CFD alone)
 GOAL = 1.3
 #: the spin-up's last seconds whose steps give the fluid alone
 CFD_WINDOW_S = 0.5
-_LOOP = re.compile(r"^Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
 _FIX = re.compile(r"^(fix\s+cfd\S*|dump\s|dump_modify\s)")
 
 
@@ -57,7 +59,7 @@ def settling_drag(spec: CaseSpec) -> tuple[float, float]:
     p, f = spec.particles, spec.fluid
     v_t = terminal_velocity(spec.models.drag, 1.0, p.diameter, p.density, f.density,
                             f.viscosity)
-    mass = p.density * math.pi * p.diameter**3 / 6.0
+    mass = p.density * sphere_volume(p.diameter)
     return mass * G / v_t, v_t
 
 
@@ -77,16 +79,22 @@ def checkpoints(case: Path) -> list[str]:
     return sorted(names, key=float)
 
 
-def coupled_rows(case: Path, start: float, steps: int, dt: float) -> list[dict[str, float]]:
-    """The coupling log's rows of the ``steps`` steps after ``start`` (the last record of a
-    step counts, when a resumed segment wrote it again)."""
-    by_time = {round(r["time"] / dt): r for r in read_coupling_log(
-        case / "postProcessing" / "coupling.dat")}
+def steps_logged(case: Path, dt: float) -> dict[int, dict[str, float]]:
+    """The coupling log by step number (the last record of a step counts, when a resumed
+    segment wrote it again)."""
+    return {round(r["time"] / dt): r
+            for r in read_coupling_log(case / "postProcessing" / "coupling.dat")}
+
+
+def coupled_rows(by_step: dict[int, dict[str, float]], start: float, steps: int,
+                 dt: float) -> list[dict[str, float]]:
+    """The logged rows of the ``steps`` steps after ``start``."""
     first = round(start / dt) + 1
-    return [by_time[i] for i in range(first, first + steps) if i in by_time]
+    return [by_step[i] for i in range(first, first + steps) if i in by_step]
 
 
-def pick_checkpoint(case: Path, steps: int, dt: float, chosen: str | None) -> str:
+def pick_checkpoint(case: Path, by_step: dict[int, dict[str, float]], steps: int, dt: float,
+                    chosen: str | None) -> str:
     """``chosen``, else the latest checkpoint the coupling log covers for ``steps`` steps."""
     names = checkpoints(case)
     if chosen is not None:
@@ -94,7 +102,7 @@ def pick_checkpoint(case: Path, steps: int, dt: float, chosen: str | None) -> st
             raise BadInput(f"--checkpoint = {chosen!r}: no DEM checkpoint of that time; "
                            f"allowed: {', '.join(names) or 'none'}")
         return chosen
-    covered = [n for n in names if len(coupled_rows(case, float(n), steps, dt)) == steps]
+    covered = [n for n in names if len(coupled_rows(by_step, float(n), steps, dt)) == steps]
     if not covered:
         raise BadInput(f"{case}: no DEM checkpoint with {steps} logged coupling steps after "
                        f"it (checkpoints: {', '.join(names) or 'none'}); hint: --steps fewer")
@@ -134,7 +142,7 @@ def dem_alone(case: Path, spec: CaseSpec, checkpoint: str, steps: int, n_procs: 
                 "-log", "log.floor.liggghts", "-screen", "log.floor.screen"]
     mpi = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs)] if n_procs > 1 else []
     run_tool(work, [*mpi, *dem_args], log_name="floor")
-    loops = _LOOP.findall((work / "log.floor.liggghts").read_text(errors="replace"))
+    loops = LIGGGHTS_LOOP.findall((work / "log.floor.liggghts").read_text(errors="replace"))
     if not loops:
         raise RunFailed(f"{work / 'log.floor.liggghts'}: no 'Loop time' line")
     seconds, procs, done = float(loops[-1][0]), int(loops[-1][1]), int(loops[-1][2])
@@ -151,9 +159,10 @@ def floor(case: Path, steps: int = 200, checkpoint: str | None = None,
     spec = load(case)
     dt = spec.numerics.cfd_dt
     procs = int(n_procs or read_run(case).get("n_procs") or 1)
-    chosen = pick_checkpoint(case, steps, dt, checkpoint)
-    rows = coupled_rows(case, float(chosen), steps, dt)
-    coupled = statistics.median(sum(r[k] for k in PHASES) for r in rows)
+    by_step = steps_logged(case, dt)
+    chosen = pick_checkpoint(case, by_step, steps, dt, checkpoint)
+    rows = coupled_rows(by_step, float(chosen), steps, dt)
+    coupled = statistics.median(sum(r[k] for k in COUPLING_PHASES) for r in rows)
     dem = dem_alone(case, spec, chosen, steps, procs, case / FLOOR_DIR)
     cfd = cfd_alone(case)
     total = dem["s_per_coupling_step"] + cfd

@@ -22,11 +22,7 @@ from stirtank_orchestrator.case_model import load, plan
 from stirtank_orchestrator.contracts import CASE_FILE, FLOOR_FILE, REPORT_DIR, RESULTS_FILE
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
 from stirtank_orchestrator.exit_status import Failed, StatusCommand
-from stirtank_orchestrator.runner.progress import read_coupling_log
-
-#: coupling.dat's phase columns -> summary names
-PHASES = {"tDEM": "dem", "tLocate": "locate", "tVoidfraction": "void_fraction",
-          "tForces": "forces", "tExchange": "exchange", "tFluid": "fluid"}
+from stirtank_orchestrator.runner.progress import COUPLING_PHASES, read_coupling_log
 
 
 def _num(x: Any) -> float | None:
@@ -44,7 +40,7 @@ def coupled_record(case: Path) -> dict[str, Any]:
         return {"coupled_steps": 0}
     with_beads = [r for r in rows if r.get("nParticles", 0) > 0]
     first = with_beads[0]["time"] if with_beads else rows[-1]["time"]
-    phases = {name: sum(r.get(col, 0.0) for r in rows) for col, name in PHASES.items()}
+    phases = {name: sum(r.get(col, 0.0) for r in rows) for col, name in COUPLING_PHASES.items()}
     return {
         "coupled_steps": len(rows),
         "first_bead_time": first,

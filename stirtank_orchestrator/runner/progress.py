@@ -19,6 +19,11 @@ _PARTICLES = re.compile(r"^Coupling: (\d+) particles", re.M)
 _RESIDUAL = re.compile(r"Solving for (\w+), Initial residual = ([-+\d.eE]+)")
 _EXECUTION = re.compile(r"^Time = ([-+\d.eE]+)\s*$.*?^ExecutionTime = ([\d.eE+-]+) s",
                         re.M | re.S)
+#: LIGGGHTS' summary of a run command: loop seconds, ranks, steps
+LIGGGHTS_LOOP = re.compile(r"^Loop time of ([\d.eE+-]+) on (\d+) procs for (\d+) steps", re.M)
+#: the coupling log's per-step phase columns -> their names; their sum is a coupled step
+COUPLING_PHASES = {"tDEM": "dem", "tLocate": "locate", "tVoidfraction": "void_fraction",
+                   "tForces": "forces", "tExchange": "exchange", "tFluid": "fluid"}
 #: the residuals a steady line shows (the others only lengthen it)
 SHOWN_RESIDUALS = ("Ux", "Uy", "Uz", "p", "k", "epsilon")
 
