@@ -17,6 +17,7 @@ import pytest
 import tomli_w
 
 from stirtank_orchestrator.case_model.presets import preset_data
+from stirtank_orchestrator.contracts import STATE_FILE
 from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
 
 N_PLANNED = 40
@@ -474,7 +475,10 @@ def test_a_stop_while_meshing_or_in_the_initial_flow_is_recorded_and_resumable(t
     assert run["status"] == "interrupted" and "SIGTERM" in run["error"]
     assert "meshing" in run["error"]
     assert not any(tmp_path.glob(".stirred.tmp-*"))  # the staging folder went
-    assert not (case / "constant").exists()  # nothing of the case half-written
+    if (case / "constant").exists():  # the stop came as the built case was moved in
+        files = json.loads((case / STATE_FILE).read_text())["files"]
+        assert all((case / f).exists() or (case / f).is_symlink() for f in files)
+    # else nothing of the case was written: never half of it
 
     flow_log = case / "initial-flow" / "log.simpleFoam"
     solving = lambda: flow_log.is_file() and "Time = 20\n" in flow_log.read_text()  # noqa: E731

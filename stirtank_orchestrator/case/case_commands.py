@@ -166,18 +166,23 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
     """
     from stirtank_orchestrator.case.launch import run_case
     from stirtank_orchestrator.runner.lock import case_lock
-    from stirtank_orchestrator.runner.signals import Interrupted
+    from stirtank_orchestrator.runner.signals import Interrupted, stop_signals_interrupt
 
     if resume and overwrite:
         raise BadInput("--resume continues the earlier run, --overwrite deletes it: give one")
     spec = _load(case_dir)
     _print_plan(spec)
     _preflight_or_exit(spec, need_solver=True)
+    # one scope from the lock to the end: a stop between writing and running (a moment with
+    # no handler of ours) would otherwise kill the process with nothing recorded
+    stage = ["setting up the run"]
     try:
-        with case_lock(case_dir) as lock_fd:
+        with stop_signals_interrupt(stage), case_lock(case_dir) as lock_fd:
             if _ready_to_run(case_dir, spec, n_procs, resume, overwrite):
-                written = _write_interruptible(case_dir, spec, n_procs)
+                stage[0] = "meshing and writing the case"
+                written = _write(case_dir, spec, n_procs)
                 click.echo(f"case written: {written.mesh.cells} cells")
+            stage[0] = "setting up the run"
             report = run_case(case_dir, spec, n_procs, echo=click.echo, resume=resume,
                               lock_fd=lock_fd)
     except Interrupted as err:
@@ -191,13 +196,6 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
     click.echo(f"done: initial flow {report['initial_flow']['method']}, "
                f"{report['particles_final']} particles, max Courant {report['max_courant']:.3g},"
                f" wall time {report['wall_time_s']:.0f} s; report in {case_dir / RUN_FILE}")
-
-
-def _write_interruptible(case_dir: Path, spec: CaseSpec, n_procs: int):
-    from stirtank_orchestrator.runner.signals import stop_signals_interrupt
-
-    with stop_signals_interrupt(["meshing and writing the case"]):
-        return _write(case_dir, spec, n_procs)
 
 
 def _ready_to_run(case_dir: Path, spec: CaseSpec, n_procs: int, resume: bool,

@@ -48,6 +48,7 @@ from stirtank_orchestrator.runner.signals import (
     CHECKPOINT_SIGNAL,
     Interrupted,
     forward_signals,
+    stop_signals_held,
     stop_signals_interrupt,
 )
 
@@ -293,7 +294,8 @@ def _run_locked(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
         report.update(status="failed", error=str(err))
         raise
     finally:
-        _finish_report(case, report, previous, seg.progress, seg.history, t0)
+        with stop_signals_held():  # coupling.dat and run.json are rewritten whole
+            _finish_report(case, report, previous, seg.progress, seg.history, t0)
 
 
 @dataclass

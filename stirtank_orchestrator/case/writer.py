@@ -37,6 +37,7 @@ from stirtank_orchestrator.contracts import (
 from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.mesh.polymesh import MeshCheck, check_mesh, gmsh_to_foam
+from stirtank_orchestrator.runner.signals import stop_signals_held
 
 STATE_DIR = CASE_STATE_DIR  # the writer's own folder in a case (contracts.py)
 #: the keys whose change forces a new mesh
@@ -152,7 +153,8 @@ def write_case(case: Path, spec: CaseSpec, n_procs: int = 1) -> WrittenCase:
     tmp.chmod(0o755)
     try:
         written = _build(tmp, case, spec, n_procs)
-        _swap(tmp, case)
+        with stop_signals_held():  # the old case or the new one, never half of each
+            _swap(tmp, case)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -11,13 +11,15 @@ from __future__ import annotations
 import signal
 import subprocess
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 
 from stirtank_orchestrator.exit_status import StoppedAtCheckpoint
 
 #: what a running solver is sent to write a checkpoint and stop
 CHECKPOINT_SIGNAL = signal.SIGUSR1
+#: what ends a run with a checkpoint: Ctrl-C, a scheduler's stop, Slurm's early warning
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1)
 
 
 class forward_signals:  # noqa: N801 - a context manager that reads like a function
@@ -26,7 +28,7 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
     SIGTERM and Slurm's early warning end alike: checkpoint, then ``interrupted``. The
     child runs in its own session, so a terminal's Ctrl-C reaches only this process."""
 
-    SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1)
+    SIGNALS = STOP_SIGNALS
 
     def __init__(self, proc: subprocess.Popen[bytes] | None = None):
         self.proc = proc
@@ -70,14 +72,36 @@ def stop_signals_interrupt(stage: list[str]) -> Iterator[None]:
     def _raise(signum: int, _frame: object) -> None:
         raise Interrupted(f"interrupted by {signal.Signals(signum).name} during {stage[0]}")
 
+    with _handlers(_raise):
+        yield
+
+
+@contextmanager
+def stop_signals_held() -> Iterator[None]:
+    """A stop signal during the block takes effect just after it, as it would have before.
+
+    Why: moving a newly written case onto its folder is many renames; a stop between two of
+    them would leave the case half old, half new. Held, the move completes and then the
+    signal is raised again, so whoever handles it (an :class:`Interrupted`, Ctrl-C, the
+    default death) acts on a whole case."""
+    pending: list[int] = []
+    with _handlers(lambda signum, _frame: pending.append(signum)):
+        yield
+    if pending:
+        signal.raise_signal(pending[0])
+
+
+@contextmanager
+def _handlers(handler: Callable[[int, object], None]) -> Iterator[None]:
+    """``handler`` for every stop signal during the block, the earlier ones after it."""
     saved = {}
     try:
-        for s in (signal.SIGINT, signal.SIGTERM, signal.SIGUSR1):
-            saved[s] = signal.signal(s, _raise)
-    except ValueError:  # not the main thread
+        for s in STOP_SIGNALS:
+            saved[s] = signal.signal(s, handler)
+    except ValueError:  # not the main thread: leave the handlers alone
         pass
     try:
         yield
     finally:
-        for s, handler in saved.items():
-            signal.signal(s, handler)  # type: ignore[arg-type]
+        for s, earlier in saved.items():
+            signal.signal(s, earlier)  # type: ignore[arg-type]
