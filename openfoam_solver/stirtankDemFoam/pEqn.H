@@ -46,7 +46,13 @@ while (pimple.correctNonOrthogonal())
 
     pEqn.setReference(pRefCell, pRefValue);
 
-    pEqn.solve(mesh.solver(p.select(pimple.finalInnerIter())));
+    // pFinal (converged to its tolerance) only on the last outer corrector's last
+    // corrector: v1912's finalInnerIter() alone is true on every outer corrector, so
+    // each of them would solve p to the final tolerance its next one overwrites
+    pEqn.solve
+    (
+        mesh.solver(p.select(pimple.finalIter() && pimple.finalInnerIter()))
+    );
     if (!monitor.checkFinite(p, runTime.value()))
     {
         break;
