@@ -13,6 +13,7 @@ from stirtank_orchestrator.case.initial_flow import (
     judge,
     residual_history,
 )
+from stirtank_orchestrator.case.launch import CONVERGED_RESIDUAL_DROP
 from stirtank_orchestrator.case_model import from_preset, plan
 
 #: flow number Q / (N D^3) of a 4-blade 45-degree PBT is ~0.7-0.8 in the literature; a
@@ -90,6 +91,11 @@ def test_steady_mrf_flow_converges_and_stays_below_the_tip_speed(steady_flow):
     assert check["residual_drop"]["p"] >= MIN_RESIDUAL_DROP["p"]
     assert 0.5 * tip < check["max_speed"] <= MAX_TIP_SPEED_MULTIPLE * tip
     assert record["method"] == "steady" and record["final_time"] == 400
+    # converged by issue 12's measure, not only usable: every residual 3 orders down and
+    # the torque within 1 % over the last 20 % of the iterations
+    assert min(check["residual_drop"].values()) >= CONVERGED_RESIDUAL_DROP, check
+    assert record["impeller"]["torque_drift"] <= 0.01, record["impeller"]
+    assert record["converged"], record["why"]
     # the developed fields are the case's initial fields now
     assert (case / "0" / "U").read_text() == (case / "initial-flow" / "400" / "U").read_text()
 

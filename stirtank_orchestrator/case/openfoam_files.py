@@ -90,6 +90,16 @@ def outer_relaxation(spec: CaseSpec) -> str:
             f"    equations {{ \"{t}\" {n.relax_u!r}; \"{t}Final\" 1; }}\n}}")
 
 
+#: the steady start's momentum convection. First order, because it is the one that
+#: converges: on the thesis tank's coarse tets (2,000 SIMPLE iterations, np 2) second-order
+#: schemes stall with the flow behind the baffles never settling (linearUpwind: U residual
+#: 195x down, p 31x, torque drifting 1.2 %; limitedLinearV 1: ~100x; SIMPLEC: ~30x), while
+#: upwind falls 3.4e4x (U) and 1.0e4x (p) with the torque steady to 0.004 %. It only starts
+#: the transient run, which is second order (limitedLinearV) and re-develops the flow; its
+#: Np 1.16 and Nq 0.67 differ from the transient spin-up's 1.10 and 0.69 by +5 % and -4 %.
+STEADY_DIV_U = "bounded Gauss upwind"
+
+
 def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                  end_time: float | None = None) -> None:
     """controlDict, fvSchemes, fvSolution, decomposeParDict (transient or steady SIMPLE)."""
@@ -112,7 +122,7 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                     "    div(phi,k)      Gauss upwind;\n    div(phi,epsilon) Gauss upwind;")
     render_to(case, "system/fvSchemes", "system/fvSchemes.tank",
               ddt="steadyState" if steady else "Euler",
-              div_u="bounded Gauss linearUpwind grad(U)" if steady else "Gauss limitedLinearV 1",
+              div_u=STEADY_DIV_U if steady else "Gauss limitedLinearV 1",
               div_turbulence=div_turb)
     t = transported(spec)
     if steady:

@@ -25,6 +25,7 @@ from scipy.spatial import cKDTree
 
 from stirtank_orchestrator.case.impeller_numbers import _cell_data, impeller_numbers
 from stirtank_orchestrator.case.launch import INIT_DIR, develop_flow
+from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
 from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.case_model.presets import preset_data
@@ -80,7 +81,7 @@ def solve_level(work: Path, level: str, n_procs: int, iterations: int) -> dict[s
     np.save(work / f"{level}-C.npy", centres)
     np.save(work / f"{level}-U.npy", u)
     return {"level": level, "cells": len(centres), "mesh_seconds": round(mesh_s, 1),
-            "initial_flow": record, "log": lines}
+            "div_u": STEADY_DIV_U, "initial_flow": record, "log": lines}
 
 
 def compare_to(ref_centres: np.ndarray, ref_u: np.ndarray, centres: np.ndarray,
@@ -101,8 +102,10 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
     for level in levels:
         done = work / f"{level}.json"
         if done.is_file():  # a study stopped part-way picks up where it was
-            rows[level] = json.loads(done.read_text())
-            continue
+            earlier = json.loads(done.read_text())
+            if earlier.get("div_u") == STEADY_DIV_U:  # levels compared share one scheme
+                rows[level] = earlier
+                continue
         rows[level] = solve_level(work, level, n_procs, iterations)
         done.write_text(json.dumps(rows[level], indent=2))
     finest = levels[-1]
@@ -123,6 +126,7 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
                      "torque_drift": r["initial_flow"]["impeller"]["torque_drift"],
                      "residual_drop": r["initial_flow"]["check"]["residual_drop"],
                      "converged": r["initial_flow"].get("converged"),
+                     "div_u": r["div_u"],
                      "solve_seconds": r["initial_flow"].get("seconds"),
                      "failed": r["initial_flow"].get("failed")}
              for level, r in rows.items()}
