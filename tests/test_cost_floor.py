@@ -14,15 +14,16 @@ import math
 import pytest
 
 from stirtank_orchestrator.case.floor import (
-    cfd_alone,
+    cfd_spinup,
     coupled_rows,
     dem_alone_script,
     pick_checkpoint,
+    restart_control,
     settling_drag,
     steps_logged,
 )
 from stirtank_orchestrator.case_model import from_preset
-from stirtank_orchestrator.exit_status import BadInput
+from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.physics.references import G, terminal_velocity
 
 COLUMNS = "time nParticles tDEM tLocate tVoidfraction tForces tExchange tFluid"
@@ -99,4 +100,27 @@ def test_the_fluid_alone_is_the_spin_ups_last_half_second(tmp_path):
         cpu += 0.7 if t <= 4.5 + 1e-9 else 0.5
         lines += [f"Time = {t:.6g}", "", f"ExecutionTime = {cpu:.6f} s  ClockTime = 1 s", ""]
     (folder / "log.stirtankDemFoam").write_text("\n".join(lines))
-    assert cfd_alone(tmp_path) == pytest.approx(0.5, abs=1e-6)
+    assert cfd_spinup(tmp_path) == pytest.approx(0.5, abs=1e-6)
+
+
+def test_the_fluid_alone_runs_on_from_the_spin_ups_latest_time_writing_nothing():
+    control = ("application stirtankDemFoam;\nstartFrom       startTime;\nstartTime 0;\n"
+               "endTime         5.0;\nwriteControl    adjustableRunTime;\n"
+               "writeInterval   5000;\nfunctions\n{\n    f { writeControl timeStep; "
+               "writeInterval 10; }\n}\n")
+    out = restart_control(control, 5.2)
+    assert "startFrom latestTime;" in out and "endTime 5.2;" in out
+    assert "writeControl timeStep;" in out and "writeInterval 1000000000;" in out
+    assert "f { writeControl timeStep; writeInterval 10; }" in out  # functions untouched
+    with pytest.raises(RunFailed, match="no endTime"):
+        restart_control("startFrom latestTime;\n", 1.0)
+
+
+def test_an_earlier_floor_is_kept_unless_overwrite_is_given(tmp_path):
+    from stirtank_orchestrator.case.floor import main
+    from stirtank_orchestrator.contracts import FLOOR_FILE
+
+    (tmp_path / FLOOR_FILE).write_text('{"coupled_over_floor": 1.1}')
+    with pytest.raises(BadInput, match="earlier floor measurement; hint: --overwrite"):
+        main([str(tmp_path)])
+    assert (tmp_path / FLOOR_FILE).read_text() == '{"coupled_over_floor": 1.1}'

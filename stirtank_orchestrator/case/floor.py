@@ -4,8 +4,10 @@ Why: a coupled step can cost no less than its DEM and its fluid solve; what it c
 their sum is the coupling's price (the thesis study's goal: coupled <= 1.3 x the floor).
 All three come from the run itself, on its particles, mesh and step:
 
-- the fluid alone is the run's liquid spin-up (the same solver, mesh, step and correctors,
-  without beads): the median CPU seconds per step over its last 0.5 s;
+- the fluid alone is the run's own solver without beads, restarted from the spin-up's
+  developed liquid (same mesh, step, correctors and ranks) for the same number of steps,
+  timed right after LIGGGHTS alone: the host's speed wanders by tens of per cent over
+  hours, so a figure taken during the spin-up, hours before, is kept only beside it;
 - LIGGGHTS alone restarts from one of the run's checkpoints of the suspended charge and
   runs its own script without the two coupling fixes for a stretch of coupling intervals.
   The fluid's pull is replaced by a linear drag that gives a bead its settling velocity in
@@ -37,7 +39,7 @@ from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.physics.forces import sphere_volume
 from stirtank_orchestrator.physics.references import G, terminal_velocity
 from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX
-from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_tool
+from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_tool, solver_path
 from stirtank_orchestrator.runner.progress import (
     COUPLING_PHASES,
     LIGGGHTS_LOOP,
@@ -50,6 +52,7 @@ GOAL = 1.3
 #: the spin-up's last seconds whose steps give the fluid alone
 CFD_WINDOW_S = 0.5
 _FIX = re.compile(r"^(fix\s+cfd\S*|dump\s|dump_modify\s)")
+INIT_DIR = "initial-flow"  # the spin-up's folder (case.launch writes it)
 
 
 def settling_drag(spec: CaseSpec) -> tuple[float, float]:
@@ -109,9 +112,9 @@ def pick_checkpoint(case: Path, by_step: dict[int, dict[str, float]], steps: int
     return covered[-1]
 
 
-def cfd_alone(case: Path) -> float:
+def cfd_spinup(case: Path) -> float:
     """Median CPU seconds per step of the spin-up's last :data:`CFD_WINDOW_S` seconds."""
-    log = case / "initial-flow" / "log.stirtankDemFoam"
+    log = case / INIT_DIR / "log.stirtankDemFoam"
     steps = execution_times(log) if log.is_file() else []
     if len(steps) < 3:
         raise BadInput(f"{log}: no transient spin-up log to time the fluid alone by")
@@ -119,6 +122,64 @@ def cfd_alone(case: Path) -> float:
     deltas = [b[1] - a[1] for a, b in zip(steps, steps[1:], strict=False)
               if b[0] > end - CFD_WINDOW_S]
     return statistics.median(deltas)
+
+
+def restart_control(control: str, end: float) -> str:
+    """The spin-up's controlDict, run on from its latest time to ``end`` writing nothing."""
+    out = control
+    for key, value in (("startFrom", "latestTime"), ("endTime", f"{end!r}"),
+                       ("writeControl", "timeStep"), ("writeInterval", "1000000000")):
+        out, n = re.subn(rf"^{key}\s+[^;]*;", f"{key} {value};", out, count=1, flags=re.M)
+        if n != 1:
+            raise RunFailed(f"the spin-up's controlDict has no {key} entry")
+    return out
+
+
+def _latest_time(folder: Path) -> str:
+    names = [d.name for d in folder.iterdir() if d.is_dir() and _is_time(d.name)]
+    if not names:
+        raise BadInput(f"{folder}: no time folder of the developed liquid")
+    return max(names, key=float)
+
+
+def _is_time(name: str) -> bool:
+    try:
+        return float(name) > 0
+    except ValueError:
+        return False
+
+
+def cfd_alone(case: Path, spec: CaseSpec, steps: int, n_procs: int, work: Path) -> float:
+    """Median CPU seconds per step of the run's solver without beads over ``steps`` steps,
+    from the spin-up's developed liquid, on ``n_procs`` ranks, in ``work``."""
+    init = case / INIT_DIR
+    ranks = sorted(init.glob("processor*")) if n_procs > 1 else []
+    if n_procs > 1 and len(ranks) != n_procs:
+        raise BadInput(f"{init}: {len(ranks)} processor folders for --np {n_procs}")
+    last = _latest_time(ranks[0] if ranks else init)
+    if work.exists():
+        shutil.rmtree(work)
+    work.mkdir(parents=True)
+    shutil.copytree(init / "system", work / "system")
+    shutil.copytree(init / "constant", work / "constant", symlinks=True)
+    for folder in ranks or [init]:
+        dest = work / folder.name if ranks else work
+        dest.mkdir(exist_ok=True)
+        if ranks:
+            shutil.copytree(folder / "constant", dest / "constant", symlinks=True)
+        shutil.copytree(folder / last, dest / last)
+    control = work / "system" / "controlDict"
+    end = float(last) + steps * spec.numerics.cfd_dt
+    control.write_text(restart_control(control.read_text(), end))
+    args = [str(solver_path())]
+    if n_procs > 1:
+        args = ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), *args, "-parallel"]
+    run_tool(work, args, log_name="cfd")
+    times = execution_times(work / "log.cfd")
+    if len(times) < min(steps, 3):
+        raise RunFailed(f"{work / 'log.cfd'}: {len(times)} steps logged, asked {steps}")
+    # the first step carries the set-up (fields read, matrices first built)
+    return statistics.median(b[1] - a[1] for a, b in zip(times[1:], times[2:], strict=False))
 
 
 def dem_alone(case: Path, spec: CaseSpec, checkpoint: str, steps: int, n_procs: int,
@@ -164,7 +225,7 @@ def floor(case: Path, steps: int = 200, checkpoint: str | None = None,
     rows = coupled_rows(by_step, float(chosen), steps, dt)
     coupled = statistics.median(sum(r[k] for k in COUPLING_PHASES) for r in rows)
     dem = dem_alone(case, spec, chosen, steps, procs, case / FLOOR_DIR)
-    cfd = cfd_alone(case)
+    cfd = cfd_alone(case, spec, steps, procs, case / FLOOR_DIR / "cfd")
     total = dem["s_per_coupling_step"] + cfd
     return {
         "checkpoint": float(chosen), "coupling_steps": len(rows), "n_procs": procs,
@@ -173,11 +234,14 @@ def floor(case: Path, steps: int = 200, checkpoint: str | None = None,
         "coupled_dem_s_per_step": statistics.median(r["tDEM"] for r in rows),
         "coupled_fluid_s_per_step": statistics.median(r["tFluid"] for r in rows),
         "dem_alone": dem, "cfd_alone_s_per_step": cfd,
+        "cfd_spinup_s_per_step": cfd_spinup(case),
         "coupled_over_floor": coupled / total, "goal": GOAL, "met": coupled <= GOAL * total,
         "how": "coupled: median sum of the coupling log's phases over the steps after the "
                "checkpoint; DEM alone: LIGGGHTS' loop time from that checkpoint, coupling "
                "fixes out, settling drag in, same ranks; CFD alone: median ExecutionTime "
-               f"per step of the spin-up's last {CFD_WINDOW_S} s",
+               "per step of the run's solver without beads from the spin-up's developed "
+               "liquid, as many steps, same ranks, timed right after the DEM alone "
+               f"(cfd_spinup: the spin-up's own last {CFD_WINDOW_S} s, hours earlier)",
     }
 
 
@@ -188,7 +252,13 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--steps", type=int, default=200, help="coupling steps timed")
     parser.add_argument("--checkpoint", default=None, help="DEM checkpoint time name")
     parser.add_argument("--np", dest="n_procs", type=int, default=None)
+    parser.add_argument("--overwrite", action="store_true",
+                        help="replace an earlier floor.json and floor/ of the case")
     args = parser.parse_args(argv)
+    earlier = [p for p in (args.case / FLOOR_FILE, args.case / FLOOR_DIR) if p.exists()]
+    if earlier and not args.overwrite:
+        raise BadInput(f"{earlier[0]} holds an earlier floor measurement; hint: --overwrite "
+                       "replaces it")
     record = floor(args.case, args.steps, args.checkpoint, args.n_procs)
     (args.case / FLOOR_FILE).write_text(json.dumps(record, indent=2) + "\n")
     print(json.dumps(record, indent=2))
