@@ -97,6 +97,8 @@ def outer_relaxation(spec: CaseSpec) -> str:
 #: upwind falls 3.4e4x (U) and 1.0e4x (p) with the torque steady to 0.004 %. It only starts
 #: the transient run, which is second order (limitedLinearV) and re-develops the flow; its
 #: Np 1.16 and Nq 0.67 differ from the transient spin-up's 1.10 and 0.69 by +5 % and -4 %.
+#: On the medium mesh (262,510 cells) upwind too stalls short of 3 orders (684x / 97x in
+#: 2,000 iterations), with the torque steady to 0.7 %: finer cells resolve the unsteadiness.
 STEADY_DIV_U = "bounded Gauss upwind"
 
 
