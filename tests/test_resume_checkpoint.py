@@ -473,12 +473,14 @@ def test_a_stop_while_meshing_or_in_the_initial_flow_is_recorded_and_resumable(t
     assert code == 4, out[-3000:]
     run = json.loads((case / "run.json").read_text())
     assert run["status"] == "interrupted" and "SIGTERM" in run["error"]
-    assert "meshing" in run["error"]
     assert not any(tmp_path.glob(".stirred.tmp-*"))  # the staging folder went
     if (case / "constant").exists():  # the stop came as the built case was moved in
         files = json.loads((case / STATE_FILE).read_text())["files"]
         assert all((case / f).exists() or (case / f).is_symlink() for f in files)
-    # else nothing of the case was written: never half of it
+        # held to the end of the move, it acts in meshing or in the moment after it
+        assert "meshing" in run["error"] or "setting up the run" in run["error"]
+    else:  # nothing of the case was written: never half of it
+        assert "meshing" in run["error"]
 
     flow_log = case / "initial-flow" / "log.simpleFoam"
     solving = lambda: flow_log.is_file() and "Time = 20\n" in flow_log.read_text()  # noqa: E731
