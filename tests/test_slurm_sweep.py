@@ -242,7 +242,7 @@ def test_slurm_warning_signal_checkpoints_the_member_and_the_sweep_resumes_it(sl
     assert _status(out)[MEMBERS[0]]["state"] == "complete"
 
 
-LIMITED_END = 40.0  # s simulated: ~5 min of work on one rank (measured 7 s/s), past 3 min
+LIMITED_END = 80.0  # s simulated: ~4.5 min of work on one rank (3.4 s/s measured), past 3 min
 LIMIT = "00:03:00"
 
 

@@ -67,3 +67,19 @@ def test_the_earlier_handlers_come_back_after_each_scope():
         assert {s: signal.getsignal(s) for s in STOP_SIGNALS} == inside
     assert {s: signal.getsignal(s) for s in STOP_SIGNALS} == before
     assert all(inside[s] is not before[s] for s in STOP_SIGNALS)
+
+
+def test_meshing_with_gmsh_keeps_the_stop_handlers():
+    """gmsh's library takes SIGTERM at the C level on initialize: without the mesher's
+    restore, the signal below kills this test process instead of raising Interrupted."""
+    import gmsh
+
+    from stirtank_orchestrator.mesh.gmsh_tet import start_gmsh
+
+    with pytest.raises(Interrupted, match="SIGTERM during meshing"), \
+            stop_signals_interrupt(["meshing"]):
+        start_gmsh(gmsh)
+        try:
+            _send(signal.SIGTERM)
+        finally:
+            gmsh.finalize()

@@ -11,14 +11,17 @@ thesis's three meshes (45,238 / 263,507 / 467,528 cells).
 
 from __future__ import annotations
 
+import signal
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.geometry.occ import build
 from stirtank_orchestrator.geometry.tank import IMPELLER, ROTOR, SHAFT, STATOR, TankGeometry
+from stirtank_orchestrator.runner.signals import STOP_SIGNALS
 
 #: bulk cell size / tank diameter for each level, calibrated on the thesis tank (gmsh 4.15,
 #: one thread): 0.0142 m -> 45,697 cells, 0.0076 m -> 262,510, 0.0062 m -> 470,488
@@ -44,6 +47,23 @@ def bulk_size(spec: CaseSpec) -> float:
     return LEVELS[n.mesh_level or "coarse"] * spec.tank.diameter
 
 
+def start_gmsh(gmsh: Any) -> None:
+    """``gmsh.initialize``, keeping this process's stop-signal handlers.
+
+    Why: gmsh's library installs C handlers of its own for SIGTERM (and its Python module
+    resets SIGINT), unseen by Python's ``signal.getsignal``. A scheduler's SIGTERM while a
+    case is meshed then killed ``stirtank run`` outright instead of interrupting it with a
+    record. Setting the saved handlers again puts Python's back at the C level."""
+    saved = {s: signal.getsignal(s) for s in STOP_SIGNALS}
+    gmsh.initialize(["-noenv"], readConfigFiles=False, interruptible=False)
+    try:
+        for s, handler in saved.items():
+            if handler is not None:
+                signal.signal(s, handler)
+    except ValueError:  # not the main thread: no handlers of ours to keep
+        pass
+
+
 def generate(spec: CaseSpec, out_dir: Path, threads: int = 1) -> GmshMesh:
     """Mesh the liquid into ``out_dir/mesh.msh``."""
     import gmsh  # the wheel pulls GL libraries: only when meshing
@@ -52,7 +72,7 @@ def generate(spec: CaseSpec, out_dir: Path, threads: int = 1) -> GmshMesh:
     geo = TankGeometry.from_spec(spec)
     h = bulk_size(spec)
     out_dir.mkdir(parents=True, exist_ok=True)
-    gmsh.initialize(["-noenv"], readConfigFiles=False)
+    start_gmsh(gmsh)
     try:
         gmsh.option.setNumber("General.Terminal", 0)
         gmsh.option.setNumber("General.NumThreads", threads)
