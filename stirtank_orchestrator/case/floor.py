@@ -30,10 +30,11 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.case.launch import INIT_DIR, read_run
 from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script
 from stirtank_orchestrator.case_model import CaseSpec, load, plan
 from stirtank_orchestrator.contracts import FLOOR_DIR, FLOOR_FILE
+from stirtank_orchestrator.ert.readers import foam_time_dirs
 from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.physics.forces import sphere_volume
@@ -52,7 +53,6 @@ GOAL = 1.3
 #: the spin-up's last seconds whose steps give the fluid alone
 CFD_WINDOW_S = 0.5
 _FIX = re.compile(r"^(fix\s+cfd\S*|dump\s|dump_modify\s)")
-INIT_DIR = "initial-flow"  # the spin-up's folder (case.launch writes it)
 
 
 def settling_drag(spec: CaseSpec) -> tuple[float, float]:
@@ -136,17 +136,10 @@ def restart_control(control: str, end: float) -> str:
 
 
 def _latest_time(folder: Path) -> str:
-    names = [d.name for d in folder.iterdir() if d.is_dir() and _is_time(d.name)]
-    if not names:
+    times = foam_time_dirs(folder, "U")
+    if not times:
         raise BadInput(f"{folder}: no time folder of the developed liquid")
-    return max(names, key=float)
-
-
-def _is_time(name: str) -> bool:
-    try:
-        return float(name) > 0
-    except ValueError:
-        return False
+    return times[-1].name
 
 
 def cfd_alone(case: Path, spec: CaseSpec, steps: int, n_procs: int, work: Path) -> float:
