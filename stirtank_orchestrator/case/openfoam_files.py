@@ -184,6 +184,9 @@ def model_coeffs(spec: CaseSpec) -> str:
     if m.magnus:
         form = "thesis" if m.magnus_form == "thesis" else "ownSpin"
         text += f"MagnusCoeffs\n{{\n    form            {form};\n}}\n"
+    if m.virtual_mass and m.virtual_mass_form == "implicit":
+        text += ("virtualMassCoeffs\n{\n    implicit        true;\n}\n"
+                 f"particleDensity     {spec.particles.density!r};\n")
     if m.turbulent_drag != "none":
         text += f"turbulentDrag       {m.turbulent_drag};\n"
     if m.turbulent_drag == "Brucato":

@@ -71,6 +71,16 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
                             "laminar liquid does not have", "'none' with turbulence = "
                             "'laminar'", "set models.turbulence = 'realizableKE' or "
                             "turbulent_drag = 'none'"))
+    if (spec.models.turbulent_drag != "none" and spec.models.virtual_mass
+            and spec.models.virtual_mass_form == "explicit"):
+        issues.append(Issue("models.virtual_mass_form", "explicit",
+                            "a turbulent drag correction makes the drag stiff, and the "
+                            "explicit virtual mass then diverges (the thesis tank: Brucato in "
+                            "25 coupling steps, Pinelli in 482, "
+                            "validation/thesis-550rpm/turbulent_drag_screen.json)",
+                            "'implicit' with turbulent_drag",
+                            "set models.virtual_mass_form = 'implicit', or virtual_mass = "
+                            "false"))
     if spec.numerics.mesher == "snappy":
         issues.append(Issue("numerics.mesher", "snappy", "the snappyHexMesh path is not "
                             "implemented yet", "'gmsh'", "use mesher = 'gmsh'"))

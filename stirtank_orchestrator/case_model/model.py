@@ -167,6 +167,11 @@ class Models(Section):
                         "use pressure_gradient instead")
     virtual_mass: StrictBool = _f(False, "virtual (added) mass force (Eq. 21)", "",
                             "thesis: on")
+    virtual_mass_form: Literal["explicit", "implicit"] = _f(
+        "explicit", "how the solver couples virtual mass: explicit lags dv/dt and DU/Dt a "
+        "coupling step (the thesis's form); implicit moves each bead with its added mass and "
+        "gives the liquid its dU/dt on the diagonal", "",
+        "explicit (thesis) | implicit (needed with a turbulent drag correction)")
     saffman: StrictBool = _f(False, "Saffman shear lift (Eq. 23)", "", "thesis: on")
     magnus: StrictBool = _f(False, "Magnus spin lift (needs spin_coupling)", "",
                       "thesis: off (Eq. 24 opposes Saffman, section 5.2.2)")

@@ -26,16 +26,20 @@ def terminal_velocity(law: str, eps: float, dp: float, rho_p: float, rho_f: floa
 
 
 def settling_history(law: str, eps: float, dp: float, rho_p: float, rho_f: float, mu: float,
-                     t: np.ndarray, g: float = G) -> np.ndarray:
-    """Speed of a particle released from rest in still fluid: m dv/dt = (m - m_f) g - K v."""
+                     t: np.ndarray, g: float = G, cvm: float = 0.0,
+                     start: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """Speed of a particle in still fluid, (m + cvm m_f) dv/dt = (m - m_f) g - K v (the
+    added mass of a fixed coefficient), from ``start`` = (time, speed): at rest at 0 unless
+    given."""
     vp = math.pi * dp**3 / 6.0
-    m = rho_p * vp
+    m = (rho_p + cvm * rho_f) * vp
 
     def rhs(_t: float, y: np.ndarray) -> list[float]:
         w = max(y[0], 0.0)
         return [((rho_p - rho_f) * vp * g - drag_coefficient(law, eps, w, dp, rho_f, mu) * w) / m]
 
-    sol = solve_ivp(rhs, (0.0, float(t[-1])), [0.0], t_eval=t, rtol=1e-10, atol=1e-12)
+    sol = solve_ivp(rhs, (start[0], float(t[-1])), [start[1]], t_eval=t, rtol=1e-10,
+                    atol=1e-12)
     return sol.y[0]
 
 

@@ -52,10 +52,11 @@ Foam::momentumExchange::momentumExchange
     fields_(U, phi, p, voidfraction, g, rhoF, muF),
     drag_(dragModel::New(dict)),
     turbulentDrag_(turbulentDragCorrection::New(dict)),
-    frozenEpsilon_(),
+    dissipation_(mesh_),
     epsilon_(nullptr),
     forces_(),
     reacts_(),
+    addedMass_(),
     needsOmega_(false),
     needsAcceleration_(false),
     Ksl_
@@ -113,6 +114,23 @@ Foam::momentumExchange::momentumExchange
         }
     }
     needsOmega_ = needsOmega_ || spinCoupling_;
+    forAll(forces_, i)
+    {
+        if (forces_[i].implicitAddedMass() && !addedMass_)
+        {
+            if (fluxVelocity_)
+            {
+                FatalIOErrorInFunction(dict)
+                    << "an implicit virtual mass with dragVelocity flux: the"
+                    << " flux correction would act on its diagonal; use"
+                    << " dragVelocity cell" << exit(FatalIOError);
+            }
+            addedMass_.reset
+            (
+                new addedMassCoupling(dict, g, implicitParticles_)
+            );
+        }
+    }
     if (spinCoupling_ && implicitParticles_)
     {
         FatalIOErrorInFunction(dict)
@@ -171,38 +189,6 @@ Foam::DynamicList<Foam::particleSample> Foam::momentumExchange::heldSamples
 }
 
 
-const Foam::volScalarField& Foam::momentumExchange::dissipation()
-{
-    const word name("epsilon");
-    if (!frozenEpsilon_ && mesh_.foundObject<volScalarField>(name))
-    {
-        return mesh_.lookupObject<volScalarField>(name);
-    }
-    if (!frozenEpsilon_)
-    {
-        frozenEpsilon_.reset
-        (
-            new volScalarField
-            (
-                IOobject
-                (
-                    name,
-                    mesh_.time().timeName(mesh_.time().startTime().value()),
-                    mesh_,
-                    IOobject::MUST_READ,
-                    IOobject::NO_WRITE,
-                    false
-                ),
-                mesh_
-            )
-        );
-        Info<< "turbulentDrag: no turbulence model solves epsilon; the one"
-            << " of the start time is held fixed" << endl;
-    }
-    return *frozenEpsilon_;
-}
-
-
 Foam::scalar Foam::momentumExchange::dragK(const particleSample& s) const
 {
     const scalar K = drag_->K(s.eps, mag(s.Uf - s.v), s.d, rhoF_, muF_);
@@ -254,7 +240,7 @@ void Foam::momentumExchange::compute
         vPrevValid_.setSize(maxTag, false);
     }
 
-    epsilon_ = turbulentDrag_ ? &dissipation() : nullptr;
+    epsilon_ = turbulentDrag_ ? &dissipation_.field() : nullptr;
     const DynamicList<particleSample> held
     (
         heldSamples(beads, cells, voidfraction, U)
@@ -272,6 +258,12 @@ void Foam::momentumExchange::compute
     {
         forces_[fi].update(held, maxTag);
     }
+    if (addedMass_)
+    {
+        addedMass_->beginStep(maxTag);
+    }
+    const volVectorField* ddtU = addedMass_ ? &fields_.ddtU() : nullptr;
+    const scalar dt = mesh_.time().deltaTValue();
 
     beads.clearPushed();
     scalarField& Ksl = Ksl_.primitiveFieldRef();
@@ -288,10 +280,11 @@ void Foam::momentumExchange::compute
         const label i = s.index;
         const label celli = s.cell;
         const vector Ur = s.Uf - s.v;
-        const scalar K = dragK(s);
+        scalar K = dragK(s);
 
         vector Su(Zero);
         vector SuReaction(Zero);
+        scalar ma = 0;
         forAll(forces_, fi)
         {
             const vector f = forces_[fi].force(s);
@@ -300,6 +293,22 @@ void Foam::momentumExchange::compute
             {
                 SuReaction += f;
             }
+            ma += forces_[fi].addedMass(s);
+        }
+        // What the fluid takes explicitly, and the added mass on its diagonal
+        vector fluidReaction = SuReaction;
+        scalar Kam = 0;
+        if (addedMass_)
+        {
+            const addedMassCoupling::split am = addedMass_->apply
+            (
+                s, K, Su, SuReaction, ma, (*ddtU)[celli], dt
+            );
+            K = am.K;
+            Su = am.F;
+            SuReaction = am.FReacting;
+            fluidReaction = am.FReaction;
+            Kam = am.Kfluid;
         }
 
         const vector fParticle = K*Ur + Su;
@@ -318,7 +327,16 @@ void Foam::momentumExchange::compute
         const scalar w = 1.0/(rhoF_*V[celli]);
         Ksl[celli] += w*K;
         KslUs[celli] += w*K*s.v;
-        fReaction[celli] -= w*SuReaction;
+        fReaction[celli] -= w*fluidReaction;
+        if (addedMass_)
+        {
+            Ksl[celli] += w*Kam;
+            KslUs[celli] += w*Kam*s.Uf;
+        }
+    }
+    if (addedMass_)
+    {
+        addedMass_->endStep();
     }
     reduce(sumForce_, sumOp<vector>());
     reduce(sumReacting_, sumOp<vector>());

@@ -32,6 +32,11 @@ Description
     epsilon field read once from the start time and held fixed (a prescribed
     dissipation, for verification).
 
+    With an implicit virtual mass (addedMassCoupling) the beads move with
+    their added mass and the fluid takes its local dU/dt on the diagonal,
+    in Ksl (with Ksl U_old in KslUs, so its source at the velocity the beads
+    saw holds no added-mass term).
+
     forceLog N writes postProcessing/particleForces.dat: per step, for
     atom ids 1..N, what the bead saw and each model's force.
 
@@ -41,8 +46,10 @@ Description
 #define momentumExchange_H
 
 #include "volFields.H"
+#include "addedMassCoupling.H"
 #include "couplingFields.H"
 #include "couplingLog.H"
+#include "dissipationRate.H"
 #include "demExchange.H"
 #include "dragModel.H"
 #include "fieldSmoother.H"
@@ -76,12 +83,14 @@ class momentumExchange
     couplingFields fields_;
     autoPtr<dragModel> drag_;
     autoPtr<turbulentDragCorrection> turbulentDrag_;
-    //- epsilon read from the start time when no turbulence model solves it
-    autoPtr<volScalarField> frozenEpsilon_;
+    //- The turbulence model's epsilon, or one read at the start and held
+    dissipationRate dissipation_;
     //- This step's dissipation rate (null: no turbulent drag correction)
     const volScalarField* epsilon_;
     PtrList<forceModel> forces_;
     List<bool> reacts_;
+    //- Implicit added mass (a model with implicitAddedMass): null if none
+    autoPtr<addedMassCoupling> addedMass_;
     bool needsOmega_;
     bool needsAcceleration_;
 
@@ -107,9 +116,6 @@ class momentumExchange
         const volScalarField& voidfraction,
         const volVectorField& U
     ) const;
-
-    //- The turbulence model's epsilon, else the one read at the start
-    const volScalarField& dissipation();
 
     //- The drag coefficient K of a bead [kg/s], with the turbulent correction
     scalar dragK(const particleSample& s) const;

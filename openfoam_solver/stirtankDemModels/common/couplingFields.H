@@ -42,6 +42,8 @@ class couplingFields
     mutable autoPtr<volVectorField> vorticity_;
     mutable autoPtr<volVectorField> laplacianU_;
     mutable autoPtr<volVectorField> DUDt_;
+    //- Its local part dU/dt (implicit added mass gives the fluid this part)
+    mutable autoPtr<volVectorField> ddtU_;
     //- U at the previous coupling step (kept only once DUDt is asked for)
     mutable autoPtr<volVectorField> Uprev_;
     mutable scalar tPrev_ = 0;
@@ -135,25 +137,32 @@ public:
             (
                 "dt", dimTime, max(tNow - tPrev_, mesh_.time().deltaTValue())
             );
-            tmp<volVectorField> ddt
+            ddtU_.reset
             (
                 Uprev_.valid()
-              ? (U_ - Uprev_())/dt
-              : tmp<volVectorField>::New
+              ? new volVectorField("ddtUCoupling", (U_ - Uprev_())/dt)
+              : new volVectorField
                 (
-                    IOobject("ddtU", mesh_.time().timeName(), mesh_),
+                    IOobject("ddtUCoupling", mesh_.time().timeName(), mesh_),
                     mesh_,
                     dimensionedVector(dimAcceleration, Zero)
                 )
             );
             DUDt_.reset
             (
-                new volVectorField("DUDtCoupling", ddt + (U_ & fvc::grad(U_)))
+                new volVectorField("DUDtCoupling", ddtU_() + (U_ & fvc::grad(U_)))
             );
             Uprev_.reset(new volVectorField("Uprev", U_));
             tPrev_ = tNow;
         }
         return DUDt_();
+    }
+
+    //- The local part dU/dt of this step's DUDt [m/s2]
+    const volVectorField& ddtU() const
+    {
+        DUDt();
+        return ddtU_();
     }
 
     //- Forget the derived fields: the fluid has moved on
@@ -164,6 +173,7 @@ public:
         vorticity_.clear();
         laplacianU_.clear();
         DUDt_.clear();
+        ddtU_.clear();
     }
 };
 

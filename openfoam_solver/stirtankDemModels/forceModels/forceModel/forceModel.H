@@ -75,6 +75,20 @@ public:
     //- Explicit force on the particle [N]
     virtual vector force(const particleSample& s) const = 0;
 
+    //- The mass m_a [kg] that moves with the particle and whose force
+    //  -m_a dv/dt the exchange treats implicitly (force() leaves it out):
+    //  zero for every model but an implicit virtual mass
+    virtual scalar addedMass(const particleSample& s) const
+    {
+        return 0;
+    }
+
+    //- Does the model hand the exchange an implicit added mass?
+    virtual bool implicitAddedMass() const
+    {
+        return false;
+    }
+
     //- Does the model read the particle acceleration dv/dt?
     virtual bool needsParticleAcceleration() const
     {

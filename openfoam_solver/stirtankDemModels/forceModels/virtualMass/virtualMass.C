@@ -22,8 +22,31 @@ Foam::forceModels::virtualMass::virtualMass
 )
 :
     forceModel(coeffs, fields),
-    Cvm_(coeffs.getOrDefault<scalar>("Cvm", -1))
+    Cvm_(coeffs.getOrDefault<scalar>("Cvm", -1)),
+    implicit_(coeffs.getOrDefault<bool>("implicit", false))
 {}
+
+
+Foam::scalar Foam::forceModels::virtualMass::Cvm(const particleSample& s) const
+{
+    if (Cvm_ >= 0)
+    {
+        return Cvm_;
+    }
+    const vector relAcc = fields_.DUDt()[s.cell] - s.dvdt;
+    const vector Ur = s.Uf - s.v;
+    const scalar Ac = magSqr(Ur)/(s.d*mag(relAcc) + VSMALL);
+    return 0.5*(2.1 - 0.132/(0.12 + sqr(Ac)));
+}
+
+
+Foam::scalar Foam::forceModels::virtualMass::addedMass
+(
+    const particleSample& s
+) const
+{
+    return implicit_ ? Cvm(s)*s.volume()*fields_.rhoF() : 0;
+}
 
 
 Foam::vector Foam::forceModels::virtualMass::force
@@ -31,13 +54,7 @@ Foam::vector Foam::forceModels::virtualMass::force
     const particleSample& s
 ) const
 {
-    const vector relAcc = fields_.DUDt()[s.cell] - s.dvdt;
-    scalar Cvm = Cvm_;
-    if (Cvm < 0)
-    {
-        const vector Ur = s.Uf - s.v;
-        const scalar Ac = magSqr(Ur)/(s.d*mag(relAcc) + VSMALL);
-        Cvm = 0.5*(2.1 - 0.132/(0.12 + sqr(Ac)));
-    }
-    return Cvm*s.volume()*fields_.rhoF()*relAcc;
+    const vector& DUDt = fields_.DUDt()[s.cell];
+    const vector acc = implicit_ ? DUDt : DUDt - s.dvdt;
+    return Cvm(s)*s.volume()*fields_.rhoF()*acc;
 }

@@ -16,6 +16,12 @@ Description
     The fluid takes the reaction in both VANS forms.
 
     Coeffs (optional): Cvm <value> fixes the coefficient instead.
+    implicit true: the force is Cvm Vp rhoF DU/Dt and the added mass
+    Cvm Vp rhoF goes to the exchange (addedMass), which moves the bead with
+    m + m_a and gives the fluid the reaction of its dU/dt implicitly; the
+    explicit form (default, the thesis's) lags dv/dt and DU/Dt by one
+    coupling step, which a stiff drag (turbulent correction, dense cells)
+    turns into a growing alternation.
 
 \*---------------------------------------------------------------------------*/
 
@@ -35,6 +41,11 @@ class virtualMass
 {
     //- Fixed coefficient; negative: from the acceleration number
     const scalar Cvm_;
+    //- Hand the -m_a dv/dt part to the exchange
+    const bool implicit_;
+
+    //- The coefficient for this particle: fixed or Odar and Hamilton's
+    scalar Cvm(const particleSample& s) const;
 
 public:
 
@@ -48,6 +59,13 @@ public:
     }
 
     virtual vector force(const particleSample& s) const;
+
+    virtual scalar addedMass(const particleSample& s) const;
+
+    virtual bool implicitAddedMass() const
+    {
+        return implicit_;
+    }
 
     virtual bool reactsOnFluid(const vansForm) const
     {

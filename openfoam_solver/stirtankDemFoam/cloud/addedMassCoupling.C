@@ -1,0 +1,108 @@
+/*---------------------------------------------------------------------------*\
+    stirtank-orchestrator: CFD-DEM for solid-liquid stirred tanks.
+    License: GPL-3.0-or-later.
+\*---------------------------------------------------------------------------*/
+
+#include "addedMassCoupling.H"
+#include "error.H"
+
+Foam::addedMassCoupling::addedMassCoupling
+(
+    const dictionary& dict,
+    const vector& g,
+    const bool implicitParticles
+)
+:
+    rhoP_(dict.get<scalar>("particleDensity")),
+    g_(g),
+    implicitParticles_(implicitParticles)
+{
+    if (rhoP_ <= 0)
+    {
+        FatalIOErrorInFunction(dict)
+            << "particleDensity " << rhoP_ << " must be > 0 [kg/m3]"
+            << exit(FatalIOError);
+    }
+}
+
+
+void Foam::addedMassCoupling::beginStep(const label maxTag)
+{
+    if (valid_.size() != maxTag)
+    {
+        xPrev_.setSize(maxTag, Zero);
+        vPrev_.setSize(maxTag, Zero);
+        KPrev_.setSize(maxTag, Zero);
+        UfPrev_.setSize(maxTag, Zero);
+        FPrev_.setSize(maxTag, Zero);
+        valid_.setSize(maxTag, false);
+    }
+    seen_.setSize(valid_.size());
+    seen_ = false;
+}
+
+
+void Foam::addedMassCoupling::endStep()
+{
+    forAll(seen_, i)
+    {
+        valid_[i] = valid_[i] && seen_[i];
+    }
+}
+
+
+Foam::vector Foam::addedMassCoupling::restForce
+(
+    const particleSample& s,
+    const scalar m,
+    const scalar dt
+) const
+{
+    const label i = s.index;
+    if (!valid_[i])
+    {
+        return m*g_;
+    }
+    // The DEM's mean velocity over the last step: the implicit drag relaxes v
+    // within the step, so v at its start would misjudge the drag applied
+    const vector vMean =
+        implicitParticles_ ? (s.x - xPrev_[i])/dt : vPrev_[i];
+    const vector fluidApplied = KPrev_[i]*(UfPrev_[i] - vMean) + FPrev_[i];
+    return m*(s.v - vPrev_[i])/dt - fluidApplied;
+}
+
+
+Foam::addedMassCoupling::split Foam::addedMassCoupling::apply
+(
+    const particleSample& s,
+    const scalar K,
+    const vector& F,
+    const vector& FReaction,
+    const scalar ma,
+    const vector& ddtU,
+    const scalar dt
+)
+{
+    const scalar m = rhoP_*s.volume();
+    const scalar sm = m/(m + ma);
+    const vector R = restForce(s, m, dt);
+
+    split out;
+    out.K = sm*K;
+    out.F = sm*F - (1 - sm)*R;
+    // The fluid takes -(K'(U - v) + F'), less the added mass's local dU/dt,
+    // which it takes implicitly on its diagonal
+    out.FReacting = sm*FReaction - (1 - sm)*R;
+    out.FReaction = out.FReacting - sm*ma*ddtU;
+    out.Kfluid = sm*ma/dt;
+
+    const label i = s.index;
+    xPrev_[i] = s.x;
+    vPrev_[i] = s.v;
+    KPrev_[i] = out.K;
+    UfPrev_[i] = s.Uf;
+    FPrev_[i] = out.F;
+    valid_[i] = true;
+    seen_[i] = true;
+    return out;
+}
