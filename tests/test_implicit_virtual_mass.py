@@ -14,11 +14,11 @@ from __future__ import annotations
 
 import math
 import re
-import shutil
 from dataclasses import replace
 
 import numpy as np
 import pytest
+from scene_reuse import clear_results
 
 from stirtank_orchestrator.case.openfoam_files import model_coeffs
 from stirtank_orchestrator.case.preflight import preflight
@@ -26,6 +26,7 @@ from stirtank_orchestrator.case_model import from_preset
 from stirtank_orchestrator.physics.references import settling_history
 from stirtank_orchestrator.runner.local import run_solver
 from stirtank_orchestrator.verify import settling, virtual_mass
+from stirtank_orchestrator.verify.basset import read_force_log
 from stirtank_orchestrator.verify.saffman import column
 
 CVM = 0.5  # a fixed coefficient, so the reference ODE is linear in the added mass
@@ -60,11 +61,7 @@ def test_only_the_implicit_form_writes_its_switch_and_turbulent_drag_needs_it():
 def _implicit(case, *, cvm: float | None, rho_p: float, force_models: str | None = None,
               end_time: float | None = None) -> None:
     """Switch a laid-out scene to the implicit form and drop its earlier results."""
-    for d in case.iterdir():
-        if re.fullmatch(r"[0-9.e-]+", d.name) and d.name != "0" or d.name == "postProcessing":
-            shutil.rmtree(d)
-    for dump in (case / "DEM" / "post").glob("dump*"):
-        dump.unlink()
+    clear_results(case)
     coupling = case / "constant" / "couplingProperties"
     text = coupling.read_text()
     if force_models is not None:
@@ -89,7 +86,7 @@ def test_in_an_accelerating_liquid_the_implicit_form_follows_the_virtual_mass_od
     p = params.validated()
     _implicit(case, cvm=None, rho_p=p.rho_p)
     run_solver(case)
-    names, rows = read_log(case)
+    names, rows = read_force_log(case)
     v = float(column(names, rows, 1, "v")[0])
     ode = explicit.reference["final_velocity"]
     no_vm = explicit.reference["final_velocity_without_vm"]
@@ -100,12 +97,6 @@ def test_in_an_accelerating_liquid_the_implicit_form_follows_the_virtual_mass_od
     assert abs(v - ode) < 0.25 * abs(v - no_vm)
     # both forms are first order in the coupling step about the same ODE
     assert v == pytest.approx(explicit.measured["final_velocity"], rel=virtual_mass.TARGET)
-
-
-def read_log(case):
-    from stirtank_orchestrator.verify.basset import read_force_log
-
-    return read_force_log(case)
 
 
 @pytest.mark.slow

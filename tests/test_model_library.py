@@ -17,12 +17,12 @@ is a little more.
 from __future__ import annotations
 
 import re
-import shutil
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
+from scene_reuse import clear_results
 
 from stirtank_orchestrator.runner.local import run_solver
 from stirtank_orchestrator.verify import settling
@@ -105,11 +105,7 @@ def test_a_drag_law_from_a_case_loaded_library_is_selected_by_name(tmp_path):
     params = settling.DEFAULTS.with_overrides({"mu": str(MU)})
     settling.run(params, keep=case)  # the shipped law's run lays the case out
     p = params.validated()
-    for d in case.iterdir():
-        if re.fullmatch(r"[0-9.e-]+", d.name) and d.name != "0" or d.name == "postProcessing":
-            shutil.rmtree(d)
-    for dump in (case / "DEM" / "post").glob("dump*"):
-        dump.unlink()
+    clear_results(case)
     coupling = case / "constant" / "couplingProperties"
     text = re.sub(r"dragModel\s+\w+;", "dragModel scaledStokes;", coupling.read_text())
     coupling.write_text(text + f"\nscaledStokesCoeffs {{ factor {FACTOR}; }}\nforceLog 1;\n")

@@ -14,11 +14,10 @@ fixed, so the bead's terminal slip has a closed form: (rho_p - rho_f) g V_p = F 
 from __future__ import annotations
 
 import math
-import re
-import shutil
 
 import numpy as np
 import pytest
+from scene_reuse import clear_results
 from scipy.optimize import brentq
 
 from stirtank_orchestrator.case.openfoam_files import model_coeffs
@@ -106,11 +105,7 @@ def test_a_settling_bead_in_prescribed_turbulence_slips_at_the_corrected_termina
     params = settling.DEFAULTS
     settling.run(params, keep=case)  # lays the column out (the law's own drag)
     p = params.validated()
-    for d in case.iterdir():
-        if re.fullmatch(r"[0-9.e-]+", d.name) and d.name != "0" or d.name == "postProcessing":
-            shutil.rmtree(d)
-    for dump in (case / "DEM" / "post").glob("dump*"):
-        dump.unlink()
+    clear_results(case)
     coupling = case / "constant" / "couplingProperties"
     lines, by_hand = CORRECTIONS[correction]
     coupling.write_text(coupling.read_text() + "\n" + lines + "forceLog 1;\n")

@@ -37,7 +37,7 @@ from stirtank_orchestrator.case.liquid_flow import INIT_DIR
 from stirtank_orchestrator.case.scratch_runs import restart_control, resume_copy, solver_args
 from stirtank_orchestrator.case_model import CaseSpec, load, plan
 from stirtank_orchestrator.contracts import FLOOR_DIR, FLOOR_FILE
-from stirtank_orchestrator.ert.readers import latest_foam_time
+from stirtank_orchestrator.ert.readers import latest_foam_time_name
 from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.physics.forces import sphere_volume
@@ -127,13 +127,6 @@ def cfd_spinup(case: Path) -> float:
     return statistics.median(deltas)
 
 
-def _latest_time(folder: Path) -> str:
-    last = latest_foam_time(folder, "U")
-    if last is None:
-        raise BadInput(f"{folder}: no time folder of the developed liquid")
-    return last.name
-
-
 def cfd_alone(case: Path, spec: CaseSpec, steps: int, n_procs: int, work: Path) -> float:
     """Median CPU seconds per step of the run's solver without beads over ``steps`` steps,
     from the spin-up's developed liquid, on ``n_procs`` ranks, in ``work``."""
@@ -141,7 +134,9 @@ def cfd_alone(case: Path, spec: CaseSpec, steps: int, n_procs: int, work: Path) 
     ranks = sorted(init.glob("processor*")) if n_procs > 1 else []
     if n_procs > 1 and len(ranks) != n_procs:
         raise BadInput(f"{init}: {len(ranks)} processor folders for --np {n_procs}")
-    last = _latest_time(ranks[0] if ranks else init)
+    folder = ranks[0] if ranks else init
+    last = latest_foam_time_name(folder, "U", BadInput(
+        f"{folder}: no time folder of the developed liquid"))
     if work.exists():
         shutil.rmtree(work)
     work.mkdir(parents=True)

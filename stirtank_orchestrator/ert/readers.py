@@ -205,6 +205,16 @@ def latest_foam_time(case_dir: str | os.PathLike[str], field: str = "voidfractio
     return times[-1] if times else None
 
 
+def latest_foam_time_name(case_dir: str | os.PathLike[str], field: str,
+                          missing: Exception) -> str:
+    """The name of the latest time directory holding ``field``; ``missing`` raised if none
+    (each caller says what was expected there)."""
+    last = latest_foam_time(case_dir, field)
+    if last is None:
+        raise missing
+    return last.name
+
+
 def read_void_fraction_series(
     case_dir: str | os.PathLike[str], field: str = "voidfraction"
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[np.ndarray]]:

@@ -32,7 +32,7 @@ from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
 from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.case_model.presets import preset_data
-from stirtank_orchestrator.ert.readers import latest_foam_time, read_foam_field
+from stirtank_orchestrator.ert.readers import latest_foam_time_name, read_foam_field
 from stirtank_orchestrator.exit_status import ExitStatus
 from stirtank_orchestrator.runner.local import ToolError
 from stirtank_orchestrator.runner.signals import Interrupted
@@ -65,10 +65,8 @@ def level_spec(level: str, iterations: int = ITERATIONS) -> CaseSpec:
 
 
 def _latest(folder: Path) -> str:
-    last = latest_foam_time(folder, "U")
-    if last is None:
-        raise ToolError(f"{folder}: the level's flow wrote no time folder")
-    return last.name
+    return latest_foam_time_name(folder, "U", ToolError(
+        f"{folder}: the level's flow wrote no time folder"))
 
 
 def solve_level(work: Path, level: str, n_procs: int, iterations: int) -> dict[str, object]:
