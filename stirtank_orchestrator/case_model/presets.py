@@ -132,6 +132,29 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
 }
 
 
+def _variant(base: str, purpose: str, **changes: dict[str, Any]) -> tuple[str, dict[str, Any]]:
+    """Preset ``base`` with some of its sections' keys changed: a variant restates only
+    what differs."""
+    data = {k: (dict(v) if isinstance(v, dict) else v) for k, v in PRESETS[base][1].items()}
+    for section, keys in changes.items():
+        if isinstance(keys, dict):
+            data[section] = {**data.get(section, {}), **keys}
+        else:
+            data[section] = keys
+    return purpose, data
+
+
+PRESETS["thesis-550rpm-pinelli"] = _variant(
+    "thesis-550rpm",
+    "thesis-550rpm with the drag raised by the liquid's turbulence (Pinelli et al. 2001, "
+    "models.turbulent_drag) and without virtual mass, the variant recorded in "
+    "validation/thesis-550rpm-pinelli: the explicit virtual mass diverges with the stiffer "
+    "drag, and the implicit form came after the run",
+    name="thesis-550rpm-pinelli",
+    models={"turbulent_drag": "Pinelli", "virtual_mass": False},
+)
+
+
 def preset_names() -> list[str]:
     return sorted(PRESETS)
 
