@@ -64,9 +64,15 @@ Foam::vector Foam::addedMassCoupling::restForce
         return m*g_;
     }
     // The DEM's mean velocity over the last step: the implicit drag relaxes v
-    // within the step, so v at its start would misjudge the drag applied
-    const vector vMean =
-        implicitParticles_ ? (s.x - xPrev_[i])/dt : vPrev_[i];
+    // within the step, so v at its start would misjudge the drag applied. A
+    // displacement a diameter off the trapezoidal one is a jump across a
+    // periodic boundary: no estimate then
+    const vector disp = s.x - xPrev_[i];
+    if (mag(disp - 0.5*(s.v + vPrev_[i])*dt) > s.d)
+    {
+        return m*g_;
+    }
+    const vector vMean = implicitParticles_ ? disp/dt : vPrev_[i];
     const vector fluidApplied = KPrev_[i]*(UfPrev_[i] - vMean) + FPrev_[i];
     return m*(s.v - vPrev_[i])/dt - fluidApplied;
 }

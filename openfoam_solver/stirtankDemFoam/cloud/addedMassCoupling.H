@@ -20,7 +20,8 @@ Description
     where R = m g + C is the non-fluid force of the last coupling step:
     m dv/dt there less the mean fluid force the DEM applied (K'(U - v_mean)
     + F', v_mean from the displacement for the implicit particle drag); a
-    bead seen for the first time gets R = m g. At rest or at its terminal
+    bead seen for the first time (or one that jumped across a periodic
+    boundary) gets R = m g. At rest or at its terminal
     velocity the force is the explicit form's; only the contacts' share of
     the added mass lags a step.
 
