@@ -31,7 +31,6 @@ void Foam::addedMassCoupling::beginStep(const label maxTag)
     if (valid_.size() != maxTag)
     {
         xPrev_.setSize(maxTag, Zero);
-        vPrev_.setSize(maxTag, Zero);
         KPrev_.setSize(maxTag, Zero);
         UfPrev_.setSize(maxTag, Zero);
         FPrev_.setSize(maxTag, Zero);
@@ -67,14 +66,15 @@ Foam::vector Foam::addedMassCoupling::restForce
     // within the step, so v at its start would misjudge the drag applied. A
     // displacement a diameter off the trapezoidal one is a jump across a
     // periodic boundary: no estimate then
+    const vector vPrev = s.v - s.dvdt*dt;
     const vector disp = s.x - xPrev_[i];
-    if (mag(disp - 0.5*(s.v + vPrev_[i])*dt) > s.d)
+    if (mag(disp - 0.5*(s.v + vPrev)*dt) > s.d)
     {
         return m*g_;
     }
-    const vector vMean = implicitParticles_ ? disp/dt : vPrev_[i];
+    const vector vMean = implicitParticles_ ? disp/dt : vPrev;
     const vector fluidApplied = KPrev_[i]*(UfPrev_[i] - vMean) + FPrev_[i];
-    return m*(s.v - vPrev_[i])/dt - fluidApplied;
+    return m*s.dvdt - fluidApplied;
 }
 
 
@@ -104,7 +104,6 @@ Foam::addedMassCoupling::split Foam::addedMassCoupling::apply
 
     const label i = s.index;
     xPrev_[i] = s.x;
-    vPrev_[i] = s.v;
     KPrev_[i] = out.K;
     UfPrev_[i] = s.Uf;
     FPrev_[i] = out.F;

@@ -33,8 +33,9 @@ Description
     this sequence is stable for every void fraction and drag time with both
     sides implicit, unstable in dense cells with either side explicit.
 
-    State per tag (for R): position, velocity, K', U and F' of the last
-    step.
+    State per tag (for R): position, K', U and F' of the last step; the
+    velocity change comes from the sample's dv/dt (momentumExchange keeps
+    the previous velocities for every dv/dt model).
 
 \*---------------------------------------------------------------------------*/
 
@@ -57,7 +58,6 @@ class addedMassCoupling
     const bool implicitParticles_;
 
     List<point> xPrev_;
-    List<vector> vPrev_;
     List<scalar> KPrev_;
     List<vector> UfPrev_;
     List<vector> FPrev_;

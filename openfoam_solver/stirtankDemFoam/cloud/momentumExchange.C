@@ -125,6 +125,13 @@ Foam::momentumExchange::momentumExchange
                     << " flux correction would act on its diagonal; use"
                     << " dragVelocity cell" << exit(FatalIOError);
             }
+            // R reads the sample's dv/dt: the model must ask for it
+            if (!forces_[i].needsParticleAcceleration())
+            {
+                FatalIOErrorInFunction(dict)
+                    << "an implicit added mass needs the particle acceleration"
+                    << exit(FatalIOError);
+            }
             addedMass_.reset
             (
                 new addedMassCoupling(dict, g, implicitParticles_)
@@ -293,7 +300,10 @@ void Foam::momentumExchange::compute
             {
                 SuReaction += f;
             }
-            ma += forces_[fi].addedMass(s);
+            if (addedMass_)
+            {
+                ma += forces_[fi].addedMass(s);
+            }
         }
         // What the fluid takes explicitly, and the added mass on its diagonal
         vector fluidReaction = SuReaction;
