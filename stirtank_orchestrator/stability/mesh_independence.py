@@ -33,7 +33,7 @@ from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.ert.readers import latest_foam_time_name, read_foam_field
-from stirtank_orchestrator.exit_status import ExitStatus
+from stirtank_orchestrator.exit_status import BadInput, ExitStatus
 from stirtank_orchestrator.runner.local import ToolError
 from stirtank_orchestrator.runner.signals import Interrupted
 from stirtank_orchestrator.stability.flow_average import (
@@ -207,14 +207,34 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
             "published": rows[levels[0]]["initial_flow"]["impeller"]["published"]}
 
 
+def average_time_of(arg: str | None) -> float | None:
+    """The study's averaging time from its command line: absent, the default; ``none``,
+    the steady snapshots alone (a level's average is 1-2 h on the finer meshes)."""
+    if arg is None:
+        return AVERAGE_TIME
+    if arg.lower() == "none":
+        return None
+    try:
+        value = float(arg)
+    except ValueError:
+        value = -1.0
+    if not value > 0:
+        raise BadInput(f"AVERAGE_S = {arg!r}: a time in seconds > 0, or none")
+    return value
+
+
 def main(argv: list[str]) -> int:
     """``python -m stirtank_orchestrator.stability.mesh_independence WORK [OUT.json
-    [AVERAGE_S]]``: 0 with the study's table, 4 when a stop signal ended it (the average
-    in progress checkpointed; the same command goes on)."""
+    [AVERAGE_S | none]]``: 0 with the study's table, 2 for a bad AVERAGE_S, 4 when a stop
+    signal ended it (the average in progress checkpointed; the same command goes on)."""
     work_dir = Path(argv[0])
     try:
-        result = study(work_dir, average_time=float(argv[2]) if len(argv) > 2 else
-                       AVERAGE_TIME)
+        average_time = average_time_of(argv[2] if len(argv) > 2 else None)
+    except BadInput as err:
+        print(err)
+        return int(ExitStatus.BAD_INPUT)
+    try:
+        result = study(work_dir, average_time=average_time)
     except Interrupted as stop:
         print(f"{stop}; the levels done are kept in {work_dir}")
         return int(ExitStatus.CHECKPOINTED)
