@@ -171,3 +171,24 @@ def test_hindered_settling_preset_is_a_suspension_at_eps_0_9():
     # the insertion band spans the column: a uniform suspension, as in the verify scene
     assert spec.schedule.insertion_depth >= 0.9 * spec.tank.liquid_height
     assert spec.numerics.mesh_size >= 6 * spec.particles.diameter  # thesis Eq. 25 on tets
+
+
+def test_the_pinelli_variants_differ_from_the_thesis_preset_only_in_their_forces():
+    """A variant restates only what differs: the whole case but the models section is the
+    thesis preset's, and the one with virtual mass takes the implicit form the pre-flight
+    asks for beside a turbulent drag."""
+    base = from_preset("thesis-550rpm").model_dump()
+    assert base["models"]["virtual_mass"] and base["models"]["turbulent_drag"] == "none"
+    assert base["models"]["virtual_mass_form"] == "explicit"
+    for name, models in {
+        "thesis-550rpm-pinelli": {"turbulent_drag": "Pinelli", "virtual_mass": False},
+        "thesis-550rpm-pinelli-vm": {"turbulent_drag": "Pinelli",
+                                     "virtual_mass_form": "implicit"},
+    }.items():
+        variant = from_preset(name).model_dump()
+        assert variant["name"] == name
+        changed = {k: v for k, v in variant["models"].items() if base["models"][k] != v}
+        assert changed == models
+        for section in base:
+            if section not in ("name", "models"):
+                assert variant[section] == base[section], section

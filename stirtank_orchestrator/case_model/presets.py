@@ -155,6 +155,16 @@ PRESETS["thesis-550rpm-pinelli"] = _variant(
 )
 
 
+PRESETS["thesis-550rpm-pinelli-vm"] = _variant(
+    "thesis-550rpm",
+    "thesis-550rpm (the thesis's force set 1C, virtual mass included) with the Pinelli "
+    "turbulent drag; the virtual mass implicit, the form that stays stable with the stiffer "
+    "drag (validation/thesis-550rpm-pinelli/implicit_vm_screen.json)",
+    name="thesis-550rpm-pinelli-vm",
+    models={"turbulent_drag": "Pinelli", "virtual_mass": True,
+            "virtual_mass_form": "implicit"},
+)
+
 def preset_names() -> list[str]:
     return sorted(PRESETS)
 
