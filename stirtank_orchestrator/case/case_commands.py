@@ -152,8 +152,14 @@ def check_command(n_procs: int, case_dir: Path) -> None:
 @click.option("--overwrite", is_flag=True,
               help="Delete an earlier run's results in DIR (time folders, logs, dumps, "
                    "post/, report/) and start again; without it such a case is refused.")
+@click.option("--flow-from", "flow_from", type=DirPath, default=None,
+              help="Take the developed liquid flow of this case folder instead of "
+                   "developing one (fresh runs only): its case must match this one in "
+                   "every key but the beads' (particles, force models, DEM step, "
+                   "insertion, end_time, dumps, ERT), and in its mesh.")
 @click.argument("case_dir", type=DirPath)
-def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> None:
+def run_command(n_procs: int, resume: bool, overwrite: bool, flow_from: Path | None,
+                case_dir: Path) -> None:
     """Mesh (if needed), develop the flow, run the coupled solver with live progress.
 
     Logs stay in DIR (log.*); DIR/run.json says what ran (status, initial-flow method,
@@ -162,7 +168,8 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
     Exit status: 0 complete, 2 case file, pre-flight or --resume refused, 3 a tool or the
     solver failed (divergence: DIR/divergence.json), 4 stopped after a checkpoint.
 
-    Example: stirtank run d --np 2; stirtank run d --np 2 --resume
+    Example: stirtank run d --np 2; stirtank run d --np 2 --resume;
+    stirtank run d2 --np 2 --flow-from d
     """
     from stirtank_orchestrator.case.launch import run_case
     from stirtank_orchestrator.runner.lock import case_lock
@@ -170,9 +177,16 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
 
     if resume and overwrite:
         raise BadInput("--resume continues the earlier run, --overwrite deletes it: give one")
+    if resume and flow_from is not None:
+        raise BadInput("--flow-from starts a fresh run from another case's liquid flow, "
+                       "--resume continues this one: give one")
     spec = _load(case_dir)
     _print_plan(spec)
     _preflight_or_exit(spec, need_solver=True)
+    if flow_from is not None:  # refused before anything is written
+        from stirtank_orchestrator.case.flow_reuse import donor_flow
+
+        donor_flow(flow_from, spec)
     # one scope from the lock to the end: a stop between writing and running (a moment with
     # no handler of ours) would otherwise kill the process with nothing recorded
     stage = ["setting up the run"]
@@ -184,7 +198,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, case_dir: Path) -> 
                 click.echo(f"case written: {written.mesh.cells} cells")
             stage[0] = "setting up the run"
             report = run_case(case_dir, spec, n_procs, echo=click.echo, resume=resume,
-                              lock_fd=lock_fd)
+                              lock_fd=lock_fd, flow_donor=flow_from)
     except Interrupted as err:
         if not (case_dir / RUN_FILE).is_file():  # stopped before anything ran
             (case_dir / RUN_FILE).write_text(json.dumps(

@@ -16,6 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from stirtank_orchestrator.case.flow_reuse import reuse_flow
 from stirtank_orchestrator.case.liquid_flow import (
     FlowInterrupted,
     develop_flow,
@@ -54,7 +55,7 @@ def read_run(case: Path) -> dict[str, object]:
 
 def run_case(case: Path, spec: CaseSpec, n_procs: int,
              echo: Callable[[str], None] = print, resume: bool = False,
-             lock_fd: int | None = None) -> dict[str, object]:
+             lock_fd: int | None = None, flow_donor: Path | None = None) -> dict[str, object]:
     """Initial flow, then the coupled (or single-phase) run; returns and writes run.json.
 
     ``lock_fd``: the case's run lock when the caller holds it (else taken here).
@@ -62,6 +63,8 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
     same time) instead of starting again; without one the run starts from the beginning.
     run.json is written also when the run fails or is interrupted, so the time reached and
     the cost so far are never lost; wall and core seconds add up over resumed segments.
+    ``flow_donor``: a fresh run takes that case's developed liquid flow
+    (``case.flow_reuse``) instead of developing its own.
     """
     t0 = time.perf_counter()
     previous = read_run(case) if resume else {}
@@ -82,7 +85,8 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
     }
     if flow_from is not None:  # the spin-up stopped before the beads: it goes on
         report["initial_flow_resumed_from"] = float(flow_from)
-    seg = Segment(report=report, previous=previous, t0=t0)
+    seg = Segment(report=report, previous=previous, t0=t0,
+                  flow_donor=None if resume else flow_donor)
     if lock_fd is not None:  # the caller holds the case's lock
         seg.lock_fds = (lock_fd,)
         return _run_locked(case, spec, n_procs, echo, start_name, seg)
@@ -123,6 +127,7 @@ class Segment:
     history: tuple[str, list[str]] = ("", [])
     progress: Progress | None = None
     lock_fds: tuple[int, ...] = ()
+    flow_donor: Path | None = None  # the case whose developed liquid flow this one takes
 
 
 def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None],
@@ -143,9 +148,15 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
         go_on = report.get("initial_flow_resumed_from") is not None
         earlier = seg.previous.get("initial_flow") if go_on else None
         try:
-            report["initial_flow"] = develop_flow(
-                case, spec, n_procs, echo, seg.lock_fds, resume=go_on,
-                earlier=earlier if isinstance(earlier, dict) else None)
+            if seg.flow_donor is not None:
+                report["initial_flow"] = reuse_flow(case, spec, seg.flow_donor)
+                echo(f"initial flow: the developed flow of {seg.flow_donor} "
+                     f"({report['initial_flow']['method']}, t = "
+                     f"{report['initial_flow']['final_time']})")
+            else:
+                report["initial_flow"] = develop_flow(
+                    case, spec, n_procs, echo, seg.lock_fds, resume=go_on,
+                    earlier=earlier if isinstance(earlier, dict) else None)
         except FlowInterrupted as err:  # what it reached, for the next --resume
             report["initial_flow"] = err.record
             raise

@@ -53,7 +53,8 @@ class FlowInterrupted(Interrupted):
         self.record = record
 
 
-def _fields(spec: CaseSpec) -> list[str]:
+def flow_fields(spec: CaseSpec) -> list[str]:
+    """The fields a developed liquid flow hands to the coupled run."""
     return ["U", "p"] + (["k", "epsilon", "nut"] if turbulent(spec) else [])
 
 
@@ -83,7 +84,7 @@ def init_case(case: Path, spec: CaseSpec, n_procs: int, steady: bool,
     liquid_constant(case, init)
     shutil.copytree(case / "0", init / "0")
     if start is not None:
-        for name in _fields(spec):
+        for name in flow_fields(spec):
             shutil.copy2(start / name, init / "0" / name)
     end = spec.schedule.spinup_time if end_time is None else end_time
     write_system(init, spec, n_procs, steady=steady, end_time=end)
@@ -211,7 +212,7 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str],
     if not converged["converged"]:
         echo(f"  warning: the liquid flow is not converged ({converged['why']}); the beads "
              "enter a flow that is still developing")
-    for name in _fields(spec):
+    for name in flow_fields(spec):
         shutil.copy2(last / name, case / "0" / name)
     record: dict[str, object] = {
         "method": method, "seconds": time.perf_counter() - t0 + earlier_s, "from": str(last),

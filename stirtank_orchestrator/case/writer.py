@@ -69,12 +69,13 @@ def case_key(spec: CaseSpec) -> str:
 RESUMABLE_CHANGES = ("schedule.end_time",)
 
 
-def _flat(data: object, prefix: str = "") -> dict[str, object]:
+def flat_keys(data: object, prefix: str = "") -> dict[str, object]:
+    """A nested case (JSON) as its dotted keys and values."""
     if not isinstance(data, dict):
         return {prefix: data}
     out: dict[str, object] = {}
     for k, v in data.items():
-        out.update(_flat(v, f"{prefix}.{k}" if prefix else str(k)))
+        out.update(flat_keys(v, f"{prefix}.{k}" if prefix else str(k)))
     return out
 
 
@@ -104,7 +105,7 @@ def changed_keys(case: Path, spec: CaseSpec) -> list[str] | None:
         old = json.loads((case / WRITTEN_SPEC_FILE).read_text())
     except (OSError, ValueError):
         return None
-    a, b = _flat(old), _flat(spec.model_dump(mode="json"))
+    a, b = flat_keys(old), flat_keys(spec.model_dump(mode="json"))
     grown = {k for k in b.keys() - a.keys() if _field_default(spec, k) == b[k]}
     return sorted(k for k in (a.keys() | b.keys()) - grown if a.get(k) != b.get(k))
 

@@ -38,7 +38,9 @@ def as_text(v: Any) -> str:
 #: initial-flow record key -> (label, unit)
 FLOW_KEYS = (("method", "method", ""), ("seconds", "wall time", "s"),
              ("final_time", "developed to", "s or iterations"),
-             ("converged", "converged", ""), ("why", "not converged because", ""))
+             ("converged", "converged", ""), ("why", "not converged because", ""),
+             ("reused_from", "taken from the case (--flow-from)", ""),
+             ("donor_seconds", "its wall time there", "s"))
 
 
 def _unit(section: str, key: str) -> str:

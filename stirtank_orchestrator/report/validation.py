@@ -106,7 +106,8 @@ def validation_summary(case: Path) -> dict[str, Any]:
         "particles_planned": plan(spec).n_particles,  # also from a weight fraction
         **coupled,
         "initial_flow": {"method": flow.get("method"), "seconds": _num(flow.get("seconds")),
-                         "converged": flow.get("converged"), "why": flow.get("why")},
+                         "converged": flow.get("converged"), "why": flow.get("why"),
+                         **{k: flow[k] for k in ("reused_from", "donor_seconds") if k in flow}},
         "power_number": _num(numbers.get("power_number")),
         "pumping_number": _num(numbers.get("pumping_number")),
         "impeller": numbers,
