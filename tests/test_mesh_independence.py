@@ -184,3 +184,44 @@ def test_a_bad_averaging_time_writes_nothing(tmp_path):
     work = tmp_path / "study"
     assert main([str(work), str(tmp_path / "out.json"), "-0.5"]) == ExitStatus.BAD_INPUT
     assert not work.exists() and not (tmp_path / "out.json").exists()
+
+
+def test_the_study_compares_each_level_with_the_finest_from_their_records(tmp_path):
+    """The levels' records and snapshots as a stopped study leaves them (no solve here):
+    the study's table is theirs, and each coarser level's Eq. 66 numbers are the offset over
+    the reference range, on the whole liquid and on the thesis's line, and its torque
+    difference the ratio's."""
+    import json
+
+    from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
+    from stirtank_orchestrator.stability.mesh_independence import study
+
+    spec = level_spec("coarse")
+    r, z0 = spec.tank.radius, spec.impeller.clearance
+    g = np.linspace(-r, r, 41)
+    c = np.stack(np.meshgrid(g, g, np.linspace(0.0, 2 * z0, 21), indexing="ij"),
+                 axis=-1).reshape(-1, 3)
+    ref = np.column_stack([np.zeros(len(c)), np.zeros(len(c)), np.sin(c[:, 0] / r)])
+    torques = {"coarse": 0.18, "fine": 0.2}
+    for level, offset in (("coarse", 0.002), ("fine", 0.0)):
+        np.save(tmp_path / f"{level}-C.npy", c)
+        np.save(tmp_path / f"{level}-U.npy", ref + np.array([0.0, 0.0, offset]))
+        impeller = {"power_number": 1.0, "pumping_number": 0.7, "torque": torques[level],
+                    "torque_drift": 0.001, "published": {"power_number": 1.27}}
+        (tmp_path / f"{level}.json").write_text(json.dumps({
+            "level": level, "cells": len(c), "div_u": STEADY_DIV_U,
+            "initial_flow": {"impeller": impeller, "check": {"residual_drop": {"U": 1e3}},
+                             "converged": True, "seconds": 1.0}}))
+    out = study(tmp_path, levels=("coarse", "fine"), average_time=None)
+    assert set(out["levels"]) == {"coarse", "fine"}
+    assert out["levels"]["fine"]["torque"] == 0.2
+    against = out["against_fine"]["coarse"]
+    span = ref[:, 2].max() - ref[:, 2].min()
+    assert against["nrmsd_Uz"] == pytest.approx(0.002 / span, rel=1e-9)
+    from stirtank_orchestrator.stability.flow_average import line_below_impeller
+
+    _, on = cKDTree(c).query(line_below_impeller(spec))
+    assert against["line_Uz"] == pytest.approx(0.002 / (ref[on, 2].max() - ref[on, 2].min()),
+                                               rel=1e-9)
+    assert against["torque"] == pytest.approx(0.1, rel=1e-12)
+    assert against["within"] is False  # 10 % in torque against the thesis's 1.5 %

@@ -170,15 +170,16 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
     ref_torque = rows[finest]["initial_flow"]["impeller"]["torque"]
     against = {}
     for level in levels[:-1]:
-        diff = compare_to(ref_c, ref_u, np.load(work / f"{level}-C.npy"),
-                          np.load(work / f"{level}-U.npy"))
+        centres, u = np.load(work / f"{level}-C.npy"), np.load(work / f"{level}-U.npy")
+        diff = compare_to(ref_c, ref_u, centres, u)
+        # the thesis's own line (U_z 0.025 m below the impeller) on the snapshots too
+        diff["line_Uz"] = line_nrmsd(level_spec(level), ref_c, ref_u, centres, u)
         diff["torque"] = abs(rows[level]["initial_flow"]["impeller"]["torque"] / ref_torque - 1)
         diff["within"] = (diff["nrmsd_Uz"] <= NRMSD_LIMIT and diff["nrmsd_U"] <= NRMSD_LIMIT
                           and diff["torque"] <= TORQUE_LIMIT)
         if average_time is not None:  # the flows averaged in time, as the thesis did
             mean_ref = np.load(work / f"{finest}-Umean.npy")
             mean = np.load(work / f"{level}-Umean.npy")
-            centres = np.load(work / f"{level}-C.npy")
             avg = compare_to(ref_c, mean_ref, centres, mean)
             avg["line_Uz"] = line_nrmsd(level_spec(level), ref_c, mean_ref, centres, mean)
             avg["torque"] = abs(rows[level]["average"]["torque"]
