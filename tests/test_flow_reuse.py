@@ -99,7 +99,10 @@ def test_a_run_takes_the_donors_flow_and_leaves_the_donor_alone(tmp_path):
     assert not (other / INIT_DIR).exists()  # nothing developed here
     for name in ("U", "p", "k", "epsilon", "nut"):
         assert (other / "0" / name).read_bytes() == (last / name).read_bytes()
-    flow = json.loads((other / "run.json").read_text())["initial_flow"]
+    record = json.loads((other / "run.json").read_text())
+    flow = record["initial_flow"]
+    assert record["estimate"]["initial_flow_s"] == 0.0  # nothing to develop here
+    assert record["estimate"]["wall_s"] == record["estimate"]["coupled_s"]
     assert flow["reused_from"] == str(donor.resolve()) and flow["seconds"] == 0.0
     assert flow["donor_seconds"] == donor_flow["seconds"]
     for key in ("method", "final_time", "impeller", "converged", "check"):

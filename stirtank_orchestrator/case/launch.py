@@ -13,7 +13,7 @@ import signal
 import sys
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from stirtank_orchestrator.case.flow_reuse import reuse_flow
@@ -139,6 +139,8 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
     report = seg.report
     # the whole run's price before it starts, to stand beside what it really cost
     cost = estimate(spec, n_procs, cells=meshed_cells(case))
+    if seg.flow_donor is not None and start_name is None:  # no liquid flow to develop
+        cost = replace(cost, initial_flow_s=0.0, core_hours=cost.coupled_s * n_procs / 3600)
     report["estimate"] = cost.to_dict()
     echo(cost.line())
     if start_name is None:
