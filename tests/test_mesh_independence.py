@@ -16,6 +16,16 @@ def _grid(n: int) -> np.ndarray:
     return np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3)
 
 
+def _tank_grid_field(spec):
+    """Points filling the tank's lower part (the line below the impeller included) and a
+    velocity U_z = sin(x / R) on them: a reference that varies along the line."""
+    r, z0 = spec.tank.radius, spec.impeller.clearance
+    g = np.linspace(-r, r, 41)
+    c = np.stack(np.meshgrid(g, g, np.linspace(0.0, 2 * z0, 21), indexing="ij"),
+                 axis=-1).reshape(-1, 3)
+    return c, np.column_stack([np.zeros(len(c)), np.zeros(len(c)), np.sin(c[:, 0] / r)])
+
+
 def test_a_uniform_offset_gives_offset_over_range():
     ref_c = _grid(12)
     ref_u = np.column_stack([np.zeros(len(ref_c)), np.zeros(len(ref_c)), ref_c[:, 2]])
@@ -92,11 +102,7 @@ def test_the_line_nrmsd_is_the_offset_over_the_reference_range_on_the_line():
     from stirtank_orchestrator.stability.mesh_independence import line_nrmsd
 
     spec = level_spec("coarse")
-    r, z0 = spec.tank.radius, spec.impeller.clearance
-    g = np.linspace(-r, r, 41)
-    c = np.stack(np.meshgrid(g, g, np.linspace(0.0, 2 * z0, 21), indexing="ij"),
-                 axis=-1).reshape(-1, 3)
-    ref = np.column_stack([np.zeros(len(c)), np.zeros(len(c)), np.sin(c[:, 0] / r)])
+    c, ref = _tank_grid_field(spec)
     assert line_nrmsd(spec, c, ref, c, ref) == 0.0
     shifted = ref + np.array([0.0, 0.0, 0.002])
     _, on = cKDTree(c).query(line_below_impeller(spec))
@@ -197,11 +203,7 @@ def test_the_study_compares_each_level_with_the_finest_from_their_records(tmp_pa
     from stirtank_orchestrator.stability.mesh_independence import study
 
     spec = level_spec("coarse")
-    r, z0 = spec.tank.radius, spec.impeller.clearance
-    g = np.linspace(-r, r, 41)
-    c = np.stack(np.meshgrid(g, g, np.linspace(0.0, 2 * z0, 21), indexing="ij"),
-                 axis=-1).reshape(-1, 3)
-    ref = np.column_stack([np.zeros(len(c)), np.zeros(len(c)), np.sin(c[:, 0] / r)])
+    c, ref = _tank_grid_field(spec)
     torques = {"coarse": 0.18, "fine": 0.2}
     for level, offset in (("coarse", 0.002), ("fine", 0.0)):
         np.save(tmp_path / f"{level}-C.npy", c)

@@ -13,10 +13,9 @@ record, its Np, Nq and convergence included, with ``reused_from`` and no seconds
 from __future__ import annotations
 
 import json
-import shutil
 from pathlib import Path
 
-from stirtank_orchestrator.case.liquid_flow import flow_fields
+from stirtank_orchestrator.case.liquid_flow import copy_flow_fields, flow_fields
 from stirtank_orchestrator.case.writer import flat_keys, mesh_key
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.contracts import INIT_DIR, RUN_FILE, STATE_FILE, WRITTEN_SPEC_FILE
@@ -89,7 +88,6 @@ def donor_flow(donor: Path, spec: CaseSpec) -> tuple[Path, dict[str, object]]:
 def reuse_flow(case: Path, spec: CaseSpec, donor: Path) -> dict[str, object]:
     """Copy the donor's developed fields into ``case/0``; run.json's ``initial_flow``."""
     last, record = donor_flow(donor, spec)
-    for name in flow_fields(spec):
-        shutil.copy2(last / name, case / "0" / name)
+    copy_flow_fields(last, case, spec)
     return {**record, "reused_from": str(donor.resolve()), "from": str(last.resolve()),
             "seconds": 0.0, "donor_seconds": record.get("seconds")}

@@ -58,6 +58,12 @@ def flow_fields(spec: CaseSpec) -> list[str]:
     return ["U", "p"] + (["k", "epsilon", "nut"] if turbulent(spec) else [])
 
 
+def copy_flow_fields(last: Path, case: Path, spec: CaseSpec) -> None:
+    """A developed flow's fields (time folder ``last``) become the case's 0/."""
+    for name in flow_fields(spec):
+        shutil.copy2(last / name, case / "0" / name)
+
+
 def liquid_constant(case: Path, dest: Path) -> None:
     """``dest/constant``: the case's, less what makes the solver couple (without
     couplingProperties and g it is pimpleFoam); the mesh linked, the files copied."""
@@ -212,8 +218,7 @@ def develop_flow(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str],
     if not converged["converged"]:
         echo(f"  warning: the liquid flow is not converged ({converged['why']}); the beads "
              "enter a flow that is still developing")
-    for name in flow_fields(spec):
-        shutil.copy2(last / name, case / "0" / name)
+    copy_flow_fields(last, case, spec)
     record: dict[str, object] = {
         "method": method, "seconds": time.perf_counter() - t0 + earlier_s, "from": str(last),
         "final_time": float(last.name), "check": verdict.to_dict(),
