@@ -1,4 +1,6 @@
-"""Basset history follows its particle: across ranks (np 1 = np 2), and away when it leaves."""
+"""Per-bead state follows its particle across ranks (np 1 = np 2): Basset's history, and
+the last step's velocity that virtual mass reads for dv/dt (a LIGGGHTS per-atom property
+that moves with the atom); Basset's history goes away when the bead leaves."""
 
 from dataclasses import replace
 
@@ -21,13 +23,13 @@ P = SceneParameters(cell_size=0.01, end_time=0.2)
 CELLS = (3, 3, 6)
 
 
-def _settle(case, n_procs):
+def _settle(case, n_procs, forces="pressureGradient Basset", column="Bassetz"):
     p = replace(P, n_procs=n_procs)
     hi = tuple(n * p.cell_size for n in CELLS)
     walls = [Patch("walls", "wall", "type noSlip;", "type zeroGradient;",
                    " ".join(BOX_FACES.values()))]
     box_block_mesh(case, (0.0, 0.0, 0.0), hi, CELLS, walls)
-    write_common_dicts(case, p, write_every=10**9, force_models="pressureGradient Basset",
+    write_common_dicts(case, p, write_every=10**9, force_models=forces,
                        extra_coupling="forceLog 1;\n")
     write_flow_fields(case, {"walls": "type noSlip;"}, {"walls": "type zeroGradient;"})
     write_box_script(case / "in.liggghts", (0.0, 0.0, 0.0), hi, periodic="",
@@ -37,7 +39,7 @@ def _settle(case, n_procs):
     run_tool(case, ["blockMesh"])
     run_solver(case, n_procs)
     names, rows = read_force_log(case)
-    i, z = names.index("Bassetz"), names.index("z")
+    i, z = names.index(column), names.index("z")
     return rows[:, z], rows[:, i]
 
 
@@ -49,6 +51,22 @@ def test_basset_history_is_the_same_on_one_and_two_ranks(tmp_path):
     assert len(f1) == len(f2) == 200
     # the force is real (settling from rest: it peaks near 1.5e-5 N) and the same on both
     assert np.abs(f1).max() > 5e-6
+    assert np.abs(f1 - f2).max() <= 1e-5 * np.abs(f1).max()
+
+
+def test_virtual_mass_acceleration_is_the_same_on_one_and_two_ranks(tmp_path):
+    """The bead crosses from the upper rank's half to the lower one while it speeds up:
+    its dv/dt (from the velocity a coupling step ago) must not restart there."""
+    vm = {"forces": "pressureGradient virtualMass", "column": "virtualMassz"}
+    z1, f1 = _settle(tmp_path / "np1", 1, **vm)
+    z2, f2 = _settle(tmp_path / "np2", 2, **vm)
+    assert z1[0] > 0.035 and z1[-1] < 0.025
+    assert len(f1) == len(f2) == 200
+    # C_m rho_f V_p dv/dt at the start of the fall (dv/dt ~ g/2 for glass in water):
+    # ~1e-5 N, nonzero on every step after the first
+    assert np.abs(f1).max() > 2e-6
+    assert np.all(np.abs(f2[1:]) > 0)
+    # the same force on both (round-off of the two-rank sums aside)
     assert np.abs(f1 - f2).max() <= 1e-5 * np.abs(f1).max()
 
 

@@ -2,12 +2,15 @@
 
 Per scene: case generation (timed), then ``repeats`` times, each on a fresh copy of the
 written case: coupled np 1, coupled np 2, LIGGGHTS alone, CFD alone, over the same window.
-``BENCH_QUICK=1``: demo only, one repeat, a shorter window.
+``BENCH_QUICK=1``: demo only, one repeat, a shorter window. ``BENCH_SCENES=a,b``: only
+those scenes, measured anew and merged into the existing bench/results.json (the other
+scenes keep their figures and the date they were measured).
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -152,6 +155,49 @@ def machine_rates(scene: dict[str, Any]) -> dict[str, Any]:
 
 #: a run of thesis-550rpm past its insertion (its folder), for the scenes taken from it
 THESIS_RUN_ENV = "BENCH_THESIS_RUN"
+#: a comma-separated subset of the scenes to measure (the rest kept from results.json)
+SCENES_ENV = "BENCH_SCENES"
+
+
+def selected_scenes(raw: str) -> set[str] | None:
+    """The scenes named in ``BENCH_SCENES`` (None: every scene); an unknown name is
+    refused before anything runs."""
+    from stirtank_orchestrator.bench.from_run import RUN_SCENES
+    from stirtank_orchestrator.exit_status import BadInput
+
+    names = {n.strip() for n in raw.split(",") if n.strip()}
+    if not names:
+        return None
+    known = set(SCENES) | set(RUN_SCENES)
+    if names - known:
+        raise BadInput(f"{SCENES_ENV} = {raw!r}: unknown scene(s) "
+                       f"{', '.join(sorted(names - known))}; allowed: {', '.join(sorted(known))}")
+    return names
+
+
+def merged(previous: dict[str, Any], results: dict[str, Any]) -> dict[str, Any]:
+    """The scenes just measured over those of an earlier results.json, with the summary
+    figures rebuilt from all of them; what only a whole bench measures (post-processing,
+    force costs) is kept from the earlier one."""
+    out = dict(previous)
+    scenes = {**previous.get("scenes", {}), **results["scenes"]}
+    out.update({"machine": results["machine"], "repeats": results["repeats"],
+                "scenes": {}, "figures": [], "phase_split": {}})
+    out.pop("phase_split_np2", None)
+    for name, r in scenes.items():
+        _add_scene(out, name, r)
+    if "postprocess_particle_frames_per_second" in previous:
+        out["figures"].append({"name": "postprocess_particle_frames_per_second",
+                               "scene": "thesis", "value":
+                               previous["postprocess_particle_frames_per_second"]["value"]})
+    for key in ("failed", "scene_notes"):
+        kept = {k: v for k, v in previous.get(key, {}).items() if k not in results["scenes"]}
+        kept.update(results.get(key, {}))
+        if kept:
+            out[key] = kept
+        else:
+            out.pop(key, None)
+    return out
 FIGURES = ("coupling_overhead", "coupling_share_of_dem", "particle_steps_per_second_per_core",
            "parallel_efficiency_np2", "floor_parallel_efficiency_np2", "case_generation_s")
 
@@ -168,7 +214,7 @@ def _add_scene(results: dict[str, Any], scene: str, r: dict[str, Any]) -> None:
 
 
 def run_scenes(results: dict[str, Any], work: Path, repeats: int, window: int, quick: bool,
-               echo: Any = print) -> None:
+               echo: Any = print, only: set[str] | None = None) -> None:
     """The scenes taken from a real thesis run (bench.from_run), when one is named."""
     from stirtank_orchestrator.bench.from_run import RUN_SCENES, bench_run_scene
 
@@ -176,6 +222,8 @@ def run_scenes(results: dict[str, Any], work: Path, repeats: int, window: int, q
         return
     run = os.environ.get(THESIS_RUN_ENV, "")
     for scene in RUN_SCENES:
+        if only is not None and scene not in only:
+            continue
         if not run:
             results.setdefault("scene_notes", {})[scene] = (
                 f"not measured: set {THESIS_RUN_ENV} to a thesis-550rpm run past its "
@@ -191,10 +239,27 @@ def run_scenes(results: dict[str, Any], work: Path, repeats: int, window: int, q
         _add_scene(results, scene, r)
 
 
-def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str, Any]:
+def _summaries(results: dict[str, Any]) -> None:
+    """The per-figure dicts, the rates and the hot spots, from the scenes."""
+    for rated in ("thesis-run", "thesis-moving"):  # a real run's state first
+        if rated in results["scenes"]:
+            results["rates"] = machine_rates(results["scenes"][rated])
+            break
+    for key in ("coupling_overhead", "coupling_share_of_dem",
+                "particle_steps_per_second_per_core", "parallel_efficiency_np2"):
+        results[key] = {s: r[key] for s, r in results["scenes"].items() if key in r}
+    results["hot_spots"] = [h for r in results["scenes"].values() for h in hot_spots(r)]
+
+
+def run_bench(out: Path, work: Path, quick: bool, echo: Any = print,
+              only: set[str] | None = None) -> dict[str, Any]:
+    """Every scene (or those in ``only``, merged into out/results.json) into
+    out/results.{json,md}."""
+    import json
+
     from stirtank_orchestrator.ert.throughput import ring_concentration_throughput
 
-    scenes = ["demo"] if quick else list(SCENES)
+    scenes = ["demo"] if quick else [s for s in SCENES if only is None or s in only]
     repeats = 1 if quick else 3
     window = QUICK_WINDOW if quick else WINDOW
     results: dict[str, Any] = {"machine": machine(), "repeats": repeats, "quick": quick,
@@ -210,24 +275,28 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
             echo(f"{scene}: failed: {err}")
             continue
         _add_scene(results, scene, r)
-    run_scenes(results, work, repeats, window, quick, echo)
+    run_scenes(results, work, repeats, window, quick, echo, only)
+    for r in results["scenes"].values():
+        r["measured"] = results["machine"].get("date") or time.strftime("%Y-%m-%d")
+    previous = out / "results.json"
+    if only is not None and previous.is_file():
+        results = merged(json.loads(previous.read_text()), results)
+        _summaries(results)
+        results["machine"]["load_average_end"] = [round(x, 2) for x in os.getloadavg()]
+        from stirtank_orchestrator.bench.tables import write
+
+        write(results, out)
+        return results
     post = ring_concentration_throughput(repeats=3)
     results["postprocess_particle_frames_per_second"] = {"scene": "thesis (62,904 "
                                                          "synthetic particles)", "value": post}
     results["figures"].append({"name": "postprocess_particle_frames_per_second",
                                "scene": "thesis", "value": post})
-    for rated in ("thesis-run", "thesis-moving"):  # a real run's state first
-        if rated in results["scenes"]:
-            results["rates"] = machine_rates(results["scenes"][rated])
-            break
-    for key in ("coupling_overhead", "coupling_share_of_dem",
-                "particle_steps_per_second_per_core", "parallel_efficiency_np2"):
-        results[key] = {s: r[key] for s, r in results["scenes"].items() if key in r}
+    _summaries(results)
     rows, missing = _force_costs(work)
     results["force_costs"] = rows
     if missing:
         results["force_costs_missing"] = missing
-    results["hot_spots"] = [h for r in results["scenes"].values() for h in hot_spots(r)]
     results["machine"]["load_average_end"] = [round(x, 2) for x in os.getloadavg()]
     from stirtank_orchestrator.bench.tables import write
 
@@ -235,19 +304,27 @@ def run_bench(out: Path, work: Path, quick: bool, echo: Any = print) -> dict[str
     return results
 
 
-def main() -> None:  # pragma: no cover - `make bench`
+def main() -> int:  # pragma: no cover - `make bench`
     import tempfile
 
+    from stirtank_orchestrator.exit_status import BadInput, ExitStatus
+
     quick = os.environ.get("BENCH_QUICK", "") not in ("", "0")
+    try:
+        only = selected_scenes(os.environ.get(SCENES_ENV, ""))
+    except BadInput as err:
+        print(f"make bench: {err}", file=sys.stderr)
+        return int(ExitStatus.BAD_INPUT)
     with tempfile.TemporaryDirectory(prefix="stirtank-bench-") as tmp:
         work = Path(os.environ.get("BENCH_WORK", tmp))
-        results = run_bench(Path("bench"), work, quick)
+        results = run_bench(Path("bench"), work, quick, only=only)
     from stirtank_orchestrator.bench.tables import fill_readme
 
     readme = Path("README.md")
     filled = not quick and readme.is_file() and fill_readme(readme, results)
     print("wrote bench/results.json and bench/results.md" + (", README's table" if filled else ""))
+    return int(ExitStatus.DONE)
 
 
 if __name__ == "__main__":  # pragma: no cover
-    main()
+    sys.exit(main())

@@ -4,129 +4,301 @@
 \*---------------------------------------------------------------------------*/
 
 #include "demExchange.H"
+#include "rankExchange.H"
 
-#include <cmath>
-#include <cstring>
+#include <algorithm>
+#include <vector>
+
+namespace
+{
+
+//- The LIGGGHTS property that carries the last step's velocity (and 1 once set)
+const char* const velocityProperty = "stirtankVPrev";
+
+//- Scalars per result sent back: atom, force 3, K, uf 3, torque 3
+const Foam::label resultWidth = 11;
+
+//- The atoms' indices in ascending tag order: a radix sort (two passes of
+//  16 bits), O(n) where a comparison sort of the thesis charge took 6 ms
+std::vector<int> tagOrder(const int* tags, const Foam::label n)
+{
+    std::vector<int> order(n);
+    std::vector<int> scratch(n);
+    for (Foam::label i = 0; i < n; ++i)
+    {
+        order[i] = int(i);
+    }
+    std::vector<int> count(1 << 16);
+    for (const int shift : {0, 16})
+    {
+        std::fill(count.begin(), count.end(), 0);
+        for (Foam::label i = 0; i < n; ++i)
+        {
+            ++count[(unsigned(tags[i]) >> shift) & 0xFFFF];
+        }
+        int start = 0;
+        for (int& c : count)
+        {
+            const int m = c;
+            c = start;
+            start += m;
+        }
+        for (Foam::label k = 0; k < n; ++k)
+        {
+            const int i = order[k];
+            scratch[count[(unsigned(tags[i]) >> shift) & 0xFFFF]++] = i;
+        }
+        order.swap(scratch);
+    }
+    return order;
+}
+
+} // namespace
+
+
+void Foam::demExchange::pack(const bead& b, DynamicList<scalar>& out)
+{
+    out.append(scalar(b.tag));
+    for (direction d = 0; d < 3; ++d) out.append(b.x[d]);
+    for (direction d = 0; d < 3; ++d) out.append(b.v[d]);
+    out.append(b.r);
+    for (direction d = 0; d < 3; ++d) out.append(b.omega[d]);
+    for (direction d = 0; d < 3; ++d) out.append(b.vPrev[d]);
+    out.append(b.vPrevValid ? 1 : 0);
+    out.append(scalar(b.origin));
+    out.append(scalar(b.atom));
+}
+
+
+Foam::demExchange::bead Foam::demExchange::unpack(const scalar* rec)
+{
+    bead b;
+    b.tag = label(rec[0]);
+    b.x = point(rec[1], rec[2], rec[3]);
+    b.v = vector(rec[4], rec[5], rec[6]);
+    b.r = rec[7];
+    b.omega = vector(rec[8], rec[9], rec[10]);
+    b.vPrev = vector(rec[11], rec[12], rec[13]);
+    b.vPrevValid = rec[14] > 0.5;
+    b.origin = label(rec[15]);
+    b.atom = label(rec[16]);
+    return b;
+}
+
 
 Foam::demExchange::demExchange
 (
     stirtank::LiggghtsBridge& dem,
     const bool pullsOmega,
     const bool implicitDrag,
-    const bool pushesTorque
+    const bool pushesTorque,
+    const bool keepsVelocity
 )
 :
     dem_(dem),
     pullsOmega_(pullsOmega),
     implicit_(implicitDrag),
     pushesTorque_(pushesTorque),
-    size_(-1),
-    x_(nullptr),
-    v_(nullptr),
-    r_(nullptr),
-    omega_(nullptr),
-    force_(nullptr),
-    K_(nullptr),
-    uf_(nullptr),
-    torque_(nullptr)
-{}
-
-
-Foam::demExchange::~demExchange()
+    keepsVelocity_(keepsVelocity),
+    maxTag_(0),
+    beads_(),
+    nOwn_(0)
 {
-    for (double** a : {x_, v_, r_, omega_, force_, K_, uf_, torque_})
+    if (keepsVelocity_)
     {
-        stirtank::LiggghtsBridge::release(a);
+        // vx vy vz, and 1 once set (a new atom, or any after a restart: 0)
+        dem_.defineAtomProperty(velocityProperty, 4);
     }
-}
-
-
-bool Foam::demExchange::finitePosition(const label i) const
-{
-    return
-        std::isfinite(x_[i][0]) && std::isfinite(x_[i][1])
-     && std::isfinite(x_[i][2]);
-}
-
-
-bool Foam::demExchange::finiteVelocity(const label i) const
-{
-    return
-        std::isfinite(v_[i][0]) && std::isfinite(v_[i][1])
-     && std::isfinite(v_[i][2]);
 }
 
 
 void Foam::demExchange::pull()
 {
-    const int maxTag = dem_.maxTag();
-    if (maxTag != size_)
+    maxTag_ = dem_.maxTag();
+    const label n = dem_.nLocal();
+    const int* tags = dem_.tags();
+    double* const* x = dem_.x();
+    double* const* v = dem_.v();
+    const double* r = dem_.radius();
+    double* const* w = pullsOmega_ ? dem_.omega() : nullptr;
+    double* const* vp =
+        keepsVelocity_ ? dem_.atomProperty(velocityProperty) : nullptr;
+
+    // Tag order, whatever order LIGGGHTS keeps its atoms in (it sorts and
+    // migrates them): every sum over beads is then the same in a resumed run
+    const std::vector<int> order(tagOrder(tags, n));
+
+    const label me = Pstream::myProcNo();
+    beads_.setSize(n);
+    for (label k = 0; k < n; ++k)
     {
-        dem_.allocate(x_, 3, 0);
-        dem_.allocate(v_, 3, 0);
-        dem_.allocate(r_, 1, 0);
-        dem_.allocate(force_, 3, 0);
-        if (pullsOmega_)
-        {
-            dem_.allocate(omega_, 3, 0);
-        }
-        if (implicit_)
-        {
-            dem_.allocate(K_, 1, 0);
-            dem_.allocate(uf_, 3, 0);
-        }
-        if (pushesTorque_)
-        {
-            dem_.allocate(torque_, 3, 0);
-        }
-        size_ = maxTag;
+        const label i = order[k];
+        bead& b = beads_[k];
+        b.tag = tags[i];
+        b.x = point(x[i][0], x[i][1], x[i][2]);
+        b.v = vector(v[i][0], v[i][1], v[i][2]);
+        b.r = r[i];
+        b.omega = w ? vector(w[i][0], w[i][1], w[i][2]) : vector::zero;
+        b.vPrev = vp ? vector(vp[i][0], vp[i][1], vp[i][2]) : vector::zero;
+        b.vPrevValid = vp && vp[i][3] > 0.5;
+        b.origin = me;
+        b.atom = i;
     }
-    if (size_ > 0)
+    nOwn_ = n;
+}
+
+
+Foam::label Foam::demExchange::handOver(const UList<DynamicList<label>>& send)
+{
+    List<DynamicList<scalar>> records(Pstream::nProcs());
+    forAll(send, proci)
     {
-        dem_.pull("x", "vector-atom", x_);
-        dem_.pull("v", "vector-atom", v_);
-        dem_.pull("radius", "scalar-atom", r_);
-        if (pullsOmega_)
+        if (proci == Pstream::myProcNo())
         {
-            dem_.pull("omega", "vector-atom", omega_);
+            continue;
+        }
+        records[proci].reserve(beadWidth*send[proci].size());
+        for (const label k : send[proci])
+        {
+            pack(beads_[k], records[proci]);
         }
     }
+    const List<scalarList> recv(exchangeRecords(records));
+    label n = 0;
+    forAll(recv, proci)
+    {
+        if (proci == Pstream::myProcNo())
+        {
+            continue;
+        }
+        const scalarList& rec = recv[proci];
+        for (label j = 0; j + beadWidth <= rec.size(); j += beadWidth)
+        {
+            beads_.append(unpack(&rec[j]));
+            ++n;
+        }
+    }
+    return n;
+}
+
+
+void Foam::demExchange::append(const bead& b)
+{
+    beads_.append(b);
 }
 
 
 void Foam::demExchange::clearPushed()
 {
-    if (size_ <= 0)  // no arrays without particles
-    {
-        return;
-    }
-    std::memset(force_[0], 0, sizeof(double)*3*size_);
-    if (implicit_)
-    {
-        std::memset(K_[0], 0, sizeof(double)*size_);
-        std::memset(uf_[0], 0, sizeof(double)*3*size_);
-    }
-    if (pushesTorque_)
-    {
-        std::memset(torque_[0], 0, sizeof(double)*3*size_);
-    }
+    const label n = beads_.size();
+    force_.setSize(n);
+    force_ = Zero;
+    K_.setSize(implicit_ ? n : 0);
+    K_ = Zero;
+    uf_.setSize(implicit_ ? n : 0);
+    uf_ = Zero;
+    torque_.setSize(pushesTorque_ ? n : 0);
+    torque_ = Zero;
 }
 
 
-void Foam::demExchange::push() const
+void Foam::demExchange::push(const labelList& cells)
 {
-    if (size_ <= 0)
+    const label nAtoms = dem_.nLocal();
+    if (nAtoms != nOwn_)
     {
-        return;
+        FatalErrorInFunction
+            << "LIGGGHTS holds " << nAtoms << " atoms here, " << nOwn_
+            << " were pulled: no DEM step may run between pull and push"
+            << exit(FatalError);
     }
-    dem_.pushFluidForce
+    std::vector<double> drag(3*nAtoms, 0.0);
+    std::vector<double> K(implicit_ ? nAtoms : 0, 0.0);
+    std::vector<double> uf(implicit_ ? 3*nAtoms : 0, 0.0);
+    std::vector<double> torque(pushesTorque_ ? 3*nAtoms : 0, 0.0);
+    const auto write = [&](const label i, const scalar* r)
+    {
+        for (direction d = 0; d < 3; ++d)
+        {
+            drag[3*i + d] = r[d];
+            if (implicit_)
+            {
+                uf[3*i + d] = r[4 + d];
+            }
+            if (pushesTorque_)
+            {
+                torque[3*i + d] = r[7 + d];
+            }
+        }
+        if (implicit_)
+        {
+            K[i] = r[3];
+        }
+    };
+
+    List<DynamicList<scalar>> back(Pstream::nProcs());
+    scalar rec[resultWidth];
+    forAll(beads_, k)
+    {
+        if (k >= cells.size() || cells[k] < 0 || k >= force_.size())
+        {
+            continue;
+        }
+        const bead& b = beads_[k];
+        for (direction d = 0; d < 3; ++d)
+        {
+            rec[1 + d] = force_[k][d];
+            rec[5 + d] = implicit_ ? uf_[k][d] : 0;
+            rec[8 + d] = pushesTorque_ ? torque_[k][d] : 0;
+        }
+        rec[4] = implicit_ ? K_[k] : 0;
+        if (k < nOwn_)
+        {
+            write(b.atom, rec + 1);
+        }
+        else
+        {
+            rec[0] = scalar(b.atom);
+            for (label j = 0; j < resultWidth; ++j)
+            {
+                back[b.origin].append(rec[j]);
+            }
+        }
+    }
+    const List<scalarList> recv(exchangeRecords(back));
+    forAll(recv, proci)
+    {
+        if (proci == Pstream::myProcNo())
+        {
+            continue;
+        }
+        const scalarList& r = recv[proci];
+        for (label j = 0; j + resultWidth <= r.size(); j += resultWidth)
+        {
+            write(label(r[j]), &r[j + 1]);
+        }
+    }
+    dem_.pushLocalFluidForce
     (
-        force_,
-        implicit_ ? K_ : nullptr,
-        implicit_ ? uf_ : nullptr
+        drag.data(),
+        implicit_ ? K.data() : nullptr,
+        implicit_ ? uf.data() : nullptr
     );
     if (pushesTorque_)
     {
-        dem_.push("hdtorque", "vector-atom", torque_);
+        dem_.pushLocalTorque(torque.data());
+    }
+    if (keepsVelocity_)
+    {
+        double* const* vp = dem_.atomProperty(velocityProperty);
+        for (label k = 0; k < nOwn_; ++k)
+        {
+            const bead& b = beads_[k];
+            for (direction d = 0; d < 3; ++d)
+            {
+                vp[b.atom][d] = b.v[d];
+            }
+            vp[b.atom][3] = finiteVelocity(k) ? 1 : 0;
+        }
     }
 }

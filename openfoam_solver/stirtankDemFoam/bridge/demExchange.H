@@ -6,15 +6,20 @@ Class
     Foam::demExchange
 
 Description
-    The per-bead arrays the fluid and LIGGGHTS trade every coupling step,
-    owned here and seen by the rest of the coupling only as points and
-    vectors by tag: what is pulled (position, velocity, radius, and the spin
-    only when a model or the spin coupling reads it) and what is pushed (the
-    fluid force, Ksl and uf for LIGGGHTS' implicit drag, the torque).
+    The beads this rank handles in one coupling step, and what goes back to
+    LIGGGHTS for them.
 
-    The arrays are LIGGGHTS' global per-tag blocks ([maxTag][width]); a
-    pull fills them on every rank, a push is summed over ranks, so each rank
-    writes the beads it holds and zeros elsewhere (clearPushed).
+    Each rank pulls only the atoms its own LIGGGHTS sub-domain holds
+    (position, velocity, radius; the spin only when a model or the spin
+    coupling reads it; the last step's velocity only for dv/dt models), in
+    tag order. A bead whose centre lies in another rank's cells is handed
+    to that rank (handOver), which computes its forces and sends them back
+    to the rank whose LIGGGHTS holds it (push). So no rank builds, loops
+    over or reduces an array of all beads: the work per rank grows with the
+    beads it holds and those that cross its sub-domain's edge.
+
+    The velocity a dv/dt model needs from the last coupling step is kept in
+    a LIGGGHTS per-atom property, so it moves with the atom between ranks.
 
 \*---------------------------------------------------------------------------*/
 
@@ -24,6 +29,8 @@ Description
 #include "vector.H"
 #include "point.H"
 #include "label.H"
+#include "DynamicList.H"
+#include "scalarList.H"
 #include "liggghtsBridge.H"
 
 namespace Foam
@@ -31,31 +38,51 @@ namespace Foam
 
 class demExchange
 {
+public:
+
+    //- One bead as this rank sees it at this coupling step
+    struct bead
+    {
+        label tag;
+        point x;
+        vector v;
+        scalar r;
+        vector omega;       //!< zero unless pulled
+        vector vPrev;       //!< velocity at the last coupling step
+        bool vPrevValid;    //!< vPrev was set (not a new bead, not a resume)
+        label origin;       //!< rank whose LIGGGHTS holds the atom
+        label atom;         //!< its index there
+    };
+
+    //- Scalars per bead in a hand-over record
+    static const label beadWidth = 17;
+
+    static void pack(const bead& b, DynamicList<scalar>& out);
+    static bead unpack(const scalar* rec);
+
+private:
+
     stirtank::LiggghtsBridge& dem_;
     const bool pullsOmega_;
     const bool implicit_;
     const bool pushesTorque_;
-    int size_;
+    const bool keepsVelocity_;
+    label maxTag_;
 
-    double** x_;
-    double** v_;
-    double** r_;
-    double** omega_;
-    double** force_;
-    double** K_;
-    double** uf_;
-    double** torque_;
+    //- This rank's own beads (tag order), then those handed to it
+    DynamicList<bead> beads_;
+    label nOwn_;
 
-    static vector row(double* const* a, const label i)
+    // What is pushed per bead (beads_ order)
+    DynamicList<vector> force_;
+    DynamicList<scalar> K_;
+    DynamicList<vector> uf_;
+    DynamicList<vector> torque_;
+
+    static bool finiteVector(const vector& w)
     {
-        return vector(a[i][0], a[i][1], a[i][2]);
-    }
-
-    static void setRow(double** a, const label i, const vector& w)
-    {
-        a[i][0] = w.x();
-        a[i][1] = w.y();
-        a[i][2] = w.z();
+        return
+            std::isfinite(w.x()) && std::isfinite(w.y()) && std::isfinite(w.z());
     }
 
 public:
@@ -65,56 +92,61 @@ public:
         stirtank::LiggghtsBridge& dem,
         bool pullsOmega,
         bool implicitDrag,
-        bool pushesTorque
+        bool pushesTorque,
+        bool keepsVelocity
     );
-
-    ~demExchange();
 
     demExchange(const demExchange&) = delete;
     demExchange& operator=(const demExchange&) = delete;
 
-    //- Pull every bead's state (arrays resized to LIGGGHTS' largest tag)
+    //- Pull the beads this rank's LIGGGHTS holds (forgets handed-over ones)
     void pull();
 
-    //- Push this rank's forces (and torques) for the next coupling step
-    void push() const;
+    //- Send own beads send[proc] to rank proc, append the beads sent here;
+    //  returns how many came
+    label handOver(const UList<DynamicList<label>>& send);
 
-    //- Zero what this rank pushes, before it writes the beads it holds
+    //- Take a bead of another rank (one placed at a wall here)
+    void append(const bead& b);
+
+    //- Forces (and torques) of the beads held here (cells[k] >= 0) to the
+    //  LIGGGHTS atoms, on this rank or back to the rank whose atom it is;
+    //  the velocity for the next step's dv/dt into every own atom
+    void push(const labelList& cells);
+
+    //- Zero what is pushed for every bead seen here, before the forces
     void clearPushed();
 
-    //- Length of every array: the largest tag
-    label size() const { return size_; }
+    //- Beads this rank sees: own, then handed-over
+    label size() const { return beads_.size(); }
+    //- The first nOwn() are this rank's LIGGGHTS atoms
+    label nOwn() const { return nOwn_; }
+    //- Largest tag in LIGGGHTS (all ranks), at the last pull
+    label maxTag() const { return maxTag_; }
 
-    // The bead with tag i + 1, as last pulled
+    const bead& operator[](const label k) const { return beads_[k]; }
+    label tag(const label k) const { return beads_[k].tag; }
+    const point& x(const label k) const { return beads_[k].x; }
+    const vector& v(const label k) const { return beads_[k].v; }
+    scalar radius(const label k) const { return beads_[k].r; }
+    const vector& omega(const label k) const { return beads_[k].omega; }
+    bool finitePosition(const label k) const { return finiteVector(x(k)); }
+    bool finiteVelocity(const label k) const { return finiteVector(v(k)); }
+    bool finite(const label k) const
+    {
+        return finitePosition(k) && finiteVelocity(k);
+    }
 
-        //- In the box (LIGGGHTS gives a radius of 0 to a missing tag)
-        bool present(const label i) const { return r_[i][0] > 0; }
-        //- Position and velocity are finite numbers
-        bool finite(const label i) const
-        {
-            return finitePosition(i) && finiteVelocity(i);
-        }
-        bool finitePosition(const label i) const;
-        bool finiteVelocity(const label i) const;
-        point x(const label i) const { return row(x_, i); }
-        vector v(const label i) const { return row(v_, i); }
-        scalar radius(const label i) const { return r_[i][0]; }
-        //- Zero unless pulled
-        vector omega(const label i) const
-        {
-            return pullsOmega_ ? row(omega_, i) : vector::zero;
-        }
+    // What goes back for bead k
 
-    // What this rank pushes for the bead with tag i + 1
-
-        void setForce(const label i, const vector& f) { setRow(force_, i, f); }
+        void setForce(const label k, const vector& f) { force_[k] = f; }
         //- LIGGGHTS' implicit drag: coefficient and fluid velocity
-        void setImplicitDrag(const label i, const scalar K, const vector& uf)
+        void setImplicitDrag(const label k, const scalar K, const vector& uf)
         {
-            K_[i][0] = K;
-            setRow(uf_, i, uf);
+            K_[k] = K;
+            uf_[k] = uf;
         }
-        void setTorque(const label i, const vector& T) { setRow(torque_, i, T); }
+        void setTorque(const label k, const vector& T) { torque_[k] = T; }
 };
 
 } // namespace Foam

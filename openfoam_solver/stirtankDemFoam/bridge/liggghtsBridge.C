@@ -14,9 +14,6 @@
 #include "fix.h"
 #include "force.h"
 
-#include <cstdlib>
-#include <cstring>
-#include <sstream>
 #include <vector>
 
 namespace stirtank
@@ -111,80 +108,139 @@ double LiggghtsBridge::nParticles() const
 }
 
 
-void LiggghtsBridge::allocate(double**& data, int width, double init) const
+int LiggghtsBridge::nLocal() const
 {
-    allocate_external_double(data, width, "nparticles", init, lmp_);
+    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom->nlocal;
 }
 
 
-void LiggghtsBridge::release(double**& data)
+const int* LiggghtsBridge::tags() const
 {
-    // allocate_external_double makes one block plus a row-pointer array
-    if (data)
+    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom->tag;
+}
+
+
+double* const* LiggghtsBridge::x() const
+{
+    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom->x;
+}
+
+
+double* const* LiggghtsBridge::v() const
+{
+    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom->v;
+}
+
+
+const double* LiggghtsBridge::radius() const
+{
+    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom->radius;
+}
+
+
+double* const* LiggghtsBridge::omega() const
+{
+    return static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->atom->omega;
+}
+
+
+void LiggghtsBridge::defineAtomProperty(const std::string& id, const int width)
+{
+    std::string cmd = "fix " + id + " all property/atom " + id + " vector no no no";
+    for (int k = 0; k < width; ++k)
     {
-        std::free(data[0]);
-        std::free(data);
-        data = nullptr;
+        cmd += " 0";
     }
+    define(cmd);
 }
 
 
-void LiggghtsBridge::pull(const char* name, const char* type, double**& data) const
+double* const* LiggghtsBridge::atomProperty(const std::string& id) const
 {
-    data_liggghts_to_of(name, type, lmp_, reinterpret_cast<void*&>(data), "double");
+    LAMMPS_NS::Modify& modify = *static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->modify;
+    return modify.fix[modify.find_fix(id.c_str())]->array_atom;
 }
 
 
-void LiggghtsBridge::push(const char* name, const char* type, double** data) const
+namespace
 {
-    data_of_to_liggghts(name, type, lmp_, static_cast<void*>(data), "double");
+
+LAMMPS_NS::Fix* fixNamed(LAMMPS_NS::Modify& modify, const char* id)
+{
+    const int i = modify.find_fix(id);
+    return i < 0 ? nullptr : modify.fix[i];
 }
 
+} // namespace
 
-void LiggghtsBridge::pushFluidForce(double** drag, double** Ksl, double** uf) const
+
+void LiggghtsBridge::pushLocalFluidForce
+(
+    const double* drag,
+    const double* K,
+    const double* uf
+) const
 {
     auto* lmp = static_cast<LAMMPS_NS::LAMMPS*>(lmp_);
     LAMMPS_NS::Modify& modify = *lmp->modify;
     LAMMPS_NS::Atom& atom = *lmp->atom;
-    const bool implicit = Ksl && uf;
-    LAMMPS_NS::Fix* fDrag = modify.fix[modify.find_fix("dragforce")];
-    LAMMPS_NS::Fix* fK = implicit ? modify.fix[modify.find_fix("Ksl")] : nullptr;
-    LAMMPS_NS::Fix* fU = implicit ? modify.fix[modify.find_fix("uf")] : nullptr;
+    const bool implicit = K && uf;
+    LAMMPS_NS::Fix* fDrag = fixNamed(modify, "dragforce");
+    LAMMPS_NS::Fix* fK = implicit ? fixNamed(modify, "Ksl") : nullptr;
+    LAMMPS_NS::Fix* fU = implicit ? fixNamed(modify, "uf") : nullptr;
     // what couple/cfd/force adds to f in post_force at particle velocity v:
     // the explicit dragforce, plus Ksl (uf - v) for the implicit variant
-    const auto fluidForce = [&](int i, int d, double v)
+    const auto fluidForce = [&](int i, int d, double vel)
     {
         double f = fDrag->array_atom[i][d];
         if (implicit)
         {
-            f += fK->vector_atom[i]*(fU->array_atom[i][d] - v);
+            f += fK->vector_atom[i]*(fU->array_atom[i][d] - vel);
         }
         return f;
     };
     const int n = atom.nlocal;
-    // the last post_force saw the half-step velocity, v - dt/2 f/m now
-    std::vector<double> old(3*n, 0.0);
+    // the last post_force saw the half-step velocity, v - dt/2 f/m now; a
+    // set-up would add the new force at the full-step velocity
     const double halfDt = 0.5*lmp->update->dt*lmp->force->ftm2v;
     for (int i = 0; i < n; ++i)
     {
+        double old[3];
         for (int d = 0; d < 3; ++d)
         {
-            old[3*i + d] =
+            old[d] =
                 fluidForce(i, d, atom.v[i][d] - halfDt*atom.f[i][d]/atom.rmass[i]);
         }
+        for (int d = 0; d < 3; ++d)
+        {
+            fDrag->array_atom[i][d] = drag[3*i + d];
+            if (implicit)
+            {
+                fU->array_atom[i][d] = uf[3*i + d];
+            }
+        }
+        if (implicit)
+        {
+            fK->vector_atom[i] = K[i];
+        }
+        for (int d = 0; d < 3; ++d)
+        {
+            atom.f[i][d] += fluidForce(i, d, atom.v[i][d]) - old[d];
+        }
     }
-    push("dragforce", "vector-atom", drag);
-    if (implicit)
-    {
-        push("Ksl", "scalar-atom", Ksl);
-        push("uf", "vector-atom", uf);
-    }
-    // ... and a set-up would add the new force at the full-step velocity
+}
+
+
+void LiggghtsBridge::pushLocalTorque(const double* torque) const
+{
+    auto* lmp = static_cast<LAMMPS_NS::LAMMPS*>(lmp_);
+    LAMMPS_NS::Fix* fT = fixNamed(*lmp->modify, "hdtorque");
+    const int n = lmp->atom->nlocal;
     for (int i = 0; i < n; ++i)
     {
         for (int d = 0; d < 3; ++d)
         {
-            atom.f[i][d] += fluidForce(i, d, atom.v[i][d]) - old[3*i + d];
+            fT->array_atom[i][d] = torque[3*i + d];
         }
     }
 }

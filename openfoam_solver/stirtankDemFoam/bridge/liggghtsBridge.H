@@ -9,10 +9,10 @@ Description
     OpenFOAM's (class Pair, <error.h>, <memory.h>), so every LIGGGHTS call
     lives in liggghtsBridge.C and nothing of OpenFOAM is included there.
 
-    Exchange arrays are LIGGGHTS' global per-tag blocks: shape
-    [maxTag][width], contiguous, viewed as double**. Pulls fill them on every
-    rank; pushes are summed over ranks, so each rank writes only the
-    particles it owns and zeros elsewhere.
+    Each rank reads and writes only the atoms LIGGGHTS holds on it (its
+    nlocal atoms, in LIGGGHTS' own order): no per-tag array of all beads is
+    built, gathered or summed over ranks. The global per-tag blocks of
+    library_cfd_coupling.h stay for the few properties read whole.
 \*---------------------------------------------------------------------------*/
 
 #ifndef liggghtsBridge_H
@@ -68,7 +68,7 @@ public:
     //  run sets up again
     void unfix(const std::string& id);
 
-    //- Largest particle tag (the length of every exchange array)
+    //- Largest particle tag (all ranks)
     int maxTag() const;
 
     //- DEM time step as set in the script
@@ -77,27 +77,45 @@ public:
     //- Number of particles LIGGGHTS holds (all ranks)
     double nParticles() const;
 
-    //- (Re)allocate a [maxTag][width] exchange array, filled with init
-    void allocate(double**& data, int width, double init) const;
+    // The atoms this rank holds (index 0 .. nLocal()-1, LIGGGHTS' order,
+    // valid until the next run)
 
-    //- Release an array made by allocate
-    static void release(double**& data);
+        int nLocal() const;
+        const int* tags() const;
+        double* const* x() const;
+        double* const* v() const;
+        const double* radius() const;
+        double* const* omega() const;
 
-    //- Fill data (every rank) with a per-particle property
-    void pull(const char* name, const char* type, double**& data) const;
+        //- Define a per-atom vector property of width values: a fix
+        //  property/atom that LIGGGHTS carries with each atom from rank to
+        //  rank, 0 for a new atom, not written to restart files. Why: state
+        //  a bead needs at the next coupling step follows the bead,
+        //  whichever rank holds it then
+        void defineAtomProperty(const std::string& id, int width);
 
-    //- Hand a per-particle property to LIGGGHTS (summed over ranks)
-    void push(const char* name, const char* type, double** data) const;
+        //- Its values for this rank's atoms
+        double* const* atomProperty(const std::string& id) const;
 
-    //- Hand the fluid's force for the next coupling step to LIGGGHTS (the
-    //  explicit dragforce; Ksl and uf too for the implicit variant, else
-    //  null) and put it into the forces the next step's first half kick
-    //  reads. Why: those forces were summed in the last step with the old
-    //  fluid force, while a set-up (a resume, an insertion batch) sums them
-    //  anew with the new one; without this the two differ by dt/2 dF/m, and
-    //  a resumed run is not the uninterrupted one. The drag is then also
-    //  held exactly constant over the coupling interval.
-    void pushFluidForce(double** drag, double** Ksl, double** uf) const;
+        //- Hand the fluid's force for the next coupling step to this rank's
+        //  atoms: drag 3 per atom (the explicit dragforce), and for the
+        //  implicit variant K 1 and uf 3 per atom (else null), in LIGGGHTS'
+        //  order; and put it into the forces the next step's first half
+        //  kick reads. Why: those forces were summed in the last step with
+        //  the old fluid force, while a set-up (a resume, an insertion
+        //  batch) sums them anew with the new one; without this the two
+        //  differ by dt/2 dF/m, and a resumed run is not the uninterrupted
+        //  one. The drag is then also held exactly constant over the
+        //  coupling interval.
+        void pushLocalFluidForce
+        (
+            const double* drag,
+            const double* K,
+            const double* uf
+        ) const;
+
+        //- The rotational drag torque, 3 per atom in LIGGGHTS' order
+        void pushLocalTorque(const double* torque) const;
 };
 
 } // namespace stirtank

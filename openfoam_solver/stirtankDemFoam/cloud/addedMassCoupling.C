@@ -35,18 +35,25 @@ void Foam::addedMassCoupling::beginStep(const label maxTag)
         UfPrev_.setSize(maxTag, Zero);
         FPrev_.setSize(maxTag, Zero);
         valid_.setSize(maxTag, false);
+        seen_.setSize(maxTag, false);
     }
-    seen_.setSize(valid_.size());
-    seen_ = false;
+    seenNow_.clear();
 }
 
 
 void Foam::addedMassCoupling::endStep()
 {
-    forAll(seen_, i)
+    // A bead not held here this step has no state here any more (only beads
+    // held at the last step can have one)
+    for (const label i : seenBefore_)
     {
         valid_[i] = valid_[i] && seen_[i];
     }
+    for (const label i : seenNow_)
+    {
+        seen_[i] = false;
+    }
+    seenBefore_.transfer(seenNow_);
 }
 
 
@@ -108,6 +115,10 @@ Foam::addedMassCoupling::split Foam::addedMassCoupling::apply
     UfPrev_[i] = s.Uf;
     FPrev_[i] = out.F;
     valid_[i] = true;
-    seen_[i] = true;
+    if (!seen_[i])
+    {
+        seen_[i] = true;
+        seenNow_.append(i);
+    }
     return out;
 }

@@ -45,6 +45,7 @@ Description
 #include "particleSample.H"
 #include "List.H"
 #include "boolList.H"
+#include "DynamicList.H"
 #include "dictionary.H"
 
 namespace Foam
@@ -63,7 +64,12 @@ class addedMassCoupling
     List<vector> FPrev_;
     boolList valid_;
     //- Held by this rank in this step
+    //- Held here in this step (all false between steps)
     boolList seen_;
+    //- The tags (- 1) held here in this step and in the last: only those
+    //  are touched, so a step costs what this rank holds
+    DynamicList<label> seenNow_;
+    DynamicList<label> seenBefore_;
 
 public:
 

@@ -98,7 +98,8 @@ Foam::demCoupling::demCoupling
             *dem_,
             momentum_.needsOmega(),
             momentum_.implicitParticles(),
-            momentum_.spinCoupling()
+            momentum_.spinCoupling(),
+            momentum_.needsAcceleration()
         )
     );
     insertion_.reset
@@ -226,7 +227,7 @@ void Foam::demCoupling::evolve()
     times_.forces = secondsSince(t0);
 
     t0 = clock_type::now();
-    beads_->push();
+    beads_->push(cells_.cells());
     times_.exchange += secondsSince(t0);
 }
 

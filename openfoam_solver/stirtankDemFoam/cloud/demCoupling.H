@@ -10,16 +10,19 @@ Description
     part its own class:
       1. LIGGGHTS advances N = deltaT/demTimeStep steps with last step's
          forces, inserting the batches due (insertionSchedule)
-      2. pull x, v, radius, and omega only if a model reads spin or spin
-         coupling is on (demExchange)
-      3. locate the beads, last cell first (particleCells)
+      2. pull x, v, radius of the atoms this rank's LIGGGHTS holds, and
+         omega only if a model reads spin or spin coupling is on
+         (demExchange)
+      3. locate the beads, last cell first, handing those in another
+         rank's cells to it (particleCells)
       4. void fraction: model, cap, optional smoothing, lower bound, and the
          old time shifted for inserted beads (voidfractionField)
       5. drag and the other forces, the fluid's exchange fields
          (momentumExchange)
-      6. push the bead forces (and torques) back (demExchange)
-    The fluid then solves with -Ksl U implicit. Each rank sees every bead
-    and handles those in its cells.
+      6. push the bead forces (and torques) back, to the rank whose atom
+         each bead is (demExchange)
+    The fluid then solves with -Ksl U implicit. Each rank handles the beads
+    in its cells; none loops over all beads.
 
     Reads constant/couplingProperties; keeps the figures the stability
     checks need (raw minimum void fraction, lost and non-finite beads) and

@@ -80,8 +80,7 @@ Foam::momentumExchange::momentumExchange
         dimensionedVector(dimAcceleration, Zero),
         exchangeTypes(mesh_)
     ),
-    vPrev_(),
-    vPrevValid_(),
+    heldEntries_(),
     sumForce_(Zero),
     sumReacting_(Zero),
     sumFluidSource_(Zero)
@@ -165,32 +164,35 @@ Foam::DynamicList<Foam::particleSample> Foam::momentumExchange::heldSamples
     const labelList& cells,
     const volScalarField& voidfraction,
     const volVectorField& U
-) const
+)
 {
     const scalar dt = mesh_.time().deltaTValue();
     DynamicList<particleSample> held;
-    forAll(cells, i)
+    heldEntries_.clear();
+    forAll(cells, k)
     {
-        const label celli = cells[i];
+        const label celli = cells[k];
         if (celli < 0)
         {
             continue;
         }
+        const demExchange::bead& b = beads[k];
         particleSample s;
-        s.index = i;
+        s.index = b.tag - 1;
         s.cell = celli;
-        s.x = beads.x(i);
-        s.v = beads.v(i);
-        s.omega = beads.omega(i);
+        s.x = b.x;
+        s.v = b.v;
+        s.omega = b.omega;
         s.dvdt = Zero;
-        if (needsAcceleration_ && vPrevValid_[i])
+        if (needsAcceleration_ && b.vPrevValid)
         {
-            s.dvdt = (s.v - vPrev_[i])/dt;
+            s.dvdt = (s.v - b.vPrev)/dt;
         }
-        s.d = 2*beads.radius(i);
+        s.d = 2*b.r;
         s.eps = voidfraction[celli];
         s.Uf = U[celli];
         held.append(s);
+        heldEntries_.append(k);
     }
     return held;
 }
@@ -222,7 +224,7 @@ void Foam::momentumExchange::compute
     const volScalarField& voidfraction
 )
 {
-    const label maxTag = beads.size();
+    const label maxTag = beads.maxTag();
     const scalarField& V = mesh_.V();
     fields_.clearCache();
     // The fluid velocity the beads see: rebuilt from the face fluxes, so it
@@ -241,26 +243,11 @@ void Foam::momentumExchange::compute
     {
         fields_.laplacianU();
     }
-    if (needsAcceleration_ && vPrev_.size() != maxTag)
-    {
-        vPrev_.setSize(maxTag, Zero);
-        vPrevValid_.setSize(maxTag, false);
-    }
-
     epsilon_ = turbulentDrag_ ? &dissipation_.field() : nullptr;
     const DynamicList<particleSample> held
     (
         heldSamples(beads, cells, voidfraction, U)
     );
-    // Velocities for next step's dv/dt: every rank knows every bead
-    if (needsAcceleration_)
-    {
-        for (label i = 0; i < maxTag; ++i)
-        {
-            vPrevValid_[i] = beads.present(i) && beads.finiteVelocity(i);
-            vPrev_[i] = beads.v(i);
-        }
-    }
     forAll(forces_, fi)
     {
         forces_[fi].update(held, maxTag);
@@ -282,9 +269,10 @@ void Foam::momentumExchange::compute
     sumForce_ = Zero;
     sumReacting_ = Zero;
 
-    for (const particleSample& s : held)
+    forAll(held, h)
     {
-        const label i = s.index;
+        const particleSample& s = held[h];
+        const label i = heldEntries_[h];
         const label celli = s.cell;
         const vector Ur = s.Uf - s.v;
         scalar K = dragK(s);

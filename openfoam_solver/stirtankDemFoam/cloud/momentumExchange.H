@@ -98,9 +98,8 @@ class momentumExchange
     volVectorField KslUs_;
     volVectorField fReaction_;
 
-    // Last coupling step's velocity per tag (only for dv/dt models)
-    List<vector> vPrev_;
-    boolList vPrevValid_;
+    //- The entry in demExchange of each held sample (heldSamples' order)
+    DynamicList<label> heldEntries_;
 
     vector sumForce_;
     vector sumReacting_;
@@ -108,14 +107,15 @@ class momentumExchange
 
     autoPtr<particleForceLog> forceLogFile_;
 
-    //- The beads this rank holds, as the models see them
+    //- The beads this rank holds, as the models see them (their entries
+    //  in beads to heldEntries_)
     DynamicList<particleSample> heldSamples
     (
         const demExchange& beads,
         const labelList& cells,
         const volScalarField& voidfraction,
         const volVectorField& U
-    ) const;
+    );
 
     //- The drag coefficient K of a bead [kg/s], with the turbulent correction
     scalar dragK(const particleSample& s) const;
@@ -159,6 +159,8 @@ public:
 
     //- Does LIGGGHTS have to hand over the spin?
     bool needsOmega() const { return needsOmega_; }
+    //- ... and the last coupling step's velocity (dv/dt models)?
+    bool needsAcceleration() const { return needsAcceleration_; }
     bool implicitParticles() const { return implicitParticles_; }
     bool spinCoupling() const { return spinCoupling_; }
 

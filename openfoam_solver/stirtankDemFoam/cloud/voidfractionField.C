@@ -6,6 +6,8 @@
 #include "voidfractionField.H"
 #include "couplingTools.H"
 #include "Pstream.H"
+#include "rankExchange.H"
+#include "HashSet.H"
 
 Foam::voidfractionField::voidfractionField
 (
@@ -26,10 +28,13 @@ Foam::voidfractionField::voidfractionField
     (
         mesh_, dict.getOrDefault<scalar>("packingLimit", 1 - voidfractionMin_)
     ),
-    present_(),
+    locator_(locator),
+    lastMaxTag_(0),
+    nPresentPrev_(-1),
     xPrev_(),
     rPrev_(),
     cellsPrev_(),
+    tagsPrev_(),
     nInserted_(0),
     nRemoved_(0),
     rawMin_(1),
@@ -47,48 +52,89 @@ Foam::voidfractionField::voidfractionField
 
 Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
 (
-    const boolList& use,
     const UList<point>& x,
     const UList<scalar>& r,
     const labelList& cells
 ) const
 {
-    const label n = use.size();
     tmp<scalarField> tsolid(new scalarField(mesh_.nCells(), Zero));
     scalarField& solid = tsolid.ref();
 
     // Volume that a model puts outside the mesh goes back to the centre cell;
-    // in parallel the pieces may sit on other ranks, so sum them first
+    // in parallel some pieces may sit on other ranks: they say how much
     const bool spills = model_->spillsFromCentreCell();
-    scalarList added(spills && Pstream::parRun() ? n : 0, scalar(0));
-
-    for (label i = 0; i < n; ++i)
+    const bool halos = spills && Pstream::parRun();
+    List<DynamicList<scalar>> send(halos ? Pstream::nProcs() : 0);
+    DynamicList<label> waiting;
+    scalarList added(halos ? x.size() : 0, scalar(0));
+    DynamicList<label> ranks;
+    forAll(x, k)
     {
-        if (!use[i])
+        const scalar a = model_->add(x[k], r[k], cells[k], solid);
+        if (halos)
+        {
+            locator_.ranksReached(x[k], r[k], ranks);
+        }
+        if (!halos || ranks.empty())
+        {
+            if (spills)
+            {
+                solid[cells[k]] += sphereVolume(r[k]) - a;
+            }
+            continue;
+        }
+        added[k] = a;
+        waiting.append(k);
+        for (const label proci : ranks)
+        {
+            send[proci].append(x[k].x());
+            send[proci].append(x[k].y());
+            send[proci].append(x[k].z());
+            send[proci].append(r[k]);
+            send[proci].append(scalar(k));
+        }
+    }
+    if (!halos)
+    {
+        return tsolid;
+    }
+    // Other ranks' beads reaching into this rank's cells: add those parts,
+    // and say how much each got here
+    const List<scalarList> theirs(exchangeRecords(send));
+    List<DynamicList<scalar>> replies(Pstream::nProcs());
+    forAll(theirs, proci)
+    {
+        if (proci == Pstream::myProcNo())
         {
             continue;
         }
-        const scalar a = model_->add(x[i], r[i], cells[i], solid);
-        if (added.size())
+        const scalarList& h = theirs[proci];
+        for (label j = 0; j + 5 <= h.size(); j += 5)
         {
-            added[i] = a;
-        }
-        else if (spills && cells[i] >= 0)
-        {
-            solid[cells[i]] += sphereVolume(r[i]) - a;
-        }
-    }
-    if (added.size())
-    {
-        Pstream::listCombineGather(added, plusEqOp<scalar>());
-        Pstream::listCombineScatter(added);
-        for (label i = 0; i < n; ++i)
-        {
-            if (use[i] && cells[i] >= 0)
+            const scalar a =
+                model_->add(point(h[j], h[j + 1], h[j + 2]), h[j + 3], -1, solid);
+            if (a > 0)
             {
-                solid[cells[i]] += sphereVolume(r[i]) - added[i];
+                replies[proci].append(h[j + 4]);
+                replies[proci].append(a);
             }
         }
+    }
+    const List<scalarList> got(exchangeRecords(replies));
+    forAll(got, proci)
+    {
+        if (proci == Pstream::myProcNo())
+        {
+            continue;
+        }
+        for (label j = 0; j + 2 <= got[proci].size(); j += 2)
+        {
+            added[label(got[proci][j])] += got[proci][j + 1];
+        }
+    }
+    for (const label k : waiting)
+    {
+        solid[cells[k]] += sphereVolume(r[k]) - added[k];
     }
     return tsolid;
 }
@@ -101,6 +147,15 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::voidfractionOf
 {
     scalarField limited(solidVolume);
     packing_.limit(limited);
+    return voidfractionOfCapped(limited);
+}
+
+
+Foam::tmp<Foam::scalarField> Foam::voidfractionField::voidfractionOfCapped
+(
+    const scalarField& limited
+) const
+{
     volScalarField solid
     (
         IOobject("solidFraction", mesh_.time().timeName(), mesh_),
@@ -122,17 +177,44 @@ void Foam::voidfractionField::update
     const bool shiftOld
 )
 {
-    const label maxTag = beads.size();
-    List<point> x(maxTag);
-    scalarList r(maxTag);
-    boolList here(maxTag, false);
-    for (label i = 0; i < maxTag; ++i)
+    // The beads held here, and which of them are new since the last step
+    DynamicList<point> x;
+    DynamicList<scalar> r;
+    DynamicList<label> c;
+    DynamicList<label> tags;
+    DynamicList<label> fresh;
+    forAll(cells, k)
     {
-        x[i] = beads.x(i);
-        r[i] = beads.radius(i);
-        here[i] = beads.present(i) && beads.finitePosition(i);
+        if (cells[k] >= 0 && beads.finitePosition(k))
+        {
+            if (beads.tag(k) > lastMaxTag_)
+            {
+                fresh.append(x.size());
+            }
+            x.append(beads.x(k));
+            r.append(beads.radius(k));
+            c.append(cells[k]);
+            tags.append(beads.tag(k));
+        }
     }
-    const scalarField solidAll(solidVolume(here, x, r, cells));
+    // ... and those in LIGGGHTS (this rank's own atoms), held or not
+    label nPresent = 0;
+    label nNew = 0;
+    label maxTag = lastMaxTag_;
+    for (label k = 0; k < beads.nOwn(); ++k)
+    {
+        if (beads.finitePosition(k))
+        {
+            ++nPresent;
+            nNew += beads.tag(k) > lastMaxTag_ ? 1 : 0;
+            maxTag = max(maxTag, beads.tag(k));
+        }
+    }
+    reduce(nPresent, sumOp<label>());
+    reduce(nNew, sumOp<label>());
+    reduce(maxTag, maxOp<label>());
+
+    const scalarField solidAll(solidVolume(x, r, c));
     // Cells smaller than a bead pass what they cannot hold to their
     // neighbours (voidfractionOf does the same on every field it is given);
     // the raw figure (what the stability check judges) is taken after that,
@@ -158,31 +240,12 @@ void Foam::voidfractionField::update
     }
     reduce(rawMin_, minOp<scalar>());
 
-    voidfraction_.primitiveFieldRef() = voidfractionOf(solidAll);
+    voidfraction_.primitiveFieldRef() = voidfractionOfCapped(solidHeld);
     voidfraction_.correctBoundaryConditions();
     min_ = gMin(voidfraction_.primitiveField());
 
-    // Beads new this step (tag absent last step) and those gone since
-    const label nPrev = present_.size();
-    boolList isNew(maxTag, false);
-    boolList isGone(nPrev, false);
-    nInserted_ = 0;
-    nRemoved_ = 0;
-    for (label i = 0; i < max(maxTag, nPrev); ++i)
-    {
-        const bool was = i < nPrev && present_[i];
-        const bool is = i < maxTag && here[i];
-        if (is && !was)
-        {
-            isNew[i] = true;
-            ++nInserted_;
-        }
-        else if (was && !is)
-        {
-            isGone[i] = true;
-            ++nRemoved_;
-        }
-    }
+    nInserted_ = nNew;
+    nRemoved_ = nPresentPrev_ < 0 ? 0 : max(label(0), nPresentPrev_ + nNew - nPresent);
     if (shiftOld && (nInserted_ > 0 || nRemoved_ > 0))
     {
         // d(eps)/dt without them: the old eps gets the new beads' share of
@@ -191,15 +254,56 @@ void Foam::voidfractionField::update
         scalarField shift(mesh_.nCells(), Zero);
         if (nInserted_ > 0)
         {
-            shift +=
-                voidfraction_.primitiveField()
-              - voidfractionOf(solidAll - solidVolume(isNew, x, r, cells));
+            const scalarField solidNew
+            (
+                solidVolume
+                (
+                    UIndirectList<point>(x, fresh)(),
+                    UIndirectList<scalar>(r, fresh)(),
+                    labelList(UIndirectList<label>(c, fresh))
+                )
+            );
+            shift += voidfraction_.primitiveField() - voidfractionOf(solidAll - solidNew);
         }
         if (nRemoved_ > 0)
         {
+            // Rare (an outlet, a deleting region): every rank learns which
+            // tags are still in, and spreads its own last-step beads that are not
+            List<labelList> inNow(Pstream::nProcs());
+            {
+                DynamicList<label> mine(beads.nOwn());
+                for (label k = 0; k < beads.nOwn(); ++k)
+                {
+                    if (beads.finitePosition(k))
+                    {
+                        mine.append(beads.tag(k));
+                    }
+                }
+                inNow[Pstream::myProcNo()].transfer(mine);
+            }
+            Pstream::gatherList(inNow);
+            Pstream::scatterList(inNow);
+            labelHashSet in;
+            for (const labelList& t : inNow)
+            {
+                in.insert(t);
+            }
+            DynamicList<label> gone;
+            forAll(tagsPrev_, j)
+            {
+                if (!in.found(tagsPrev_[j]))
+                {
+                    gone.append(j);
+                }
+            }
             const scalarField solidGone
             (
-                solidVolume(isGone, xPrev_, rPrev_, cellsPrev_)
+                solidVolume
+                (
+                    UIndirectList<point>(xPrev_, gone)(),
+                    UIndirectList<scalar>(rPrev_, gone)(),
+                    labelList(UIndirectList<label>(cellsPrev_, gone))
+                )
             );
             shift +=
                 voidfraction_.primitiveField() - voidfractionOf(solidAll + solidGone);
@@ -207,11 +311,12 @@ void Foam::voidfractionField::update
         shiftOldTime(shift);
     }
 
-    present_ = here;
-    xPrev_ = x;
-    rPrev_ = r;
-    cellsPrev_ = cells;
-    cellsPrev_.setSize(maxTag);
+    lastMaxTag_ = maxTag;
+    nPresentPrev_ = nPresent;
+    xPrev_.transfer(x);
+    rPrev_.transfer(r);
+    cellsPrev_.transfer(c);
+    tagsPrev_.transfer(tags);
 }
 
 
@@ -238,11 +343,17 @@ void Foam::voidfractionField::presentAtCheckpoint
     const label maxTag
 )
 {
-    present_.setSize(min(beads.size(), maxTag));
-    forAll(present_, i)
+    label n = 0;
+    for (label k = 0; k < beads.nOwn(); ++k)
     {
-        present_[i] = beads.present(i) && beads.finitePosition(i);
+        n += beads.finitePosition(k) && beads.tag(k) <= maxTag ? 1 : 0;
     }
+    lastMaxTag_ = maxTag;
+    nPresentPrev_ = returnReduce(n, sumOp<label>());
+    xPrev_.clear();
+    rPrev_.clear();
+    cellsPrev_.clear();
+    tagsPrev_.clear();
 }
 
 

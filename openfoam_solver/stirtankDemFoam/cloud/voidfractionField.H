@@ -22,8 +22,17 @@ Description
     eps: d(eps)/dt then carries only the motion of beads that were there at
     both ends of the step. Chosen over ramping a new bead's volume in over a
     few steps because it is exact in one step, has no tuning and leaves the
-    drag and eps of the new bead right at once. Beads are told apart by tag,
-    present or not at the previous coupling step.
+    drag and eps of the new bead right at once. LIGGGHTS gives an inserted
+    bead a tag above every earlier one, so a bead is new when its tag is
+    above the last step's largest; beads are known to be removed when fewer
+    are in than were plus the new ones, and only then does every rank learn
+    which tags are still in.
+
+    Each rank spreads the beads it holds. Part of a bead near the edge of
+    its cells may lie in another rank's cells: that rank gets the bead's
+    centre and radius, adds what lies in its cells and says how much, so a
+    model that returns what it could not place to the centre cell returns
+    exactly the rest.
 
 \*---------------------------------------------------------------------------*/
 
@@ -49,11 +58,16 @@ class voidfractionField
     //- Caps each cell's solid fraction, passing the excess on (small cells)
     packingLimiter packing_;
 
-    // Last coupling step's beads by tag, for insertion and removal
-    boolList present_;
+    const particleLocator& locator_;
+
+    // The last coupling step's beads, for insertion and removal: the largest
+    // tag, how many were in (all ranks), and those held here
+    label lastMaxTag_;
+    label nPresentPrev_;
     List<point> xPrev_;
     scalarList rPrev_;
     labelList cellsPrev_;
+    labelList tagsPrev_;
     label nInserted_;
     label nRemoved_;
 
@@ -61,10 +75,11 @@ class voidfractionField
     label rawMinCell_;
     scalar min_;
 
-    //- Solid volume per cell of the beads picked by use
+    //- Solid volume per cell of beads held here (centre in local cell
+    //  cells[k]), with the parts of them that lie in other ranks' cells
+    //  added there and the parts of theirs that lie here
     tmp<scalarField> solidVolume
     (
-        const boolList& use,
         const UList<point>& x,
         const UList<scalar>& r,
         const labelList& cells
@@ -72,6 +87,9 @@ class voidfractionField
 
     //- Capped per cell, smoothed and bounded, exactly as the fluid sees it
     tmp<scalarField> voidfractionOf(const scalarField& solidVolume) const;
+
+    //- ... of a solid volume already capped (packingLimiter)
+    tmp<scalarField> voidfractionOfCapped(const scalarField& capped) const;
 
     //- Shift the old time(s) by shift, within the bounds
     void shiftOldTime(const scalarField& shift);
@@ -96,7 +114,8 @@ public:
     );
 
     //- A run resumed from a checkpoint: its beads (tags up to maxTag) were
-    //  in at the old time, so a later tag is an insertion
+    //  in at the old time, so a later tag is an insertion (call after
+    //  pulling, before update)
     void presentAtCheckpoint(const demExchange& beads, label maxTag);
 
     //- A fresh start: no d(eps)/dt from the initial eps = 1

@@ -7,6 +7,7 @@
 #include "cyclicPolyPatch.H"
 #include "processorPolyPatch.H"
 #include "Random.H"
+#include "Pstream.H"
 
 namespace
 {
@@ -45,7 +46,10 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
     search_(mesh, polyMesh::FACE_PLANES),
     bounds_(mesh.points(), false),
     globalBounds_(mesh.points(), true),
-    periodic_(false)
+    periodic_(false),
+    magSf_(mag(mesh.faceAreas())),
+    coupledFace_(mesh.nFaces(), false),
+    rankBounds_(Pstream::nProcs())
 {
     // A little slack so points on the boundary are not rejected
     bounds_.inflate(1e-6);
@@ -61,6 +65,10 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
                 periodic_[d] = periodic_[d] || mag(n[d]) > 1 - 1e-6;
             }
         }
+        if (pp.coupled())
+        {
+            SubList<bool>(coupledFace_, pp.size(), pp.start()) = true;
+        }
         if (isA<processorPolyPatch>(pp))
         {
             processorFaces.append(identity(pp.size(), pp.start()));
@@ -74,6 +82,21 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
     {
         reduce(periodic_[d], orOp<bool>());
     }
+    {
+        Random rnd(261782);
+        treeBoundBox bb(treeBoundBox(mesh.points()).extend(rnd, 1e-4));
+        bb.min() -= point::uniform(ROOTVSMALL);
+        bb.max() += point::uniform(ROOTVSMALL);
+        cellTree_ = autoPtr<indexedOctree<treeDataCell>>::New
+        (
+            treeDataCell(true, mesh, polyMesh::FACE_PLANES),
+            bb,
+            8, 10, 6.0
+        );
+    }
+    rankBounds_[Pstream::myProcNo()] = bounds_;
+    Pstream::gatherList(rankBounds_);
+    Pstream::scatterList(rankBounds_);
     processorFaces_ = faceTree(mesh, processorFaces);
     wallFaces_ = faceTree(mesh, wallFaces);
 }
@@ -92,6 +115,47 @@ Foam::point Foam::particleLocator::wrap(const point& p) const
         }
     }
     return q;
+}
+
+
+void Foam::particleLocator::ranksHolding
+(
+    const point& x,
+    DynamicList<label>& ranks
+) const
+{
+    ranks.clear();
+    const point p(wrap(x));
+    forAll(rankBounds_, proci)
+    {
+        if (proci != Pstream::myProcNo() && rankBounds_[proci].contains(p))
+        {
+            ranks.append(proci);
+        }
+    }
+}
+
+
+void Foam::particleLocator::ranksReached
+(
+    const point& x,
+    const scalar r,
+    DynamicList<label>& ranks
+) const
+{
+    ranks.clear();
+    const point p(wrap(x));
+    forAll(rankBounds_, proci)
+    {
+        if
+        (
+            proci != Pstream::myProcNo()
+         && rankBounds_[proci].overlaps(p, sqr(r))
+        )
+        {
+            ranks.append(proci);
+        }
+    }
 }
 
 
@@ -161,7 +225,7 @@ bool Foam::particleLocator::crossedFaces
     for (const label facei : mesh_.cells()[cell])
     {
         const vector& Sf = mesh_.faceAreas()[facei];
-        const scalar magSf = mag(Sf);
+        const scalar magSf = magSf_[facei];
         if (magSf < VSMALL)
         {
             return false;
@@ -171,14 +235,7 @@ bool Foam::particleLocator::crossedFaces
             (own ? 1.0 : -1.0)*(Sf & (mesh_.faceCentres()[facei] - p))/magSf;
         if (d < r)
         {
-            if
-            (
-                !mesh_.isInternalFace(facei)
-             && mesh_.boundaryMesh()
-                [
-                    mesh_.boundaryMesh().whichPatch(facei)
-                ].coupled()
-            )
+            if (coupledFace_[facei])
             {
                 return false;
             }
@@ -271,5 +328,5 @@ Foam::label Foam::particleLocator::find(const point& x, const label seed) const
     // The walk from the seed stops at walls (shaft, blades, baffles are
     // holes in the fluid): then search the octree
     const label walked = seed >= 0 ? search_.findCell(p, seed, true) : -1;
-    return walked >= 0 ? walked : search_.findCell(p, -1, true);
+    return walked >= 0 ? walked : cellTree_->findInside(p);
 }

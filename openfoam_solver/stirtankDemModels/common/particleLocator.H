@@ -9,8 +9,11 @@ Description
     Finds the local cell holding a point, fast for particles that moved
     little: the last known cell is tried first, then a walk from it, then
     the octree (the walk alone fails behind internal walls). Points outside
-    this rank's bounding box are rejected without a search (every rank sees
-    every particle).
+    this rank's bounding box are rejected without a search.
+
+    Every rank's bounding box is known to all, so that a bead outside this
+    rank's cells is handed only to the ranks that may hold it, and a bead
+    whose sphere reaches past this rank's box only to those it reaches.
 
     Axes closed by cyclic patches are periodic: LIGGGHTS lets a particle
     stray past the box between re-neighbourings, so points are wrapped
@@ -26,6 +29,7 @@ Description
 #include "boundBox.H"
 #include "indexedOctree.H"
 #include "treeDataFace.H"
+#include "treeDataCell.H"
 
 namespace Foam
 {
@@ -37,6 +41,16 @@ class particleLocator
     boundBox bounds_;
     boundBox globalBounds_;
     FixedList<bool, 3> periodic_;
+    //- Per face: |S_f|, and whether it is a coupled boundary face (the mesh
+    //  does not move; crossedFaces reads both for every bead)
+    scalarField magSf_;
+    boolList coupledFace_;
+    //- Every rank's bounds_, by rank
+    List<boundBox> rankBounds_;
+    //- The cells, for a point with no cell near it: meshSearch's own tree,
+    //  built the same way but keeping each cell's bounding box (meshSearch
+    //  works it out again at every test: 2 % of a thesis step)
+    autoPtr<indexedOctree<treeDataCell>> cellTree_;
     //- This rank's processor-boundary faces (none in a serial run)
     autoPtr<indexedOctree<treeDataFace>> processorFaces_;
     //- This rank's wall faces (every non-coupled boundary face)
@@ -53,11 +67,24 @@ public:
         return mesh_;
     }
 
+    //- The other ranks whose bounding box holds the point: those that may
+    //  hold a bead this rank does not
+    void ranksHolding(const point& x, DynamicList<label>& ranks) const;
+
+    //- The other ranks whose bounding box the sphere (x, r) overlaps:
+    //  those in whose cells part of the bead may lie
+    void ranksReached
+    (
+        const point& x,
+        const scalar r,
+        DynamicList<label>& ranks
+    ) const;
+
     //- Can the sphere (x, r), centred in no local cell, still overlap a
     //  local cell? Only through one of this rank's processor faces (walls
-    //  aside): every rank sees every particle, and on each the divided
-    //  model would otherwise search 19 points of every particle whose
-    //  sphere is inside its (ragged, overlapping) bounding box
+    //  aside): a rank is handed every bead whose sphere overlaps its
+    //  (ragged) bounding box, and the divided model would otherwise search
+    //  19 points of each
     bool reachesFromOutside(const point& x, const scalar r) const;
 
     //- A point just outside the fluid (a particle pressed into a wall by a
