@@ -17,6 +17,7 @@ import time
 
 import numpy as np
 import pytest
+from foamlib import FoamFieldFile
 
 from stirtank_orchestrator.case_model.io import load
 
@@ -68,6 +69,14 @@ def test_thesis_preset_runs_its_interval_within_the_guards(tmp_path):
     assert np.all(rows[:, 2] == 0) and np.all(rows[:, 3] == 0)
     assert rows[0, 1] > 1000  # the first batch of a 62,904-bead charge over 1 s
     assert np.all(np.isfinite(rows))
+    # each bead's volume is counted once, on whichever ranks it lies: eps = 1 - solid/V
+    # can pass 1 only where a bead near the ranks' boundary was given out twice and the
+    # excess taken back from its centre cell (the field is written with 12 digits)
+    for part in sorted(case.glob("processor*")):
+        latest = max((d for d in part.iterdir() if re.fullmatch(r"[0-9.]+", d.name)),
+                     key=lambda d: float(d.name))
+        eps = np.asarray(FoamFieldFile(latest / "voidfraction").internal_field, float)
+        assert eps.max() <= 1 + 1e-11, (part.name, latest.name, eps.max())
     report = json.loads((case / "run.json").read_text())
     assert report["status"] == "interrupted"
     flow = report["initial_flow"]

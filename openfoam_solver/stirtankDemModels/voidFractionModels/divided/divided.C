@@ -77,8 +77,18 @@ Foam::scalar Foam::voidFractionModels::divided::add
         // belongs to a third cell: both neighbours get it and the cell gives
         // it up twice, so the total stays Vp. The
         // lattice (a few points per particle) is left for particles at a
-        // processor or cyclic face, whose other side another rank fills
-        if (locator_.crossedFaces(x, radius, cell, faces_, depths_))
+        // processor or cyclic face, whose other side another rank fills, and
+        // for those within their radius of any of this rank's processor
+        // faces: such a sphere can reach another rank's cells past a
+        // neighbour cell's processor face without crossing one of its own
+        // cell, and that rank adds the points in its cells (with the caps
+        // here as well, 20-30 beads a step of the thesis run at np 2 were
+        // counted up to 1.5 times, and a few cells got a void fraction > 1)
+        if
+        (
+            !locator_.reachesFromOutside(x, radius)
+         && locator_.crossedFaces(x, radius, cell, faces_, depths_)
+        )
         {
             const fvMesh& mesh = locator_.mesh();
             // the cap beyond each crossed internal face (0 for a wall face)
