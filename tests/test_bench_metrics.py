@@ -155,5 +155,8 @@ def test_rates_from_the_moving_scene_price_a_run():
              "dem_steps_per_coupling_step": 50}
     rates = machine_rates(scene)
     assert rates["cfd_cell_iterations_per_core_s"] == pytest.approx(45697 * 4 / 1.0)
+    # one pressure solve per outer corrector: 5/8 of an iteration of the rates' four
+    light = machine_rates(scene | {"fluid_iteration_weight": 0.625})
+    assert light["cfd_cell_iterations_per_core_s"] == pytest.approx(45697 * 4 * 0.625)
     assert rates["dem_particle_steps_per_core_s"] == pytest.approx(62904 * 50 / 1.0)
     assert rates["coupling_particles_per_core_s"] == pytest.approx(62904 / 0.3)

@@ -97,6 +97,25 @@ def test_openfoam_reads_the_steady_initial_flow_dictionaries(demo, tmp_path):
     assert control["endTime"] == spec.schedule.steady_iterations and control["deltaT"] == 1
 
 
+@pytest.mark.parametrize(("preset", "correctors", "non_orthogonal"),
+                         [("thesis-550rpm", 1, 0), ("demo", 2, 1)])
+def test_pimple_solves_the_pressure_as_the_spec_says(tmp_path, preset, correctors,
+                                                     non_orthogonal):
+    """The thesis preset's outer correctors solve the pressure once each; a PISO-like
+    case (one outer corrector) keeps two correctors with a non-orthogonal solve each."""
+    from foamlib import FoamFile
+
+    from stirtank_orchestrator.case.openfoam_files import write_system
+    from stirtank_orchestrator.case_model import from_preset
+
+    spec = from_preset(preset)
+    write_system(tmp_path, spec, n_procs=2)
+    _foam_reads(tmp_path, ["system/fvSolution"])
+    pimple = FoamFile(tmp_path / "system/fvSolution")["PIMPLE"]
+    assert pimple["nCorrectors"] == spec.numerics.n_correctors == correctors
+    assert pimple["nNonOrthogonalCorrectors"] == non_orthogonal
+
+
 def test_mrf_omega_from_rpm_and_time_steps(demo):
     case, spec = demo
     # foamDictionary prints 6 digits; the file holds 57.595865

@@ -12,6 +12,7 @@ from stirtank_orchestrator.case.cost import (
     STARTUP_S,
     estimate,
     estimated_cells,
+    fluid_iteration_weight,
     machine_rates,
     mean_beads,
 )
@@ -51,7 +52,9 @@ def test_suspension_cost_grows_with_the_simulated_time():
     short, long = (estimate(_thesis(end_time=t), 2, cells=45_697, rates=RATES)
                    for t in (10.0, 20.0))
     n, p = plan(short_spec := _thesis(end_time=10.0)).n_particles, plan(_thesis())
-    per_step = (short_spec.numerics.n_outer_correctors * 45_697 / 1e5
+    outer = short_spec.numerics.n_outer_correctors * fluid_iteration_weight(
+        short_spec.numerics)
+    per_step = (outer * 45_697 / 1e5
                 + n * p.dem_steps_per_cfd / 1e6 + n / 1e5)
     assert long.coupled_s - short.coupled_s == pytest.approx(10_000 * per_step / 2, rel=1e-9)
     assert long.initial_flow_s == short.initial_flow_s
@@ -63,7 +66,8 @@ def test_a_steady_start_then_spin_up_costs_both():
     kw = {"steady_iterations": 2000, "spinup_time": 1.0}
     both, steady, spin = (estimate(_thesis(initial_flow=m, **kw), 2, cells=45_697, rates=RATES)
                           for m in ("steady-transient", "steady", "transient"))
-    outer = from_preset("thesis-550rpm").numerics.n_outer_correctors
+    num = from_preset("thesis-550rpm").numerics
+    outer = num.n_outer_correctors * fluid_iteration_weight(num)
     work = (2000 + 1000 * outer) * 45_697 / 1e5 / 2
     assert both.initial_flow_s - STARTUP_S == pytest.approx(work, rel=1e-9)
     assert both.initial_flow_s == pytest.approx(steady.initial_flow_s + spin.initial_flow_s
@@ -79,10 +83,33 @@ def test_core_hours_are_wall_times_ranks_and_startup_is_counted():
 
 
 def test_the_spin_up_estimate_matches_the_thesis_run():
-    """The default rates give the thesis run's measured 5 s spin-up (3,089 s at np 2)."""
-    cost = estimate(from_preset("thesis-550rpm"), 2, cells=45_697,
+    """The default rates give the thesis run's measured 5 s spin-up (3,089 s at np 2),
+    which solved the pressure four times per outer corrector."""
+    spec = _with_solves(from_preset("thesis-550rpm"), correctors=2, non_orthogonal=1)
+    cost = estimate(spec, 2, cells=45_697,
                     rates=machine_rates() | {"cfd_cell_iterations_per_core_s": 1.48e5})
     assert cost.initial_flow_s == pytest.approx(3089, rel=0.05)
+
+
+def _with_solves(spec, correctors, non_orthogonal):
+    return spec.model_copy(update={"numerics": spec.numerics.model_copy(update={
+        "n_correctors": correctors, "n_non_orthogonal_correctors": non_orthogonal})})
+
+
+@pytest.mark.parametrize(("correctors", "non_orthogonal", "weight"),
+                         [(2, 1, 1.0), (2, 0, 0.75), (1, 0, 0.625), (3, 1, 1.25)])
+def test_a_fluid_iteration_is_priced_by_its_pressure_solves(correctors, non_orthogonal,
+                                                            weight):
+    """The rates' iteration has 4 solves and other work worth 4: k solves cost (4 + k) / 8
+    of it (measured 0.837 / 0.642 / 0.509 s per step at k = 4 / 2 / 1: 0.77 and 0.61)."""
+    spec = _with_solves(from_preset("thesis-550rpm"), correctors, non_orthogonal)
+    assert fluid_iteration_weight(spec.numerics) == pytest.approx(weight, rel=1e-12)
+    no_beads = spec.model_copy(update={"schedule": spec.schedule.model_copy(
+        update={"initial_flow": "transient"})})
+    base = _with_solves(no_beads, 2, 1)
+    flow, flow_base = (estimate(s, 2, cells=45_697, rates=RATES).initial_flow_s - STARTUP_S
+                       for s in (no_beads, base))
+    assert flow == pytest.approx(weight * flow_base, rel=1e-12)
 
 
 def test_rates_file_overrides_the_defaults(tmp_path, monkeypatch):

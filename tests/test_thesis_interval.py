@@ -2,9 +2,12 @@
 at dt_CFD = 1e-3 s (Courant ~6) gives the liquid and the beads of a 5x smaller step
 (Courant ~1.2) within the thesis's own acceptance for mesh independence (§4.3.2, Eq. 66:
 velocity NRMSD <= 2.5 %, torque within 1.5 %), the beads' mean velocity within 2.5 %.
-Measured here: NRMSD of U_z 0.7 %, spin-up torque 0.3 %, bead velocity 1.3 %."""
+The preset solves the pressure once per outer corrector; the reference four times (two
+correctors, each with a non-orthogonal solve), so the test judges both savings at once.
+Measured here: NRMSD of U_z 0.7 %, spin-up torque 0.3 %, bead velocity 1.0 %."""
 
 import pytest
+from foamlib import FoamFile
 
 from stirtank_orchestrator.case_model import from_preset
 from stirtank_orchestrator.stability.interval import PRESET_DT, compare
@@ -21,3 +24,10 @@ def test_thesis_interval_matches_a_five_times_smaller_step(tmp_path):
     big, small = result["preset"], result["small_step"]
     assert big["beads"] == small["beads"] == 6290
     assert 2 < big["max_courant"] < 10 and small["max_courant"] < 2
+    # each run solved the pressure as the docstring says
+    pimple = {name: FoamFile(tmp_path / name / "system" / "fvSolution")["PIMPLE"]
+              for name in ("interval-0.001", "interval-0.0002")}
+    assert (pimple["interval-0.001"]["nCorrectors"],
+            pimple["interval-0.001"]["nNonOrthogonalCorrectors"]) == (1, 0)
+    assert (pimple["interval-0.0002"]["nCorrectors"],
+            pimple["interval-0.0002"]["nNonOrthogonalCorrectors"]) == (2, 1)

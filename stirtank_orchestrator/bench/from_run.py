@@ -18,7 +18,11 @@ from typing import Any
 
 from stirtank_orchestrator.bench import metrics
 from stirtank_orchestrator.bench.timing import window_seconds
-from stirtank_orchestrator.case.cost import meshed_cells
+from stirtank_orchestrator.case.cost import (
+    fluid_iteration_weight,
+    meshed_cells,
+    pressure_solves,
+)
 from stirtank_orchestrator.case.floor import cfd_alone, checkpoints, dem_alone
 from stirtank_orchestrator.case.scratch_runs import resume_copy, solver_args
 from stirtank_orchestrator.case_model import CaseSpec, load, plan
@@ -108,5 +112,7 @@ def bench_run_scene(scene: str, run: Path, work: Path, repeats: int, window: int
         "runs_s": runs,
         **metrics.scene_figures(med, particles, dem_steps, one, two),
         "n_outer_correctors": spec.numerics.n_outer_correctors,
+        "pressure_solves_per_outer": pressure_solves(spec.numerics),
+        "fluid_iteration_weight": fluid_iteration_weight(spec.numerics),
         "iterations": {}, "iteration_note": "",
     }

@@ -27,6 +27,7 @@ from stirtank_orchestrator.bench.scenes import (
     bench_spec,
 )
 from stirtank_orchestrator.bench.tables import TARGETS
+from stirtank_orchestrator.case.cost import fluid_iteration_weight, pressure_solves
 from stirtank_orchestrator.case_model import plan
 from stirtank_orchestrator.runner.progress import read_coupling_log
 
@@ -81,6 +82,8 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         **metrics.scene_figures(med, particles, dem_steps, split,
                                 metrics.phase_split(split_rows_np2) if np2 else None),
         "n_outer_correctors": spec.numerics.n_outer_correctors,
+        "pressure_solves_per_outer": pressure_solves(spec.numerics),
+        "fluid_iteration_weight": fluid_iteration_weight(spec.numerics),
         "iterations": iterations, "iteration_note": note,
     }
 
@@ -144,7 +147,9 @@ def machine_rates(scene: dict[str, Any]) -> dict[str, Any]:
     beads, cells = scene["n_particles_in_window"], scene["cells"]
     coupling = sum(split[k]["seconds_per_step"] for k in metrics.COUPLING_PHASES)
     return {
+        # in the rates' iterations of 4 pressure solves (case.cost.fluid_iteration_weight)
         "cfd_cell_iterations_per_core_s": cells * scene["n_outer_correctors"]
+        * scene.get("fluid_iteration_weight", 1.0)
         / (split["fluid"]["seconds_per_step"] * ranks),
         "dem_particle_steps_per_core_s": beads * scene["dem_steps_per_coupling_step"]
         / (split["dem"]["seconds_per_step"] * ranks),

@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from stirtank_orchestrator.case_model import CaseSpec, plan
+from stirtank_orchestrator.case_model.model import Numerics
 from stirtank_orchestrator.contracts import PLAN_FILE
 from stirtank_orchestrator.templates import REPO_ROOT
 
@@ -37,6 +38,13 @@ DEFAULT_RATES = {
     "source": "thesis-550rpm run, np 2 (validation/thesis-550rpm)",
 }
 RATES_FILE = REPO_ROOT / "bench" / "rates.json"
+#: the rates' fluid iteration (an outer corrector) holds 4 pressure solves (2 correctors,
+#: each with one non-orthogonal solve); the rest of it (momentum, turbulence, assembly)
+#: costs about as much as this many solves: on the thesis run's 7 s state at np 1 a step
+#: of 4 outer correctors took 0.837 / 0.642 / 0.509 s with 4 / 2 / 1 solves in each
+#: (2026-12-18), which (4 + k) / 8 gives within 3 %
+RATES_PRESSURE_SOLVES = 4
+OTHER_WORK_IN_SOLVES = 4.0
 #: cells of a gmsh tet mesh with bulk size h in a liquid volume V: 9.0 V/h^3, plus the
 #: refinement about an impeller; fitted to the thesis tank's meshes at h = 20, 14.2, 7.6
 #: and 6.2 mm (19,132 / 45,697 / 262,510 / 470,488 cells) within 10 %
@@ -144,6 +152,17 @@ def meshed_cells(case_dir: Path) -> int | None:
     return int(cells) if isinstance(cells, (int, float)) and cells > 0 else None
 
 
+def pressure_solves(num: Numerics) -> int:
+    """Pressure solves per outer corrector."""
+    return num.n_correctors * (1 + num.n_non_orthogonal_correctors)
+
+
+def fluid_iteration_weight(num: Numerics) -> float:
+    """One outer corrector of ``num`` in the rates' fluid iterations (1 at 4 solves)."""
+    return ((OTHER_WORK_IN_SOLVES + pressure_solves(num))
+            / (OTHER_WORK_IN_SOLVES + RATES_PRESSURE_SOLVES))
+
+
 def estimate(spec: CaseSpec, n_procs: int, cells: int | None = None,
              rates: dict[str, object] | None = None) -> CostEstimate:
     """The cost of ``spec`` at ``n_procs`` ranks; ``cells`` from the mesh when known."""
@@ -153,17 +172,18 @@ def estimate(spec: CaseSpec, n_procs: int, cells: int | None = None,
     couple = float(rates["coupling_particles_per_core_s"])  # type: ignore[arg-type]
     n_cells = cells if cells is not None else estimated_cells(spec)
     s, num, pl = spec.schedule, spec.numerics, plan(spec)
+    outer = num.n_outer_correctors * fluid_iteration_weight(num)
     if spec.impeller is None or s.initial_flow == "none":
         flow_iterations = 0.0
     else:
         flow_iterations = 0.0 if s.initial_flow == "steady" else (
-            math.ceil(s.spinup_time / num.cfd_dt) * num.n_outer_correctors)
+            math.ceil(s.spinup_time / num.cfd_dt) * outer)
         if s.initial_flow in ("steady", "steady-transient"):
             flow_iterations += float(s.steady_iterations)
     steps = math.ceil(s.end_time / num.cfd_dt - 1e-9)
     beads = mean_beads(spec)
     flow_core_s = flow_iterations * n_cells / cfd
-    coupled_core_s = steps * (num.n_outer_correctors * n_cells / cfd
+    coupled_core_s = steps * (outer * n_cells / cfd
                               + beads * pl.dem_steps_per_cfd / dem
                               + (beads / couple if pl.coupled else 0.0))
     flow_s = flow_core_s / n_procs + (STARTUP_S if flow_iterations else 0.0)

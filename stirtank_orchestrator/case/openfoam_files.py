@@ -137,7 +137,8 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                   algorithm="SIMPLE", algorithm_body=body, relaxation=relax)
     else:
         body = (f"    momentumPredictor yes;\n    nOuterCorrectors {n.n_outer_correctors};\n"
-                f"    nCorrectors     {n.n_correctors};\n    nNonOrthogonalCorrectors 1;\n"
+                f"    nCorrectors     {n.n_correctors};\n"
+                f"    nNonOrthogonalCorrectors {n.n_non_orthogonal_correctors};\n"
                 "    pRefCell        0;\n    pRefValue       0;\n"
                 # the solver's checks when it runs without particles (liquid spin-up)
                 f"    checks {{ maxCourant {n.max_courant!r}; }}")

@@ -229,7 +229,12 @@ class Numerics(Section):
                           "comparing runs bead by bead)", ge=6, le=17)
     max_courant: float = _f(2.0, "stop the run above this Courant number", "",
                             "1-5", gt=0, le=50)
-    n_correctors: int = _f(2, "PIMPLE pressure correctors", "", "2", ge=1, le=10)
+    n_correctors: int = _f(2, "PIMPLE pressure correctors per outer corrector", "",
+                           "2 | 1 with outer correctors", ge=1, le=10)
+    n_non_orthogonal_correctors: int = _f(
+        1, "pressure solves per corrector beyond the first (the tet meshes' explicit "
+        "non-orthogonal part)", "", "1 | 0 with outer correctors, whose loop already "
+        "iterates that part", ge=0, le=5)
     n_outer_correctors: int = _f(
         1, "PIMPLE outer correctors per CFD step (above 1: under-relaxed, last one not)", "",
         "1 (PISO-like, Courant < ~2) | 3-6 for Courant 2-10 (thesis interval on the "

@@ -32,10 +32,14 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
                          "end_time": 7.1},
             # the thesis's interval puts Courant ~6 at the blade tips of the coarse tet
             # mesh: four under-relaxed PIMPLE outer correctors keep each step converged
-            # there (one corrector diverges at t = 0.001 s, Co 6.9)
+            # there (one corrector diverges at t = 0.001 s, Co 6.9). One pressure
+            # solve in each (no second corrector, no non-orthogonal one: the outer loop
+            # iterates both) costs 39 % less fluid time than four and gives the same
+            # answer against the 5x smaller step (validation/thesis-550rpm/interval.json)
             "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 1.0e-3, "mesh_level": "coarse",
                          "write_interval": 0.5, "dump_interval": 0.05,
-                         "n_outer_correctors": 4, "max_courant": 10.0},
+                         "n_outer_correctors": 4, "n_correctors": 1,
+                         "n_non_orthogonal_correctors": 0, "max_courant": 10.0},
         },
     ),
     "demo": (

@@ -6,7 +6,10 @@ measurement: the thesis-tank case of the stability matrix (0.05 s liquid start f
 rest, the first 6,290-bead insertion batch, 0.02 s coupled) is run at 1e-3 s and at
 2e-4 s (Courant ~1.2) and compared with the thesis's own acceptance for mesh
 independence (§4.3.2, Eq. 66): velocity NRMSD <= 2.5 % and torque within 1.5 %, applied
-here to the time step. The beads' mean velocity is held to the same 2.5 %.
+here to the time step. The beads' mean velocity is held to the same 2.5 %. The small step
+is the reference, so it keeps every pressure solve the preset may leave out
+(``REFERENCE_SOLVES``): the comparison judges the preset's interval and its PIMPLE
+settings together.
 """
 
 from __future__ import annotations
@@ -35,6 +38,8 @@ END = 0.02  # s coupled
 NRMSD_LIMIT, TORQUE_LIMIT, BEAD_LIMIT = 0.025, 0.015, 0.025
 #: the liquid start's torque is averaged over its last this many seconds
 TORQUE_WINDOW = 0.01
+#: the reference's pressure solves: two correctors, each with a non-orthogonal one
+REFERENCE_SOLVES = {"n_correctors": 2, "n_non_orthogonal_correctors": 1}
 
 
 @dataclass(frozen=True)
@@ -55,10 +60,11 @@ def nrmsd(u: np.ndarray, ref: np.ndarray) -> float:
     return float(np.sqrt(np.mean((u - ref) ** 2)) / (ref.max() - ref.min()))
 
 
-def _run(work: Path, cfd_dt: float, n_procs: int) -> tuple[Window, np.ndarray]:
+def _run(work: Path, cfd_dt: float, n_procs: int,
+         numerics: dict[str, object] | None = None) -> tuple[Window, np.ndarray]:
     over = _merge(THESIS_TANK, {"schedule": {"end_time": END},
                                 "numerics": {"cfd_dt": cfd_dt, "write_interval": END / 2,
-                                             "dump_interval": END / 4}})
+                                             "dump_interval": END / 4, **(numerics or {})}})
     spec = scene_spec(f"interval-{cfd_dt:g}", over, "thesis-550rpm")
     case = work / spec.name
     t0 = time.perf_counter()
@@ -78,11 +84,13 @@ def _run(work: Path, cfd_dt: float, n_procs: int) -> tuple[Window, np.ndarray]:
                   bead_mean_vz=float(last.velocities[:, 2].mean()), beads=int(last.n)), u
 
 
-def compare(work: Path, n_procs: int = 2) -> dict[str, object]:
-    """Both intervals on the same window, and the differences the limits judge."""
+def compare(work: Path, n_procs: int = 2,
+            candidate: dict[str, object] | None = None) -> dict[str, object]:
+    """Both intervals on the same window, and the differences the limits judge;
+    ``candidate``: numerics tried on the preset's interval instead of its own."""
     work.mkdir(parents=True, exist_ok=True)
-    big, u_big = _run(work, PRESET_DT, n_procs)
-    small, u_small = _run(work, SMALL_DT, n_procs)
+    big, u_big = _run(work, PRESET_DT, n_procs, candidate)
+    small, u_small = _run(work, SMALL_DT, n_procs, REFERENCE_SOLVES)
     rel = {"spinup_torque": abs(big.spinup_torque / small.spinup_torque - 1),
            "coupled_torque": abs(big.coupled_torque / small.coupled_torque - 1),
            "bead_mean_vz": abs(big.bead_mean_vz / small.bead_mean_vz - 1),
@@ -90,7 +98,9 @@ def compare(work: Path, n_procs: int = 2) -> dict[str, object]:
            "nrmsd_U": nrmsd(np.linalg.norm(u_big, axis=1), np.linalg.norm(u_small, axis=1))}
     limits = {"spinup_torque": TORQUE_LIMIT, "bead_mean_vz": BEAD_LIMIT,
               "nrmsd_Uz": NRMSD_LIMIT, "nrmsd_U": NRMSD_LIMIT}
-    return {"preset": asdict(big), "small_step": asdict(small), "difference": rel,
+    return {"preset": asdict(big), "small_step": asdict(small),
+            "small_step_solves": REFERENCE_SOLVES, "candidate": candidate or {},
+            "difference": rel,
             "limits": limits, "within": all(rel[k] <= v for k, v in limits.items()),
             "note": "coupled_torque is reported, not judged: the impeller torque right after "
                     "6,290 beads enter fluctuates step to step"}
