@@ -171,12 +171,23 @@ Foam::label Foam::demExchange::handOver(const UList<DynamicList<label>>& send)
         {
             continue;
         }
-        const scalarList& rec = recv[proci];
-        for (label j = 0; j + beadWidth <= rec.size(); j += beadWidth)
-        {
-            beads_.append(unpack(&rec[j]));
-            ++n;
-        }
+        n += unpackAll(recv[proci], beads_);
+    }
+    return n;
+}
+
+
+Foam::label Foam::demExchange::unpackAll
+(
+    const scalarList& records,
+    DynamicList<bead>& out
+)
+{
+    label n = 0;
+    for (label j = 0; j + beadWidth <= records.size(); j += beadWidth)
+    {
+        out.append(unpack(&records[j]));
+        ++n;
     }
     return n;
 }

@@ -26,6 +26,8 @@ Description
 #ifndef demExchange_H
 #define demExchange_H
 
+#include <cmath>
+
 #include "vector.H"
 #include "point.H"
 #include "label.H"
@@ -59,6 +61,8 @@ public:
 
     static void pack(const bead& b, DynamicList<scalar>& out);
     static bead unpack(const scalar* rec);
+    //- Every record of a packed list appended to out; how many
+    static label unpackAll(const scalarList& records, DynamicList<bead>& out);
 
 private:
 

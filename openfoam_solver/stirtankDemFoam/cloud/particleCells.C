@@ -176,14 +176,9 @@ Foam::label Foam::particleCells::placeAtWalls
     Pstream::gatherList(all);
     Pstream::scatterList(all);
     DynamicList<demExchange::bead> u;
-    forAll(all, proci)
+    for (const scalarList& rec : all)
     {
-        const scalarList& rec = all[proci];
-        for (label j = 0; j + demExchange::beadWidth <= rec.size();
-             j += demExchange::beadWidth)
-        {
-            u.append(demExchange::unpack(&rec[j]));
-        }
+        demExchange::unpackAll(rec, u);
     }
     const label n = u.size();
     labelList cell(n, -1);

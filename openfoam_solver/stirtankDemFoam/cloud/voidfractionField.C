@@ -61,21 +61,22 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
     scalarField& solid = tsolid.ref();
 
     // Volume that a model puts outside the mesh goes back to the centre cell;
-    // in parallel some pieces may sit on other ranks: they say how much
+    // in parallel the pieces beyond a processor face go to the rank across,
+    // which adds them and says how much it placed
     const bool spills = model_->spillsFromCentreCell();
     const bool halos = spills && Pstream::parRun();
+    // per rank: (face index there, x, y, z, volume, bead) of each piece
     List<DynamicList<scalar>> send(halos ? Pstream::nProcs() : 0);
+    DynamicList<voidFractionModel::beyondPiece> beyond;
     DynamicList<label> waiting;
     scalarList added(halos ? x.size() : 0, scalar(0));
-    DynamicList<label> ranks;
+    label proci = -1;
+    label index = -1;
     forAll(x, k)
     {
-        const scalar a = model_->add(x[k], r[k], cells[k], solid);
-        if (halos)
-        {
-            locator_.ranksReached(x[k], r[k], ranks);
-        }
-        if (!halos || ranks.empty())
+        beyond.clear();
+        const scalar a = model_->add(x[k], r[k], cells[k], solid, beyond);
+        if (beyond.empty())
         {
             if (spills)
             {
@@ -85,23 +86,27 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
         }
         added[k] = a;
         waiting.append(k);
-        for (const label proci : ranks)
+        for (const auto& piece : beyond)
         {
-            send[proci].append(x[k].x());
-            send[proci].append(x[k].y());
-            send[proci].append(x[k].z());
-            send[proci].append(r[k]);
-            send[proci].append(scalar(k));
+            locator_.acrossRanks(piece.face, proci, index);
+            DynamicList<scalar>& out = send[proci];
+            out.append(scalar(index));
+            out.append(piece.position.x());
+            out.append(piece.position.y());
+            out.append(piece.position.z());
+            out.append(piece.volume);
+            out.append(scalar(k));
         }
     }
     if (!halos)
     {
         return tsolid;
     }
-    // Other ranks' beads reaching into this rank's cells: add those parts,
-    // and say how much each got here
+    // The pieces of other ranks' beads beyond their processor faces: each
+    // is found by a walk from this side of the face it crossed
     const List<scalarList> theirs(exchangeRecords(send));
     List<DynamicList<scalar>> replies(Pstream::nProcs());
+    const vectorField& Cf = mesh_.faceCentres();
     forAll(theirs, proci)
     {
         if (proci == Pstream::myProcNo())
@@ -109,15 +114,43 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
             continue;
         }
         const scalarList& h = theirs[proci];
-        for (label j = 0; j + 5 <= h.size(); j += 5)
+        label bead = -1;
+        scalar placed = 0;
+        for (label j = 0; j + 6 <= h.size(); j += 6)
         {
-            const scalar a =
-                model_->add(point(h[j], h[j + 1], h[j + 2]), h[j + 3], -1, solid);
-            if (a > 0)
+            if (label(h[j + 5]) != bead)
             {
-                replies[proci].append(h[j + 4]);
-                replies[proci].append(a);
+                if (placed > 0)
+                {
+                    replies[proci].append(scalar(bead));
+                    replies[proci].append(placed);
+                }
+                bead = label(h[j + 5]);
+                placed = 0;
             }
+            const label facei = locator_.faceFrom(proci, label(h[j]));
+            if (facei < 0)
+            {
+                continue;
+            }
+            const point p(h[j + 1], h[j + 2], h[j + 3]);
+            const label seed = mesh_.faceOwner()[facei];
+            label exitFace = -1;
+            label c = locator_.walk(Cf[facei], seed, p, exitFace);
+            if (c < 0 && exitFace < 0)
+            {
+                c = locator_.findNear(p, seed);
+            }
+            if (c >= 0)
+            {
+                solid[c] += h[j + 4];
+                placed += h[j + 4];
+            }
+        }
+        if (placed > 0)
+        {
+            replies[proci].append(scalar(bead));
+            replies[proci].append(placed);
         }
     }
     const List<scalarList> got(exchangeRecords(replies));

@@ -29,10 +29,11 @@ Description
     which tags are still in.
 
     Each rank spreads the beads it holds. Part of a bead near the edge of
-    its cells may lie in another rank's cells: that rank gets the bead's
-    centre and radius, adds what lies in its cells and says how much, so a
-    model that returns what it could not place to the centre cell returns
-    exactly the rest.
+    its cells may lie in another rank's cells: the model names each such
+    piece with the processor face it lies beyond, the rank across gets the
+    piece and that face, adds the piece to its cell (a walk from the face)
+    and says how much it placed, so a model that returns what it could not
+    place to the centre cell returns exactly the rest.
 
 \*---------------------------------------------------------------------------*/
 

@@ -6,6 +6,7 @@
 #include "particleLocator.H"
 #include "cyclicPolyPatch.H"
 #include "processorPolyPatch.H"
+#include "processorCyclicPolyPatch.H"
 #include "Random.H"
 #include "Pstream.H"
 
@@ -49,7 +50,8 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
     periodic_(false),
     magSf_(mag(mesh.faceAreas())),
     coupledFace_(mesh.nFaces(), false),
-    rankBounds_(Pstream::nProcs())
+    rankBounds_(Pstream::nProcs()),
+    patchTo_(Pstream::nProcs(), label(-1))
 {
     // A little slack so points on the boundary are not rejected
     bounds_.inflate(1e-6);
@@ -72,6 +74,11 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
         if (isA<processorPolyPatch>(pp))
         {
             processorFaces.append(identity(pp.size(), pp.start()));
+            if (!isA<processorCyclicPolyPatch>(pp))
+            {
+                patchTo_[refCast<const processorPolyPatch>(pp).neighbProcNo()] =
+                    pp.index();
+            }
         }
         else if (!pp.coupled())
         {
@@ -129,29 +136,6 @@ void Foam::particleLocator::ranksHolding
     forAll(rankBounds_, proci)
     {
         if (proci != Pstream::myProcNo() && rankBounds_[proci].contains(p))
-        {
-            ranks.append(proci);
-        }
-    }
-}
-
-
-void Foam::particleLocator::ranksReached
-(
-    const point& x,
-    const scalar r,
-    DynamicList<label>& ranks
-) const
-{
-    ranks.clear();
-    const point p(wrap(x));
-    forAll(rankBounds_, proci)
-    {
-        if
-        (
-            proci != Pstream::myProcNo()
-         && rankBounds_[proci].overlaps(p, sqr(r))
-        )
         {
             ranks.append(proci);
         }
@@ -329,4 +313,95 @@ Foam::label Foam::particleLocator::find(const point& x, const label seed) const
     // holes in the fluid): then search the octree
     const label walked = seed >= 0 ? search_.findCell(p, seed, true) : -1;
     return walked >= 0 ? walked : cellTree_->findInside(p);
+}
+
+
+Foam::label Foam::particleLocator::walk
+(
+    const point& from,
+    const label cell,
+    const point& to,
+    label& exitFace
+) const
+{
+    // In a convex cell the segment leaves by the face whose plane it meets
+    // first among those it heads out through; none before `to`: the cell
+    // holds it. Cells this solver meets have at most a few dozen faces and
+    // a bead's points lie within a radius, so a few cells at most
+    exitFace = -1;
+    const vector d(to - from);
+    const labelUList& own = mesh_.faceOwner();
+    const labelUList& nbr = mesh_.faceNeighbour();
+    const vectorField& Sf = mesh_.faceAreas();
+    const vectorField& Cf = mesh_.faceCentres();
+    label c = cell;
+    for (label step = 0; step < 64; ++step)
+    {
+        scalar first = 1;
+        label exit = -1;
+        for (const label facei : mesh_.cells()[c])
+        {
+            const scalar sign = own[facei] == c ? 1 : -1;
+            const scalar toward = sign*(d & Sf[facei]);
+            if (toward <= 0)
+            {
+                continue;
+            }
+            const scalar at = sign*((Cf[facei] - from) & Sf[facei])/toward;
+            if (at < first)
+            {
+                first = at;
+                exit = facei;
+            }
+        }
+        if (exit < 0)
+        {
+            return c;
+        }
+        if (!mesh_.isInternalFace(exit))
+        {
+            exitFace = exit;
+            return -1;
+        }
+        c = own[exit] == c ? nbr[exit] : own[exit];
+    }
+    return -1;
+}
+
+
+bool Foam::particleLocator::acrossRanks
+(
+    const label facei,
+    label& proci,
+    label& index
+) const
+{
+    if (facei < mesh_.nInternalFaces() || !coupledFace_[facei])
+    {
+        return false;
+    }
+    const polyPatch& pp =
+        mesh_.boundaryMesh()[mesh_.boundaryMesh().whichPatch(facei)];
+    if (!isA<processorPolyPatch>(pp) || isA<processorCyclicPolyPatch>(pp))
+    {
+        return false;
+    }
+    proci = refCast<const processorPolyPatch>(pp).neighbProcNo();
+    index = facei - pp.start();
+    return true;
+}
+
+
+Foam::label Foam::particleLocator::faceFrom
+(
+    const label proci,
+    const label index
+) const
+{
+    const label patchi = patchTo_[proci];
+    if (patchi < 0 || index < 0 || index >= mesh_.boundaryMesh()[patchi].size())
+    {
+        return -1;
+    }
+    return mesh_.boundaryMesh()[patchi].start() + index;
 }

@@ -51,6 +51,9 @@ class particleLocator
     //  built the same way but keeping each cell's bounding box (meshSearch
     //  works it out again at every test: 2 % of a thesis step)
     autoPtr<indexedOctree<treeDataCell>> cellTree_;
+    //- Per rank: this rank's processor patch to it (-1: none; a
+    //  processorCyclic patch is not counted)
+    labelList patchTo_;
     //- This rank's processor-boundary faces (none in a serial run)
     autoPtr<indexedOctree<treeDataFace>> processorFaces_;
     //- This rank's wall faces (every non-coupled boundary face)
@@ -71,20 +74,8 @@ public:
     //  hold a bead this rank does not
     void ranksHolding(const point& x, DynamicList<label>& ranks) const;
 
-    //- The other ranks whose bounding box the sphere (x, r) overlaps:
-    //  those in whose cells part of the bead may lie
-    void ranksReached
-    (
-        const point& x,
-        const scalar r,
-        DynamicList<label>& ranks
-    ) const;
-
-    //- Can the sphere (x, r), centred in no local cell, still overlap a
-    //  local cell? Only through one of this rank's processor faces (walls
-    //  aside): a rank is handed every bead whose sphere overlaps its
-    //  (ragged) bounding box, and the divided model would otherwise search
-    //  19 points of each
+    //- Is one of this rank's processor faces within r of x, so that the
+    //  sphere (x, r) may reach another rank's cells?
     bool reachesFromOutside(const point& x, const scalar r) const;
 
     //- A point just outside the fluid (a particle pressed into a wall by a
@@ -123,6 +114,30 @@ public:
 
     //- Local cell holding p, or -1; seed is a cell that may hold it
     label find(const point& x, const label seed) const;
+
+    //- The cell holding to, found by walking from cell (which holds from)
+    //  along the straight segment, face by face; -1 when the segment leaves
+    //  this rank's fluid first, with exitFace the boundary face it leaves by
+    //  (a wall, processor or cyclic face; -1 when the walk did not end).
+    //  Why: a point of a bead near a processor face that lies in another
+    //  rank's cells is found in a few face tests, with the face it crossed
+    //  (findNear tests ~80 cells around before it gives up)
+    label walk
+    (
+        const point& from,
+        const label cell,
+        const point& to,
+        label& exitFace
+    ) const;
+
+    //- A face of a processor patch to a rank (not a processorCyclic one):
+    //  that rank, and the face's index in the patch; false for any other
+    //  face. Both sides of a processor boundary list its faces in the same
+    //  order, so the index names the face on the other rank too
+    bool acrossRanks(const label facei, label& proci, label& index) const;
+
+    //- The local face that rank proci calls index (acrossRanks there)
+    label faceFrom(const label proci, const label index) const;
 };
 
 } // namespace Foam

@@ -31,7 +31,8 @@ Foam::scalar Foam::voidFractionModels::centre::add
     const point&,
     const scalar radius,
     const label cell,
-    scalarField& solidVolume
+    scalarField& solidVolume,
+    DynamicList<beyondPiece>&
 ) const
 {
     if (cell < 0)

@@ -41,7 +41,8 @@ public:
         const point& x,
         const scalar radius,
         const label cell,
-        scalarField& solidVolume
+        scalarField& solidVolume,
+        DynamicList<beyondPiece>& beyond
     ) const;
 };
 

@@ -63,11 +63,19 @@ Foam::scalar Foam::voidFractionModels::divided::add
     const point& x,
     const scalar radius,
     const label cell,
-    scalarField& solidVolume
+    scalarField& solidVolume,
+    DynamicList<beyondPiece>& beyond
 ) const
 {
+    if (cell < 0)
+    {
+        return 0;
+    }
     const scalar Vp = sphereVolume(radius);
-    if (cell >= 0)
+    // Within its radius of a processor face, part of the bead may lie in
+    // another rank's cells: all of it goes by points, each point found by a
+    // walk from the centre that names the processor face it crosses
+    const bool nearRanks = locator_.reachesFromOutside(x, radius);
     {
         // Most particles lie wholly inside their cell (cells are several
         // diameters) or cross a few of its faces: the part beyond a face is a
@@ -86,7 +94,7 @@ Foam::scalar Foam::voidFractionModels::divided::add
         // counted up to 1.5 times, and a few cells got a void fraction > 1)
         if
         (
-            !locator_.reachesFromOutside(x, radius)
+            !nearRanks
          && locator_.crossedFaces(x, radius, cell, faces_, depths_)
         )
         {
@@ -124,17 +132,39 @@ Foam::scalar Foam::voidFractionModels::divided::add
             }
         }
     }
-    // A particle held by another rank (or by none) reaches this rank's cells
-    // only across a processor face: the others have nothing here
-    if (cell < 0 && !locator_.reachesFromOutside(x, radius))
-    {
-        return 0;
-    }
     const scalar dV = Vp/offsets_.size();
     scalar added = 0;
+    label proci = -1;
+    label index = -1;
     for (const vector& o : offsets_)
     {
-        const label c = locator_.findNear(x + radius*o, cell);
+        const point p(x + radius*o);
+        label c = -1;
+        if (nearRanks)
+        {
+            label exitFace = -1;
+            c = locator_.walk(x, cell, p, exitFace);
+            if (c < 0 && exitFace >= 0 && locator_.acrossRanks(exitFace, proci, index))
+            {
+                beyond.append(beyondPiece{exitFace, p, dV});
+                continue;
+            }
+            // A walk that did not end, or left by a cyclic face (the point
+            // wraps): the general search. Beyond a wall: nothing here
+            if
+            (
+                c < 0
+             && (exitFace < 0 || locator_.mesh().boundaryMesh()
+                    [locator_.mesh().boundaryMesh().whichPatch(exitFace)].coupled())
+            )
+            {
+                c = locator_.findNear(p, cell);
+            }
+        }
+        else
+        {
+            c = locator_.findNear(p, cell);
+        }
         if (c >= 0)
         {
             solidVolume[c] += dV;

@@ -10,10 +10,13 @@ Description
     faces of it gives the spherical cap beyond each internal face to the
     cell across (exact in convex cells for one face; near an edge two caps
     overlap in a small wedge that both neighbours get and the cell gives up
-    twice, so the total stays the particle's volume) and keeps the caps beyond walls; one at a processor
-    or cyclic face is cut into equal-volume pieces represented by the points
-    of a cubic lattice (pointsPerDiameter per diameter, default 3) that lie
-    inside the sphere, each piece going to the cell holding its point. A particle straddling cell faces is then shared between the
+    twice, so the total stays the particle's volume) and keeps the caps
+    beyond walls; one at a cyclic face, or within its radius of a processor
+    face, is cut into equal-volume pieces represented by the points of a
+    cubic lattice (pointsPerDiameter per diameter, default 3) that lie
+    inside the sphere, each piece going to the cell holding its point. Near
+    a processor face each point is found by a walk from the centre; one
+    beyond that face is handed to the rank across, named by the face. A particle straddling cell faces is then shared between the
     cells, so cells down to about two diameters keep a meaningful void
     fraction.
 
@@ -55,7 +58,8 @@ public:
         const point& x,
         const scalar radius,
         const label cell,
-        scalarField& solidVolume
+        scalarField& solidVolume,
+        DynamicList<beyondPiece>& beyond
     ) const;
 };
 

@@ -21,6 +21,7 @@ Description
 #include "runTimeSelectionTables.H"
 #include "scalarField.H"
 #include "particleLocator.H"
+#include "DynamicList.H"
 
 namespace Foam
 {
@@ -66,14 +67,25 @@ public:
         return true;
     }
 
+    //- A part of a particle that lies beyond one of this rank's processor
+    //  faces: the rank across adds it to its cell holding position
+    struct beyondPiece
+    {
+        label face;
+        point position;
+        scalar volume;
+    };
+
     //- Add the particle's volume to solidVolume [m3 per cell]; the centre is
-    //  in local cell (or -1 if not on this rank). Returns the volume added.
+    //  in local cell. The parts beyond a processor face go to beyond instead
+    //  (the rank across adds them there). Returns the volume added here.
     virtual scalar add
     (
         const point& x,
         const scalar radius,
         const label cell,
-        scalarField& solidVolume
+        scalarField& solidVolume,
+        DynamicList<beyondPiece>& beyond
     ) const = 0;
 };
 
