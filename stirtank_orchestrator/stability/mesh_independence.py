@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
+from stirtank_orchestrator.case.cost import pressure_solves
 from stirtank_orchestrator.case.impeller_numbers import _cell_data, impeller_numbers
 from stirtank_orchestrator.case.liquid_flow import INIT_DIR, develop_flow
 from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
@@ -119,6 +120,9 @@ def average_level(work: Path, row: dict[str, object], h_min_base: float, n_procs
     n, d = spec.impeller.rpm / 60.0, spec.impeller.diameter  # type: ignore[union-attr]
     record["power_number"] = 2 * np.pi * n * record["torque"] / (
         spec.fluid.density * n**3 * d**5)
+    # how the transient solved it (the preset's PIMPLE settings at the time)
+    record["pressure_solves_per_outer"] = pressure_solves(spec.numerics)
+    record["n_outer_correctors"] = spec.numerics.n_outer_correctors
     return record
 
 
@@ -199,7 +203,10 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
                      "failed": r["initial_flow"].get("failed"),
                      "time_averaged": {k: r["average"][k] for k in
                                        ("dt", "average_s", "torque", "torque_spread",
-                                        "power_number", "seconds")}
+                                        "power_number", "seconds")
+                                       if k in r["average"]}
+                     | {k: r["average"].get(k) for k in ("n_outer_correctors",
+                                                           "pressure_solves_per_outer")}
                      if r.get("average") else None}
              for level, r in rows.items()}
     return {"levels": table, f"against_{finest}": against, "n_procs": n_procs,
