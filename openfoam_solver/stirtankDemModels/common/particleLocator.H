@@ -70,6 +70,12 @@ public:
         return mesh_;
     }
 
+    //- Is the face on a coupled (processor or cyclic) patch?
+    bool coupled(const label facei) const
+    {
+        return coupledFace_[facei];
+    }
+
     //- The other ranks whose bounding box holds the point: those that may
     //  hold a bead this rank does not
     void ranksHolding(const point& x, DynamicList<label>& ranks) const;

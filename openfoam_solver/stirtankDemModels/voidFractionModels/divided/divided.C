@@ -72,64 +72,57 @@ Foam::scalar Foam::voidFractionModels::divided::add
         return 0;
     }
     const scalar Vp = sphereVolume(radius);
-    // Within its radius of a processor face, part of the bead may lie in
-    // another rank's cells: all of it goes by points, each point found by a
-    // walk from the centre that names the processor face it crosses
+    // Most particles lie wholly inside their cell (cells are several
+    // diameters) or cross a few of its faces: the part beyond a face is a
+    // spherical cap of height h = r - depth, given to the cell across it
+    // (kept in the cell at a wall: a bead pressed into a wall holds its
+    // volume there). Near an edge two caps overlap in a small wedge that
+    // belongs to a third cell: both neighbours get it and the cell gives it
+    // up twice, so the total stays Vp. The lattice (a few points per
+    // particle) is left for particles at a cyclic face and for those within
+    // their radius of any of this rank's processor faces: such a sphere can
+    // reach another rank's cells past a neighbour cell's processor face,
+    // which no cap of its own cell sees. Each of their points is found by a
+    // walk from the centre; one that crosses a processor face is handed to
+    // the rank across, named by that face
     const bool nearRanks = locator_.reachesFromOutside(x, radius);
+    if
+    (
+        !nearRanks
+     && locator_.crossedFaces(x, radius, cell, faces_, depths_)
+    )
     {
-        // Most particles lie wholly inside their cell (cells are several
-        // diameters) or cross a few of its faces: the part beyond a face is a
-        // spherical cap of height h = r - depth, given to the cell across it
-        // (kept in the cell at a wall: a bead pressed into a wall holds its
-        // volume there). Near an edge two caps overlap in a small wedge that
-        // belongs to a third cell: both neighbours get it and the cell gives
-        // it up twice, so the total stays Vp. The
-        // lattice (a few points per particle) is left for particles at a
-        // processor or cyclic face, whose other side another rank fills, and
-        // for those within their radius of any of this rank's processor
-        // faces: such a sphere can reach another rank's cells past a
-        // neighbour cell's processor face without crossing one of its own
-        // cell, and that rank adds the points in its cells (with the caps
-        // here as well, 20-30 beads a step of the thesis run at np 2 were
-        // counted up to 1.5 times, and a few cells got a void fraction > 1)
-        if
-        (
-            !nearRanks
-         && locator_.crossedFaces(x, radius, cell, faces_, depths_)
-        )
+        const fvMesh& mesh = locator_.mesh();
+        // the cap beyond each crossed internal face (0 for a wall face)
+        caps_.setSize(faces_.size());
+        scalar given = 0;
+        forAll(faces_, i)
         {
-            const fvMesh& mesh = locator_.mesh();
-            // the cap beyond each crossed internal face (0 for a wall face)
-            caps_.setSize(faces_.size());
-            scalar given = 0;
+            const scalar h = min(max(radius - depths_[i], scalar(0)), 2*radius);
+            caps_[i] =
+                mesh.isInternalFace(faces_[i])
+              ? constant::mathematical::pi*sqr(h)*(3*radius - h)/3
+              : 0;
+            given += caps_[i];
+        }
+        // caps summing past Vp: a cell far smaller than the particle,
+        // left to the points
+        if (given <= Vp)
+        {
             forAll(faces_, i)
             {
-                const scalar h = min(max(radius - depths_[i], scalar(0)), 2*radius);
-                caps_[i] =
-                    mesh.isInternalFace(faces_[i])
-                  ? constant::mathematical::pi*sqr(h)*(3*radius - h)/3
-                  : 0;
-                given += caps_[i];
-            }
-            // caps summing past Vp: a cell far smaller than the particle,
-            // left to the points
-            if (given <= Vp)
-            {
-                forAll(faces_, i)
+                if (caps_[i] > 0)
                 {
-                    if (caps_[i] > 0)
-                    {
-                        const label facei = faces_[i];
-                        const label nb =
-                            mesh.faceOwner()[facei] == cell
-                          ? mesh.faceNeighbour()[facei]
-                          : mesh.faceOwner()[facei];
-                        solidVolume[nb] += caps_[i];
-                    }
+                    const label facei = faces_[i];
+                    const label nb =
+                        mesh.faceOwner()[facei] == cell
+                      ? mesh.faceNeighbour()[facei]
+                      : mesh.faceOwner()[facei];
+                    solidVolume[nb] += caps_[i];
                 }
-                solidVolume[cell] += Vp - given;
-                return Vp;
             }
+            solidVolume[cell] += Vp - given;
+            return Vp;
         }
     }
     const scalar dV = Vp/offsets_.size();
@@ -151,12 +144,7 @@ Foam::scalar Foam::voidFractionModels::divided::add
             }
             // A walk that did not end, or left by a cyclic face (the point
             // wraps): the general search. Beyond a wall: nothing here
-            if
-            (
-                c < 0
-             && (exitFace < 0 || locator_.mesh().boundaryMesh()
-                    [locator_.mesh().boundaryMesh().whichPatch(exitFace)].coupled())
-            )
+            if (c < 0 && (exitFace < 0 || locator_.coupled(exitFace)))
             {
                 c = locator_.findNear(p, cell);
             }
