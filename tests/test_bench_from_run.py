@@ -31,6 +31,21 @@ def test_only_a_checkpoint_past_the_insertion_counts_as_suspended(tmp_path):
         suspended_checkpoint(tmp_path, spec)
 
 
+def test_a_run_made_before_its_preset_changed_is_named_as_such():
+    """The thesis run of session 14 solved the pressure 4 times per outer corrector;
+    the preset now solves it once: the bench says so instead of timing it silently."""
+    from stirtank_orchestrator.bench.from_run import preset_differences
+
+    spec = from_preset("thesis-550rpm-pinelli")
+    assert preset_differences(spec) == {}
+    old = spec.model_copy(update={"numerics": spec.numerics.model_copy(
+        update={"n_correctors": 2, "n_non_orthogonal_correctors": 1})})
+    assert preset_differences(old) == {"n_correctors": (2, 1),
+                                       "n_non_orthogonal_correctors": (1, 0)}
+    custom = old.model_copy(update={"name": "my-tank"})
+    assert preset_differences(custom) == {}
+
+
 @pytest.mark.slow
 @pytest.mark.solver
 def test_a_real_runs_state_is_timed_at_np1_and_np2_without_touching_the_run(tmp_path):

@@ -25,7 +25,8 @@ from stirtank_orchestrator.case.cost import (
 )
 from stirtank_orchestrator.case.floor import cfd_alone, checkpoints, dem_alone
 from stirtank_orchestrator.case.scratch_runs import resume_copy, solver_args
-from stirtank_orchestrator.case_model import CaseSpec, load, plan
+from stirtank_orchestrator.case_model import CaseSpec, from_preset, load, plan
+from stirtank_orchestrator.case_model.presets import PRESETS
 from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.runner.local import run_tool
 from stirtank_orchestrator.runner.progress import read_coupling_log
@@ -35,6 +36,22 @@ RUN_SCENES: dict[str, float | None] = {"thesis-run": None, "thesis-run-10": 2.0e
 #: the charge counts as suspended this long after the insertion ends [s] (the thesis run's
 #: indexes stop drifting from ~1.35 s)
 SUSPENDED_AFTER = 1.0
+
+
+#: the fluid solution settings a run's cost depends on, beside its models and mesh
+FLUID_SOLVES = ("n_outer_correctors", "n_correctors", "n_non_orthogonal_correctors")
+
+
+def preset_differences(spec: CaseSpec) -> dict[str, tuple[object, object]]:
+    """The fluid solution settings in which a run of a preset differs from that preset
+    as it is now (name: (run's, preset's)); none for a run not named after a preset.
+    Why: a run made before a preset changed is timed with the settings it ran with, which
+    is not what a new run of the preset costs."""
+    if spec.name not in PRESETS:
+        return {}
+    now = from_preset(spec.name).numerics
+    return {k: (getattr(spec.numerics, k), getattr(now, k)) for k in FLUID_SOLVES
+            if getattr(spec.numerics, k) != getattr(now, k)}
 
 
 def suspended_checkpoint(run: Path, spec: CaseSpec, after: float = SUSPENDED_AFTER) -> str:
@@ -79,6 +96,11 @@ def bench_run_scene(scene: str, run: Path, work: Path, repeats: int, window: int
     n = round(spec.numerics.cfd_dt / pl.dem_dt)
     echo(f"{scene}: {run} at its checkpoint t = {checkpoint} s; window {window} coupling "
          f"steps x {n} DEM steps")
+    differ = preset_differences(spec)
+    if differ:
+        echo(f"  note: the run's fluid settings differ from preset {spec.name} now: "
+             + ", ".join(f"{k} {a} (preset {b})" for k, (a, b) in differ.items())
+             + "; a new run of the preset costs what its own settings cost")
     runs: dict[str, list[float]] = {"coupled_np1": [], "coupled_np2": [], "dem": [], "cfd": [],
                                     "dem_np2": [], "cfd_np2": []}
     split: dict[int, list[dict[str, float]]] = {1: [], 2: []}
@@ -113,6 +135,7 @@ def bench_run_scene(scene: str, run: Path, work: Path, repeats: int, window: int
         **metrics.scene_figures(med, particles, dem_steps, one, two),
         "n_outer_correctors": spec.numerics.n_outer_correctors,
         "pressure_solves_per_outer": pressure_solves(spec.numerics),
+        "differs_from_preset": {k: list(v) for k, v in preset_differences(spec).items()},
         "fluid_iteration_weight": fluid_iteration_weight(spec.numerics),
         "iterations": {}, "iteration_note": "",
     }
