@@ -135,7 +135,7 @@ def bench_run_scene(scene: str, run: Path, work: Path, repeats: int, window: int
         **metrics.scene_figures(med, particles, dem_steps, one, two),
         "n_outer_correctors": spec.numerics.n_outer_correctors,
         "pressure_solves_per_outer": pressure_solves(spec.numerics),
-        "differs_from_preset": {k: list(v) for k, v in preset_differences(spec).items()},
+        "differs_from_preset": {k: list(v) for k, v in differ.items()},
         "fluid_iteration_weight": fluid_iteration_weight(spec.numerics),
         "iterations": {}, "iteration_note": "",
     }

@@ -203,8 +203,7 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
                      "failed": r["initial_flow"].get("failed"),
                      "time_averaged": {k: r["average"][k] for k in
                                        ("dt", "average_s", "torque", "torque_spread",
-                                        "power_number", "seconds")
-                                       if k in r["average"]}
+                                        "power_number", "seconds")}
                      | {k: r["average"].get(k) for k in ("n_outer_correctors",
                                                            "pressure_solves_per_outer")}
                      if r.get("average") else None}

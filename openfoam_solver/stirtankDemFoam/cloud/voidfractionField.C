@@ -70,8 +70,6 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
     DynamicList<voidFractionModel::beyondPiece> beyond;
     DynamicList<label> waiting;
     scalarList added(halos ? x.size() : 0, scalar(0));
-    label proci = -1;
-    label index = -1;
     forAll(x, k)
     {
         beyond.clear();
@@ -88,9 +86,8 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
         waiting.append(k);
         for (const auto& piece : beyond)
         {
-            locator_.acrossRanks(piece.face, proci, index);
-            DynamicList<scalar>& out = send[proci];
-            out.append(scalar(index));
+            DynamicList<scalar>& out = send[piece.proci];
+            out.append(scalar(piece.index));
             out.append(piece.position.x());
             out.append(piece.position.y());
             out.append(piece.position.z());

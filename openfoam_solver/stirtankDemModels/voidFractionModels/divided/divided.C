@@ -139,7 +139,7 @@ Foam::scalar Foam::voidFractionModels::divided::add
             c = locator_.walk(x, cell, p, exitFace);
             if (c < 0 && exitFace >= 0 && locator_.acrossRanks(exitFace, proci, index))
             {
-                beyond.append(beyondPiece{exitFace, p, dV});
+                beyond.append(beyondPiece{proci, index, p, dV});
                 continue;
             }
             // A walk that did not end, or left by a cyclic face (the point

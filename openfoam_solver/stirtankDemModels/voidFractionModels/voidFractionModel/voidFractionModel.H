@@ -68,10 +68,12 @@ public:
     }
 
     //- A part of a particle that lies beyond one of this rank's processor
-    //  faces: the rank across adds it to its cell holding position
+    //  faces: rank proci adds it to its cell holding position, walking there
+    //  from the face it calls index (particleLocator::acrossRanks)
     struct beyondPiece
     {
-        label face;
+        label proci;
+        label index;
         point position;
         scalar volume;
     };
