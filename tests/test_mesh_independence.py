@@ -168,30 +168,6 @@ def test_the_mean_velocity_is_the_mean_of_the_steps_after_the_settling_time(tmp_
     assert record["torque"] > 0 and np.isfinite(record["torque_spread"])
 
 
-def test_the_study_command_line_reads_its_averaging_time():
-    """Absent: the default average; ``none``: the steady snapshots only; anything not a
-    positive time is refused (exit 2) before any level is meshed."""
-    from stirtank_orchestrator.exit_status import BadInput
-    from stirtank_orchestrator.stability.flow_average import AVERAGE_TIME
-    from stirtank_orchestrator.stability.mesh_independence import average_time_of
-
-    assert average_time_of(None) == AVERAGE_TIME
-    assert average_time_of("none") is None and average_time_of("None") is None
-    assert average_time_of("0.25") == 0.25
-    for bad in ("0", "-1", "nan", "half"):
-        with pytest.raises(BadInput, match="AVERAGE_S"):
-            average_time_of(bad)
-
-
-def test_a_bad_averaging_time_writes_nothing(tmp_path):
-    from stirtank_orchestrator.exit_status import ExitStatus
-    from stirtank_orchestrator.stability.mesh_independence import main
-
-    work = tmp_path / "study"
-    assert main([str(work), str(tmp_path / "out.json"), "-0.5"]) == ExitStatus.BAD_INPUT
-    assert not work.exists() and not (tmp_path / "out.json").exists()
-
-
 def test_the_study_compares_each_level_with_the_finest_from_their_records(tmp_path):
     """The levels' records and snapshots as a stopped study leaves them (no solve here):
     the study's table is theirs, and each coarser level's Eq. 66 numbers are the offset over
@@ -214,7 +190,7 @@ def test_the_study_compares_each_level_with_the_finest_from_their_records(tmp_pa
             "level": level, "cells": len(c), "div_u": STEADY_DIV_U,
             "initial_flow": {"impeller": impeller, "check": {"residual_drop": {"U": 1e3}},
                              "converged": True, "seconds": 1.0}}))
-    out = study(tmp_path, levels=("coarse", "fine"), average_time=None)
+    out = study(tmp_path, levels=("coarse", "fine"))
     assert set(out["levels"]) == {"coarse", "fine"}
     assert out["levels"]["fine"]["torque"] == 0.2
     against = out["against_fine"]["coarse"]
