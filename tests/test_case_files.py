@@ -116,6 +116,28 @@ def test_pimple_solves_the_pressure_as_the_spec_says(tmp_path, preset, corrector
     assert pimple["nNonOrthogonalCorrectors"] == non_orthogonal
 
 
+def test_the_final_solves_relative_tolerances_reach_fvsolution(tmp_path):
+    """pFinal and the transported fields' Final solves take the spec's relative
+    tolerances (0 by default: to the absolute one); the steady solve has no final one."""
+    from foamlib import FoamFile
+
+    from stirtank_orchestrator.case.openfoam_files import write_system
+
+    spec = from_preset("demo")
+    num = spec.numerics.model_copy(update={"final_p_rel_tol": 1e-3, "final_u_rel_tol": 0.02})
+    for folder, numerics, p_final, u_final in (("default", spec.numerics, 0, 0),
+                                               ("set", num, 1e-3, 0.02)):
+        write_system(tmp_path / folder, spec.model_copy(update={"numerics": numerics}), 1)
+        _foam_reads(tmp_path / folder, ["system/fvSolution"])
+        solvers = FoamFile(tmp_path / folder / "system/fvSolution")["solvers"]
+        assert solvers["pFinal"]["relTol"] == p_final
+        assert solvers["p"]["relTol"] == 0.01  # the outer correctors' own, unchanged
+        final = next(v for k, v in solvers.items() if str(k).endswith('Final"'))
+        assert final["relTol"] == u_final
+    write_system(tmp_path / "steady", spec.model_copy(update={"numerics": num}), 1, steady=True)
+    assert FoamFile(tmp_path / "steady" / "system/fvSolution")["solvers"]["pFinal"]["relTol"] == 0
+
+
 def test_mrf_omega_from_rpm_and_time_steps(demo):
     case, spec = demo
     # foamDictionary prints 6 digits; the file holds 57.595865

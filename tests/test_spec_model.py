@@ -103,6 +103,8 @@ REFUSALS = [
     ("[particles]\nweight_fraction = 0.6\n", "particles.weight_fraction", "X_t < 0.55"),
     ("[particles]\ncount = 40000000\n", "particles.count", "X_t < 0.55"),
     ("[particles]\nvolume_fraction = 0.7\n", "particles.volume_fraction", "< 0.55"),
+    ("[numerics]\nfinal_p_rel_tol = 0.5\n", "numerics.final_p_rel_tol", "[0, 0.1]"),
+    ("[numerics]\nfinal_u_rel_tol = -1e-3\n", "numerics.final_u_rel_tol", "[0, 0.1]"),
 ]
 
 #: a value that breaks a rule other keys are measured by: only the key set is blamed

@@ -2,9 +2,11 @@
 at dt_CFD = 1e-3 s (Courant ~6) gives the liquid and the beads of a 5x smaller step
 (Courant ~1.2) within the thesis's own acceptance for mesh independence (§4.3.2, Eq. 66:
 velocity NRMSD <= 2.5 %, torque within 1.5 %), the beads' mean velocity within 2.5 %.
-The preset solves the pressure once per outer corrector; the reference four times (two
-correctors, each with a non-orthogonal solve), so the test judges both savings at once.
-Measured here: NRMSD of U_z 0.7 %, spin-up torque 0.3 %, bead velocity 1.0 %."""
+The preset solves the pressure once per outer corrector, and the step's last solves only
+3 (p) and 2 (U, k, epsilon) orders down; the reference four times (two correctors, each
+with a non-orthogonal solve), its last solves to the absolute tolerance, so the test
+judges these savings at once. Measured here: NRMSD of U_z 0.66 %, spin-up torque 0.16 %,
+bead velocity 0.97 %."""
 
 import pytest
 from foamlib import FoamFile
@@ -31,3 +33,8 @@ def test_thesis_interval_matches_a_five_times_smaller_step(tmp_path):
             pimple["interval-0.001"]["nNonOrthogonalCorrectors"]) == (1, 0)
     assert (pimple["interval-0.0002"]["nCorrectors"],
             pimple["interval-0.0002"]["nNonOrthogonalCorrectors"]) == (2, 1)
+    # the preset's last solves to a relative tolerance, the reference's to the absolute one
+    p_final = {name: FoamFile(tmp_path / name / "system" / "fvSolution")["solvers"]["pFinal"]
+               for name in ("interval-0.001", "interval-0.0002")}
+    assert p_final["interval-0.001"]["relTol"] == 1e-3
+    assert p_final["interval-0.0002"]["relTol"] == 0

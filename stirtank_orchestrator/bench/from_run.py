@@ -39,7 +39,8 @@ SUSPENDED_AFTER = 1.0
 
 
 #: the fluid solution settings a run's cost depends on, beside its models and mesh
-FLUID_SOLVES = ("n_outer_correctors", "n_correctors", "n_non_orthogonal_correctors")
+FLUID_SOLVES = ("n_outer_correctors", "n_correctors", "n_non_orthogonal_correctors",
+                "final_p_rel_tol", "final_u_rel_tol")
 
 
 def preset_differences(spec: CaseSpec) -> dict[str, tuple[object, object]]:

@@ -134,6 +134,7 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                  "    equations { U 0.7; \".*\" 0.7; }\n}")
         render_to(case, "system/fvSolution", "system/fvSolution.tank", p_tolerance=1e-7,
                   p_rel_tol=0.05, u_tolerance=1e-8, transported=t, transported_final=t + "Final",
+                  p_final_rel_tol="0", u_final_rel_tol="0",  # SIMPLE: no final solve
                   algorithm="SIMPLE", algorithm_body=body, relaxation=relax)
     else:
         body = (f"    momentumPredictor yes;\n    nOuterCorrectors {n.n_outer_correctors};\n"
@@ -144,7 +145,8 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                 f"    checks {{ maxCourant {n.max_courant!r}; }}")
         render_to(case, "system/fvSolution", "system/fvSolution.tank", p_tolerance=1e-7,
                   p_rel_tol=0.01, u_tolerance=1e-7, transported=t,
-                  transported_final=t + "Final", algorithm="PIMPLE", algorithm_body=body,
+                  transported_final=t + "Final", p_final_rel_tol=f"{n.final_p_rel_tol:g}",
+                  u_final_rel_tol=f"{n.final_u_rel_tol:g}", algorithm="PIMPLE", algorithm_body=body,
                   relaxation=outer_relaxation(spec))
     write_dict(case, "system/decomposeParDict", n_procs=n_procs, split=f"{n_procs} 1 1")
 

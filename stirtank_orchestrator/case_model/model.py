@@ -243,6 +243,15 @@ class Numerics(Section):
                         "last (n_outer_correctors > 1)", "", "0.2-0.5", gt=0, le=1)
     relax_u: float = _f(0.7, "U, k, epsilon under-relaxation of the outer correctors "
                         "but the last (n_outer_correctors > 1)", "", "0.5-0.9", gt=0, le=1)
+    final_p_rel_tol: float = _f(
+        0.0, "relative tolerance of the step's last pressure solve (pFinal); 0: solved to "
+        "the absolute tolerance, 1e-7", "", "0 (OpenFOAM's usual) | 1e-3 with outer "
+        "correctors, whose loop leaves the next step a 10-30 % pressure residual anyway",
+        ge=0, le=0.1)
+    final_u_rel_tol: float = _f(
+        0.0, "relative tolerance of the last outer corrector's U, k and epsilon solves "
+        "(UFinal ...); 0: to the absolute tolerance, 1e-7", "", "0 | 1e-2 with outer "
+        "correctors", ge=0, le=0.1)
 
     @model_validator(mode="before")
     @classmethod

@@ -35,11 +35,16 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
             # there (one corrector diverges at t = 0.001 s, Co 6.9). One pressure
             # solve in each (no second corrector, no non-orthogonal one: the outer loop
             # iterates both) costs 39 % less fluid time than four and gives the same
-            # answer against the 5x smaller step (validation/thesis-550rpm/interval.json)
+            # answer against the 5x smaller step (validation/thesis-550rpm/interval.json).
+            # The step's last solves go 3 orders (p) and 2 (U, k, epsilon) below their
+            # start, not to 1e-7: the outer loop hands the next step a 10-30 % pressure
+            # residual anyway, and the full solve was 22 of the step's 31 GAMG cycles
+            # (docs/scaling.md, session 17)
             "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 1.0e-3, "mesh_level": "coarse",
                          "write_interval": 0.5, "dump_interval": 0.05,
                          "n_outer_correctors": 4, "n_correctors": 1,
-                         "n_non_orthogonal_correctors": 0, "max_courant": 10.0},
+                         "n_non_orthogonal_correctors": 0, "final_p_rel_tol": 1e-3,
+                         "final_u_rel_tol": 1e-2, "max_courant": 10.0},
         },
     ),
     "demo": (

@@ -7,9 +7,9 @@ rest, the first 6,290-bead insertion batch, 0.02 s coupled) is run at 1e-3 s and
 2e-4 s (Courant ~1.2) and compared with the thesis's own acceptance for mesh
 independence (§4.3.2, Eq. 66): velocity NRMSD <= 2.5 % and torque within 1.5 %, applied
 here to the time step. The beads' mean velocity is held to the same 2.5 %. The small step
-is the reference, so it keeps every pressure solve the preset may leave out
-(``REFERENCE_SOLVES``): the comparison judges the preset's interval and its PIMPLE
-settings together.
+is the reference, so it keeps every pressure solve the preset may leave out and solves
+each step's last ones to the absolute tolerance (``REFERENCE_SOLVES``): the comparison
+judges the preset's interval and its PIMPLE settings together.
 """
 
 from __future__ import annotations
@@ -38,8 +38,10 @@ END = 0.02  # s coupled
 NRMSD_LIMIT, TORQUE_LIMIT, BEAD_LIMIT = 0.025, 0.015, 0.025
 #: the liquid start's torque is averaged over its last this many seconds
 TORQUE_WINDOW = 0.01
-#: the reference's pressure solves: two correctors, each with a non-orthogonal one
-REFERENCE_SOLVES = {"n_correctors": 2, "n_non_orthogonal_correctors": 1}
+#: the reference's pressure solves: two correctors, each with a non-orthogonal one, and
+#: the last of each step solved (p, U, k, epsilon) to the absolute tolerance
+REFERENCE_SOLVES = {"n_correctors": 2, "n_non_orthogonal_correctors": 1,
+                    "final_p_rel_tol": 0.0, "final_u_rel_tol": 0.0}
 
 
 @dataclass(frozen=True)

@@ -46,11 +46,14 @@ ITERATIONS = 2000
 
 
 def level_spec(level: str, iterations: int = ITERATIONS) -> CaseSpec:
-    """The thesis preset, no particles, its liquid flow solved steady on ``level``."""
+    """The thesis preset, no particles, its liquid flow solved steady on ``level``; each
+    step of a transient average solved to the absolute tolerance whatever the preset
+    allows its last solves (the study judges the mesh, and its kept records were made so)."""
     data = _merge(preset_data("thesis-550rpm"), {
         "particles": {"count": 0, "weight_fraction": None},
         "schedule": {"initial_flow": "steady", "steady_iterations": iterations},
-        "numerics": {"mesh_level": level, "mesh_size": None},
+        "numerics": {"mesh_level": level, "mesh_size": None, "final_p_rel_tol": 0.0,
+                     "final_u_rel_tol": 0.0},
     })
     data["name"] = f"thesis-flow-{level}"
     return CaseSpec.model_validate(data)
