@@ -186,6 +186,17 @@ def test_liggghts_script_is_ready_for_the_solver(demo):
                                                                          "impeller.stl"]
 
 
+def test_neighbour_bins_are_as_wide_as_the_neighbour_cutoff(demo):
+    # the cutoff of a monodisperse charge is the contact distance d_p plus the skin: bins
+    # of that width make the stencil 3 x 3 x 3 (LIGGGHTS' default, half, makes it 5 wide)
+    script = (demo[0] / "in.liggghts").read_text()
+    skin = float(re.search(r"^neighbor\s+(\S+) bin$", script, re.M).group(1))
+    size = float(re.search(r"^neigh_modify\s+delay 0 binsize (\S+)$", script, re.M).group(1))
+    d = demo[1].particles.diameter
+    assert skin == pytest.approx(0.5 * d, rel=1e-12)
+    assert size == pytest.approx(d + skin, rel=1e-12)
+
+
 def test_no_mrf_and_no_turbulence_in_an_unstirred_laminar_scene(settling):
     case, _ = settling
     assert not (case / "constant" / "MRFProperties").exists()

@@ -91,9 +91,10 @@ def test_the_spin_up_estimate_matches_the_thesis_run():
     assert cost.initial_flow_s == pytest.approx(3089, rel=0.05)
 
 
-def _with_solves(spec, correctors, non_orthogonal):
+def _with_solves(spec, correctors, non_orthogonal, final_p=0.0, final_u=0.0):
     return spec.model_copy(update={"numerics": spec.numerics.model_copy(update={
-        "n_correctors": correctors, "n_non_orthogonal_correctors": non_orthogonal})})
+        "n_correctors": correctors, "n_non_orthogonal_correctors": non_orthogonal,
+        "final_p_rel_tol": final_p, "final_u_rel_tol": final_u})})
 
 
 @pytest.mark.parametrize(("correctors", "non_orthogonal", "weight"),
@@ -126,3 +127,19 @@ def test_check_prints_the_cost_and_warns_above_the_threshold(tmp_path):
     result = CliRunner().invoke(check_command, ["--np", "8", str(tmp_path)])
     assert "estimated cost at --np 8" in result.output and "core-hours" in result.output
     assert "warning: this run is estimated at" in result.output and "days" in result.output
+
+
+@pytest.mark.parametrize(("final_p", "final_u", "factor"),
+                         [(1e-3, 1e-2, 0.78), (1e-2, 0.1, 0.78), (1e-4, 1e-2, 1.0),
+                          (1e-3, 0.0, 1.0), (0.0, 0.0, 1.0)])
+def test_loose_last_solves_are_priced_as_measured(final_p, final_u, factor):
+    """The preset's last solves (p 1e-3, U k epsilon 1e-2) cost 0.156 / 0.200 of the full
+    step (interleaved A/B, docs/scaling.md); anything tighter is priced as the full solve."""
+    spec = _with_solves(from_preset("thesis-550rpm"), 1, 0, final_p, final_u)
+    assert fluid_iteration_weight(spec.numerics) == pytest.approx(0.625 * factor,
+                                                                  rel=1e-12)
+
+
+def test_the_thesis_preset_is_priced_with_its_loose_last_solves():
+    num = from_preset("thesis-550rpm").numerics
+    assert fluid_iteration_weight(num) == pytest.approx(0.625 * 0.78, rel=1e-12)

@@ -45,6 +45,13 @@ RATES_FILE = REPO_ROOT / "bench" / "rates.json"
 #: (2026-12-18), which (4 + k) / 8 gives within 3 %
 RATES_PRESSURE_SOLVES = 4
 OTHER_WORK_IN_SOLVES = 4.0
+#: the step's last solves stopped at relative tolerances (``numerics.final_p_rel_tol``,
+#: ``final_u_rel_tol``) of at least these (p; U, k, epsilon) instead of the absolute 1e-7
+#: the rates' steps reached: the thesis preset's single-phase step took 0.156 s against
+#: 0.200 s at np 2, interleaved A/B (docs/scaling.md, session 17). Looser settings are
+#: priced the same; tighter ones, between these and 0, as the full solve (an upper bound)
+LOOSE_FINAL_TOLERANCES = (1e-3, 1e-2)
+LOOSE_FINAL_FACTOR = 0.78
 #: cells of a gmsh tet mesh with bulk size h in a liquid volume V: 9.0 V/h^3, plus the
 #: refinement about an impeller; fitted to the thesis tank's meshes at h = 20, 14.2, 7.6
 #: and 6.2 mm (19,132 / 45,697 / 262,510 / 470,488 cells) within 10 %
@@ -157,10 +164,19 @@ def pressure_solves(num: Numerics) -> int:
     return num.n_correctors * (1 + num.n_non_orthogonal_correctors)
 
 
+def loose_final_solves(num: Numerics) -> bool:
+    """Whether the step's last solves stop at the relative tolerances
+    :data:`LOOSE_FINAL_FACTOR` was measured with, or looser."""
+    p_tol, u_tol = LOOSE_FINAL_TOLERANCES
+    return num.final_p_rel_tol >= p_tol and num.final_u_rel_tol >= u_tol
+
+
 def fluid_iteration_weight(num: Numerics) -> float:
-    """One outer corrector of ``num`` in the rates' fluid iterations (1 at 4 solves)."""
-    return ((OTHER_WORK_IN_SOLVES + pressure_solves(num))
-            / (OTHER_WORK_IN_SOLVES + RATES_PRESSURE_SOLVES))
+    """One outer corrector of ``num`` in the rates' fluid iterations (1 at 4 solves, the
+    step's last ones to the absolute tolerance)."""
+    weight = ((OTHER_WORK_IN_SOLVES + pressure_solves(num))
+              / (OTHER_WORK_IN_SOLVES + RATES_PRESSURE_SOLVES))
+    return weight * LOOSE_FINAL_FACTOR if loose_final_solves(num) else weight
 
 
 def estimate(spec: CaseSpec, n_procs: int, cells: int | None = None,

@@ -39,6 +39,22 @@ from stirtank_orchestrator.liggghts.scripts import (
 from stirtank_orchestrator.mesh.inscribed import inscribed_radius
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
 
+#: neighbour skin over d_p, and the box's padding beyond the tank in d_p
+SKIN_OVER_DIAMETER = 0.5
+PAD_OVER_DIAMETER = 2.0
+
+
+def neighbour_bin(diameter: float) -> float:
+    """LIGGGHTS' neighbour bin: the neighbour cutoff itself (contact at d_p, plus the skin).
+
+    Why: LIGGGHTS' default, half the cutoff, makes each bead scan a 5-bin-wide stencil,
+    mostly empty bins at a few vol% of solids; bins of the cutoff scan 27. The pairs found
+    are the same, in another order. On the thesis run's suspended state (62,904 beads, one
+    rank, 2,000 DEM steps) the neighbour builds took 12.8 s against 7.6 s and the run 30.4 s
+    against 23.2 s; bins of 0.67x, 1.17x and 1.33x the cutoff were slower (docs/scaling.md,
+    session 18)."""
+    return (1.0 + SKIN_OVER_DIAMETER) * diameter
+
 MESH_DIR = "meshes"
 #: what ``write_walls`` measured (the tube radius), beside the wall files
 WALLS_FILE = "walls.json"
@@ -197,7 +213,7 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
     checkpoint's step, so nothing is inserted twice, and the others draw as they would have.
     """
     p, n = spec.particles, spec.numerics
-    pad = 2.0 * p.diameter
+    pad = PAD_OVER_DIAMETER * p.diameter
     box = (f"region          domain block {-geo.radius - pad!r} {geo.radius + pad!r} "
            f"{-geo.radius - pad!r} {geo.radius + pad!r} {-pad!r} "
            f"{geo.liquid_height + pad!r} units box\ncreate_box      1 domain")
@@ -210,7 +226,8 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
         real = f"%.{n.dump_digits}g"
         dump += f'\ndump_modify dmp format "%d %d {" ".join([real] * 10)}"'
     text = render(
-        LIGGGHTS_TEMPLATES / "stirred_tank.in", box=box, skin=0.5 * p.diameter,
+        LIGGGHTS_TEMPLATES / "stirred_tank.in", box=box, skin=SKIN_OVER_DIAMETER * p.diameter,
+        neighbour_bin=neighbour_bin(p.diameter),
         youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio,
         contact_range=contact_range_command(p.youngs_modulus),
         restitution=p.restitution, sliding_friction=p.sliding_friction,

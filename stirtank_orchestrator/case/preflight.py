@@ -14,6 +14,7 @@ import re
 import shutil
 from pathlib import Path
 
+from stirtank_orchestrator.case.liggghts_script import PAD_OVER_DIAMETER, SKIN_OVER_DIAMETER
 from stirtank_orchestrator.case_model import CaseSpec, Issue, plan
 from stirtank_orchestrator.numerical_limits import Setup, judge
 from stirtank_orchestrator.physics.references import terminal_velocity
@@ -143,9 +144,9 @@ def case_setup(spec: CaseSpec) -> Setup:
         voidfraction_min=m.voidfraction_min, keys=keys)
 
 
-#: the generator's neighbour skin over d_p and box padding in d_p (case/liggghts_script.py)
-DEM_SKIN = 0.5
-DEM_PAD = 2.0
+#: the generator's neighbour skin over d_p and box padding in d_p
+DEM_SKIN = SKIN_OVER_DIAMETER
+DEM_PAD = PAD_OVER_DIAMETER
 
 
 def dem_box_volume(spec: CaseSpec) -> float:

@@ -85,6 +85,33 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
             wallFaces.append(identity(pp.size(), pp.start()));
         }
     }
+    const cellList& cells = mesh.cells();
+    cellFaceStart_.setSize(mesh.nCells() + 1);
+    label nCellFaces = 0;
+    forAll(cells, celli)
+    {
+        cellFaceStart_[celli] = nCellFaces;
+        nCellFaces += cells[celli].size();
+    }
+    cellFaceStart_[mesh.nCells()] = nCellFaces;
+    cellFaces_.setSize(nCellFaces);
+    forAll(cells, celli)
+    {
+        label j = cellFaceStart_[celli];
+        for (const label facei : cells[celli])
+        {
+            cellFace& f = cellFaces_[j++];
+            f.Sf = mesh.faceAreas()[facei];
+            f.Cf = mesh.faceCentres()[facei];
+            f.magSf = magSf_[facei];
+            f.face = facei;
+            f.own = mesh.faceOwner()[facei] == celli;
+            f.across =
+                !mesh.isInternalFace(facei) ? label(-1)
+              : f.own ? mesh.faceNeighbour()[facei] : mesh.faceOwner()[facei];
+            f.coupled = coupledFace_[facei];
+        }
+    }
     for (direction d = 0; d < 3; ++d)
     {
         reduce(periodic_[d], orOp<bool>());
@@ -206,25 +233,38 @@ bool Foam::particleLocator::crossedFaces
     faces.clear();
     depths.clear();
     const point p(wrap(x));
-    for (const label facei : mesh_.cells()[cell])
+    for (label j = cellFaceStart_[cell]; j < cellFaceStart_[cell + 1]; ++j)
     {
-        const vector& Sf = mesh_.faceAreas()[facei];
-        const scalar magSf = magSf_[facei];
-        if (magSf < VSMALL)
+        const cellFace& f = cellFaces_[j];
+        if (f.magSf < VSMALL)
         {
             return false;
         }
-        const bool own = mesh_.faceOwner()[facei] == cell;
-        const scalar d =
-            (own ? 1.0 : -1.0)*(Sf & (mesh_.faceCentres()[facei] - p))/magSf;
+        const scalar d = (f.own ? 1.0 : -1.0)*(f.Sf & (f.Cf - p))/f.magSf;
         if (d < r)
         {
-            if (coupledFace_[facei])
+            if (f.coupled)
             {
                 return false;
             }
-            faces.append(facei);
+            faces.append(f.face);
             depths.append(d);
+        }
+    }
+    return true;
+}
+
+
+bool Foam::particleLocator::inCell(const point& p, const label celli) const
+{
+    for (label j = cellFaceStart_[celli]; j < cellFaceStart_[celli + 1]; ++j)
+    {
+        const cellFace& f = cellFaces_[j];
+        const vector proj = p - f.Cf;
+        const vector normal = f.own ? f.Sf : -f.Sf;
+        if ((normal & proj) > 0)
+        {
+            return false;
         }
     }
     return true;
@@ -248,35 +288,27 @@ Foam::label Foam::particleLocator::findNear
     // part of the divided model on the thesis mesh) would only confirm it,
     // or find a cell across a thin blade that the bead does not reach
     bool beyondOwnBoundary = false;
-    for (const label facei : mesh_.cells()[cell])
+    for (label j = cellFaceStart_[cell]; j < cellFaceStart_[cell + 1]; ++j)
     {
-        const bool own = mesh_.faceOwner()[facei] == cell;
-        const scalar s =
-            (p - mesh_.faceCentres()[facei]) & mesh_.faceAreas()[facei];
-        if ((own ? s : -s) <= 0)
+        const cellFace& f = cellFaces_[j];
+        const scalar s = (p - f.Cf) & f.Sf;
+        if ((f.own ? s : -s) <= 0)
         {
             continue;
         }
         inside = false;
-        if (!mesh_.isInternalFace(facei))
+        if (f.across < 0)
         {
             const polyPatch& pp =
-                mesh_.boundaryMesh()[mesh_.boundaryMesh().whichPatch(facei)];
+                mesh_.boundaryMesh()[mesh_.boundaryMesh().whichPatch(f.face)];
             // cyclic faces wrap: the point may be in a cell far away
             beyondOwnBoundary =
                 beyondOwnBoundary
              || !pp.coupled() || isA<processorPolyPatch>(pp);
         }
-        else
+        else if (inCell(p, f.across))
         {
-            const label nb =
-                own
-              ? mesh_.faceNeighbour()[facei]
-              : mesh_.faceOwner()[facei];
-            if (mesh_.pointInCell(p, nb, polyMesh::FACE_PLANES))
-            {
-                return nb;
-            }
+            return f.across;
         }
     }
     if (inside)
@@ -288,7 +320,7 @@ Foam::label Foam::particleLocator::findNear
     {
         for (const label c : mesh_.pointCells()[pointi])
         {
-            if (c != cell && mesh_.pointInCell(p, c, polyMesh::FACE_PLANES))
+            if (c != cell && inCell(p, c))
             {
                 return c;
             }

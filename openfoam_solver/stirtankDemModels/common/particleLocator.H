@@ -59,7 +59,32 @@ class particleLocator
     //- This rank's wall faces (every non-coupled boundary face)
     autoPtr<indexedOctree<treeDataFace>> wallFaces_;
 
+    //- One face of a cell as the per-bead tests read it
+    struct cellFace
+    {
+        vector Sf;
+        point Cf;
+        scalar magSf;
+        label face;
+        //- The cell across the face (-1: a boundary face)
+        label across;
+        //- Does the cell own the face?
+        bool own;
+        bool coupled;
+    };
+    //- Every cell's faces in one block (cellFaceStart_[celli] on, in the
+    //  order of mesh.cells()[celli]). Why: read through the cell's face list,
+    //  each face's area, centre, owner and flags are six scattered loads on
+    //  a mesh numbered otherwise than the beads; crossedFaces and findNear
+    //  were half the coupling's own time on the thesis run (perf, session 18)
+    List<cellFace> cellFaces_;
+    labelList cellFaceStart_;
+
     point wrap(const point& p) const;
+
+    //- primitiveMesh::pointInCell on the face blocks: the same test, in the
+    //  same order and arithmetic
+    bool inCell(const point& p, const label celli) const;
 
 public:
 
