@@ -140,17 +140,12 @@ def case_setup(spec: CaseSpec) -> Setup:
         smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
         collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
         blade_speed=pl.tip_speed, dem_box_volume=dem_box_volume(spec),
-        dem_skin=DEM_SKIN * p.diameter, restitution=p.restitution, drag=m.drag,
+        dem_skin=SKIN_OVER_DIAMETER * p.diameter, restitution=p.restitution, drag=m.drag,
         voidfraction_min=m.voidfraction_min, keys=keys)
-
-
-#: the generator's neighbour skin over d_p and box padding in d_p
-DEM_SKIN = SKIN_OVER_DIAMETER
-DEM_PAD = PAD_OVER_DIAMETER
 
 
 def dem_box_volume(spec: CaseSpec) -> float:
     """Volume of the LIGGGHTS box the generator writes: the tank padded by 2 d_p."""
-    pad = DEM_PAD * spec.particles.diameter
+    pad = PAD_OVER_DIAMETER * spec.particles.diameter
     side = spec.tank.diameter + 2 * pad
     return side * side * (spec.tank.liquid_height + 2 * pad)

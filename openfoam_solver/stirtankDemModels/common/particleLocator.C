@@ -48,7 +48,6 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
     bounds_(mesh.points(), false),
     globalBounds_(mesh.points(), true),
     periodic_(false),
-    magSf_(mag(mesh.faceAreas())),
     coupledFace_(mesh.nFaces(), false),
     rankBounds_(Pstream::nProcs()),
     patchTo_(Pstream::nProcs(), label(-1))
@@ -103,7 +102,7 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
             cellFace& f = cellFaces_[j++];
             f.Sf = mesh.faceAreas()[facei];
             f.Cf = mesh.faceCentres()[facei];
-            f.magSf = magSf_[facei];
+            f.magSf = mag(f.Sf);
             f.face = facei;
             f.own = mesh.faceOwner()[facei] == celli;
             f.across =
@@ -337,7 +336,7 @@ Foam::label Foam::particleLocator::find(const point& x, const label seed) const
     {
         return -1;
     }
-    if (seed >= 0 && mesh_.pointInCell(p, seed, polyMesh::FACE_PLANES))
+    if (seed >= 0 && inCell(p, seed))
     {
         return seed;
     }
@@ -362,40 +361,37 @@ Foam::label Foam::particleLocator::walk
     // a bead's points lie within a radius, so a few cells at most
     exitFace = -1;
     const vector d(to - from);
-    const labelUList& own = mesh_.faceOwner();
-    const labelUList& nbr = mesh_.faceNeighbour();
-    const vectorField& Sf = mesh_.faceAreas();
-    const vectorField& Cf = mesh_.faceCentres();
     label c = cell;
     for (label step = 0; step < 64; ++step)
     {
         scalar first = 1;
-        label exit = -1;
-        for (const label facei : mesh_.cells()[c])
+        const cellFace* exit = nullptr;
+        for (label j = cellFaceStart_[c]; j < cellFaceStart_[c + 1]; ++j)
         {
-            const scalar sign = own[facei] == c ? 1 : -1;
-            const scalar toward = sign*(d & Sf[facei]);
+            const cellFace& f = cellFaces_[j];
+            const scalar sign = f.own ? 1 : -1;
+            const scalar toward = sign*(d & f.Sf);
             if (toward <= 0)
             {
                 continue;
             }
-            const scalar at = sign*((Cf[facei] - from) & Sf[facei])/toward;
+            const scalar at = sign*((f.Cf - from) & f.Sf)/toward;
             if (at < first)
             {
                 first = at;
-                exit = facei;
+                exit = &f;
             }
         }
-        if (exit < 0)
+        if (!exit)
         {
             return c;
         }
-        if (!mesh_.isInternalFace(exit))
+        if (exit->across < 0)
         {
-            exitFace = exit;
+            exitFace = exit->face;
             return -1;
         }
-        c = own[exit] == c ? nbr[exit] : own[exit];
+        c = exit->across;
     }
     return -1;
 }

@@ -41,9 +41,7 @@ class particleLocator
     boundBox bounds_;
     boundBox globalBounds_;
     FixedList<bool, 3> periodic_;
-    //- Per face: |S_f|, and whether it is a coupled boundary face (the mesh
-    //  does not move; crossedFaces reads both for every bead)
-    scalarField magSf_;
+    //- Per face: is it a coupled boundary face?
     boolList coupledFace_;
     //- Every rank's bounds_, by rank
     List<boundBox> rankBounds_;
@@ -73,10 +71,11 @@ class particleLocator
         bool coupled;
     };
     //- Every cell's faces in one block (cellFaceStart_[celli] on, in the
-    //  order of mesh.cells()[celli]). Why: read through the cell's face list,
-    //  each face's area, centre, owner and flags are six scattered loads on
-    //  a mesh numbered otherwise than the beads; crossedFaces and findNear
-    //  were half the coupling's own time on the thesis run (perf, session 18)
+    //  order of mesh.cells()[celli]; the mesh does not move). Why: read
+    //  through the cell's face list, each face's area, centre, owner and
+    //  flags are six scattered loads on a mesh numbered otherwise than the
+    //  beads; crossedFaces and findNear were half the coupling's own time on
+    //  the thesis run (perf, session 18). find and walk read them too
     List<cellFace> cellFaces_;
     labelList cellFaceStart_;
 
