@@ -24,6 +24,33 @@ def test_parallel_efficiency_and_throughput_by_definition():
     assert metrics.median([3.0, 1.0, 2.0]) == 2.0
 
 
+def test_paired_efficiency_is_the_median_of_each_repeats_own_ratio():
+    # repeat 2 ran on a slow minute at np 1: per repeat 0.9, 1.0, 0.9, median 0.9; the
+    # ratio of the medians, 16 / (2 x 8) = 1.0, pairs it with a quick np 2 run
+    np1, np2 = [14.4, 16.0, 18.0], [8.0, 8.0, 10.0]
+    assert metrics.paired_parallel_efficiency(np1, np2, 2) == pytest.approx(0.9)
+    assert metrics.parallel_efficiency(metrics.median(np1), metrics.median(np2), 2) == \
+        pytest.approx(1.0)
+    with pytest.raises(ValueError, match="one of each per repeat"):
+        metrics.paired_parallel_efficiency([1.0, 2.0], [1.0], 2)
+
+
+def test_scene_figures_take_np2_efficiency_repeat_by_repeat():
+    split = metrics.phase_split([{"tDEM": 1.0, "tLocate": 0.1, "tVoidfraction": 0.1,
+                                  "tForces": 0.1, "tExchange": 0.0, "tFluid": 1.0}])
+    runs = {"coupled_np1": [14.4, 16.0, 18.0], "coupled_np2": [8.0, 8.0, 10.0],
+            "dem": [6.0, 6.0, 6.0], "cfd": [4.0, 4.0, 4.0],
+            "dem_np2": [3.5, 3.5, 3.5], "cfd_np2": [2.5, 2.5, 2.5]}
+    med = {k: metrics.median(v) for k, v in runs.items()}
+    out = metrics.scene_figures(med, 100.0, 10, split, split, runs)
+    assert out["parallel_efficiency_np2"] == pytest.approx(0.9)
+    assert out["parallel_efficiency_np2_of_medians"] == pytest.approx(1.0)
+    assert out["floor_parallel_efficiency_np2"] == pytest.approx(10.0 / 12.0)
+    # without the repeats' times: the ratio of medians, as before
+    assert metrics.scene_figures(med, 100.0, 10, split, split)["parallel_efficiency_np2"] \
+        == pytest.approx(1.0)
+
+
 def test_phase_split_means_and_shares():
     rows = [{"tDEM": 1.0, "tLocate": 0.5, "tVoidfraction": 0.25, "tForces": 0.25,
              "tExchange": 0.0, "tFluid": 2.0}] * 2

@@ -9,6 +9,7 @@ from click.testing import CliRunner
 
 from stirtank_orchestrator.case.case_commands import check_command
 from stirtank_orchestrator.case.cost import (
+    DEFAULT_RATES,
     STARTUP_S,
     estimate,
     estimated_cells,
@@ -19,6 +20,7 @@ from stirtank_orchestrator.case.cost import (
 from stirtank_orchestrator.case_model import from_preset, plan
 from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.case_model.presets import preset_data
+from stirtank_orchestrator.templates import REPO_ROOT
 
 RATES = {"cfd_cell_iterations_per_core_s": 1e5, "dem_particle_steps_per_core_s": 1e6,
          "coupling_particles_per_core_s": 1e5, "source": "test"}
@@ -89,6 +91,18 @@ def test_the_spin_up_estimate_matches_the_thesis_run():
     cost = estimate(spec, 2, cells=45_697,
                     rates=machine_rates() | {"cfd_cell_iterations_per_core_s": 1.48e5})
     assert cost.initial_flow_s == pytest.approx(3089, rel=0.05)
+
+
+def test_the_default_rates_price_the_run_they_came_from():
+    """DEFAULT_RATES come from the rerun of the whole thesis schedule with the preset as it
+    is (its committed summary): they must give that run's wall time, 4,318 s at np 2, and
+    split it as the run did (spin-up 825 s)."""
+    summary = json.loads((REPO_ROOT / "validation" / "thesis-550rpm" / "rerun-session18"
+                          / "summary.json").read_text())
+    cost = estimate(from_preset("thesis-550rpm"), 2, cells=45_697, rates=DEFAULT_RATES)
+    assert cost.wall_s == pytest.approx(summary["wall_time_s"]["total"], rel=0.05)
+    assert cost.initial_flow_s == pytest.approx(summary["wall_time_s"]["initial_flow"],
+                                                rel=0.10)
 
 
 def _with_solves(spec, correctors, non_orthogonal, final_p=0.0, final_u=0.0):

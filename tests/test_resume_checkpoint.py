@@ -263,6 +263,66 @@ def test_every_stop_signal_checkpoints_and_records_interrupted(tmp_path, signum,
     assert json.loads((case / "run.json").read_text())["status"] == "complete"
 
 
+def _rank_pids(case: Path) -> dict[int, int]:
+    """rank -> pid of the coupled solver's ranks running in ``case`` (Open MPI's env)."""
+    ranks = {}
+    for proc in Path("/proc").iterdir():
+        if not proc.name.isdigit():
+            continue
+        try:
+            if (proc / "cwd").resolve() != case.resolve() or \
+                    b"stirtankDemFoam" not in (proc / "cmdline").read_bytes():
+                continue
+            env = (proc / "environ").read_bytes().split(b"\0")
+        except OSError:
+            continue
+        for entry in env:
+            if entry.startswith(b"OMPI_COMM_WORLD_RANK="):
+                ranks[int(entry.split(b"=")[1])] = int(proc.name)
+    return ranks
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+@pytest.mark.parametrize(("ranks", "lag"), [((1,), 0.0), ((0, 1), 0.002), ((0, 1), 0.007),
+                                            ((0, 1), 0.012)])
+def test_stop_signals_reaching_the_ranks_apart_stop_them_at_one_checkpoint(tmp_path, ranks,
+                                                                          lag):
+    """mpirun hands the checkpoint signal to each rank at its own moment (and a batch
+    system may signal the ranks directly). The ranks agree on it at the end of each step,
+    so one rank's signal alone stops both at the same step, with a checkpoint there, and a
+    second rank's signal a step or two later (a step here is ~6 ms) is ignored: the run is
+    interrupted, neither hung nor failed. With OpenFOAM's own handler, 6 of 10 runs
+    signalled 0-15 ms apart hung and 3 failed in MPI's finalise (session 19)."""
+    case = tmp_path / "tiny"
+    _tiny_case(case)
+    cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "2"]
+    log = case / "log.stirtankDemFoam"
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 180
+    sent = False
+    while time.time() < deadline and proc.poll() is None and not sent:
+        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
+            if log.is_file() else []
+        pids = _rank_pids(case) if times and float(times[-1]) >= STOP_AFTER else {}
+        if len(pids) == 2:
+            for i, rank in enumerate(ranks):
+                time.sleep(lag if i else 0.0)
+                os.kill(pids[rank], signal.SIGUSR1)
+            sent = True
+        time.sleep(0.05)
+    out, _ = proc.communicate(timeout=120)
+    assert sent, out[-3000:]
+    stops = re.findall(r"^Signal \d+: checkpoint written at t = (\S+), stopping$",
+                       log.read_text(), re.M)
+    assert len(stops) == 1, out[-3000:]  # rank 0 speaks for both; it stopped once
+    assert STOP_AFTER <= float(stops[0]) < END
+    assert latest_checkpoint(case, 2) == stops[0]
+    report = json.loads((case / "run.json").read_text())
+    assert report["status"] == "interrupted" and proc.returncode == 4
+    assert f"{report['simulated_time']:g}" == stops[0]
+
+
 LONG_END = 3.0  # s: long enough that a solver running on alone would reach the end
 
 

@@ -27,6 +27,7 @@ Description
 #include "demCoupling.H"
 #include "couplingTools.H"
 #include "stabilityMonitor.H"
+#include "stopSignal.H"
 #include "sigFpe.H"
 
 #include <chrono>
@@ -43,7 +44,11 @@ int main(int argc, char *argv[])
 
     #include "addCheckCaseOptions.H"
     #include "setRootCaseLists.H"
+    // The checkpoint signal, agreed on by all ranks at the end of each step
+    // (declared before the Time so that it outlives it: stopSignal.H)
+    const stopSignal stop;
     #include "createTime.H"
+    stop.takeOver();
     #include "createMesh.H"
     #include "createControl.H"
     #include "createFields.H"
@@ -134,10 +139,12 @@ int main(int argc, char *argv[])
             break;
         }
 
-        // Checkpoints at the write times, and always at the end, so a finished
-        // run can be continued from where it stopped
+        // Checkpoints at the write times, at a stop signal, and always at the
+        // end, so a finished or stopped run can be continued from where it is
+        const bool stopped = stop.agreed();
         const bool lastStep =
-            runTime.value() > runTime.endTime().value() - 0.5*runTime.deltaTValue();
+            stopped
+         || runTime.value() > runTime.endTime().value() - 0.5*runTime.deltaTValue();
         const bool checkpoint = runTime.writeTime() || lastStep;
         if (coupling.valid() && checkpoint)
         {
@@ -157,6 +164,13 @@ int main(int argc, char *argv[])
         lastGoodTime = runTime.value();
 
         runTime.printExecutionTime(Info);
+        if (stopped)
+        {
+            // ends the loop as the end time does (function objects end too)
+            Info<< "Signal " << stop.signal() << ": checkpoint written at t = "
+                << runTime.timeName() << ", stopping\n" << endl;
+            runTime.setEndTime(runTime.value());
+        }
     }
 
     const bool failed = monitor.failed();

@@ -133,7 +133,7 @@ def bench_run_scene(scene: str, run: Path, work: Path, repeats: int, window: int
         "n_particles_planned": pl.n_particles, "n_particles_in_window": particles,
         "window_coupling_steps": window, "dem_steps_per_coupling_step": n,
         "runs_s": runs,
-        **metrics.scene_figures(med, particles, dem_steps, one, two),
+        **metrics.scene_figures(med, particles, dem_steps, one, two, runs),
         "n_outer_correctors": spec.numerics.n_outer_correctors,
         "pressure_solves_per_outer": pressure_solves(spec.numerics),
         "differs_from_preset": {k: list(v) for k, v in differ.items()},

@@ -33,6 +33,18 @@ def parallel_efficiency(t_serial: float, t_parallel: float, n_procs: int) -> flo
     return t_serial / (n_procs * t_parallel)
 
 
+def paired_parallel_efficiency(serial: Sequence[float], parallel: Sequence[float],
+                               n_procs: int) -> float:
+    """The median over repeats of t1 / (n t_n), each repeat's np 1 and np n run back to back.
+    Why: the shared host drifts by up to 30 % within the minutes a bench takes, so a ratio of
+    medians can pair an np 1 run from a slow minute with an np 2 run from a quick one; the
+    runs of one repeat were timed side by side."""
+    if len(serial) != len(parallel) or not serial:
+        raise ValueError(f"{len(serial)} np 1 runs, {len(parallel)} np {n_procs} runs: "
+                         "one of each per repeat")
+    return median(parallel_efficiency(a, b, n_procs) for a, b in zip(serial, parallel, strict=True))
+
+
 def particle_steps_per_second_per_core(n_particles: float, dem_steps: int, seconds: float,
                                        cores: int) -> float:
     return n_particles * dem_steps / (seconds * cores)
@@ -62,9 +74,12 @@ def coupling_share_of_dem(split: Mapping[str, Mapping[str, float]]) -> float:
 
 def scene_figures(med: Mapping[str, float], particles: float, dem_steps: int,
                   split: dict[str, dict[str, float]],
-                  split_np2: dict[str, dict[str, float]] | None = None) -> dict[str, object]:
+                  split_np2: dict[str, dict[str, float]] | None = None,
+                  runs: Mapping[str, Sequence[float]] | None = None) -> dict[str, object]:
     """A scene's figures from its median window seconds (``coupled_np1``, ``dem``,
-    ``cfd``, and ``coupled_np2`` with ``split_np2``) and its phase splits."""
+    ``cfd``, and ``coupled_np2`` with ``split_np2``) and its phase splits; with the
+    repeats' own times (``runs``) the np 2 efficiencies are taken repeat by repeat
+    (``paired_parallel_efficiency``), the ratio of medians kept beside them."""
     out: dict[str, object] = {
         "median_s": dict(med),
         "coupling_overhead": coupling_overhead(med["coupled_np1"], med["dem"], med["cfd"]),
@@ -81,8 +96,16 @@ def scene_figures(med: Mapping[str, float], particles: float, dem_steps: int,
             "coupling_share_of_dem_np2": coupling_share_of_dem(split_np2),
             "parallel_efficiency_np2": parallel_efficiency(med["coupled_np1"],
                                                            med["coupled_np2"], 2)})
+        if runs is not None:
+            out["parallel_efficiency_np2_of_medians"] = out["parallel_efficiency_np2"]
+            out["parallel_efficiency_np2"] = paired_parallel_efficiency(
+                runs["coupled_np1"], runs["coupled_np2"], 2)
     if "dem_np2" in med and "cfd_np2" in med:
         out.update(floor_scaling(med))
+        if runs is not None:
+            out["floor_parallel_efficiency_np2"] = paired_parallel_efficiency(
+                [a + b for a, b in zip(runs["dem"], runs["cfd"], strict=True)],
+                [a + b for a, b in zip(runs["dem_np2"], runs["cfd_np2"], strict=True)], 2)
     return out
 
 

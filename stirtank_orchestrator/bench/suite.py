@@ -80,7 +80,8 @@ def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = T
         "window_coupling_steps": window, "dem_steps_per_coupling_step": n,
         "case_generation_s": generation, "runs_s": runs,
         **metrics.scene_figures(med, particles, dem_steps, split,
-                                metrics.phase_split(split_rows_np2) if np2 else None),
+                                metrics.phase_split(split_rows_np2) if np2 else None,
+                                runs if np2 else None),
         "n_outer_correctors": spec.numerics.n_outer_correctors,
         "pressure_solves_per_outer": pressure_solves(spec.numerics),
         "fluid_iteration_weight": fluid_iteration_weight(spec.numerics),
@@ -204,7 +205,8 @@ def merged(previous: dict[str, Any], results: dict[str, Any]) -> dict[str, Any]:
             out.pop(key, None)
     return out
 FIGURES = ("coupling_overhead", "coupling_share_of_dem", "particle_steps_per_second_per_core",
-           "parallel_efficiency_np2", "floor_parallel_efficiency_np2", "case_generation_s")
+           "parallel_efficiency_np2", "parallel_efficiency_np2_of_medians",
+           "floor_parallel_efficiency_np2", "case_generation_s")
 
 
 def _add_scene(results: dict[str, Any], scene: str, r: dict[str, Any]) -> None:

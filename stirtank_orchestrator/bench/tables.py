@@ -49,7 +49,9 @@ def markdown(results: dict[str, Any], cost_accuracy: dict[str, Any] | None = Non
     lines = [
         "# Benchmark results", "",
         f"Machine: {m['cpu']}, {m['cores']} cores, load average {m['load_average']} at the "
-        f"start ({m['note']}). Medians of {results['repeats']} runs.", "",
+        f"start ({m['note']}). Medians of {results['repeats']} runs; "
+        "`parallel_efficiency_np2` is the median of each repeat's own np 1 / (2 x np 2), "
+        "its two runs timed back to back (`_of_medians`: the ratio of the medians).", "",
         "| figure | scene | value | target | met |", "|---|---|---|---|---|"]
     for row in results["figures"]:
         goal_of = target(row["name"], row.get("dem_steps"))

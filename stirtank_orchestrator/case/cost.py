@@ -22,20 +22,21 @@ from stirtank_orchestrator.case_model.model import Numerics
 from stirtank_orchestrator.contracts import PLAN_FILE
 from stirtank_orchestrator.templates import REPO_ROOT
 
-#: per core, measured on the thesis run (validation/thesis-550rpm: the fresh run of the
-#: whole schedule on the solver that solves pFinal once per step, np 2, coarse 45,697-cell
-#: mesh, 62,904 beads; medians over the suspension, t > 1 s): DEM 0.371 s per 50 steps,
-#: coupling phases 0.052 s per step. The liquid rate is the one that prices both fluid
-#: phases at what they cost together: the 5 s spin-up (2,007 s, 0.40 s per step of 4 outer
-#: correctors, no beads) and the coupled fluid (0.295 s per step). Alone, each is priced
-#: within 16 %. ``make bench`` writes bench/rates.json, which overrides these on the
-#: machine it ran on; its moving scene spreads the charge evenly, so its DEM rate is
-#: higher than a real suspension's, and it is not committed as the default.
+#: per core, measured on the thesis run (validation/thesis-550rpm/rerun-session18: a fresh
+#: run of the whole schedule with the preset's loose last solves, np 2, coarse 45,697-cell
+#: mesh, 62,904 beads, the DEM's cutoff-wide neighbour bins from t = 2.02 s on; its phase
+#: totals over the 7,100 coupled steps): DEM 2,209 s, coupling phases 281 s. The liquid
+#: rate is the one that prices both fluid phases at what they cost together: the 5 s spin-up
+#: (825 s wall) and the coupled fluid (985 s); alone, the spin-up is priced 9 % low and the
+#: coupled fluid 7 % high. These rates price that run at 1.20 h (it took 1.20 h).
+#: ``make bench`` writes bench/rates.json, which overrides these on the machine it ran on;
+#: its moving scene spreads the charge evenly, so its DEM rate is higher than a real
+#: suspension's, and it is not committed as the default.
 DEFAULT_RATES = {
-    "cfd_cell_iterations_per_core_s": 2.70e5,
-    "dem_particle_steps_per_core_s": 4.24e6,
-    "coupling_particles_per_core_s": 6.02e5,
-    "source": "thesis-550rpm run, np 2 (validation/thesis-550rpm)",
+    "cfd_cell_iterations_per_core_s": 3.00e5,
+    "dem_particle_steps_per_core_s": 4.70e6,
+    "coupling_particles_per_core_s": 7.39e5,
+    "source": "thesis-550rpm rerun, np 2 (validation/thesis-550rpm/rerun-session18)",
 }
 RATES_FILE = REPO_ROOT / "bench" / "rates.json"
 #: the rates' fluid iteration (an outer corrector) holds 4 pressure solves (2 correctors,

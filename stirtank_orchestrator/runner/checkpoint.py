@@ -1,7 +1,8 @@
 """Checkpoints of a case: the fluid time folder plus the LIGGGHTS restart of the same time.
 
 Why both: the solver writes the fluid fields and ``DEM/restart/liggghts.restart.<time>`` at
-each write time, at the end, and when ``stopAtWriteNowSignal`` arrives. A job killed in
+each write time, at the end, and at the end of the step in which ``stopAtWriteNowSignal``
+reached any rank (the ranks agree on it, ``monitor/stopSignal.H``). A job killed in
 between leaves a fluid folder without its DEM partner (or the reverse); only a time that
 has both (on every processor of a decomposed run) can be continued without losing or
 duplicating particles.

@@ -5,6 +5,7 @@
 
 #include "demExchange.H"
 #include "rankExchange.H"
+#include "couplingTools.H"
 
 #include <algorithm>
 #include <vector>
@@ -132,6 +133,23 @@ void Foam::demExchange::pull()
     beads_.setSize(n);
     for (label k = 0; k < n; ++k)
     {
+        // LIGGGHTS keeps its atoms sorted in space, not by tag: ask for the
+        // atom a few tags on (couplingTools.H's prefetch, a hint only)
+        if (k + prefetchAhead < n)
+        {
+            const label a = order[k + prefetchAhead];
+            __builtin_prefetch(x[a]);
+            __builtin_prefetch(v[a]);
+            __builtin_prefetch(r + a);
+            if (w)
+            {
+                __builtin_prefetch(w[a]);
+            }
+            if (vp)
+            {
+                __builtin_prefetch(vp[a]);
+            }
+        }
         const label i = order[k];
         bead& b = beads_[k];
         b.tag = tags[i];
@@ -251,6 +269,16 @@ void Foam::demExchange::push(const labelList& cells)
     scalar rec[resultWidth];
     forAll(beads_, k)
     {
+        if (k + prefetchAhead < nOwn_)
+        {
+            const label a = beads_[k + prefetchAhead].atom;
+            __builtin_prefetch(drag.data() + 3*a, 1);
+            if (implicit_)
+            {
+                __builtin_prefetch(K.data() + a, 1);
+                __builtin_prefetch(uf.data() + 3*a, 1);
+            }
+        }
         if (k >= cells.size() || cells[k] < 0 || k >= force_.size())
         {
             continue;
@@ -304,6 +332,10 @@ void Foam::demExchange::push(const labelList& cells)
         double* const* vp = dem_.atomProperty(velocityProperty);
         for (label k = 0; k < nOwn_; ++k)
         {
+            if (k + prefetchAhead < nOwn_)
+            {
+                __builtin_prefetch(vp[beads_[k + prefetchAhead].atom], 1);
+            }
             const bead& b = beads_[k];
             for (direction d = 0; d < 3; ++d)
             {

@@ -72,6 +72,12 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
     scalarList added(halos ? x.size() : 0, scalar(0));
     forAll(x, k)
     {
+        if (k + prefetchAhead < x.size())
+        {
+            const label ahead = cells[k + prefetchAhead];
+            model_->prefetch(ahead);
+            prefetchCell(solid, ahead);
+        }
         beyond.clear();
         const scalar a = model_->add(x[k], r[k], cells[k], solid, beyond);
         if (beyond.empty())

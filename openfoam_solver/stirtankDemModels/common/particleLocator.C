@@ -132,6 +132,17 @@ Foam::particleLocator::particleLocator(const fvMesh& mesh)
     Pstream::scatterList(rankBounds_);
     processorFaces_ = faceTree(mesh, processorFaces);
     wallFaces_ = faceTree(mesh, wallFaces);
+    if (processorFaces_.valid())
+    {
+        const vectorField& C = mesh.cellCentres();
+        processorDistance_.setSize(mesh.nCells());
+        forAll(C, celli)
+        {
+            const pointIndexHit hit = processorFaces_->findNearest(C[celli], GREAT);
+            processorDistance_[celli] =
+                hit.hit() ? mag(hit.hitPoint() - C[celli]) : GREAT;
+        }
+    }
 }
 
 
@@ -172,7 +183,8 @@ void Foam::particleLocator::ranksHolding
 bool Foam::particleLocator::reachesFromOutside
 (
     const point& x,
-    const scalar r
+    const scalar r,
+    const label cell
 ) const
 {
     if (!processorFaces_.valid())
@@ -181,6 +193,16 @@ bool Foam::particleLocator::reachesFromOutside
     }
     const point p(wrap(x));
     if (!bounds_.overlaps(p, sqr(r)))
+    {
+        return false;
+    }
+    // No processor face is nearer p than the cell centre's nearest less
+    // |p - centre| (the triangle inequality); SMALL [m] covers round-off
+    if
+    (
+        cell >= 0
+     && processorDistance_[cell] - mag(p - mesh_.cellCentres()[cell]) > r + SMALL
+    )
     {
         return false;
     }
@@ -225,11 +247,11 @@ bool Foam::particleLocator::crossedFaces
     const point& x,
     const scalar r,
     const label cell,
-    DynamicList<label>& faces,
+    DynamicList<label>& across,
     DynamicList<scalar>& depths
 ) const
 {
-    faces.clear();
+    across.clear();
     depths.clear();
     const point p(wrap(x));
     for (label j = cellFaceStart_[cell]; j < cellFaceStart_[cell + 1]; ++j)
@@ -246,7 +268,7 @@ bool Foam::particleLocator::crossedFaces
             {
                 return false;
             }
-            faces.append(f.face);
+            across.append(f.across);
             depths.append(d);
         }
     }

@@ -27,6 +27,7 @@ Description
 #include "fvMesh.H"
 #include "meshSearch.H"
 #include "boundBox.H"
+#include "couplingTools.H"
 #include "indexedOctree.H"
 #include "treeDataFace.H"
 #include "treeDataCell.H"
@@ -54,6 +55,12 @@ class particleLocator
     labelList patchTo_;
     //- This rank's processor-boundary faces (none in a serial run)
     autoPtr<indexedOctree<treeDataFace>> processorFaces_;
+    //- Per cell: the distance from its centre to the nearest of them (empty
+    //  without them). Why: the bounds test passes every bead of the rank, and
+    //  the tree query per bead was 60 % of the void fraction at np 2 on the
+    //  thesis run (perf, session 19); a bead farther from the centre than
+    //  this less its radius reaches none, with no query
+    scalarField processorDistance_;
     //- This rank's wall faces (every non-coupled boundary face)
     autoPtr<indexedOctree<treeDataFace>> wallFaces_;
 
@@ -105,8 +112,14 @@ public:
     void ranksHolding(const point& x, DynamicList<label>& ranks) const;
 
     //- Is one of this rank's processor faces within r of x, so that the
-    //  sphere (x, r) may reach another rank's cells?
-    bool reachesFromOutside(const point& x, const scalar r) const;
+    //  sphere (x, r) may reach another rank's cells? cell: a local cell near
+    //  x (x's own, for a bead), which settles most beads without a search
+    bool reachesFromOutside
+    (
+        const point& x,
+        const scalar r,
+        const label cell = -1
+    ) const;
 
     //- A point just outside the fluid (a particle pressed into a wall by a
     //  contact, a faceted wall between DEM and fluid, or a bead crossing a
@@ -116,10 +129,24 @@ public:
     //  point's distance to that face (so that ranks can agree on one)
     label findNearWall(const point& x, const scalar tol, scalar& distance) const;
 
-    //- The faces of cell that the sphere (x, r) centred in it crosses, with
-    //  the distance from the centre to each face's plane; false when one of
-    //  them is a processor or cyclic face (the part beyond belongs to a cell
-    //  of another rank or far away). Why: in a convex cell the part of a
+    //- Ask for cell's face block ahead of its use (couplingTools' prefetch)
+    void prefetch(const label celli) const
+    {
+        if (celli >= 0)
+        {
+            prefetchRange
+            (
+                cellFaces_.cdata() + cellFaceStart_[celli],
+                cellFaces_.cdata() + cellFaceStart_[celli + 1]
+            );
+        }
+    }
+
+    //- The faces of cell that the sphere (x, r) centred in it crosses, as
+    //  the cell across each (-1: a wall face), with the distance from the
+    //  centre to each face's plane; false when one of them is a processor
+    //  or cyclic face (the part beyond belongs to a cell of another rank or
+    //  far away). Why: in a convex cell the part of a
     //  sphere beyond one face plane is a spherical cap that lies against
     //  that face alone when no other plane is crossed, and nearly so near an
     //  edge, so the divided model needs no per-point search for it
@@ -128,7 +155,7 @@ public:
         const point& x,
         const scalar r,
         const label cell,
-        DynamicList<label>& faces,
+        DynamicList<label>& across,
         DynamicList<scalar>& depths
     ) const;
 

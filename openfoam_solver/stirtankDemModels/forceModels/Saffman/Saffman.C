@@ -21,7 +21,8 @@ Foam::forceModels::Saffman::Saffman
     const couplingFields& fields
 )
 :
-    forceModel(coeffs, fields)
+    forceModel(coeffs, fields),
+    sqrtMuRho_(sqrt(fields.muF()*fields.rhoF()))
 {}
 
 
@@ -33,6 +34,6 @@ Foam::vector Foam::forceModels::Saffman::force(const particleSample& s) const
     {
         return Zero;
     }
-    return 1.61*sqr(s.d)*sqrt(fields_.muF()*fields_.rhoF())/sqrt(magW)
+    return 1.61*sqr(s.d)*sqrtMuRho_/sqrt(magW)
        *((s.Uf - s.v) ^ wc);
 }

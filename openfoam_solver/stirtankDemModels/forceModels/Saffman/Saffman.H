@@ -27,6 +27,9 @@ class Saffman
 :
     public forceModel
 {
+    //- (muF rhoF)^0.5, a constant
+    const scalar sqrtMuRho_;
+
 public:
 
     TypeName("Saffman");

@@ -85,22 +85,21 @@ Foam::scalar Foam::voidFractionModels::divided::add
     // which no cap of its own cell sees. Each of their points is found by a
     // walk from the centre; one that crosses a processor face is handed to
     // the rank across, named by that face
-    const bool nearRanks = locator_.reachesFromOutside(x, radius);
+    const bool nearRanks = locator_.reachesFromOutside(x, radius, cell);
     if
     (
         !nearRanks
-     && locator_.crossedFaces(x, radius, cell, faces_, depths_)
+     && locator_.crossedFaces(x, radius, cell, across_, depths_)
     )
     {
-        const fvMesh& mesh = locator_.mesh();
         // the cap beyond each crossed internal face (0 for a wall face)
-        caps_.setSize(faces_.size());
+        caps_.setSize(across_.size());
         scalar given = 0;
-        forAll(faces_, i)
+        forAll(across_, i)
         {
             const scalar h = min(max(radius - depths_[i], scalar(0)), 2*radius);
             caps_[i] =
-                mesh.isInternalFace(faces_[i])
+                across_[i] >= 0
               ? constant::mathematical::pi*sqr(h)*(3*radius - h)/3
               : 0;
             given += caps_[i];
@@ -109,16 +108,11 @@ Foam::scalar Foam::voidFractionModels::divided::add
         // left to the points
         if (given <= Vp)
         {
-            forAll(faces_, i)
+            forAll(across_, i)
             {
                 if (caps_[i] > 0)
                 {
-                    const label facei = faces_[i];
-                    const label nb =
-                        mesh.faceOwner()[facei] == cell
-                      ? mesh.faceNeighbour()[facei]
-                      : mesh.faceOwner()[facei];
-                    solidVolume[nb] += caps_[i];
+                    solidVolume[across_[i]] += caps_[i];
                 }
             }
             solidVolume[cell] += Vp - given;

@@ -41,9 +41,9 @@ class divided
         //- Lattice offsets in units of the radius, inside the unit sphere
         List<vector> offsets_;
 
-        //- Scratch space for the faces a particle crosses (no allocation
-        //  per particle)
-        mutable DynamicList<label> faces_;
+        //- Scratch space for the faces a particle crosses, as the cells
+        //  across them (no allocation per particle)
+        mutable DynamicList<label> across_;
         mutable DynamicList<scalar> depths_;
         mutable DynamicList<scalar> caps_;
 
@@ -52,6 +52,12 @@ public:
     TypeName("divided");
 
     divided(const dictionary& coeffs, const particleLocator& locator);
+
+    //- The cell's face block (its planes and the cells across)
+    virtual void prefetch(const label cell) const
+    {
+        locator_.prefetch(cell);
+    }
 
     virtual scalar add
     (

@@ -78,6 +78,11 @@ public:
         scalar volume;
     };
 
+    //- Ask for what add reads of the mesh around cell, ahead of its use
+    //  (a cache hint, couplingTools.H: no result depends on it)
+    virtual void prefetch(const label cell) const
+    {}
+
     //- Add the particle's volume to solidVolume [m3 per cell]; the centre is
     //  in local cell. The parts beyond a processor face go to beyond instead
     //  (the rank across adds them there). Returns the volume added here.
