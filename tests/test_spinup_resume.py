@@ -106,3 +106,58 @@ def test_a_stopped_spinup_goes_on_from_its_checkpoint_to_the_unstopped_flow(tmp_
     print(f"stopped at {reached:g} s of {SPINUP:g}; RMS |dU| {diff:.3g} of RMS |U| {scale:.3g}")
     assert scale > 0.1  # the impeller has set the liquid moving
     assert diff <= U_TOLERANCE * scale
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_a_stopped_parallel_steady_flow_ends_at_once_and_starts_again(tmp_path):
+    """A steady flow starts again after a stop, so it has nothing to checkpoint: at np 2 a
+    stop ends simpleFoam by SIGTERM (OpenFOAM's own stop handler can hang a rank that gets
+    the signal a step late), the run is ``interrupted`` naming the initial flow, no rank is
+    left running, and the next run solves the steady flow again from its first iteration."""
+    case = tmp_path / "steady"
+    stirred_tiny(case, 20, {"initial_flow": "steady", "steady_iterations": 100000,
+                            "insertion_duration": 0.002, "end_time": 0.004},
+                 {"write_interval": 0.004, "dump_interval": 0.004})
+    log = case / INIT_DIR / "log.simpleFoam"
+    proc = subprocess.Popen([sys.executable, "-m", "stirtank_orchestrator.cli", "run",
+                             str(case), "--np", "2"], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 300
+    while time.time() < deadline and proc.poll() is None and _spinup_time(log) < 20:
+        time.sleep(0.05)
+    assert proc.poll() is None, proc.communicate()[0][-3000:]
+    os.kill(proc.pid, signal.SIGUSR1)
+    out, _ = proc.communicate(timeout=60)
+    assert proc.returncode == 4, out[-3000:]
+    report = json.loads((case / "run.json").read_text())
+    assert report["status"] == "interrupted"
+    assert "during the initial flow" in report["error"] and "SIGUSR1" in report["error"]
+    left = [p for p in Path("/proc").iterdir() if p.name.isdigit()
+            and b"simpleFoam" in _cmdline(p) and str(case).encode() in _cmdline(p) + _cwd(p)]
+    assert not left
+    # the next run starts the steady solve again, from iteration 1
+    again = subprocess.Popen([sys.executable, "-m", "stirtank_orchestrator.cli", "run",
+                              str(case), "--np", "2"], stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 300
+    while time.time() < deadline and again.poll() is None and _spinup_time(log) < 2:
+        time.sleep(0.05)
+    first = re.findall(r"(?m)^Time = ([\d.eE+-]+)$", log.read_text())
+    os.kill(again.pid, signal.SIGUSR1)
+    again.communicate(timeout=60)
+    assert first and first[0] == "1"
+
+
+def _cmdline(proc: Path) -> bytes:
+    try:
+        return (proc / "cmdline").read_bytes()
+    except OSError:
+        return b""
+
+
+def _cwd(proc: Path) -> bytes:
+    try:
+        return str((proc / "cwd").resolve()).encode()
+    except OSError:
+        return b""

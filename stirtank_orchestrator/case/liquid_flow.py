@@ -151,9 +151,10 @@ def _solve(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None]
                      unit="iterations" if stage.steady else "time", with_particles=False,
                      torque_file=init / "postProcessing" / TORQUE_FUNCTION
                      / (name or "0") / "moment.dat")
+    # a stopped steady solve starts again with the next run: it is ended, not checkpointed
     flow = run_logged(init, app, n_procs, end, echo, log_name=log_name, start=start,
                       decompose=name is None, extra=STOP_SWITCH, pass_fds=pass_fds,
-                      progress=watch)
+                      progress=watch, checkpoints=not stage.steady)
     if flow.signal is not None:
         then = ("it starts again with the next run" if stage.steady else
                 "--resume goes on from there")

@@ -30,8 +30,12 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
 
     SIGNALS = STOP_SIGNALS
 
-    def __init__(self, proc: subprocess.Popen[bytes] | None = None):
+    def __init__(self, proc: subprocess.Popen[bytes] | None = None,
+                 child_signal: int = CHECKPOINT_SIGNAL):
         self.proc = proc
+        #: what the child is sent: the checkpoint signal, or SIGTERM for a child with
+        #: nothing to keep (``run_logged``'s ``checkpoints=False``)
+        self.child_signal = child_signal
         self.saved: dict[int, object] = {}
         self.received: int | None = None
         self.received_at: float | None = None  # perf_counter of the first signal
@@ -41,7 +45,7 @@ class forward_signals:  # noqa: N801 - a context manager that reads like a funct
         if self.received_at is None:
             self.received_at = time.perf_counter()
         if self.proc is not None and self.proc.poll() is None:
-            self.proc.send_signal(CHECKPOINT_SIGNAL)
+            self.proc.send_signal(self.child_signal)
 
     def attach(self, proc: subprocess.Popen[bytes]) -> bool:
         """The child has started: from now on a stop signal becomes its checkpoint. True

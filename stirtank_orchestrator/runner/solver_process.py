@@ -36,11 +36,17 @@ def run_logged(case: Path, app: str, n_procs: int, end: float,
                 decompose: bool = True, extra: list[str] | None = None,
                 progress: Progress | None = None,
                 heartbeat: Callable[[Progress], None] | None = None,
-                pass_fds: tuple[int, ...] = ()) -> Progress:
+                pass_fds: tuple[int, ...] = (), checkpoints: bool = True) -> Progress:
     """Run ``app`` (decomposed if n_procs > 1), printing progress every few seconds.
 
     SIGUSR1 and SIGTERM sent to this process are passed on to the solver (mpirun passes
     them to the ranks), so a batch system's warning reaches the process that checkpoints.
+    ``checkpoints=False``: a stage that starts again after a stop (the steady flow) is
+    ended by SIGTERM instead. Why: OpenFOAM's own solvers stop on the checkpoint signal
+    through ``Time::stopAt``, and a rank that gets it a step after the others runs on alone
+    into a collective and hangs (``stirtankDemFoam`` has its own handler for that,
+    ``monitor/stopSignal.H``; simpleFoam has not); with nothing to keep, ending the job is
+    the safe stop.
     """
     if n_procs > 1 and decompose:
         run_tool(case, ["decomposePar", "-force"])
@@ -52,11 +58,12 @@ def run_logged(case: Path, app: str, n_procs: int, end: float,
     # the handlers switch before the child starts (raised in the middle of Popen, the
     # stop was swallowed by a fork hook); a stop while it starts ends it: it has nothing
     # to checkpoint yet, and its own handler may not be set
-    with log.open("w") as out, forward_signals() as signals:
+    stop = CHECKPOINT_SIGNAL if checkpoints else signal.SIGTERM
+    with log.open("w") as out, forward_signals(child_signal=stop) as signals:
         proc = subprocess.Popen(args, cwd=case, env=foam_env(), stdout=out,
                                 stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                                 start_new_session=True, pass_fds=pass_fds,
-                                preexec_fn=die_with_parent(CHECKPOINT_SIGNAL))
+                                preexec_fn=die_with_parent(stop))
         if signals.attach(proc):  # stopped before the child could checkpoint
             proc.kill()
             proc.wait()
@@ -84,7 +91,7 @@ def run_logged(case: Path, app: str, n_procs: int, end: float,
     diverged = divergence_error(case, Path(app).name)
     if diverged is not None:
         raise diverged
-    if proc.returncode != 0:
+    if proc.returncode != 0 and not (signals.received is not None and not checkpoints):
         tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
         raise ToolError(f"{Path(app).name} failed with status {proc.returncode}; log {log}:"
                         f"\n{tail}")
