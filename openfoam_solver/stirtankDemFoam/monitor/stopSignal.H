@@ -65,7 +65,7 @@ public:
     {
         if (signal_ > 0)
         {
-            struct sigaction action;
+            struct sigaction action = {};
             action.sa_handler = handler;
             sigemptyset(&action.sa_mask);
             action.sa_flags = SA_RESTART;
