@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import tomli_w
+from solver_processes import solver_processes
 
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.contracts import STATE_FILE
@@ -264,22 +265,9 @@ def test_every_stop_signal_checkpoints_and_records_interrupted(tmp_path, signum,
 
 
 def _rank_pids(case: Path) -> dict[int, int]:
-    """rank -> pid of the coupled solver's ranks running in ``case`` (Open MPI's env)."""
-    ranks = {}
-    for proc in Path("/proc").iterdir():
-        if not proc.name.isdigit():
-            continue
-        try:
-            if (proc / "cwd").resolve() != case.resolve() or \
-                    b"stirtankDemFoam" not in (proc / "cmdline").read_bytes():
-                continue
-            env = (proc / "environ").read_bytes().split(b"\0")
-        except OSError:
-            continue
-        for entry in env:
-            if entry.startswith(b"OMPI_COMM_WORLD_RANK="):
-                ranks[int(entry.split(b"=")[1])] = int(proc.name)
-    return ranks
+    """rank -> pid of the coupled solver's ranks running in ``case``."""
+    return {rank: pid for pid, rank in solver_processes("stirtankDemFoam", case).items()
+            if rank is not None}
 
 
 @pytest.mark.slow

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from solver_processes import solver_processes
 from stirred_cases import stirred_tiny
 
 from stirtank_orchestrator.case.liquid_flow import INIT_DIR
@@ -49,17 +50,19 @@ def _spinup_time(log: Path) -> float:
     return float(times[-1]) if times else 0.0
 
 
-def _stop_mid_spinup(case: Path) -> tuple[int, str]:
-    log = case / INIT_DIR / "log.stirtankDemFoam"
+def _stop_when(case: Path, log: Path, reached: float, n_procs: int = 1,
+               timeout: float = 300) -> tuple[int, str]:
+    """Start `stirtank run`, send it SIGUSR1 once ``log``'s solver passed ``reached``; the
+    run must end within ``timeout`` s of the signal."""
     proc = subprocess.Popen([sys.executable, "-m", "stirtank_orchestrator.cli", "run",
-                             str(case), "--np", "1"], stdout=subprocess.PIPE,
+                             str(case), "--np", str(n_procs)], stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     deadline = time.time() + 300
-    while time.time() < deadline and proc.poll() is None and _spinup_time(log) < STOP_AT:
+    while time.time() < deadline and proc.poll() is None and _spinup_time(log) < reached:
         time.sleep(0.02)
     assert proc.poll() is None, proc.communicate()[0][-3000:]
     os.kill(proc.pid, signal.SIGUSR1)
-    out, _ = proc.communicate(timeout=300)
+    out, _ = proc.communicate(timeout=timeout)
     return proc.returncode, out
 
 
@@ -70,7 +73,7 @@ def test_a_stopped_spinup_goes_on_from_its_checkpoint_to_the_unstopped_flow(tmp_
     _case(stopped)
     _case(whole)
 
-    code, out = _stop_mid_spinup(stopped)
+    code, out = _stop_when(stopped, stopped / INIT_DIR / "log.stirtankDemFoam", STOP_AT)
     assert code == 4, out[-3000:]
     first = json.loads((stopped / "run.json").read_text())
     assert first["status"] == "interrupted" and "--resume goes on" in first["error"]
@@ -120,44 +123,13 @@ def test_a_stopped_parallel_steady_flow_ends_at_once_and_starts_again(tmp_path):
                             "insertion_duration": 0.002, "end_time": 0.004},
                  {"write_interval": 0.004, "dump_interval": 0.004})
     log = case / INIT_DIR / "log.simpleFoam"
-    proc = subprocess.Popen([sys.executable, "-m", "stirtank_orchestrator.cli", "run",
-                             str(case), "--np", "2"], stdout=subprocess.PIPE,
-                            stderr=subprocess.STDOUT, text=True)
-    deadline = time.time() + 300
-    while time.time() < deadline and proc.poll() is None and _spinup_time(log) < 20:
-        time.sleep(0.05)
-    assert proc.poll() is None, proc.communicate()[0][-3000:]
-    os.kill(proc.pid, signal.SIGUSR1)
-    out, _ = proc.communicate(timeout=60)
-    assert proc.returncode == 4, out[-3000:]
+    code, out = _stop_when(case, log, 20, n_procs=2, timeout=60)
+    assert code == 4, out[-3000:]
     report = json.loads((case / "run.json").read_text())
     assert report["status"] == "interrupted"
     assert "during the initial flow" in report["error"] and "SIGUSR1" in report["error"]
-    left = [p for p in Path("/proc").iterdir() if p.name.isdigit()
-            and b"simpleFoam" in _cmdline(p) and str(case).encode() in _cmdline(p) + _cwd(p)]
-    assert not left
+    assert not solver_processes("simpleFoam", case)
     # the next run starts the steady solve again, from iteration 1
-    again = subprocess.Popen([sys.executable, "-m", "stirtank_orchestrator.cli", "run",
-                              str(case), "--np", "2"], stdout=subprocess.PIPE,
-                             stderr=subprocess.STDOUT, text=True)
-    deadline = time.time() + 300
-    while time.time() < deadline and again.poll() is None and _spinup_time(log) < 2:
-        time.sleep(0.05)
+    _stop_when(case, log, 2, n_procs=2, timeout=60)
     first = re.findall(r"(?m)^Time = ([\d.eE+-]+)$", log.read_text())
-    os.kill(again.pid, signal.SIGUSR1)
-    again.communicate(timeout=60)
     assert first and first[0] == "1"
-
-
-def _cmdline(proc: Path) -> bytes:
-    try:
-        return (proc / "cmdline").read_bytes()
-    except OSError:
-        return b""
-
-
-def _cwd(proc: Path) -> bytes:
-    try:
-        return str((proc / "cwd").resolve()).encode()
-    except OSError:
-        return b""

@@ -42,7 +42,7 @@ from stirtank_orchestrator.runner.signals import (
     stop_signals_held,
     stop_signals_interrupt,
 )
-from stirtank_orchestrator.runner.solver_process import STOP_SWITCH, run_logged
+from stirtank_orchestrator.runner.solver_process import run_logged
 
 
 def read_run(case: Path) -> dict[str, object]:
@@ -182,8 +182,7 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
     if start_name is not None:  # the beads already in, until the solver's first report
         progress.particles = int(seg.previous.get("particles_final") or 0)
     run_logged(case, str(solver_path()), n_procs, end, echo, log_name=log_name,
-               start=start, decompose=start_name is None, extra=STOP_SWITCH,
-               progress=progress,
+               start=start, decompose=start_name is None, progress=progress,
                heartbeat=lambda p: _write_run(case, _heartbeat_report(seg, p)),
                pass_fds=seg.lock_fds)
     done = progress.sim_time >= end - 0.5 * spec.numerics.cfd_dt

@@ -36,7 +36,7 @@ from stirtank_orchestrator.runner.checkpoint import (
 from stirtank_orchestrator.runner.local import ToolError, run_tool, solver_path
 from stirtank_orchestrator.runner.progress import Progress
 from stirtank_orchestrator.runner.signals import Interrupted
-from stirtank_orchestrator.runner.solver_process import STOP_SWITCH, run_logged
+from stirtank_orchestrator.runner.solver_process import run_logged
 
 #: the methods with a transient spin-up (what a stop can continue)
 TRANSIENT = ("transient", "steady-transient")
@@ -153,7 +153,7 @@ def _solve(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None]
                      / (name or "0") / "moment.dat")
     # a stopped steady solve starts again with the next run: it is ended, not checkpointed
     flow = run_logged(init, app, n_procs, end, echo, log_name=log_name, start=start,
-                      decompose=name is None, extra=STOP_SWITCH, pass_fds=pass_fds,
+                      decompose=name is None, pass_fds=pass_fds,
                       progress=watch, checkpoints=not stage.steady)
     if flow.signal is not None:
         then = ("it starts again with the next run" if stage.steady else

@@ -33,24 +33,23 @@ STOP_SWITCH = ["-opt-switch", f"stopAtWriteNowSignal={int(CHECKPOINT_SIGNAL)}"]
 
 def run_logged(case: Path, app: str, n_procs: int, end: float,
                 echo: Callable[[str], None], log_name: str, start: float = 0.0,
-                decompose: bool = True, extra: list[str] | None = None,
-                progress: Progress | None = None,
+                decompose: bool = True, progress: Progress | None = None,
                 heartbeat: Callable[[Progress], None] | None = None,
                 pass_fds: tuple[int, ...] = (), checkpoints: bool = True) -> Progress:
     """Run ``app`` (decomposed if n_procs > 1), printing progress every few seconds.
 
     SIGUSR1 and SIGTERM sent to this process are passed on to the solver (mpirun passes
-    them to the ranks), so a batch system's warning reaches the process that checkpoints.
-    ``checkpoints=False``: a stage that starts again after a stop (the steady flow) is
-    ended by SIGTERM instead. Why: OpenFOAM's own solvers stop on the checkpoint signal
-    through ``Time::stopAt``, and a rank that gets it a step after the others runs on alone
-    into a collective and hangs (``stirtankDemFoam`` has its own handler for that,
-    ``monitor/stopSignal.H``; simpleFoam has not); with nothing to keep, ending the job is
-    the safe stop.
+    them to the ranks), so a batch system's warning reaches the process that checkpoints
+    (``STOP_SWITCH`` tells it which signal that is). ``checkpoints=False``: a stage that
+    starts again after a stop (the steady flow) gets no switch and is ended by SIGTERM.
+    Why: OpenFOAM's own solvers stop on the checkpoint signal through ``Time::stopAt``,
+    and a rank that gets it a step after the others runs on alone into a collective and
+    hangs (``stirtankDemFoam`` has its own handler for that, ``monitor/stopSignal.H``;
+    simpleFoam has not); with nothing to keep, ending the job is the safe stop.
     """
     if n_procs > 1 and decompose:
         run_tool(case, ["decomposePar", "-force"])
-    args = foam_command(app, n_procs, *(extra or []))
+    args = foam_command(app, n_procs, *(STOP_SWITCH if checkpoints else []))
     log = case / f"log.{log_name}"
     (case / DIVERGENCE_FILE).unlink(missing_ok=True)
     # the caller may hold the progress: it then knows the time reached also on a failure

@@ -34,7 +34,7 @@ from stirtank_orchestrator.runner.checkpoint import (
 from stirtank_orchestrator.runner.local import ToolError, run_tool, solver_path
 from stirtank_orchestrator.runner.progress import Progress
 from stirtank_orchestrator.runner.signals import Interrupted
-from stirtank_orchestrator.runner.solver_process import STOP_SWITCH, run_logged
+from stirtank_orchestrator.runner.solver_process import run_logged
 
 #: simulated time averaged over [s]: ~4.6 impeller turns at 550 RPM
 AVERAGE_TIME = 0.5
@@ -126,7 +126,7 @@ def average_flow(case: Path, spec: CaseSpec, start_fields: Path, n_procs: int,
                      torque_file=avg / "postProcessing" / TORQUE_FUNCTION / (name or "0")
                      / "moment.dat")
     flow = run_logged(avg, str(solver_path()), n_procs, end, echo, log_name=AVERAGE_LOG,
-                      start=start, decompose=name is None, extra=STOP_SWITCH, progress=watch)
+                      start=start, decompose=name is None, progress=watch)
     seconds = earlier_s + time.perf_counter() - t0
     if flow.signal is not None:
         _write_state(avg, settings, seconds, name, flow.sim_time)
