@@ -17,6 +17,12 @@ fvVectorMatrix& UEqn = tUEqn.ref();
 if (coupling.valid())
 {
     UEqn += fvm::Sp(coupling->Ksl(), U) - coupling->KslUs() - coupling->fReaction();
+    if (tFrameRate.valid())
+    {
+        // d(eps U)/dt + div(phi U) = eps DU/Dt + U (d(eps)/dt + div(phi)), and
+        // in the MRF zones continuity leaves -U (Omega x r).grad(eps) there
+        UEqn += fvm::SuSp(tFrameRate(), U);
+    }
     if (form == vansForm::B)
     {
         // -grad(p_total) + eps g = -grad(p) - (1 - eps) g (p without the head)

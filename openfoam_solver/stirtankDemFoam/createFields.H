@@ -89,7 +89,10 @@ if (coupled)
     const scalar nuF = gAverage(laminarTransport.nu()().primitiveField());
     coupling.reset
     (
-        new demCoupling(couplingDict(), U, phi, p, voidfraction, gravity, rhoF, rhoF*nuF)
+        new demCoupling
+        (
+            couplingDict(), U, phi, p, voidfraction, MRF, gravity, rhoF, rhoF*nuF
+        )
     );
     form = coupling->form();
     ddtVoidfraction = couplingDict().getOrDefault<bool>("ddtVoidfraction", true);

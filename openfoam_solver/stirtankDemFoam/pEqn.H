@@ -1,6 +1,7 @@
 // Pressure with the superficial flux phi = eps_f U_f.S, so continuity reads
-// d(eps)/dt + div(phi) = 0 (thesis Eq. 10). rAUp weights grad p in U,
-// Dp = eps rAUp in the pressure Laplacian.
+// d(eps)/dt + div(phi) = 0 (thesis Eq. 10); in MRF zones phi is relative and
+// d(eps)/dt gains the frame's (Omega x r).grad(eps) (voidfractionFrameRate.H).
+// rAUp weights grad p in U, Dp = eps rAUp in the pressure Laplacian.
 
 volScalarField rAU(1.0/UEqn.A());
 const surfaceScalarField voidfractionf("voidfractionf", fvc::interpolate(voidfraction));
@@ -42,6 +43,11 @@ while (pimple.correctNonOrthogonal())
     if (ddtVoidfraction)
     {
         pEqn -= fvc::ddt(voidfraction);
+    }
+    if (tFrameRate.valid())
+    {
+        // continuity in the rotating frame (voidfractionFrameRate.H)
+        pEqn -= tFrameRate();
     }
 
     pEqn.setReference(pRefCell, pRefValue);

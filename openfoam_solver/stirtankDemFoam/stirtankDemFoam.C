@@ -28,6 +28,7 @@ Description
 #include "couplingTools.H"
 #include "stabilityMonitor.H"
 #include "stopSignal.H"
+#include "voidfractionFrameRate.H"
 #include "sigFpe.H"
 
 #include <chrono>
@@ -85,6 +86,14 @@ int main(int argc, char *argv[])
             );
             Info<< "Coupling: " << coupling->nParticles() << " particles, min raw"
                 << " void fraction " << coupling->rawMinVoidfraction() << endl;
+        }
+
+        // The void fraction's change in the rotating frame less the lab's, for
+        // continuity and momentum in the MRF zones (voidfractionFrameRate.H)
+        tmp<volScalarField> tFrameRate;
+        if (coupling.valid() && ddtVoidfraction && MRF.active())
+        {
+            tFrameRate = voidfractionFrameRate(MRF, voidfraction);
         }
 
         const auto tFluid0 = std::chrono::steady_clock::now();

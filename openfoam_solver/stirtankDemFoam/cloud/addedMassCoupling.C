@@ -34,6 +34,7 @@ void Foam::addedMassCoupling::beginStep(const label maxTag)
         KPrev_.setSize(maxTag, Zero);
         UfPrev_.setSize(maxTag, Zero);
         FPrev_.setSize(maxTag, Zero);
+        RPrev_.setSize(maxTag, Zero);
         valid_.setSize(maxTag, false);
         seen_.setSize(maxTag, false);
     }
@@ -98,14 +99,17 @@ Foam::addedMassCoupling::split Foam::addedMassCoupling::apply
 {
     const scalar m = rhoP_*s.volume();
     const scalar sm = m/(m + ma);
-    const vector R = restForce(s, m, dt);
+    const vector Rnow = restForce(s, m, dt);
+    const vector R = valid_[s.index] ? 0.5*(Rnow + RPrev_[s.index]) : Rnow;
+    RPrev_[s.index] = Rnow;
 
     split out;
     out.K = sm*K;
     out.F = sm*F - (1 - sm)*R;
-    // The fluid takes -(K'(U - v) + F'), less the added mass's local dU/dt,
-    // which it takes implicitly on its diagonal
-    out.FReacting = sm*FReaction - (1 - sm)*R;
+    // The fluid takes -(K'(U - v) + F') less the forces it carries itself
+    // (model A's whole pressure-gradient force F - FReaction: its -eps grad p
+    // holds it), and the added mass's local dU/dt on its diagonal
+    out.FReacting = out.F - (F - FReaction);
     out.FReaction = out.FReacting - sm*ma*ddtU;
     out.Kfluid = sm*ma/dt;
 

@@ -17,23 +17,33 @@ Description
 
         K' = s K,   F' = s (F + m_a DU/Dt) - (1 - s) R,
 
-    where R = m g + C is the non-fluid force of the last coupling step:
-    m dv/dt there less the mean fluid force the DEM applied (K'(U - v_mean)
-    + F', v_mean from the displacement for the implicit particle drag); a
-    bead seen for the first time (or one that jumped across a periodic
-    boundary) gets R = m g. At rest or at its terminal
-    velocity the force is the explicit form's; only the contacts' share of
-    the added mass lags a step.
+    where R = m g + C is the non-fluid force of the last two coupling steps,
+    averaged: each step's is m dv/dt there less the mean fluid force the DEM
+    applied (K'(U - v_mean) + F', v_mean from the displacement for the
+    implicit particle drag); a bead seen for the first time (or one that
+    jumped across a periodic boundary) gets R = m g. At rest or at its
+    terminal velocity the force is the explicit form's; only the contacts'
+    share of the added mass lags, by a step and a half.
 
-    The fluid takes the opposite of what the beads get, with the added
-    mass's local dU/dt implicit: -s m_a (U_new - U_old)/dt on its
-    diagonal. Why: the explicit form lags dv/dt and dU/dt by one step, and
+    Why two steps: a bead resting on the floor has a Hertz period near the
+    coupling step (1.1 ms for 2 mm glass at 10 MPa), and with R from the
+    last step alone a landing could end in a hop that never decays, in
+    contact one step and off the floor the next, R alternating between
+    m g + 2C and m g and driving it (seen in 3 of 9 added-mass coefficients
+    0.45-0.6 of the settling scene); the mean of two steps holds no
+    alternating part, and every one of 16 came to rest.
+
+    The fluid takes the opposite of what the beads get, less the forces
+    whose reaction it already carries (model A's pressure-gradient force,
+    F - FReaction, whole: a bead resting on the floor then gives the liquid
+    nothing), with the added mass's local dU/dt implicit:
+    -s m_a (U_new - U_old)/dt on its diagonal. Why: the explicit form lags dv/dt and dU/dt by one step, and
     in a dense cell with a stiff drag (a turbulent drag correction) the
     lagged terms amplify an alternating mode; a one-cell linear analysis of
     this sequence is stable for every void fraction and drag time with both
     sides implicit, unstable in dense cells with either side explicit.
 
-    State per tag (for R): position, K', U and F' of the last step; the
+    State per tag (for R): position, K', U, F' and R of the last step; the
     velocity change comes from the sample's dv/dt (momentumExchange keeps
     the previous velocities for every dv/dt model).
 
@@ -62,6 +72,8 @@ class addedMassCoupling
     List<scalar> KPrev_;
     List<vector> UfPrev_;
     List<vector> FPrev_;
+    //- The rest force estimated at the last step (R averages it with now's)
+    List<vector> RPrev_;
     boolList valid_;
     //- Held by this rank in this step
     //- Held here in this step (all false between steps)

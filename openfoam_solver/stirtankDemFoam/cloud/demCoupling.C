@@ -59,6 +59,7 @@ Foam::demCoupling::demCoupling
     const surfaceScalarField& phi,
     const volScalarField& p,
     volScalarField& voidfraction,
+    const MRFZoneList& MRF,
     const vector& g,
     const scalar rhoF,
     const scalar muF
@@ -78,7 +79,7 @@ Foam::demCoupling::demCoupling
         mesh_, dict, dict.getOrDefault<scalar>("referenceDiameter", 0)
     ),
     voidfraction_(dict, locator_, smoother_, voidfraction),
-    momentum_(dict, form_, smoother_, U, phi, p, voidfraction, g, rhoF, muF),
+    momentum_(dict, form_, smoother_, U, phi, p, voidfraction, MRF, g, rhoF, muF),
     beads_(),
     insertion_(),
     firstStep_(true),

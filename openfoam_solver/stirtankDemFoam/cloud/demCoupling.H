@@ -94,6 +94,7 @@ public:
         const surfaceScalarField& phi,
         const volScalarField& p,
         volScalarField& voidfraction,
+        const MRFZoneList& MRF,
         const vector& g,
         const scalar rhoF,
         const scalar muF

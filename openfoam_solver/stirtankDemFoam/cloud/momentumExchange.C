@@ -35,6 +35,7 @@ Foam::momentumExchange::momentumExchange
     const surfaceScalarField& phi,
     const volScalarField& p,
     const volScalarField& voidfraction,
+    const MRFZoneList& MRF,
     const vector& g,
     const scalar rhoF,
     const scalar muF
@@ -49,7 +50,7 @@ Foam::momentumExchange::momentumExchange
     spinCoupling_(dict.getOrDefault<bool>("spinCoupling", false)),
     forceLog_(dict.getOrDefault<label>("forceLog", 0)),
     smoother_(smoother),
-    fields_(U, phi, p, voidfraction, g, rhoF, muF),
+    fields_(U, phi, p, voidfraction, MRF, g, rhoF, muF),
     drag_(dragModel::New(dict)),
     turbulentDrag_(turbulentDragCorrection::New(dict)),
     dissipation_(mesh_),

@@ -139,6 +139,7 @@ public:
         const surfaceScalarField& phi,
         const volScalarField& p,
         const volScalarField& voidfraction,
+        const MRFZoneList& MRF,
         const vector& g,
         scalar rhoF,
         scalar muF

@@ -10,6 +10,16 @@ Description
     vorticity) built on first request in a coupling step and dropped at the
     next: a scene whose models never ask for a field never builds it.
 
+    In an MRF zone U is the absolute velocity of a flow held steady in the
+    rotating frame, and the solver's change of U between steps is that
+    frame's; the lab-frame material derivative the beads feel is then
+
+        DU/Dt = dU/dt|rot + Omega x U + ((U - Omega x r).grad) U
+
+    (the frame's time derivative of a rotating field adds Omega x U and
+    takes -((Omega x r).grad) U). Outside the zones, and in a case without
+    MRF, it is dU/dt + (U.grad) U as before, operation for operation.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef couplingFields_H
@@ -22,6 +32,7 @@ Description
 #include "fvcCurl.H"
 #include "fvcLaplacian.H"
 #include "surfaceFields.H"
+#include "MRFZoneList.H"
 
 namespace Foam
 {
@@ -33,6 +44,8 @@ class couplingFields
     const surfaceScalarField& phi_;
     const volScalarField& p_;
     const volScalarField& voidfraction_;
+    //- The rotating zones (DU/Dt's frame terms)
+    const MRFZoneList& MRF_;
     const vector g_;
     const scalar rhoF_;
     const scalar muF_;
@@ -56,6 +69,7 @@ public:
         const surfaceScalarField& phi,
         const volScalarField& p,
         const volScalarField& voidfraction,
+        const MRFZoneList& MRF,
         const vector& g,
         const scalar rhoF,
         const scalar muF
@@ -66,6 +80,7 @@ public:
         phi_(phi),
         p_(p),
         voidfraction_(voidfraction),
+        MRF_(MRF),
         g_(g),
         rhoF_(rhoF),
         muF_(muF)
@@ -125,9 +140,10 @@ public:
         return laplacianU_();
     }
 
-    //- Material derivative DU/Dt = dU/dt + (U.grad)U [m/s2]; dU/dt is the
-    //  change of U since the last coupling step that asked (zero at the
-    //  first), over the time between them (steps without particles skip it)
+    //- Material derivative DU/Dt = dU/dt + (U.grad)U [m/s2], with the frame
+    //  terms in MRF zones (see Description); dU/dt is the change of U since
+    //  the last coupling step that asked (zero at the first), over the time
+    //  between them (steps without particles skip it)
     const volVectorField& DUDt() const
     {
         if (!DUDt_.valid())
@@ -148,10 +164,29 @@ public:
                     dimensionedVector(dimAcceleration, Zero)
                 )
             );
-            DUDt_.reset
-            (
-                new volVectorField("DUDtCoupling", ddtU_() + (U_ & fvc::grad(U_)))
-            );
+            if (MRF_.active())
+            {
+                volVectorField Urel("UrelCoupling", U_);
+                MRF_.makeRelative(Urel);
+                DUDt_.reset
+                (
+                    new volVectorField
+                    (
+                        "DUDtCoupling",
+                        ddtU_() + (Urel & fvc::grad(U_)) + MRF_.DDt(U_)
+                    )
+                );
+            }
+            else
+            {
+                DUDt_.reset
+                (
+                    new volVectorField
+                    (
+                        "DUDtCoupling", ddtU_() + (U_ & fvc::grad(U_))
+                    )
+                );
+            }
             Uprev_.reset(new volVectorField("Uprev", U_));
             tPrev_ = tNow;
         }
