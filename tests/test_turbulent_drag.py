@@ -22,7 +22,7 @@ from scipy.optimize import brentq
 
 from stirtank_orchestrator.case.openfoam_files import model_coeffs
 from stirtank_orchestrator.case.preflight import preflight
-from stirtank_orchestrator.case_model import from_preset
+from stirtank_orchestrator.case_model import SpecError, from_preset, loads
 from stirtank_orchestrator.openfoam.dictionaries import write_field
 from stirtank_orchestrator.physics.drag import (
     brucato_factor,
@@ -69,7 +69,7 @@ def test_only_a_case_with_the_correction_writes_it_and_a_laminar_one_is_refused(
     spec = from_preset("thesis-550rpm")
     assert "turbulentDrag" not in model_coeffs(spec)  # the thesis's own drag
     on = spec.model_copy(update={"models": spec.models.model_copy(
-        update={"turbulent_drag": "Brucato", "turbulent_drag_coefficient": K_B})})
+        update={"turbulent_drag": "Brucato", "brucato_k": K_B})})
     text = model_coeffs(on)
     assert "turbulentDrag       Brucato;" in text and "K               8.76e-05;" in text
     pinelli = on.model_copy(update={"models": on.models.model_copy(
@@ -141,3 +141,24 @@ def test_a_settling_bead_in_prescribed_turbulence_slips_at_the_corrected_termina
     assert terminal.sum() >= 50
     measured = float(np.mean(uf[terminal, 2] - v[terminal, 2]))
     assert measured == pytest.approx(w, rel=2e-3)
+
+
+@pytest.mark.parametrize(("value", "k"), [
+    (None, 8.76e-5),  # the default: Khopkar et al. (2006)
+    ('"Khopkar2006"', 8.76e-5),
+    ('"Brucato1998"', 8.76e-4),  # Brucato et al.'s own fit, ten times larger
+    ("3e-4", 3e-4),
+])
+def test_brucato_coefficient_is_named_by_its_source_or_given_as_a_number(value, k):
+    line = "" if value is None else f"brucato_k = {value}\n"
+    spec = loads(f'[models]\nturbulent_drag = "Brucato"\n{line}')
+    assert spec.models.brucato_k_value == k
+    assert f"K               {k!r};" in model_coeffs(spec)
+
+
+@pytest.mark.parametrize("value", ['"Brucato"', "0.5", "-1e-5"])
+def test_a_brucato_coefficient_out_of_range_or_unknown_is_refused_by_name(value):
+    with pytest.raises(SpecError) as err:
+        loads(f'[models]\nturbulent_drag = "Brucato"\nbrucato_k = {value}\n')
+    text = str(err.value)
+    assert "models.brucato_k" in text and "Brucato1998" in text

@@ -193,7 +193,7 @@ def model_coeffs(spec: CaseSpec) -> str:
     if m.turbulent_drag != "none":
         text += f"turbulentDrag       {m.turbulent_drag};\n"
     if m.turbulent_drag == "Brucato":
-        text += (f"BrucatoCoeffs\n{{\n    K               {m.turbulent_drag_coefficient!r};"
+        text += (f"BrucatoCoeffs\n{{\n    K               {m.brucato_k_value!r};"
                  "\n}\n")
     return text
 

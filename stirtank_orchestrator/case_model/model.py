@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictBool, model_validator
+from pydantic import BaseModel, ConfigDict, Field, StrictBool, field_validator, model_validator
 
 from stirtank_orchestrator.case_model.units import (
     Angle,
@@ -24,6 +24,13 @@ from stirtank_orchestrator.case_model.units import (
     Velocity,
     Viscosity,
 )
+
+#: Brucato's coefficient K_B by its source: Brucato, Grisafi & Montante (1998, Chem. Eng.
+#: Sci. 53, 3295) fitted 8.76e-4; Khopkar et al. (2006, Ind. Eng. Chem. Res. 45, 4416) use a
+#: tenth of it for solid suspension in stirred tanks
+BRUCATO_K = {"Khopkar2006": 8.76e-5, "Brucato1998": 8.76e-4}
+BrucatoSource = Literal["Khopkar2006", "Brucato1998"]
+BRUCATO_K_MAX = 1e-2
 
 
 def _f(default: Any, description: str, unit: str = "", hint: str = "", **limits: Any) -> Any:
@@ -199,10 +206,24 @@ class Models(Section):
         "lambda of the cell's epsilon: Brucato et al. 1998, 1 + K (d_p/lambda)^3; Pinelli et"
         " al. 2001, (0.4 tanh(16 lambda/d_p - 1) + 0.6)^-2, at most 11.5", "",
         "none (thesis) | Brucato | Pinelli (both need a k-epsilon turbulence model)")
-    turbulent_drag_coefficient: float = _f(
-        8.76e-5, "K of the Brucato correction (Pinelli has none)", "",
-        "8.76e-5 (Khopkar et al. 2006, solid suspension in stirred tanks); Brucato's own "
-        "fit 8.76e-4", ge=0, le=1e-2)
+    brucato_k: float | BrucatoSource = _f(
+        "Khopkar2006", "K of the Brucato correction, a number or its source by name "
+        "(Pinelli has none)", "",
+        "Khopkar2006 = 8.76e-5 (default; Khopkar et al. 2006, solid suspension in stirred "
+        "tanks) | Brucato1998 = 8.76e-4 (Brucato et al.'s own fit) | a number in [0, 0.01]")
+
+    @field_validator("brucato_k")
+    @classmethod
+    def _brucato_k_in_range(cls, k: float | str) -> float | str:
+        if isinstance(k, float) and not 0 <= k <= BRUCATO_K_MAX:
+            raise ValueError(f"must be in [0, {BRUCATO_K_MAX}] or one of {sorted(BRUCATO_K)}")
+        return k
+
+    @property
+    def brucato_k_value(self) -> float:
+        """K_B as a number (a named source resolved)."""
+        k = self.brucato_k
+        return BRUCATO_K[k] if isinstance(k, str) else float(k)
 
 
 class Numerics(Section):

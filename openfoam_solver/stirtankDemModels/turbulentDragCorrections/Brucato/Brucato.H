@@ -11,10 +11,22 @@ Description
     lambda the Kolmogorov length. Brucato et al. fitted K = 8.76e-4 on
     particles settling in a Taylor-Couette flow; for solid suspension in
     stirred tanks Khopkar et al. (2006), Ind. Eng. Chem. Res. 45, 4416, use
-    a tenth of it, 8.76e-5. K has no default: the case names its value.
+    a tenth of it, 8.76e-5.
 
-    Dictionary (BrucatoCoeffs):
+Usage
+    | Property | Description                          | Required | Default |
+    |----------|--------------------------------------|----------|---------|
+    | K        | coefficient of (dp/lambda)^3         | yes      | none    |
+
+    The solver has no default: the case names the value. The case file's
+    models.brucato_k writes it, by source ("Khopkar2006", 8.76e-5, the
+    case file's default; "Brucato1998", 8.76e-4) or as a number:
+
+    turbulentDrag   Brucato;
+    BrucatoCoeffs
+    {
         K       8.76e-5;
+    }
 
 \*---------------------------------------------------------------------------*/
 
