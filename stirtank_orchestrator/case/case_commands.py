@@ -103,9 +103,22 @@ def mesh_command(n_procs: int, case_dir: Path) -> None:
 
     Example: stirtank mesh t
     """
+    from stirtank_orchestrator.case.writer import check_writable
+    from stirtank_orchestrator.runner.checkpoint import results_present
+    from stirtank_orchestrator.runner.lock import case_lock
+
     spec = _load(case_dir)
     _print_plan(spec)
-    written = _write(case_dir, spec, n_procs)
+    if case_dir.is_dir():
+        check_writable(case_dir)
+    with case_lock(case_dir):  # never under a running solver
+        earlier = results_present(case_dir)
+        if earlier:
+            raise BadInput(f"{case_dir} holds a run's results ({_shown(earlier)}); meshing "
+                           "would rewrite its initial fields and dictionaries under them. "
+                           "hint: stirtank run --overwrite meshes and starts again, or init "
+                           "a new folder")
+        written = _write(case_dir, spec, n_procs)
     m = written.mesh
     click.echo(f"mesh: {m.cells} cells ({'new' if written.remeshed else 'kept'}), zones "
                f"{m.cell_zones}, checkMesh {'OK' if m.ok else 'FAILED'} (max non-orthogonality "
@@ -186,6 +199,9 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, flow_from: Path | N
     if flow_from is not None:  # refused before anything is written
         from stirtank_orchestrator.case.flow_reuse import donor_flow
 
+        if flow_from.resolve() == case_dir.resolve():
+            raise BadInput(f"--flow-from {flow_from} is this case itself: a fresh run here "
+                           "clears the flow it would take; hint: give another case's folder")
         donor_flow(flow_from, spec)
     # one scope from the lock to the end: a stop between writing and running (a moment with
     # no handler of ours) would otherwise kill the process with nothing recorded
@@ -216,16 +232,17 @@ def _ready_to_run(case_dir: Path, spec: CaseSpec, n_procs: int, resume: bool,
                   overwrite: bool) -> bool:
     """Refuse (exit 2) what would lose results or resume a different case; clear what
     --overwrite says; move a raised end_time. True when the case must be (re)written."""
+    from stirtank_orchestrator.case.launch import read_run, run_complete
     from stirtank_orchestrator.case.writer import is_current
     from stirtank_orchestrator.runner.checkpoint import delete_results, results_present
 
+    if resume and run_complete(read_run(case_dir), spec):
+        return False  # nothing to do, whatever --np says: run_case says so, writes nothing
     earlier = results_present(case_dir)
     if earlier and not resume:
         if not overwrite:
-            shown = ", ".join(earlier[:8]) + (f" and {len(earlier) - 8} more"
-                                              if len(earlier) > 8 else "")
-            raise BadInput(f"{case_dir} holds an earlier run's results ({shown}); a fresh "
-                           "run would delete them. hint: --resume continues that run, "
+            raise BadInput(f"{case_dir} holds an earlier run's results ({_shown(earlier)}); "
+                           "a fresh run would delete them. hint: --resume continues that run, "
                            "--overwrite deletes them and starts again, or init a new folder")
         delete_results(case_dir)
     stale = not is_current(case_dir, spec) or _procs_changed(case_dir, n_procs)
@@ -269,6 +286,10 @@ def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
     raise BadInput(f"--resume: {what} changed since the checkpoint at t = {checkpoint}; only "
                    f"{', '.join(RESUMABLE_CHANGES)} may change on a resume; hint: undo the "
                    "change, or run with --overwrite to start again")
+
+
+def _shown(names: list[str]) -> str:
+    return ", ".join(names[:8]) + (f" and {len(names) - 8} more" if len(names) > 8 else "")
 
 
 def _written_procs(case_dir: Path) -> str:

@@ -53,6 +53,13 @@ def read_run(case: Path) -> dict[str, object]:
         return {}
 
 
+def run_complete(previous: dict[str, object], spec: CaseSpec) -> bool:
+    """Whether a run record ``previous`` reached this case's end time: a resume of it has
+    nothing to do (and so writes nothing)."""
+    return previous.get("status") == "complete" and \
+        _num(previous, "simulated_time") >= spec.schedule.end_time - 0.5 * spec.numerics.cfd_dt
+
+
 def run_case(case: Path, spec: CaseSpec, n_procs: int,
              echo: Callable[[str], None] = print, resume: bool = False,
              lock_fd: int | None = None, flow_donor: Path | None = None) -> dict[str, object]:
@@ -69,9 +76,7 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
     t0 = time.perf_counter()
     previous = read_run(case) if resume else {}
     end = spec.schedule.end_time
-    reached = _num(previous, "simulated_time")
-    if resume and previous.get("status") == "complete" and \
-            reached >= end - 0.5 * spec.numerics.cfd_dt:
+    if resume and run_complete(previous, spec):
         echo(f"already complete at t = {previous.get('simulated_time')}: nothing to resume")
         return previous
     start_name = latest_checkpoint(case, n_procs) if resume else None

@@ -162,16 +162,22 @@ def write_case(case: Path, spec: CaseSpec, n_procs: int = 1) -> WrittenCase:
     return WrittenCase(case, written[0], written[1], written[2])
 
 
+def check_writable(case: Path) -> None:
+    """Refuse (OSError naming the folder and the cause) a case folder that cannot be
+    written: before its lock is taken or minutes of meshing are spent."""
+    if os.statvfs(case).f_flag & os.ST_RDONLY:
+        raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(case))
+    if not os.access(case, os.W_OK):
+        raise OSError(errno.EACCES, os.strerror(errno.EACCES), str(case))
+
+
 def _staging_parent(case: Path) -> Path:
     """Where the new case is built: beside ``case`` so that the moves onto it are
     renames; inside it when it is a mount of its own (a rename across file systems
     fails). A case that cannot be written is refused before minutes of meshing."""
     if not case.is_dir():
         return case.parent
-    if os.statvfs(case).f_flag & os.ST_RDONLY:
-        raise OSError(errno.EROFS, os.strerror(errno.EROFS), str(case))
-    if not os.access(case, os.W_OK):
-        raise OSError(errno.EACCES, os.strerror(errno.EACCES), str(case))
+    check_writable(case)
     if case.stat().st_dev != case.parent.stat().st_dev:
         inside = case / STATE_DIR
         inside.mkdir(exist_ok=True)

@@ -92,6 +92,9 @@ def latest_checkpoint(case: Path, n_procs: int) -> str | None:
         if procs and len(procs) != n_procs:
             raise CheckpointError(f"{case}: the checkpoint is decomposed over {len(procs)} "
                                   f"ranks, not {n_procs}; hint: resume with --np {len(procs)}")
+        if not procs and latest_checkpoint(case, 1) is not None:
+            raise CheckpointError(f"{case}: the checkpoint was written on 1 rank, not "
+                                  f"{n_procs}; hint: resume with --np 1")
         fluid = [time_folders(p) for p in procs]
         common = set(fluid[0]).intersection(*fluid[1:]) if fluid else set()
         times = {n: fluid[0][n] for n in common}

@@ -1,0 +1,112 @@
+"""No command changes what a run made unless asked: a refusal (exit 2) leaves every file of
+the case as it was, and a resume of a complete run writes nothing.
+
+Each case is a real run of a small scene (the settling column with 40 beads), then the
+command that used to change or lose its files; the judge is a checksum of every file in
+the case folder (its path and bytes) before and after. The run lock's own file is left out:
+taking the lock writes the taker's pid into it, which is the lock working.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import tomli_w
+
+from stirtank_orchestrator.case_model.presets import preset_data
+from stirtank_orchestrator.contracts import LOCK_FILE
+from stirtank_orchestrator.runner.lock import case_lock
+
+END = 0.05  # s: 50 coupling steps
+
+
+def _case(case: Path) -> None:
+    data = preset_data("settling")
+    data["particles"] = {"count": 40, "density": 2500.0}
+    data["schedule"].update(end_time=END, insertion_duration=0.02, insertion_depth=0.03)
+    data["numerics"].update(write_interval=0.025, dump_interval=0.005, cfd_dt=1e-3,
+                            mesh_size=0.0125, dem_dt=2e-5)
+    case.mkdir()
+    (case / "case.toml").write_text(tomli_w.dumps(data))
+
+
+def _stirtank(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", *map(str, args)],
+                          capture_output=True, text=True, check=False)
+
+
+def checksum(case: Path) -> dict[str, str]:
+    """Every file's bytes, by path (the lock file aside)."""
+    return {p.relative_to(case).as_posix(): hashlib.sha256(p.read_bytes()).hexdigest()
+            for p in sorted(case.rglob("*")) if p.is_file() and p != case / LOCK_FILE}
+
+
+@pytest.fixture(scope="module")
+def complete_run(tmp_path_factory) -> Path:
+    case = tmp_path_factory.mktemp("writes") / "done"
+    _case(case)
+    done = _stirtank("run", case, "--np", "1")
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    return case
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_resuming_a_complete_run_on_another_rank_count_writes_nothing(complete_run):
+    before = checksum(complete_run)
+    again = _stirtank("run", complete_run, "--np", "2", "--resume")
+    assert again.returncode == 0, again.stderr
+    assert "already complete" in again.stdout and "case written" not in again.stdout
+    assert checksum(complete_run) == before
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_a_checkpoint_of_one_rank_is_not_resumed_on_two_nor_started_over(complete_run):
+    # a raised end time is what a resume may continue, on the checkpoint's own rank count
+    toml = complete_run / "case.toml"
+    original = toml.read_text()
+    toml.write_text(re.sub(r"^end_time = .*$", f"end_time = {2 * END}", original, flags=re.M))
+    try:
+        before = checksum(complete_run)
+        refused = _stirtank("run", complete_run, "--np", "2", "--resume")
+        assert refused.returncode == 2
+        assert "1 rank" in refused.stderr and "--np 1" in refused.stderr
+        assert checksum(complete_run) == before
+    finally:
+        toml.write_text(original)
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_a_case_given_itself_as_flow_donor_is_refused_before_overwrite_deletes(complete_run):
+    before = checksum(complete_run)
+    refused = _stirtank("run", complete_run, "--np", "1", "--overwrite",
+                        "--flow-from", complete_run)
+    assert refused.returncode == 2
+    assert "--flow-from" in refused.stderr and "this case itself" in refused.stderr
+    assert checksum(complete_run) == before
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_mesh_over_a_run_or_under_a_running_one_is_refused(complete_run, tmp_path):
+    before = checksum(complete_run)
+    refused = _stirtank("mesh", complete_run, "--np", "1")
+    assert refused.returncode == 2
+    assert "run.json" in refused.stderr and "--overwrite" in refused.stderr
+    assert checksum(complete_run) == before
+
+    # a case that only has its case file, while a run holds its lock
+    fresh = tmp_path / "fresh"
+    _case(fresh)
+    before = checksum(fresh)
+    with case_lock(fresh):
+        busy = _stirtank("mesh", fresh, "--np", "1")
+    assert busy.returncode == 2 and "in use by another run" in busy.stderr
+    assert checksum(fresh) == before
