@@ -214,7 +214,7 @@ def dense_response_time(s: Setup) -> float:
     packed cell at the blade. Why: the thesis tank at 550 RPM and dt_CFD = 1e-3 s gets
     tau = 0.5 ms there (Syamlal-O'Brien, eps 0.3, 3 m/s); explicit drag held for the
     whole interval then multiplies the slip by 1 - dt/tau = -1 per step and the bead
-    was thrown out at 63 m/s (issue 12). inf when the case gives no drag law."""
+    was thrown out at 63 m/s before this limit. inf when the case gives no drag law."""
     if not s.drag:
         return math.inf
     slip = max(s.slip_speed, s.blade_speed)

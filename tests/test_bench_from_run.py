@@ -32,7 +32,7 @@ def test_only_a_checkpoint_past_the_insertion_counts_as_suspended(tmp_path):
 
 
 def test_a_run_made_before_its_preset_changed_is_named_as_such():
-    """The thesis run of session 14 solved the pressure 4 times per outer corrector;
+    """The committed thesis runs solved the pressure 4 times per outer corrector;
     the preset now solves it once: the bench says so instead of timing it silently."""
     from stirtank_orchestrator.bench.from_run import preset_differences
 

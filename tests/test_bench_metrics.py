@@ -1,11 +1,12 @@
 """Benchmark figures: the formulas by definition, and the JSON/markdown writer."""
 
 import json
+from pathlib import Path
 
 import pytest
 
 from stirtank_orchestrator.bench import metrics
-from stirtank_orchestrator.bench.tables import markdown, met, write
+from stirtank_orchestrator.bench.tables import BEGIN, END, PAGE, fill_page, markdown, met, write
 from stirtank_orchestrator.bench.timing import window_seconds
 
 
@@ -86,6 +87,32 @@ def test_results_written_as_json_and_a_markdown_table(tmp_path):
     assert "| `parallel_efficiency_np2` | demo | 0.9 | ≥ 0.85 | yes |" in text
     assert "missing: module absent" in text and "cost-accuracy" in text
     assert markdown(results) == text
+
+
+def test_make_bench_fills_the_benchmark_page_between_its_markers(tmp_path):
+    results = {
+        "machine": {"cpu": "x", "cores": 2, "load_average": [1.0, 1.0, 1.0], "note": "idle"},
+        "repeats": 3,
+        "figures": [{"name": "coupling_overhead", "scene": "demo", "value": 0.4}],
+    }
+    page = tmp_path / "benchmark.md"
+    page.write_text(f"head\n{BEGIN}\nold\n{END}\ntail\n", encoding="utf-8")
+    assert fill_page(page, results)
+    text = page.read_text(encoding="utf-8")
+    assert text.startswith(f"head\n{BEGIN}\n") and text.endswith(f"{END}\ntail\n")
+    assert "old" not in text and "| `coupling_overhead` | demo | 0.4 | ≤ 0.15 | no |" in text
+    assert "Full results: `bench/results.md`." in text
+    (tmp_path / "bare.md").write_text("no markers\n")
+    assert not fill_page(tmp_path / "bare.md", results)
+
+
+def test_the_benchmark_page_holds_the_bench_table_markers():
+    """make bench writes its table into docs/benchmark.md, nowhere else."""
+    text = (Path(__file__).resolve().parents[1] / PAGE).read_text(encoding="utf-8")
+    assert text.count(BEGIN) == 1 and text.count(END) == 1
+    assert text.index(BEGIN) < text.index(END)
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    assert BEGIN not in readme
     assert met("coupling_overhead", 0.15) is True and met("other", 1.0) is None
 
 

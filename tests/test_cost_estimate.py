@@ -97,8 +97,8 @@ def test_the_default_rates_price_the_run_they_came_from():
     """DEFAULT_RATES come from the rerun of the whole thesis schedule with the preset as it
     is (its committed summary): they must give that run's wall time, 4,318 s at np 2, and
     split it as the run did (spin-up 825 s)."""
-    summary = json.loads((REPO_ROOT / "validation" / "thesis-550rpm" / "rerun-session18"
-                          / "summary.json").read_text())
+    summary = json.loads((REPO_ROOT / "validation" / "thesis-550rpm"
+                          / "rerun-loose-final-solves" / "summary.json").read_text())
     cost = estimate(from_preset("thesis-550rpm"), 2, cells=45_697, rates=DEFAULT_RATES)
     assert cost.wall_s == pytest.approx(summary["wall_time_s"]["total"], rel=0.05)
     assert cost.initial_flow_s == pytest.approx(summary["wall_time_s"]["initial_flow"],

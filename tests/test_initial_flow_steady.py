@@ -91,7 +91,7 @@ def test_steady_mrf_flow_converges_and_stays_below_the_tip_speed(steady_flow):
     assert check["residual_drop"]["p"] >= MIN_RESIDUAL_DROP["p"]
     assert 0.5 * tip < check["max_speed"] <= MAX_TIP_SPEED_MULTIPLE * tip
     assert record["method"] == "steady" and record["final_time"] == 400
-    # converged by issue 12's measure, not only usable: every residual 3 orders down and
+    # converged, not only usable: every residual 3 orders down and
     # the torque within 1 % over the last 20 % of the iterations
     assert min(check["residual_drop"].values()) >= CONVERGED_RESIDUAL_DROP, check
     assert record["impeller"]["torque_drift"] <= 0.01, record["impeller"]

@@ -1,4 +1,4 @@
-"""A batch of beads that LIGGGHTS inserts into still fluid must not shock it (issue 4/7).
+"""A batch of beads that LIGGGHTS inserts into still fluid must not shock it.
 
 An inserted particle came from nowhere: it displaces no fluid, so continuity's d(eps)/dt
 must not see its volume. The real coupled binary runs a closed box of water, at rest, into

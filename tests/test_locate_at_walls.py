@@ -3,8 +3,8 @@ held by exactly one cell: the one behind the nearest wall face.
 
 Why: in the thesis tank the DEM blades rotate while the MRF mesh's blades stay put, so
 beads cross the frozen blades' 2 mm solid. A centre 9 um inside a blade, over the shared
-edge of two long coplanar triangles, was counted lost (issue 12: two bead-steps in the
-second segment): the old test judged the offset from the face centre against
+edge of two long coplanar triangles, was counted lost (two bead-steps in the second segment of
+a thesis run): the old test judged the offset from the face centre against
 sqrt(area) + r instead of the distance to the face itself.
 
 The scene is the real solver on an L-shaped blockMesh box whose re-entrant wall has

@@ -5,7 +5,7 @@ The scene is the real solver on a packed bed (722 beads of 2 mm, solids ~0.26 ov
 in a periodic box of 1 mm cells: a bead is four cells' volume, so the divided model
 alone puts more solid in some cells than they can hold. Why it matters: the thesis
 tank's 2 mm blades, baffles and shaft are meshed with sub-bead cells, and the run
-stopped there with a raw void fraction of -0.215 (issue 12).
+stopped there with a raw void fraction of -0.215 before this limit.
 """
 
 from __future__ import annotations

@@ -251,7 +251,9 @@ def sweep_report(sweep_dir):
     return build_report(sweep_dir, sweep_dir / "report", render=False)
 
 
-# Table 9 exactly as /work/shared/spec/REFERENCE.md prints it (case | SI | DI | rel. error)
+# Table 9 of the thesis (Tran, MASc thesis, Ryerson University, 2017, Table 9) as it prints
+# it: case | change | SI | DI | rel. error, three decimals with a true minus sign, one for
+# the error
 REFERENCE_TABLE9 = """\
 | 1A | Di Felice drag | 0.466 | −0.111 | 83.4 % |
 | 1B | Gidaspow drag | 0.549 | −0.165 | 82.9 % |
@@ -279,11 +281,20 @@ def _reference_rows() -> dict[str, list[str]]:
     return {r[0]: [r[2], r[3], r[4]] for r in rows}
 
 
-def test_reference_copy_matches_the_spec_when_present():
-    spec = Path("/work/shared/spec/REFERENCE.md")
-    if spec.is_file():  # the copy above was taken from it; keep them equal
-        assert REFERENCE_TABLE9 in spec.read_text(encoding="utf-8")
-    assert len(_reference_rows()) == 17
+def _thesis_style(value: float, digits: int) -> str:
+    text = f"{value:.{digits}f}"
+    return text.replace("-", "\u2212")
+
+
+def test_reference_copy_matches_the_packaged_thesis_data():
+    """The copy above and stirtank_orchestrator/data/thesis_ert.json hold the same Table 9."""
+    table9 = json.loads((Path(__file__).resolve().parents[1] / "stirtank_orchestrator" / "data"
+                         / "thesis_ert.json").read_text(encoding="utf-8"))["table9"]
+    packaged = {case: [_thesis_style(row["SI"], 3), _thesis_style(row["DI"], 3),
+                       f"{_thesis_style(row['relative_error'], 1)} %"]
+                for case, row in table9.items()}
+    assert _reference_rows() == packaged
+    assert len(packaged) == 17
 
 
 def test_table9_holds_the_thesis_numbers_exactly(sweep_report):

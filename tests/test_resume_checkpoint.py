@@ -281,7 +281,7 @@ def test_stop_signals_reaching_the_ranks_apart_stop_them_at_one_checkpoint(tmp_p
     so one rank's signal alone stops both at the same step, with a checkpoint there, and a
     second rank's signal a step or two later (a step here is ~6 ms) is ignored: the run is
     interrupted, neither hung nor failed. With OpenFOAM's own handler, 6 of 10 runs
-    signalled 0-15 ms apart hung and 3 failed in MPI's finalise (session 19)."""
+    signalled 0-15 ms apart hung and 3 failed in MPI's finalise."""
     case = tmp_path / "tiny"
     _tiny_case(case)
     cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "2"]

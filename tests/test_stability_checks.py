@@ -1,6 +1,7 @@
 """Stability checks and the matrix's table: limits from physics and definitions."""
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -8,7 +9,7 @@ from stirtank_orchestrator.stability.checks import DENSEST_PACKING, Check, speed
 from stirtank_orchestrator.stability.matrix import CASES, by_name
 from stirtank_orchestrator.stability.matrix_run import VERDICTS
 from stirtank_orchestrator.stability.scene import SCALE, scene_spec
-from stirtank_orchestrator.stability.table import BEGIN, END, markdown, replace_in_readme
+from stirtank_orchestrator.stability.table import BEGIN, END, PAGE, markdown, replace_in_page
 
 
 def test_speed_bound_is_a_blade_rebound_plus_a_fall_through_the_liquid():
@@ -50,9 +51,16 @@ def test_table_has_one_row_per_case_and_replaces_only_between_markers(tmp_path):
     table = markdown(records)
     assert "| `a` | stable | `max_courant` | max_courant 2.5 ≤ 5 |" in table
     assert "23% Rayleigh" in table and "too stiff; fix: lower it" in table
-    readme = tmp_path / "README.md"
-    readme.write_text(f"head\n{BEGIN}\nold\n{END}\ntail\n")
-    assert replace_in_readme(readme, table)
-    text = readme.read_text()
+    page = tmp_path / "stability.md"
+    page.write_text(f"head\n{BEGIN}\nold\n{END}\ntail\n")
+    assert replace_in_page(page, table)
+    text = page.read_text()
     assert text.startswith("head\n") and text.endswith("tail\n") and "old" not in text
     assert VERDICTS == ("stable", "refused")
+
+
+def test_the_project_page_holds_the_stability_table_markers():
+    """``stirtank stability --page docs/stability.md`` refreshes the table there."""
+    text = (Path(__file__).resolve().parents[1] / PAGE).read_text(encoding="utf-8")
+    assert text.count(BEGIN) == 1 and text.count(END) == 1
+    assert text.index(BEGIN) < text.index(END)

@@ -5,7 +5,7 @@ instead of 5 s: the first steps of a spin-up are its stiffest, Courant ~6.7 at t
 tips from rest). The run is stopped with SIGUSR1 after a few coupled steps, which must
 end as ``interrupted`` with a checkpoint.
 
-Before issue 12 this preset stopped at t = 0.001 s of the spin-up (Courant 6.9 > 2).
+An earlier version of this preset stopped at t = 0.001 s of the spin-up (Courant 6.9 > 2).
 """
 
 import json

@@ -64,7 +64,7 @@ COUPLING_PHASES = ("locate", "void_fraction", "forces", "exchange")
 
 
 def coupling_share_of_dem(split: Mapping[str, Mapping[str, float]]) -> float:
-    """The coupling's own work per step over the DEM's (issue 13: <= 15 % at 50 DEM steps
+    """The coupling's own work per step over the DEM's (target: <= 15 % at 50 DEM steps
     per coupling step, <= 50 % at 10)."""
     dem = split["dem"]["seconds_per_step"]
     if dem <= 0:

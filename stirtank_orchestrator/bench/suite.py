@@ -1,4 +1,4 @@
-"""``make bench``: every benchmark figure of issue 7, into bench/results.{json,md}.
+"""``make bench``: every benchmark figure (docs/benchmark.md), into bench/results.{json,md}.
 
 Per scene: case generation (timed), then ``repeats`` times, each on a fresh copy of the
 written case: coupled np 1, coupled np 2, LIGGGHTS alone, CFD alone, over the same window.
@@ -325,11 +325,11 @@ def main() -> int:  # pragma: no cover - `make bench`
     with tempfile.TemporaryDirectory(prefix="stirtank-bench-") as tmp:
         work = Path(os.environ.get("BENCH_WORK", tmp))
         results = run_bench(Path("bench"), work, quick, only=only)
-    from stirtank_orchestrator.bench.tables import fill_readme
+    from stirtank_orchestrator.bench.tables import PAGE, fill_page
 
-    readme = Path("README.md")
-    filled = not quick and readme.is_file() and fill_readme(readme, results)
-    print("wrote bench/results.json and bench/results.md" + (", README's table" if filled else ""))
+    filled = not quick and PAGE.is_file() and fill_page(PAGE, results)
+    print("wrote bench/results.json and bench/results.md"
+          + (f", the table in {PAGE}" if filled else ""))
     return int(ExitStatus.DONE)
 
 

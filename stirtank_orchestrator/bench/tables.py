@@ -9,7 +9,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-#: figure -> (target, True when larger is better); issue 13's for the coupled figures
+#: figure -> (target, True when larger is better); the coupled figures' are the scaling
+#: targets (docs/benchmark.md)
 TARGETS = {"coupling_overhead": (0.15, False),
            "coupling_share_of_dem": (0.15, False),
            "particle_steps_per_second_per_core": (2e6, True),
@@ -25,7 +26,7 @@ def target(name: str, dem_steps: float | None = None) -> tuple[float, bool] | No
     if name == "coupling_share_of_dem" and dem_steps is not None and dem_steps < 50:
         return COUPLING_SHARE_AT_10, False
     return TARGETS.get(name)
-COST_ACCURACY = ("Error against run time: `stirtank sweep cost-accuracy` (sweeps issue) "
+COST_ACCURACY = ("Error against run time: `stirtank sweep cost-accuracy` (docs/sweeps.md) "
                  "measures the accuracy each speed lever costs.")
 
 
@@ -112,13 +113,18 @@ def write(results: dict[str, Any], folder: Path) -> tuple[Path, Path]:
 BEGIN, END = "<!-- bench-table:begin -->", "<!-- bench-table:end -->"
 
 
-def fill_readme(readme: Path, results: dict[str, Any]) -> bool:
-    """The figures table of ``results`` between the bench markers of ``readme``."""
-    text = readme.read_text()
+#: the page whose table ``make bench`` refreshes (between BEGIN and END)
+PAGE = Path("docs") / "benchmark.md"
+
+
+def fill_page(page: Path, results: dict[str, Any]) -> bool:
+    """The figures table of ``results`` between the bench markers of ``page``; False when
+    the page lacks them."""
+    text = page.read_text(encoding="utf-8")
     if BEGIN not in text or END not in text:
         return False
     body = markdown(results).split("\n", 2)[2]  # without the page title
     head, rest = text.split(BEGIN, 1)
-    readme.write_text(f"{head}{BEGIN}\n{body.rstrip()}\n\nFull results: `bench/results.md`.\n"
-                      f"{END}{rest.split(END, 1)[1]}")
+    page.write_text(f"{head}{BEGIN}\n{body.rstrip()}\n\nFull results: `bench/results.md`.\n"
+                    f"{END}{rest.split(END, 1)[1]}", encoding="utf-8")
     return True

@@ -22,10 +22,10 @@ from stirtank_orchestrator.case_model.model import Numerics
 from stirtank_orchestrator.contracts import PLAN_FILE
 from stirtank_orchestrator.templates import REPO_ROOT
 
-#: per core, measured on the thesis run (validation/thesis-550rpm/rerun-session18: a fresh
-#: run of the whole schedule with the preset's loose last solves, np 2, coarse 45,697-cell
-#: mesh, 62,904 beads, the DEM's cutoff-wide neighbour bins from t = 2.02 s on; its phase
-#: totals over the 7,100 coupled steps): DEM 2,209 s, coupling phases 281 s. The liquid
+#: per core, measured on the thesis run (validation/thesis-550rpm/rerun-loose-final-solves:
+#: a fresh run of the whole schedule with the preset's loose last solves, np 2, coarse
+#: 45,697-cell mesh, 62,904 beads, the DEM's cutoff-wide neighbour bins from t = 2.02 s on;
+#: its phase totals over the 7,100 coupled steps): DEM 2,209 s, coupling phases 281 s. The liquid
 #: rate is the one that prices both fluid phases at what they cost together: the 5 s spin-up
 #: (825 s wall) and the coupled fluid (985 s); alone, the spin-up is priced 9 % low and the
 #: coupled fluid 7 % high. These rates price that run at 1.20 h (it took 1.20 h).
@@ -36,7 +36,7 @@ DEFAULT_RATES = {
     "cfd_cell_iterations_per_core_s": 3.00e5,
     "dem_particle_steps_per_core_s": 4.70e6,
     "coupling_particles_per_core_s": 7.39e5,
-    "source": "thesis-550rpm rerun, np 2 (validation/thesis-550rpm/rerun-session18)",
+    "source": "thesis-550rpm rerun, np 2 (validation/thesis-550rpm/rerun-loose-final-solves)",
 }
 RATES_FILE = REPO_ROOT / "bench" / "rates.json"
 #: the rates' fluid iteration (an outer corrector) holds 4 pressure solves (2 correctors,
@@ -49,8 +49,9 @@ OTHER_WORK_IN_SOLVES = 4.0
 #: the step's last solves stopped at relative tolerances (``numerics.final_p_rel_tol``,
 #: ``final_u_rel_tol``) of at least these (p; U, k, epsilon) instead of the absolute 1e-7
 #: the rates' steps reached: the thesis preset's single-phase step took 0.156 s against
-#: 0.200 s at np 2, interleaved A/B (docs/scaling.md, session 17). Looser settings are
-#: priced the same; tighter ones, between these and 0, as the full solve (an upper bound)
+#: 0.200 s at np 2, interleaved A/B (docs/scaling.md, "The step's last solves to a relative
+#: tolerance"). Looser settings are priced the same; tighter ones, between these and 0, as
+#: the full solve (an upper bound)
 LOOSE_FINAL_TOLERANCES = (1e-3, 1e-2)
 LOOSE_FINAL_FACTOR = 0.78
 #: cells of a gmsh tet mesh with bulk size h in a liquid volume V: 9.0 V/h^3, plus the

@@ -52,7 +52,7 @@ def neighbour_bin(diameter: float) -> float:
     are the same, in another order. On the thesis run's suspended state (62,904 beads, one
     rank, 2,000 DEM steps) the neighbour builds took 12.8 s against 7.6 s and the run 30.4 s
     against 23.2 s; bins of 0.67x, 1.17x and 1.33x the cutoff were slower (docs/scaling.md,
-    session 18)."""
+    "Neighbour bins as wide as the neighbour cutoff")."""
     return (1.0 + SKIN_OVER_DIAMETER) * diameter
 
 MESH_DIR = "meshes"

@@ -39,7 +39,7 @@ PRESETS: dict[str, tuple[str, dict[str, Any]]] = {
             # The step's last solves go 3 orders (p) and 2 (U, k, epsilon) below their
             # start, not to 1e-7: the outer loop hands the next step a 10-30 % pressure
             # residual anyway, and the full solve was 22 of the step's 31 GAMG cycles
-            # (docs/scaling.md, session 17)
+            # (docs/scaling.md, "The step's last solves to a relative tolerance")
             "numerics": {"dem_dt": 2.0e-5, "cfd_dt": 1.0e-3, "mesh_level": "coarse",
                          "write_interval": 0.5, "dump_interval": 0.05,
                          "n_outer_correctors": 4, "n_correctors": 1,

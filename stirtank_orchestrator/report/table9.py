@@ -2,8 +2,9 @@
 
 Thesis numbers come from the packaged data (ert/experiment.py), printed with the digits the
 thesis gives (three for SI/DI, one for the error) and a true minus sign, so the table reads
-exactly like /work/shared/spec/REFERENCE.md. Sweep members are matched by name (1A ... 3I,
-as the shipped ``thesis-table8`` sweep names them); differences are ours minus thesis.
+exactly like the thesis's own (Tran, MASc thesis, Ryerson University, 2017, Table 9). Sweep
+members are matched by name (1A ... 3I, as the shipped ``thesis-table8`` sweep names them);
+differences are ours minus thesis.
 """
 
 from __future__ import annotations

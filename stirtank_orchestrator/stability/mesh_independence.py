@@ -40,7 +40,7 @@ from stirtank_orchestrator.stability.interval import NRMSD_LIMIT, TORQUE_LIMIT, 
 from stirtank_orchestrator.stability.scene import _merge
 
 LEVELS = ("coarse", "medium", "fine")
-#: SIMPLE iterations per mesh: the residuals must fall 3 orders (issue 12) and the
+#: SIMPLE iterations per mesh: the residuals must fall 3 orders (the convergence check) and the
 #: torque settle over the last 20 %
 ITERATIONS = 2000
 

@@ -1,4 +1,4 @@
-"""``stirtank stability``: run the matrix, print one line per case, write JSON/README.
+"""``stirtank stability``: run the matrix, print one line per case, write JSON and the table.
 
 Exit status: 0 every case stable or refused, 1 a defect (a case ran and failed a check,
 diverged or crashed), 2 bad input.
@@ -23,10 +23,11 @@ from stirtank_orchestrator.stability.matrix import CASES, by_name
 @click.option("--np", "n_procs", type=click.IntRange(1, 64), default=2, show_default=True)
 @click.option("--keep", type=click.Path(file_okay=False, path_type=Path),
               help="Keep the case folders here (default: a temporary folder, removed).")
-@click.option("--readme", type=click.Path(dir_okay=False, path_type=Path),
-              help="Write the table into this README between the stability-table markers.")
+@click.option("--page", "--readme", "page", type=click.Path(dir_okay=False, path_type=Path),
+              help="Write the table into this page between the stability-table markers "
+                   "(the project's is docs/stability.md; --readme is the old name).")
 def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: int,
-                      keep: Path | None, readme: Path | None) -> None:
+                      keep: Path | None, page: Path | None) -> None:
     """Stiff and extreme cases: each is stable or refused at pre-flight, never garbage.
 
     Exit status: 0 every case stable or refused, 1 a defect, 2 bad input.
@@ -34,7 +35,7 @@ def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: in
     Example: stirtank stability --only base --only youngs-1GPa-raw --json s.json
     """
     from stirtank_orchestrator.stability.matrix_run import run_matrix
-    from stirtank_orchestrator.stability.table import markdown, replace_in_readme, write_json
+    from stirtank_orchestrator.stability.table import markdown, replace_in_page, write_json
 
     cases = by_name(list(only))
     if json_path is not None and not json_path.parent.is_dir():
@@ -44,8 +45,8 @@ def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: in
         records = run_matrix(cases, work, n_procs=n_procs, echo=click.echo)
     if json_path is not None:
         write_json(json_path, records, n_procs)
-    if readme is not None and not replace_in_readme(readme, markdown(records)):
-        click.echo(f"warning: {readme} has no stability-table markers", err=True)
+    if page is not None and not replace_in_page(page, markdown(records)):
+        click.echo(f"warning: {page} has no stability-table markers", err=True)
     defects = [r["name"] for r in records if r["verdict"] not in ("stable", "refused")]
     if defects:
         raise Failed(f"defects (neither stable nor refused): {', '.join(defects)}")

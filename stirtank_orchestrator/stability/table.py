@@ -1,6 +1,7 @@
-"""The matrix as JSON (``stirtank stability --json``) and as the README's markdown table.
+"""The matrix as JSON (``stirtank stability --json``) and as the markdown table of
+docs/stability.md (``stirtank stability --page docs/stability.md``).
 
-Why generated: the README table is the JSON of the last full run, never typed by hand.
+Why generated: the table on that page is the JSON of the last full run, never typed by hand.
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ from typing import Any
 from stirtank_orchestrator.stability.matrix_run import VERDICTS
 
 BEGIN, END = "<!-- stability-table:begin -->", "<!-- stability-table:end -->"
+#: the page that holds the markers
+PAGE = Path("docs") / "stability.md"
 
 
 def document(records: list[dict[str, Any]], n_procs: int) -> dict[str, Any]:
@@ -56,12 +59,12 @@ def markdown(records: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-def replace_in_readme(readme: Path, table: str) -> bool:
-    """Put ``table`` between the markers in ``readme``; False when the markers are absent."""
-    text = readme.read_text()
+def replace_in_page(page: Path, table: str) -> bool:
+    """Put ``table`` between the markers in ``page``; False when the markers are absent."""
+    text = page.read_text(encoding="utf-8")
     if BEGIN not in text or END not in text:
         return False
     head, rest = text.split(BEGIN, 1)
     _, tail = rest.split(END, 1)
-    readme.write_text(f"{head}{BEGIN}\n{table}\n{END}{tail}")
+    page.write_text(f"{head}{BEGIN}\n{table}\n{END}{tail}", encoding="utf-8")
     return True

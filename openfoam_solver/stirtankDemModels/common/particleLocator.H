@@ -58,7 +58,7 @@ class particleLocator
     //- Per cell: the distance from its centre to the nearest of them (empty
     //  without them). Why: the bounds test passes every bead of the rank, and
     //  the tree query per bead was 60 % of the void fraction at np 2 on the
-    //  thesis run (perf, session 19); a bead farther from the centre than
+    //  thesis run (perf at 10 DEM steps per coupling step); a bead farther from the centre than
     //  this less its radius reaches none, with no query
     scalarField processorDistance_;
     //- This rank's wall faces (every non-coupled boundary face)
@@ -82,7 +82,7 @@ class particleLocator
     //  through the cell's face list, each face's area, centre, owner and
     //  flags are six scattered loads on a mesh numbered otherwise than the
     //  beads; crossedFaces and findNear were half the coupling's own time on
-    //  the thesis run (perf, session 18). find and walk read them too
+    //  the thesis run (perf, before the blocks). find and walk read them too
     List<cellFace> cellFaces_;
     labelList cellFaceStart_;
 
