@@ -236,3 +236,19 @@ def _assert_same(a: object, b: object, path: str = "") -> None:
         np.testing.assert_array_equal(a, b, err_msg=path)
     else:
         assert a == b, path
+
+
+def test_post_records_and_prints_each_index_mean_with_its_half_width(run_dir, serial):
+    from stirtank_orchestrator.ert.uncertainty import mean_with_half_width
+
+    ss, u = serial["steady_state"], serial["uncertainty"]
+    for k in ("SI", "DI"):
+        window = serial["frames"]["indexes"][k][ss["start"]:ss["stop"]]
+        assert u[k] == mean_with_half_width(window).to_mapping()
+        assert u[k]["mean"] == pytest.approx(ss["mean"][k], rel=1e-12)
+        assert 0 < u[k]["half_width"] < 0.1
+    # the settled frames at the start are the transient: MSER cuts them, searching the
+    # first half of the record only
+    assert SETTLED <= u["mser_start_frame"] <= N_FRAMES // 2
+    text = summary_text(serial)
+    assert "95 % half-widths" in text and f"SI {u['SI']['mean']:.4f} ±" in text

@@ -43,6 +43,7 @@ from stirtank_orchestrator.ert.rings import (
     validate_particles,
 )
 from stirtank_orchestrator.ert.steady import detect_steady_state
+from stirtank_orchestrator.ert.uncertainty import mean_with_half_width, mser_truncation
 from stirtank_orchestrator.indexes import (
     INDEX_NAMES,
     mixing_indexes,
@@ -311,6 +312,7 @@ def assemble(
             "indexes": series,
         },
         "steady_state": ss.to_mapping(),
+        "uncertainty": _uncertainty(times, series, win),
         "average": {
             "n_frames": avg["n_frames"],
             "window": np.array(avg["window"]),
@@ -377,6 +379,29 @@ def _frame_notes(results: Mapping[str, Any]) -> list[str]:
     return notes
 
 
+def _uncertainty(times: np.ndarray, series: Mapping[str, np.ndarray],
+                 win: slice) -> dict[str, Any]:
+    """SI's and DI's means over the window with 95 % half-widths that count the frames'
+    correlation (``ert.uncertainty``), and where MSER-5 puts the transient's end."""
+    out: dict[str, Any] = {
+        k: mean_with_half_width(series[k][win]).to_mapping() for k in ("SI", "DI")}
+    cut = max(mser_truncation(series[k]) for k in ("SI", "DI"))
+    out["mser_start_frame"] = cut
+    out["mser_start_time"] = float(times[min(cut, len(times) - 1)])
+    return out
+
+
+def _uncertainty_line(results: Mapping[str, Any]) -> list[str]:
+    u = results.get("uncertainty")
+    if not u:  # results written before the half-widths were recorded
+        return []
+    si, di = u["SI"], u["DI"]
+    return [f"95 % half-widths (frames' correlation counted): SI {si['mean']:.4f} ± "
+            f"{si['half_width']:.4f} (n_eff {si['n_eff']:.3g}), DI {di['mean']:.4f} ± "
+            f"{di['half_width']:.4f} (n_eff {di['n_eff']:.3g}); MSER-5 transient ends at "
+            f"t = {u['mser_start_time']:.4g} s"]
+
+
 def summary_text(results: Mapping[str, Any]) -> str:
     ss = results["steady_state"]
     avg = results["average"]
@@ -392,6 +417,7 @@ def summary_text(results: Mapping[str, Any]) -> str:
         f"{ss['drift_tol']})",
         "index        mean-of-frames ± std    index-of-mean",
     ]
+    tail = _uncertainty_line(results)
     for k in INDEX_NAMES:
         lines.append(
             f"{k:<12} {avg['mean_of_indexes'][k]:>8.4f} ± {avg['std_of_indexes'][k]:<8.4f}"
@@ -416,7 +442,7 @@ def summary_text(results: Mapping[str, Any]) -> str:
         if "relative_error_virtual_ert" in e:
             line += f", virtual ERT {e['relative_error_virtual_ert']:.1f} %"
         lines.append(line)
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + tail) + "\n"
 
 
 def write_outputs(run_dir: str | Path, results: Mapping[str, Any], case_text: str = "") -> Path:

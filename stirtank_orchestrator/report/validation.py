@@ -74,6 +74,12 @@ def results_record(case: Path) -> dict[str, Any]:
         "frames_averaged": int(ss["n_frames"]),
         "X_t": _num(res["X_t"]["value"]),
     }
+    u = res.get("uncertainty")
+    if u:  # the means' 95 % half-widths, the frames' correlation counted
+        for k in ("SI", "DI"):
+            out[f"{k}_half_width_95"] = _num(u[k]["half_width"])
+            out[f"{k}_n_eff"] = _num(u[k]["n_eff"])
+        out["mser_start_time"] = _num(u["mser_start_time"])
     exp = res.get("experiment")
     if exp:
         out["relative_error_eq67_percent"] = _num(exp["relative_error"])
@@ -145,6 +151,11 @@ def _floor_line(f: dict[str, Any] | None) -> str:
             f"(goal <= {f['goal']:g}: {'met' if f['met'] else 'not met'}).")
 
 
+def _pm(half_width: float | None) -> str:
+    """' ± h' for a recorded 95 % half-width, else nothing."""
+    return "" if half_width is None else f" ± {_fmt(half_width)}"
+
+
 def summary_markdown(s: dict[str, Any]) -> str:
     """The same record for people: the answer first, then cost, then the flow."""
     exp = s.get("experiment", {})
@@ -154,9 +165,11 @@ def summary_markdown(s: dict[str, Any]) -> str:
         f"Status: **{s.get('status')}**; {_fmt(s.get('coupled_time'))} s simulated with beads "
         f"({s.get('coupled_steps')} coupling steps of {s['cfd_dt']:g} s, "
         f"{s.get('particles_final')} beads, {s.get('lost_particles')} lost).", "",
-        "| | SI | DI | Eq. 67 error |", "|---|---|---|---|",
+        "| | SI (± 95 % half-width) | DI (± 95 % half-width) | Eq. 67 error |",
+        "|---|---|---|---|",
         f"| this run (window {_fmt(s.get('steady_window_s'))}, steady: {s.get('steady')}) | "
-        f"{_fmt(s.get('SI'))} | {_fmt(s.get('DI'))} | "
+        f"{_fmt(s.get('SI'))}{_pm(s.get('SI_half_width_95'))} | "
+        f"{_fmt(s.get('DI'))}{_pm(s.get('DI_half_width_95'))} | "
         f"{_fmt(s.get('relative_error_eq67_percent'))} % |",
         f"| experiment (ERT, {exp.get('rpm', DEFAULT_RPM)} RPM) | {_fmt(exp.get('SI'))} | "
         f"{_fmt(exp.get('DI'))} | — |",
