@@ -23,8 +23,9 @@ Limits (thesis §4.2, Eq. 7, Eq. 25):
   pre-flight judges what softness really costs: the Hertz overlap at the collision speed
   must stay <= 10 % of d_p (so the void fraction and the contact law keep their meaning);
 - restitution > 0.05: LIGGGHTS 3.8 stops at or below it, with no override;
-- LIGGGHTS' neighbour bins (half of d_p + skin) over the DEM box: more than 5e7 bins do not
-  fit in memory (30 um beads in a 0.1 m tank: 1e11 bins, the run aborts);
+- LIGGGHTS' neighbour bins (the script's bin, else its default: half of d_p + skin) over
+  the DEM box: more than 5e7 bins do not fit in memory (30 um beads in a 0.1 m tank: 1e11
+  bins at the default, the run aborts);
 - particle response time below the coupling interval needs implicit particle drag: a
   verification scene gets it switched on (said in its notes); a case file is refused with
   the fix, so the file stays the record of what ran.
@@ -84,6 +85,7 @@ class Setup:
     blade_speed: float = 0.0  # m/s, impeller tip; 0 = no impeller
     dem_box_volume: float = 0.0  # m3, the DEM domain; 0 = not checked
     dem_skin: float = 0.0  # m, the neighbour skin
+    dem_bin: float = 0.0  # m, the neighbour bin the script sets; 0 = LIGGGHTS' default
     restitution: float | None = None  # None = not checked
     drag: str = ""  # the drag law; "" = judge the lone-particle response only
     voidfraction_min: float = 1.0  # the densest void fraction the drag can see
@@ -121,16 +123,18 @@ def judge(s: Setup) -> Judgement:
 def _bins(s: Setup, out: Judgement) -> None:
     if s.dem_box_volume <= 0:
         return
-    bins = s.dem_box_volume / (0.5 * (s.dp + s.dem_skin)) ** 3
+    # the bin over the cutoff d_p + skin: the script's own, or LIGGGHTS' default half
+    share = s.dem_bin / (s.dp + s.dem_skin) if s.dem_bin > 0 else 0.5
+    bins = s.dem_box_volume / (share * (s.dp + s.dem_skin)) ** 3
     out.figures["dem_neighbour_bins"] = bins
     if bins > BINS_MAX:
         out.issues.append(Issue(
             s.key("dp"), s.dp,
-            f"LIGGGHTS would need {bins:.2g} neighbour bins (bin = (d_p + skin)/2) for the "
-            "DEM box: more than memory holds, the DEM aborts",
+            f"LIGGGHTS would need {bins:.2g} neighbour bins (bin = {share:.3g} (d_p + skin)) "
+            "for the DEM box: more than memory holds, the DEM aborts",
             f"<= {BINS_MAX:.0e} bins, d_p >= "
-            f"{2 * (s.dem_box_volume / BINS_MAX) ** (1 / 3) / (1 + s.dem_skin / s.dp):.3g} m",
-            "use larger particles or a smaller tank"))
+            f"{(s.dem_box_volume / BINS_MAX) ** (1 / 3) / share / (1 + s.dem_skin / s.dp):.3g}"
+            " m", "use larger particles or a smaller tank"))
 
 
 def _contacts(s: Setup, out: Judgement) -> None:

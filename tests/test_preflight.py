@@ -128,3 +128,32 @@ def test_soft_and_hard_moduli_get_liggghts_override_and_overlap_decides():
         check(BASE.with_overrides({"youngs_modulus": "1e3"}), 0.23, 0.23)
     with pytest.raises(PreflightError, match=r"restitution = 0.01: .* allowed: \(0.05, 1\]"):
         check(BASE.with_overrides({"restitution": "0.01"}), 0.23, 0.23)
+
+
+def test_snappy_cases_pass_with_the_snappy_tools_named_instead_of_gmsh_s(monkeypatch):
+    import shutil
+
+    spec = from_preset("thesis-550rpm")
+    snappy = spec.model_copy(update={"numerics": spec.numerics.model_copy(
+        update={"mesher": "snappy"})})
+    issues, _ = preflight(snappy, need_solver=False)
+    assert not [i for i in issues if i.path == "numerics.mesher"]
+    real = shutil.which
+    monkeypatch.setattr(shutil, "which", lambda t: None if t == "snappyHexMesh" else real(t))
+    missing = [i.value for i in preflight(snappy, need_solver=False)[0]
+               if i.path == "<toolchain>"]
+    assert missing == ["snappyHexMesh"]
+    assert not [i for i in preflight(spec, need_solver=False)[0] if i.path == "<toolchain>"]
+
+
+def test_the_neighbour_bins_judged_are_the_ones_the_tank_script_writes():
+    from stirtank_orchestrator.case.liggghts_script import neighbour_bin
+    from stirtank_orchestrator.case.preflight import dem_box_volume
+
+    spec = from_preset("thesis-550rpm")
+    setup = case_setup(spec)
+    d = spec.particles.diameter
+    assert setup.dem_bin == neighbour_bin(d) == pytest.approx(1.5 * d)
+    bins = judge(setup).figures["dem_neighbour_bins"]
+    # bins of d_p + skin, not LIGGGHTS' default half of it (8 times as many)
+    assert bins == pytest.approx(dem_box_volume(spec) / (1.5 * d) ** 3, rel=1e-12)

@@ -130,7 +130,7 @@ def test_small_particles_need_implicit_drag_and_bins_that_fit(records):
     tiny = records["small-particles-30um-raw"]
     assert tiny["verdict"] == "refused" and tiny["criterion"] == "particles.diameter"
     side, height = SCALE * 0.251 + 4 * 3e-5, SCALE * 0.251 + 4 * 3e-5
-    bins = side * side * height / (0.75 * 3e-5) ** 3
+    bins = side * side * height / (1.5 * 3e-5) ** 3  # the script's bins: d_p + skin wide
     assert tiny["figures"]["dem_neighbour_bins"] == pytest.approx(bins, rel=1e-9)
     raw = records["small-particles-explicit"]
     assert raw["verdict"] == "refused"

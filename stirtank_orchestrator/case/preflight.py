@@ -14,7 +14,11 @@ import re
 import shutil
 from pathlib import Path
 
-from stirtank_orchestrator.case.liggghts_script import PAD_OVER_DIAMETER, SKIN_OVER_DIAMETER
+from stirtank_orchestrator.case.liggghts_script import (
+    PAD_OVER_DIAMETER,
+    SKIN_OVER_DIAMETER,
+    neighbour_bin,
+)
 from stirtank_orchestrator.case_model import CaseSpec, Issue, plan
 from stirtank_orchestrator.numerical_limits import Setup, judge
 from stirtank_orchestrator.physics.references import terminal_velocity
@@ -33,6 +37,11 @@ FORCE_NEEDS = {
 #: comment or a variable, and glob's wildcards (dumps are found by pattern)
 PATH_BREAKERS = re.compile(r"[\s\"'#$*?\[\]]")
 
+
+#: the OpenFOAM tools each mesher runs (besides checkMesh and decomposePar)
+MESHER_TOOLS = {"gmsh": ("gmshToFoam",),
+                "snappy": ("blockMesh", "surfaceFeatureExtract", "snappyHexMesh",
+                           "createPatch")}
 
 def case_path_issues(case_dir: Path) -> list[Issue]:
     """The case folder's absolute path must survive OpenFOAM and LIGGGHTS unchanged.
@@ -82,10 +91,7 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
                             "'implicit' with turbulent_drag",
                             "set models.virtual_mass_form = 'implicit', or virtual_mass = "
                             "false"))
-    if spec.numerics.mesher == "snappy":
-        issues.append(Issue("numerics.mesher", "snappy", "the snappyHexMesh path is not "
-                            "implemented yet", "'gmsh'", "use mesher = 'gmsh'"))
-    tools = ["gmshToFoam", "checkMesh", "decomposePar", "mpirun"]
+    tools = [*MESHER_TOOLS[spec.numerics.mesher], "checkMesh", "decomposePar", "mpirun"]
     if spec.schedule.initial_flow in ("steady", "steady-transient"):
         tools.append("simpleFoam")
     for tool in tools:
@@ -140,7 +146,8 @@ def case_setup(spec: CaseSpec) -> Setup:
         smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
         collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
         blade_speed=pl.tip_speed, dem_box_volume=dem_box_volume(spec),
-        dem_skin=SKIN_OVER_DIAMETER * p.diameter, restitution=p.restitution, drag=m.drag,
+        dem_skin=SKIN_OVER_DIAMETER * p.diameter, dem_bin=neighbour_bin(p.diameter),
+        restitution=p.restitution, drag=m.drag,
         voidfraction_min=m.voidfraction_min, keys=keys)
 
 
