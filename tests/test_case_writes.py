@@ -110,3 +110,48 @@ def test_mesh_over_a_run_or_under_a_running_one_is_refused(complete_run, tmp_pat
         busy = _stirtank("mesh", fresh, "--np", "1")
     assert busy.returncode == 2 and "in use by another run" in busy.stderr
     assert checksum(fresh) == before
+
+
+@pytest.mark.slow
+@pytest.mark.solver
+def test_a_damaged_run_record_is_named_never_taken_as_absent(complete_run, tmp_path):
+    import shutil
+
+    case = tmp_path / "damaged"
+    shutil.copytree(complete_run, case)
+    record = case / "run.json"
+    record.write_text(record.read_text()[:40])  # cut short, as by a full disk
+    before = checksum(case)
+    for argv in (["run", case, "--np", "1", "--resume"],
+                 ["validate", case, "--out", tmp_path / "summary"]):
+        refused = _stirtank(*argv)
+        assert refused.returncode == 2, (argv, refused.stderr)
+        assert f"{record}: damaged" in refused.stderr and "hint:" in refused.stderr
+        assert checksum(case) == before
+    assert not (tmp_path / "summary").exists()
+
+
+def test_validate_refuses_a_case_that_never_ran_and_an_existing_summary(tmp_path):
+    case = tmp_path / "new"
+    _case(case)
+    out = tmp_path / "summary"
+    never = _stirtank("validate", case, "--out", out)
+    assert never.returncode == 2 and "has not run" in never.stderr
+    assert not out.exists()
+    out.mkdir()
+    (out / "summary.json").write_text("{}")
+    (case / "run.json").write_text('{"status": "complete"}')
+    kept = _stirtank("validate", case, "--out", out)
+    assert kept.returncode == 2 and "--overwrite" in kept.stderr
+    assert (out / "summary.json").read_text() == "{}"
+
+
+def test_a_sweep_member_with_a_damaged_run_record_is_failed_with_the_reason(tmp_path):
+    from stirtank_orchestrator.sweep.state import member_dir, member_status
+
+    sweep = tmp_path / "sweep"
+    case = member_dir(sweep, "m1")
+    case.mkdir(parents=True)
+    (case / "run.json").write_text("\x00\x00 not json")
+    row = member_status(sweep, "m1", queue=None)
+    assert row.state == "failed" and f"{case / 'run.json'}: damaged" in row.error

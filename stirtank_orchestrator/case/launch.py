@@ -27,6 +27,7 @@ from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
 from stirtank_orchestrator.case.writer import restore_initial_fields
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.contracts import RUN_FILE
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
     coupling_rows_until,
@@ -46,11 +47,20 @@ from stirtank_orchestrator.runner.solver_process import run_logged
 
 
 def read_run(case: Path) -> dict[str, object]:
-    """The case's run.json, or {} when it has none (or an unreadable one)."""
-    try:
-        return json.loads((case / RUN_FILE).read_text())
-    except (OSError, ValueError):
+    """The case's run.json, or {} when it has none; a damaged one is refused by name
+    (BadInput, exit 2), never taken as absent: it would make a finished run look new."""
+    path = case / RUN_FILE
+    if not path.is_file():
         return {}
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as err:
+        raise BadInput(f"{path}: damaged, not a JSON run record ({err}); hint: restore it "
+                       f"from a copy, or stirtank run {case} --overwrite starts again") from None
+    if not isinstance(data, dict):
+        raise BadInput(f"{path}: damaged, a JSON {type(data).__name__} where a run record "
+                       f"(object) belongs; hint: restore it, or stirtank run {case} --overwrite")
+    return data
 
 
 def run_complete(previous: dict[str, object], spec: CaseSpec) -> bool:

@@ -19,9 +19,15 @@ import click
 
 from stirtank_orchestrator.case.launch import read_run
 from stirtank_orchestrator.case_model import load, plan
-from stirtank_orchestrator.contracts import CASE_FILE, FLOOR_FILE, REPORT_DIR, RESULTS_FILE
+from stirtank_orchestrator.contracts import (
+    CASE_FILE,
+    FLOOR_FILE,
+    REPORT_DIR,
+    RESULTS_FILE,
+    RUN_FILE,
+)
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
-from stirtank_orchestrator.exit_status import Failed, StatusCommand
+from stirtank_orchestrator.exit_status import BadInput, StatusCommand
 from stirtank_orchestrator.runner.progress import COUPLING_PHASES, read_coupling_log
 
 
@@ -194,7 +200,10 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
     """summary.json, summary.md and the report's PNGs into ``out``."""
     target = out / "summary.json"
     if target.exists() and not overwrite:
-        raise Failed(f"{target} exists; pass --overwrite to replace it")
+        raise BadInput(f"{target} exists; pass --overwrite to replace it")
+    if not (case / RUN_FILE).is_file():
+        raise BadInput(f"{case}: no {RUN_FILE}, the case has not run; a summary of it would "
+                       f"hold no result. hint: stirtank run {case}, then post and report")
     summary = validation_summary(case)
     out.mkdir(parents=True, exist_ok=True)
     tmp = out / "summary.json.tmp"
@@ -215,7 +224,8 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
 def validate_command(case_dir: Path, out: Path, overwrite: bool) -> None:
     """Write the committable summary of a run (after `stirtank post` and `report`).
 
-    Exit status: 0 written, 1 the summary exists (give --overwrite) or cannot be written.
+    Exit status: 0 written, 2 refused, nothing written (the summary exists: give
+    --overwrite; the case has not run; its run.json is damaged).
 
     Example: stirtank validate runs/thesis-550rpm --out validation/thesis-550rpm
     """

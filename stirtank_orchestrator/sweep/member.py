@@ -61,7 +61,10 @@ def run_member(sweep: Path, name: str, n_procs: int) -> int:
                 rc = ExitStatus.CHECKPOINTED
             else:
                 rc = proc.wait()
-    run = read_run(case)
+    try:
+        run = read_run(case)
+    except BadInput as err:  # the failure below names the damaged record
+        run = {"status": "failed", "error": str(err)}
     if rc == 0 and run.get("status") == "complete":
         write_marker(sweep, name, "complete", job_id=job, backend=backend)
     elif rc == ExitStatus.CHECKPOINTED or run.get("status") == "interrupted":

@@ -20,6 +20,7 @@ from typing import Any
 
 from stirtank_orchestrator.case.launch import read_run
 from stirtank_orchestrator.contracts import MARKERS_DIR, MEMBERS_DIR, SWEEP_FILE
+from stirtank_orchestrator.exit_status import BadInput
 
 MANIFEST = SWEEP_FILE  # the names of contracts.py under this module's older names
 STATE_DIR = MARKERS_DIR
@@ -134,11 +135,14 @@ def _num(value: object) -> float | None:
 def member_status(sweep: Path, name: str, queue: dict[str, str] | None) -> MemberStatus:
     """State of one member, reconciling its marker, its run.json and the queue."""
     case = member_dir(sweep, name)
-    run = read_run(case)
     marker = read_marker(sweep, name)
     state = str(marker.get("state", "pending"))
     job = marker.get("job_id")
     error = marker.get("error")
+    try:
+        run = read_run(case)
+    except BadInput as err:  # a damaged record: the member is named failed, with why
+        run, state, error = {}, "failed", str(err)
     if run.get("status") == "complete":
         state, error = "complete", None
     elif state in ("queued", "running"):
