@@ -22,8 +22,9 @@ Description
 
     It is the divergence of the frame's flux of eps, eps_f (Omega x r).S on
     the zones' faces, built by the same MRF call and face interpolation that
-    make the flux relative (pEqn.H), so the two cancel face by face for eps
-    carried round with the zone.
+    make the flux relative (pEqn.H): for liquid at rest in the lab beside
+    beads at rest, the two cancel face by face and nothing moves
+    (tests/test_frame_terms.py).
 
 \*---------------------------------------------------------------------------*/
 
