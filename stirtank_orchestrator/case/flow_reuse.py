@@ -32,7 +32,7 @@ BEAD_ONLY = ("name", "particles.", "ert.", "models.", "numerics.dem_dt",
 LIQUID_MODELS = ("models.turbulence",)
 
 
-def _liquid_keys(flat: dict[str, object]) -> dict[str, object]:
+def liquid_keys(flat: dict[str, object]) -> dict[str, object]:
     return {k: v for k, v in flat.items()
             if k in LIQUID_MODELS or not k.startswith(BEAD_ONLY)}
 
@@ -40,8 +40,8 @@ def _liquid_keys(flat: dict[str, object]) -> dict[str, object]:
 def liquid_differences(spec: CaseSpec, donor_spec: dict[str, object]) -> list[str]:
     """The case-file keys the liquid flow reads whose values differ between ``spec`` and
     the donor's written spec (JSON)."""
-    mine = _liquid_keys(flat_keys(spec.model_dump(mode="json")))
-    theirs = _liquid_keys(flat_keys(donor_spec))
+    mine = liquid_keys(flat_keys(spec.model_dump(mode="json")))
+    theirs = liquid_keys(flat_keys(donor_spec))
     return sorted(k for k in mine.keys() | theirs.keys() if mine.get(k) != theirs.get(k))
 
 

@@ -183,6 +183,8 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
         seg.history = coupling_rows_until(case, start_name)
         prepare_resume(case, spec, start_name)
         report["initial_flow"] = seg.previous.get("initial_flow", {"method": "resumed"})
+        if "forked_from" in seg.previous:  # where a forked member came from stays said
+            report["forked_from"] = seg.previous["forked_from"]
         start = float(start_name)
         echo(f"resuming from the checkpoint at t = {start_name} s")
     report["simulated_time"] = start

@@ -42,7 +42,7 @@ from stirtank_orchestrator.ert.rings import (
     ring_concentrations,
     validate_particles,
 )
-from stirtank_orchestrator.ert.steady import detect_steady_state
+from stirtank_orchestrator.ert.steady import detect_steady_state, mser_steady_state
 from stirtank_orchestrator.ert.uncertainty import mean_with_half_width, mser_truncation
 from stirtank_orchestrator.indexes import (
     INDEX_NAMES,
@@ -68,6 +68,7 @@ class PostOptions:
     rpm: int | None = None
     skip_empty: bool = True  # a dump before the first bead is in holds none
     foam_case: str | None = None  # relative to the run; None: "CFD" if it has voidfraction
+    steady_rule: str = "drift"  # "mser": the window starts where MSER-5 ends the transient
 
 
 # case file ---------------------------------------------------------------------------------
@@ -291,7 +292,8 @@ def assemble(
         raise ValueError(f"X_t = {xt!r} ({xt_source}); need 0 < X_t < 1")
     per = [mixing_indexes(x, xt) for x in X]
     series = {k: np.array([p[k] for p in per]) for k in INDEX_NAMES}
-    ss = detect_steady_state(
+    rule = mser_steady_state if options.steady_rule == "mser" else detect_steady_state
+    ss = rule(
         times, {"SI": series["SI"], "DI": series["DI"]},
         n_window=options.n_window, drift_tol=options.drift_tol,
     )
@@ -402,6 +404,14 @@ def _uncertainty_line(results: Mapping[str, Any]) -> list[str]:
             f"t = {u['mser_start_time']:.4g} s"]
 
 
+def _steady_test(results: Mapping[str, Any]) -> str:
+    ss = results["steady_state"]
+    if results.get("options", {}).get("steady_rule") == "mser":
+        return (f"MSER-5 ends the transient inside the first half, >= {ss['n_window']} "
+                "frames left")
+    return f"drift over {ss['n_window']} frames <= {ss['drift_tol']}"
+
+
 def summary_text(results: Mapping[str, Any]) -> str:
     ss = results["steady_state"]
     avg = results["average"]
@@ -413,8 +423,7 @@ def summary_text(results: Mapping[str, Any]) -> str:
         *([f"times: timestep × {results['dem_dt']['value']:.6g} s "
            f"({results['dem_dt']['source']})"] if "dem_dt" in results else []),
         f"steady: {ss['steady']} from t = {ss['t_start']:.4g} s to {ss['t_end']:.4g} s "
-        f"({ss['n_frames']} frames; test: drift over {ss['n_window']} frames <= "
-        f"{ss['drift_tol']})",
+        f"({ss['n_frames']} frames; test: {_steady_test(results)})",
         "index        mean-of-frames ± std    index-of-mean",
     ]
     tail = _uncertainty_line(results)

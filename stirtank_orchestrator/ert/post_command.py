@@ -39,6 +39,10 @@ from stirtank_orchestrator.exit_status import Failed, StatusCommand
 @click.option("--drift-tol", type=click.FloatRange(min=0, min_open=True), default=0.02,
               show_default=True,
               help="Largest fitted SI/DI change across the window that counts as steady.")
+@click.option("--steady", "steady_rule", type=click.Choice(["drift", "mser"]), default="drift",
+              show_default=True, help="Where the averaging window starts: the first window "
+              "that passes the drift test, or where MSER-5 ends the transient (the series "
+              "alone decides; what a forked member uses).")
 @click.option("--rpm", type=click.IntRange(min=1), default=None,
               help="Impeller speed for the experiment match.")
 @click.option("--skip-empty/--keep-empty", default=True, show_default=True,
@@ -59,6 +63,7 @@ def post_command(run_dir: Path, **kw: Any) -> None:
         xt=kw["xt"], solid_internals_volume=kw["solid_internals_volume"],
         dem_dt=kw["dem_dt"], n_window=kw["n_window"], drift_tol=kw["drift_tol"],
         rpm=kw["rpm"], skip_empty=kw["skip_empty"], foam_case=kw["foam_case"],
+        steady_rule=kw["steady_rule"],
     )
     try:
         results = post_process(run_dir, opts)

@@ -101,3 +101,33 @@ def detect_steady_state(
         n_window=n_window,
         drift_tol=drift_tol,
     )
+
+
+def mser_steady_state(times: Sequence[float], series: dict[str, Sequence[float]],
+                      *, n_window: int = DEFAULT_WINDOW,
+                      drift_tol: float = DEFAULT_DRIFT_TOL) -> SteadyState:
+    """The averaging window from the series itself: it starts where MSER-5 ends the
+    transient (the later of the indexes' cuts) and runs to the last frame.
+
+    Steady when the cut lies inside MSER's search (the first half) and at least
+    ``n_window`` frames are left: a cut at the search's end says the transient may still
+    be going on. ``drift`` is the fitted change over the window, as in the drift test."""
+    from stirtank_orchestrator.ert.uncertainty import MSER_BATCH, mser_truncation
+
+    t = np.asarray(times, dtype=float)
+    ys = {k: np.asarray(v, dtype=float) for k, v in series.items()}
+    n = t.size
+    if n == 0:
+        raise ValueError("times is empty; need at least one frame")
+    start = max(mser_truncation(y) for y in ys.values())
+    limit = (n // MSER_BATCH) // 2 * MSER_BATCH
+    steady = n - start >= n_window and (start < limit or start == 0)
+    sl = slice(start, n)
+    cnt = n - start
+    return SteadyState(
+        steady=bool(steady), start=start, stop=n, t_start=float(t[start]),
+        t_end=float(t[-1]), n_frames=cnt,
+        drift={k: _drift(t[sl], y[sl]) for k, y in ys.items()},
+        mean={k: float(y[sl].mean()) for k, y in ys.items()},
+        std={k: float(y[sl].std(ddof=1)) if cnt > 1 else 0.0 for k, y in ys.items()},
+        n_window=n_window, drift_tol=drift_tol)

@@ -39,9 +39,12 @@ def _num(x: Any) -> float | None:
     return v if math.isfinite(v) else None
 
 
-def coupled_record(case: Path) -> dict[str, Any]:
-    """From coupling.dat: time with beads, lost beads, Courant, wall seconds per phase."""
+def coupled_record(case: Path, since: float | None = None) -> dict[str, Any]:
+    """From coupling.dat: time with beads, lost beads, Courant, wall seconds per phase.
+    ``since``: only the steps after that time (a forked member's own, not its parent's)."""
     rows = read_coupling_log(case / "postProcessing" / "coupling.dat")
+    if since is not None:
+        rows = [r for r in rows if r["time"] > since + 1e-9]
     if not rows:
         return {"coupled_steps": 0}
     with_beads = [r for r in rows if r.get("nParticles", 0) > 0]
@@ -106,7 +109,9 @@ def validation_summary(case: Path) -> dict[str, Any]:
     run = read_run(case)
     flow = run.get("initial_flow") if isinstance(run.get("initial_flow"), dict) else {}
     numbers = flow.get("impeller") or {}
-    coupled = coupled_record(case)
+    forked = run.get("forked_from") if isinstance(run.get("forked_from"), dict) else None
+    t_fork = _num(forked.get("time")) if forked else None
+    coupled = coupled_record(case, since=t_fork)
     thesis = thesis_data()["base_case_1C"]
     summary: dict[str, Any] = {
         "case": spec.name,
@@ -129,10 +134,30 @@ def validation_summary(case: Path) -> dict[str, Any]:
         "core_seconds": _num(run.get("core_seconds")),
         **results_record(case),
         "floor": _floor(case),
+        "start": ({"from": "fork", **forked} if forked else {"from": "rest"}),
         "thesis_1C": {"SI": thesis["SI"], "DI": thesis["DI"],
                       "relative_error_eq67_percent": thesis["relative_error"]},
     }
+    stop = case / "stop.json"
+    if stop.is_file():
+        summary["stop_rule"] = json.loads(stop.read_text())
+    summary["wall_time_split_s"] = _wall_split(summary, t_fork)
     return summary
+
+
+def _wall_split(summary: dict[str, Any], t_fork: float | None) -> dict[str, float] | None:
+    """The coupled solver's wall time split at the averaging window's start, in proportion
+    to simulated time (a step costs about the same throughout a suspension); the initial
+    flow counts as transient."""
+    solver = summary["wall_time_s"]["coupled_solver"]
+    window = summary.get("steady_window_s") or [None, None]
+    start = t_fork if t_fork is not None else 0.0
+    end = summary.get("end_time_reached")
+    if solver is None or window[0] is None or end is None or end <= start:
+        return None
+    share = min(1.0, max(0.0, (window[0] - start) / (end - start)))
+    flow = summary["wall_time_s"]["initial_flow"] or 0.0
+    return {"transient": flow + solver * share, "averaging": solver * (1.0 - share)}
 
 
 def _fmt(v: Any) -> str:

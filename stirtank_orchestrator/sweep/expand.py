@@ -9,10 +9,11 @@ never touched); new members are added.
 from __future__ import annotations
 
 import json
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case_model import dumps, loads
+from stirtank_orchestrator.case_model import CaseSpec, dumps, loads
 from stirtank_orchestrator.contracts import CASE_FILE, MEMBERS_DIR, SWEEP_FILE
 from stirtank_orchestrator.sweep.safety import check_name, check_path
 from stirtank_orchestrator.sweep.state import member_dir, read_marker, write_marker
@@ -28,16 +29,27 @@ def manifest(sweep: Sweep) -> dict[str, Any]:
         "base": sweep.base.model_dump(mode="json"),
         "reference": sweep.reference,
         "experiment": sweep.experiment,
-        "members": [{"name": m.name, "settings": m.settings,
+        "fork": asdict(sweep.fork) if sweep.fork else None,
+        "flow_from": sweep.flow_from,
+        "members": [{"name": m.name, "settings": m.settings, "start": m.start,
                      "dir": f"{MEMBERS_DIR}/{m.name}"} for m in sweep.members],
     }
+
+
+def _same_case(on_disk: CaseSpec, spec: CaseSpec, forked: bool) -> bool:
+    """A forked member's end_time is its own (the fork and the stop rule move it)."""
+    if on_disk == spec or not forked:
+        return on_disk == spec
+    moved = on_disk.schedule.model_copy(update={"end_time": spec.schedule.end_time})
+    return on_disk.model_copy(update={"schedule": moved}) == spec
 
 
 def _check_existing(out: Path, sweep: Sweep) -> None:
     """Refuse before writing anything when a member on disk is another case now."""
     for m in sweep.members:
         existing = member_dir(out, m.name) / CASE_FILE
-        if existing.is_file() and loads(existing.read_text(), str(existing)) != m.spec:
+        if existing.is_file() and not _same_case(loads(existing.read_text(), str(existing)),
+                                                  m.spec, m.start == "fork"):
             raise SweepError(
                 f"member {m.name}: {existing} holds a different case than the sweep file "
                 "now gives; hint: write the changed sweep to a new --out folder")

@@ -24,6 +24,8 @@ from stirtank_orchestrator.exit_status import BadInput
 
 MANIFEST = SWEEP_FILE  # the names of contracts.py under this module's older names
 STATE_DIR = MARKERS_DIR
+#: a forked member's stop-rule record (``sweep.stop_rule``)
+STOP_FILE = "stop.json"
 STATES = ("pending", "queued", "running", "complete", "interrupted", "failed")
 #: states a re-run of ``stirtank sweep`` leaves alone
 LIVE_OR_DONE = ("queued", "running", "complete")
@@ -132,7 +134,17 @@ def _num(value: object) -> float | None:
     return float(value) if isinstance(value, (int, float)) else None
 
 
-def member_status(sweep: Path, name: str, queue: dict[str, str] | None) -> MemberStatus:
+def _stop_done(case: Path) -> bool:
+    """A forked member is done when its stop rule says so (stop.json), not when a
+    stretch's run is complete."""
+    try:
+        return bool(json.loads((case / STOP_FILE).read_text()).get("done"))
+    except (OSError, ValueError):
+        return False
+
+
+def member_status(sweep: Path, name: str, queue: dict[str, str] | None,
+                  forked: bool = False) -> MemberStatus:
     """State of one member, reconciling its marker, its run.json and the queue."""
     case = member_dir(sweep, name)
     marker = read_marker(sweep, name)
@@ -143,8 +155,14 @@ def member_status(sweep: Path, name: str, queue: dict[str, str] | None) -> Membe
         run = read_run(case)
     except BadInput as err:  # a damaged record: the member is named failed, with why
         run, state, error = {}, "failed", str(err)
-    if run.get("status") == "complete":
+    if run.get("status") == "complete" and forked and not _stop_done(case) and \
+            state not in ("queued", "running", "failed"):
+        state = "interrupted"
+        error = error or "the stop rule has not judged the last stretch; re-run the sweep"
+    elif run.get("status") == "complete" and (not forked or _stop_done(case)):
         state, error = "complete", None
+    elif run.get("status") == "complete" and state == "failed":
+        pass  # a forked member whose stop rule failed: the marker says why
     elif state in ("queued", "running"):
         if marker.get("backend") == "slurm" and queue is not None:
             alive = queue.get(str(job))
@@ -181,4 +199,5 @@ def sweep_status(sweep: Path) -> list[MemberStatus]:
     jobs = {str(read_marker(sweep, n).get("job_id")) for n in names
             if read_marker(sweep, n).get("backend") == "slurm"}
     queue = slurm_queue(jobs - {"None"}) if jobs - {"None"} else {}
-    return [member_status(sweep, n, queue) for n in names]
+    forked = {m["name"] for m in manifest["members"] if m.get("start") == "fork"}
+    return [member_status(sweep, n, queue, n in forked) for n in names]

@@ -22,7 +22,7 @@ from stirtank_orchestrator.sweep.state import (
     to_launch,
     write_marker,
 )
-from stirtank_orchestrator.sweep.sweep_file import Sweep, load_sweep, shipped_names
+from stirtank_orchestrator.sweep.sweep_file import Overrides, Sweep, load_sweep, shipped_names
 
 
 def _refusals(sweep: Sweep) -> dict[str, str]:
@@ -54,8 +54,8 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
     """The members and the same pre-flight verdict the launch gives each (the dry run
     must not list as runnable what the launch then refuses)."""
     refused = _refusals(sweep)
-    members = [{"name": m.name, "settings": m.settings, "refused": refused.get(m.name)}
-               for m in sweep.members]
+    members = [{"name": m.name, "settings": m.settings, "refused": refused.get(m.name),
+                "start": m.start, "start_note": m.start_note} for m in sweep.members]
     if as_json:
         click.echo(json.dumps({"name": sweep.name, "file": sweep.source,
                                "reference": sweep.reference, "experiment": sweep.experiment,
@@ -67,7 +67,9 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
                   "--skip-refused)" if refused else "; every member passes the pre-flight"))
     for m in members:
         settings = ", ".join(f"{k} = {v!r}" for k, v in m["settings"].items()) or "(base)"
-        click.echo(f"  {m['name']}: {settings}")
+        start = ("forked from " + str(sweep.fork.parent) if m["start"] == "fork" and sweep.fork
+                 else "from rest" + (f" ({m['start_note']})" if m["start_note"] else ""))
+        click.echo(f"  {m['name']}: {settings}; {start}")
         if m["refused"]:
             click.echo(f"    REFUSED {m['refused']}")
 
@@ -91,11 +93,23 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
 @click.option("--dry-run", is_flag=True, help="Print the members; write and launch nothing.")
 @click.option("--skip-refused", is_flag=True, help="Launch the members the pre-flight "
               "accepts; mark the others failed with the refusal (stirtank status shows it).")
+@click.option("--fork-from", "fork_from", type=click.Path(file_okay=False, path_type=Path),
+              default=None, help="Members start from this run's checkpoint (its latest, or "
+              "--fork-time) with their own changes, and stop by the sweep's [stop] rule; a "
+              "member whose change a restart cannot take starts from rest.")
+@click.option("--fork-time", "fork_time", type=click.FloatRange(min=0, min_open=True),
+              default=None, help="The parent's checkpoint time to fork from [s].")
+@click.option("--flow-from", "flow_from", type=click.Path(file_okay=False, path_type=Path),
+              default=None, help="Members from rest take this run's developed liquid flow "
+              "(else the first of a group develops it and the others reuse it).")
+@click.option("--only", default=None, help="Comma-separated member names: expand and launch "
+              "only these.")
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
 def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
                   partition: str | None,
                   time_limit: str | None, out: Path | None, dry_run: bool,
-                  skip_refused: bool, as_json: bool) -> None:
+                  skip_refused: bool, fork_from: Path | None, fork_time: float | None,
+                  flow_from: Path | None, only: str | None, as_json: bool) -> None:
     """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
 
     Shipped: thesis-table8, thesis-rpm, cost-accuracy, cost-accuracy-thesis. Re-running on
@@ -110,7 +124,10 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
     stirtank sweep thesis-table8 --backend slurm --np 64 --nodes 4 --time 24:00:00
     """
     try:
-        sweep = load_sweep(sweep_file)
+        sweep = load_sweep(sweep_file, Overrides(
+            fork_from=str(fork_from) if fork_from else None, fork_time=fork_time,
+            flow_from=str(flow_from) if flow_from else None,
+            only=tuple(n.strip() for n in only.split(",") if n.strip()) if only else ()))
         if partition is not None:
             check_name(partition, "--partition")
         if nodes > 1 and backend != "slurm":

@@ -17,6 +17,17 @@ A sweep file (TOML)::
     # [[variants]]
     # name = "1A"
     # models.drag = "DiFelice"
+    # start = "rest"                   # this one from rest although [fork] is given
+    [fork]                             # optional: members start from a run's checkpoint
+    parent = "runs/1c"                 # that run's folder (relative to the sweep file)
+    time = 7.1                         # its checkpoint; default its latest
+    [stop]                             # forked members: run until averaged enough
+    min_time = 1.5                     # simulated s after the fork before judging
+    max_time = 3.0                     # the cap, simulated s after the fork
+    step = 0.5                         # simulated s added while a half-width is wide
+    SI = 0.03                          # 95 % half-width targets of the means
+    DI = 0.05
+    flow_from = "runs/spinup"          # optional: the liquid flow of members from rest
 
 Keys are the case file's dotted paths (``models.drag``, ``impeller.rpm``,
 ``particles.youngs_modulus``); ``drag`` and ``rpm`` are accepted as short forms. Every
@@ -28,7 +39,8 @@ from __future__ import annotations
 
 import copy
 import itertools
-from dataclasses import dataclass, field
+import json
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -47,7 +59,8 @@ EXCLUSIVE = (
     ("particles.weight_fraction", "particles.volume_fraction", "particles.count"),
 )
 TOP_KEYS = {"name", "description", "experiment", "reference", "base", "axes", "variants",
-            "labels"}
+            "labels", "fork", "stop", "flow_from"}
+STARTS = ("rest", "fork")
 
 
 class SweepError(BadInput):
@@ -62,6 +75,8 @@ class Member:
     sets: dict[str, Any]
     spec: CaseSpec
     settings: dict[str, Any] = field(default_factory=dict)  # what differs from the base
+    start: str = "rest"  # "fork": from the sweep's [fork] parent's checkpoint
+    start_note: str = ""  # why a member of a forked sweep starts from rest
 
 
 @dataclass(frozen=True)
@@ -73,6 +88,26 @@ class Sweep:
     members: list[Member]
     reference: str | None
     experiment: bool
+    fork: ForkPlan | None = None
+    flow_from: str | None = None  # a donor of the liquid flow for members from rest
+
+
+@dataclass(frozen=True)
+class StopRule:
+    """When a forked member has averaged enough: both half-widths at most their targets
+    after ``min_time``, or ``max_time`` of simulated time after the fork."""
+
+    min_time: float = 1.5
+    max_time: float = 3.0
+    step: float = 0.5
+    targets: dict[str, float] = field(default_factory=lambda: {"SI": 0.03, "DI": 0.05})
+
+
+@dataclass(frozen=True)
+class ForkPlan:
+    parent: str  # absolute path of the parent run
+    time: float | None  # its checkpoint; None: its latest
+    stop: StopRule
 
 
 def shipped_names() -> list[str]:
@@ -159,6 +194,53 @@ def _variant_members(variants: Any) -> list[tuple[str, dict[str, Any]]]:
     return out
 
 
+def _number(table: dict[str, Any], key: str, where: str, default: float | None,
+            low: float, high: float) -> float | None:
+    value = table.get(key, default)
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or \
+            not low < float(value) <= high:
+        raise SweepError(f"{where}.{key} = {value!r}: allowed a number in ({low:g}, {high:g}]")
+    return float(value)
+
+
+def _fork_plan(raw: dict[str, Any], source: Path) -> ForkPlan | None:
+    """The [fork] and [stop] tables, checked; paths relative to the sweep file."""
+    fork, stop = raw.get("fork"), raw.get("stop", {})
+    if fork is None:
+        if "stop" in raw:
+            raise SweepError(f"{source}: [stop] judges forked members; give [fork] too")
+        return None
+    if not isinstance(fork, dict) or set(fork) - {"parent", "time"} or "parent" not in fork:
+        raise SweepError(f"{source}: [fork] takes parent = \"run folder\" and optionally "
+                         "time = <checkpoint s>")
+    if not isinstance(stop, dict) or set(stop) - {"min_time", "max_time", "step", "SI", "DI"}:
+        raise SweepError(f"{source}: [stop] takes min_time, max_time, step, SI, DI")
+    parent = (source.parent / str(fork["parent"])).resolve()
+    default = StopRule()
+    rule = StopRule(
+        min_time=_number(stop, "min_time", "stop", default.min_time, 0, 100.0) or 0.0,
+        max_time=_number(stop, "max_time", "stop", default.max_time, 0, 100.0) or 0.0,
+        step=_number(stop, "step", "stop", default.step, 0, 100.0) or 0.0,
+        targets={k: _number(stop, k, "stop", default.targets[k], 0, 1.0) or 0.0
+                 for k in ("SI", "DI")})
+    if rule.min_time > rule.max_time:
+        raise SweepError(f"stop.min_time = {rule.min_time:g} is after stop.max_time = "
+                         f"{rule.max_time:g}; allowed: min_time <= max_time")
+    return ForkPlan(str(parent), _number(fork, "time", "fork", None, 0, 1e4), rule)
+
+
+def _start(sets: dict[str, Any], name: str, fork: ForkPlan | None) -> str:
+    start = sets.pop("start", "fork" if fork else "rest")
+    if start not in STARTS:
+        raise SweepError(f"member {name}: start = {start!r}; allowed: {list(STARTS)}")
+    if start == "fork" and fork is None:
+        raise SweepError(f"member {name}: start = \"fork\" needs a [fork] table naming "
+                         "the parent run")
+    return str(start)
+
+
 def _validate(data: dict[str, Any], source: str) -> CaseSpec:
     try:
         return validate(data, source)
@@ -188,8 +270,63 @@ def base_data(raw: dict[str, Any], source: str) -> dict[str, Any]:
     return data
 
 
-def load_sweep(file_or_name: str) -> Sweep:
+@dataclass(frozen=True)
+class Overrides:
+    """What the command line sets over the sweep file."""
+
+    fork_from: str | None = None  # the parent run (makes members forks)
+    fork_time: float | None = None
+    flow_from: str | None = None
+    only: tuple[str, ...] = ()
+
+
+def _with_fork(raw: dict[str, Any], over: Overrides) -> dict[str, Any]:
+    if over.fork_from is None and over.fork_time is None:
+        return raw
+    fork = dict(raw.get("fork") or {})
+    if over.fork_from is not None:
+        fork["parent"] = str(Path(over.fork_from).resolve())
+    if over.fork_time is not None:
+        fork["time"] = over.fork_time
+    if "parent" not in fork:
+        raise SweepError("--fork-time: give --fork-from RUN too (the sweep file names no "
+                         "parent)")
+    return {**raw, "fork": fork}
+
+
+def _resolve_starts(members: list[Member], fork: ForkPlan | None) -> list[Member]:
+    """A member the parent's restart cannot take starts from rest, and says why; one
+    that asked for ``start = "fork"`` in so many words is refused instead."""
+    if fork is None:
+        return members
+    from stirtank_orchestrator.contracts import WRITTEN_SPEC_FILE
+    from stirtank_orchestrator.sweep.fork import check_dem_step, fork_changes
+
+    parent = Path(fork.parent)
+    try:
+        parent_spec = json.loads((parent / WRITTEN_SPEC_FILE).read_text())
+    except (OSError, ValueError):
+        raise SweepError(f"fork parent {parent}: no written case record "
+                         f"({WRITTEN_SPEC_FILE}); hint: --fork-from a run's folder") from None
+    out = []
+    for m in members:
+        if m.start != "fork":
+            out.append(m)
+            continue
+        try:
+            fork_changes(parent_spec, m.spec)
+            check_dem_step(parent, m.spec)
+        except BadInput as err:
+            if "start" in m.sets:
+                raise SweepError(f"member {m.name}: {err}") from None
+            m = replace(m, start="rest", start_note=str(err).split(";")[0])
+        out.append(m)
+    return out
+
+
+def load_sweep(file_or_name: str, over: Overrides | None = None) -> Sweep:
     """Read, expand and validate a sweep file (or a shipped sweep by name)."""
+    over = over or Overrides()
     path = resolve(file_or_name)
     source = str(path)
     try:  # the one TOML reader of the package (case_model.io)
@@ -209,8 +346,11 @@ def load_sweep(file_or_name: str) -> Sweep:
     labels = flatten(raw.get("labels", {}))
     raw_members = (_axis_members(raw["axes"], labels) if "axes" in raw
                    else _variant_members(raw["variants"]))
+    fork = _fork_plan(_with_fork(raw, over), path)
     members, seen = [], set()
     for member_name, sets in raw_members:
+        explicit = "start" in sets
+        start = _start(sets, member_name, fork)
         check_name(member_name, f"member {member_name!r} name")
         if member_name in seen:
             raise SweepError(f"{source}: member {member_name!r} appears twice")
@@ -222,11 +362,23 @@ def load_sweep(file_or_name: str) -> Sweep:
                 raise SweepError(f"member {member_name}: 'name' is the member's own")
             set_path(member_data, key, value)
         spec = _validate(member_data, f"sweep {name} member {member_name}")
-        members.append(Member(member_name, sets, spec, _differences(base, spec)))
+        members.append(Member(member_name, {**sets, **({"start": start} if explicit else {})},
+                              spec, _differences(base, spec), start))
+    unknown_only = sorted(set(over.only) - seen)
+    if unknown_only:
+        raise SweepError(f"--only {','.join(unknown_only)}: no such member; allowed: "
+                         f"{sorted(seen)}")
+    if over.only:
+        members = [m for m in members if m.name in over.only]
+    members = _resolve_starts(members, fork)
     reference = raw.get("reference")
     if reference is not None and reference not in seen:
         raise SweepError(f"{source}: reference = {reference!r} is not a member; allowed: "
                          f"{sorted(seen)}")
+    flow_from = str(Path(over.flow_from).resolve()) if over.flow_from else raw.get("flow_from")
+    if flow_from is not None and not isinstance(flow_from, str):
+        raise SweepError(f"{source}: flow_from = {flow_from!r}: give a run folder's path")
     return Sweep(name=name, description=str(raw.get("description", "")), source=source,
                  base=base, members=members, reference=reference,
-                 experiment=bool(raw.get("experiment", False)))
+                 experiment=bool(raw.get("experiment", False)), fork=fork,
+                 flow_from=str((path.parent / flow_from).resolve()) if flow_from else None)

@@ -1,0 +1,81 @@
+"""When a forked member has averaged enough.
+
+Why a rule instead of a fixed end time: a member's transient after its change and its
+indexes' correlation are its own, and the study needs each mean to a stated precision
+(to tell the sign of a change from the base) at the least cost. After each stretch the
+member is post-processed with the MSER window (``ert.steady.mser_steady_state``): it
+stops when the window is steady, ``min_time`` has passed since the fork and both 95 %
+half-widths are at most their targets, or when ``max_time`` has passed (the cap). Every
+judgement is appended to the member's ``stop.json``: the report splits its cost from it.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.contracts import RESULTS_FILE
+from stirtank_orchestrator.exit_status import RunFailed
+from stirtank_orchestrator.sweep.state import STOP_FILE
+
+#: simulated times within this of a limit count as reaching it (the last step's round-off)
+TIME_EPS = 1e-6
+
+
+def _post(case: Path, log: Any) -> dict[str, Any]:
+    from stirtank_orchestrator.ert.store import read_results
+
+    argv = [sys.executable, "-m", "stirtank_orchestrator.cli", "post", str(case),
+            "--steady", "mser"]
+    rc = subprocess.run(argv, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                        check=False).returncode
+    if rc != 0:
+        raise RunFailed(f"{case}: stirtank post --steady mser exited {rc} while judging the "
+                        f"stop rule; see {case / 'log.stirtank-run'}")
+    return read_results(case / RESULTS_FILE)
+
+
+def verdict(results: dict[str, Any], stop: dict[str, Any], t_fork: float,
+            end_time: float) -> dict[str, Any]:
+    """The stop rule on one post-processing result (see the module's docstring)."""
+    ss, u = results["steady_state"], results["uncertainty"]
+    hw = {k: float(u[k]["half_width"]) for k in ("SI", "DI")}
+    elapsed = end_time - t_fork
+    met = bool(ss["steady"]) and all(hw[k] <= float(stop["targets"][k]) for k in hw)
+    if met and elapsed >= float(stop["min_time"]) - TIME_EPS:
+        reason = "half-widths met the targets"
+    elif elapsed >= float(stop["max_time"]) - TIME_EPS:
+        reason = "cap reached"
+    else:
+        reason = ""
+    return {"end_time": end_time, "since_fork": elapsed, "steady": bool(ss["steady"]),
+            "window_start": float(ss["t_start"]), "half_widths": hw,
+            "means": {k: float(u[k]["mean"]) for k in hw}, "done": bool(reason),
+            "reason": reason or "a half-width is wider than its target"}
+
+
+def judge(case: Path, stop: dict[str, Any], t_fork: float, log: Any) -> dict[str, Any]:
+    """Post-process ``case`` and apply the rule; the verdict is appended to stop.json."""
+    end = float(read_run(case)["simulated_time"])  # type: ignore[arg-type]
+    v = verdict(_post(case, log), stop, t_fork, end)
+    path = case / STOP_FILE
+    record = json.loads(path.read_text()) if path.is_file() else {
+        "rule": stop, "fork_time": t_fork, "judgements": []}
+    record["judgements"].append(v)
+    record["done"], record["reason"] = v["done"], v["reason"]
+    tmp = path.with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(record, indent=2))
+    tmp.replace(path)
+    log.write(f"# stop rule at t = {end:g} s: {v['reason']} (SI ± {v['half_widths']['SI']:.3g},"
+              f" DI ± {v['half_widths']['DI']:.3g})\n")
+    log.flush()
+    return v
+
+
+def next_end_time(end: float, stop: dict[str, Any], t_fork: float) -> float:
+    """The next stretch's end: ``step`` further, never past the cap."""
+    return min(end + float(stop["step"]), t_fork + float(stop["max_time"]))
