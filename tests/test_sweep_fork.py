@@ -235,3 +235,14 @@ def test_the_mser_window_starts_after_a_decaying_transient():
     # a series still drifting at its end is not steady: MSER's cut hits its search limit
     ramp = 0.5 + 0.002 * np.arange(200) + 0.01 * rng.standard_normal(200)
     assert not mser_steady_state(t, {"SI": ramp, "DI": di}).steady
+
+
+def test_a_launch_of_some_members_keeps_the_others_in_the_manifest(tmp_path):
+    from stirtank_orchestrator.sweep.expand import write_sweep
+    from stirtank_orchestrator.sweep.state import read_manifest
+
+    path = _sweep_file(tmp_path, "")
+    write_sweep(load_sweep(str(path), Overrides(only=("a",))), tmp_path / "out")
+    write_sweep(load_sweep(str(path), Overrides(only=("a-rest",))), tmp_path / "out")
+    names = [m["name"] for m in read_manifest(tmp_path / "out")["members"]]
+    assert sorted(names) == ["a", "a-rest"]

@@ -77,7 +77,13 @@ def write_sweep(sweep: Sweep, out: Path) -> Path:
             tmp.replace(case / CASE_FILE)
         if not read_marker(out, m.name):
             write_marker(out, m.name, "pending")
+    data = manifest(sweep)
+    old = out / SWEEP_FILE
+    if old.is_file():  # members written by an earlier launch (e.g. another --only) stay
+        names = {m["name"] for m in data["members"]}
+        data["members"] += [m for m in json.loads(old.read_text()).get("members", [])
+                            if m.get("name") not in names]
     tmp = out / (SWEEP_FILE + ".tmp")
-    tmp.write_text(json.dumps(manifest(sweep), indent=2))
+    tmp.write_text(json.dumps(data, indent=2))
     tmp.replace(out / SWEEP_FILE)
     return out
