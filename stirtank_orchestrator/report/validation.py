@@ -22,9 +22,11 @@ from stirtank_orchestrator.case_model import load, plan
 from stirtank_orchestrator.contracts import (
     CASE_FILE,
     FLOOR_FILE,
+    MEMBERS_DIR,
     REPORT_DIR,
     RESULTS_FILE,
     RUN_FILE,
+    SWEEP_FILE,
 )
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
 from stirtank_orchestrator.exit_status import BadInput, StatusCommand
@@ -211,6 +213,7 @@ def summary_markdown(s: dict[str, Any]) -> str:
         + "; coupled step split (s, summed): " + ", ".join(
             f"{k} {_fmt(v)}" for k, v in s.get("phase_wall_time_s", {}).items()), "",
         _floor_line(s.get("floor")), "",
+        _start_line(s), "",
         f"Impeller before the beads: Np {_fmt(s.get('power_number'))}, "
         f"Nq {_fmt(s.get('pumping_number'))} (published "
         f"{s['impeller'].get('published', {}).get('power_number', '—')}, "
@@ -219,6 +222,48 @@ def summary_markdown(s: dict[str, Any]) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _write_series(case: Path, out: Path) -> None:
+    """indexes.csv (every frame's indexes) and rings.csv (the window's mean solids
+    fraction per plane and ring): the numbers behind the plots, small enough to commit."""
+    h5 = case / RESULTS_FILE
+    if not h5.is_file():
+        return
+    from stirtank_orchestrator.ert.store import read_results
+
+    res = read_results(h5)
+    frames = res["frames"]
+    names = sorted(frames["indexes"])
+    lines = ["time_s," + ",".join(names) + ",n_particles"]
+    for i, t in enumerate(frames["time"]):
+        values = ",".join(f"{float(frames['indexes'][k][i]):.6g}" for k in names)
+        lines.append(f"{float(t):.6g},{values},{int(frames['n_particles'][i])}")
+    (out / "indexes.csv").write_text("\n".join(lines) + "\n")
+    x = res["average"]["X_mean"]
+    rows = ["plane,ring,X_mean"] + [f"{p + 1},{r + 1},{float(x[p][r]):.6g}"
+                                    for p in range(len(x)) for r in range(len(x[p]))]
+    (out / "rings.csv").write_text("\n".join(rows) + "\n")
+
+
+def _start_line(s: dict[str, Any]) -> str:
+    start = s.get("start") or {}
+    if start.get("from") != "fork":
+        line = "Started from rest (the whole schedule)."
+    else:
+        changes = ", ".join(f"{k} {v[0]} → {v[1]}" for k, v in
+                            (start.get("changes") or {}).items()) or "none"
+        line = (f"Forked from {start.get('parent_case')} at t = {start.get('time')} s "
+                f"(changes: {changes}).")
+    stop = s.get("stop_rule")
+    if stop:
+        line += f" Stop rule: {stop.get('reason')} after {len(stop.get('judgements', []))} " \
+                "judgement(s)."
+    split = s.get("wall_time_split_s")
+    if split:
+        line += (f" Wall time: transient {_fmt(split['transient'])} s, averaging "
+                 f"{_fmt(split['averaging'])} s.")
+    return line
 
 
 def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
@@ -235,6 +280,7 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
     tmp.write_text(json.dumps(summary, indent=2, default=str) + "\n")
     tmp.replace(target)
     (out / "summary.md").write_text(summary_markdown(summary))
+    _write_series(case, out)
     report = case / REPORT_DIR
     for png in sorted(report.glob("*.png")) if report.is_dir() else []:
         shutil.copy2(png, out / png.name)
@@ -247,12 +293,44 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
               help="Folder for summary.json, summary.md and the report's PNGs.")
 @click.option("--overwrite", is_flag=True, help="Replace an existing summary.")
 def validate_command(case_dir: Path, out: Path, overwrite: bool) -> None:
-    """Write the committable summary of a run (after `stirtank post` and `report`).
+    """Write the committable summary of a run (after `stirtank post` and `report`), or of
+    each complete member of a sweep folder into OUT/<member>/, then the study's summary
+    from every member record in OUT (members recorded earlier are kept as they are).
 
     Exit status: 0 written, 2 refused, nothing written (the summary exists: give
     --overwrite; the case has not run; its run.json is damaged).
 
-    Example: stirtank validate runs/thesis-550rpm --out validation/thesis-550rpm
+    Example: stirtank validate runs/thesis-550rpm --out validation/thesis-550rpm;
+    stirtank validate t8 --out validation/thesis-table8
     """
+    if (case_dir / SWEEP_FILE).is_file():
+        _validate_sweep(case_dir, out, overwrite)
+        return
     path = write_validation(case_dir, out, overwrite)
     click.echo(f"wrote {path} and {path.with_suffix('.md')}")
+
+
+def _member_done(case: Path, forked: bool) -> bool:
+    """Run complete, and for a forked member its stop rule satisfied (stop.json)."""
+    try:
+        if read_run(case).get("status") != "complete":
+            return False
+        return not forked or bool(json.loads((case / "stop.json").read_text()).get("done"))
+    except (BadInput, OSError, ValueError):
+        return False
+
+
+def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
+    """Each complete member not recorded yet (all with --overwrite), then the study."""
+    from stirtank_orchestrator.report.study import write_table8_study
+
+    manifest = json.loads((sweep / SWEEP_FILE).read_text())
+    for m in manifest.get("members", []):
+        case, target = sweep / MEMBERS_DIR / m["name"], out / m["name"] / "summary.json"
+        if not _member_done(case, m.get("start") == "fork") or \
+                (target.exists() and not overwrite):
+            continue
+        path = write_validation(case, out / m["name"], overwrite)
+        click.echo(f"wrote {path}")
+    if manifest.get("name") == "thesis-table8":
+        click.echo(f"wrote {write_table8_study(out)}")

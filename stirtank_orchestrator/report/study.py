@@ -1,0 +1,194 @@
+"""A study's answer from its members' committed records: Table 9 side by side, the
+direction of each change against the thesis's, and what the study cost.
+
+Why from the records (``<study>/<member>/summary.json``, written by ``stirtank
+validate``) and not from the run folders: a study runs for days and its work folder may
+not last; the records are committed as each member completes, so the answer can be
+rebuilt from the repository alone at any point, with the members done so far.
+
+A direction is told only where the difference from the base exceeds its own 95 %
+half-width, sqrt(h_member^2 + h_base^2) (the two means taken as independent; members
+forked from one parent state share its start, which only makes the test stricter).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from stirtank_orchestrator.ert.experiment import thesis_data
+
+BASE = "1C"
+#: ranks per member and members at once on the cluster the cost is projected to
+CLUSTER_RANKS, CLUSTER_MEMBERS = 8, 8
+#: the np 1 -> np 2 parallel efficiency of the coupled thesis run, paired repeats
+#: (docs/benchmark.md, scene thesis-run at the thesis interval)
+MEASURED_EFFICIENCY_NP2 = 0.847
+
+
+def load_records(folder: Path) -> dict[str, dict[str, Any]]:
+    """Member name -> its summary.json, for every member folder that has one."""
+    out = {}
+    for path in sorted(folder.glob("*/summary.json")):
+        out[path.parent.name] = json.loads(path.read_text())
+    return out
+
+
+def _num(x: Any) -> float | None:
+    return float(x) if isinstance(x, (int, float)) and math.isfinite(x) else None
+
+
+def direction(ours: float | None, hw: float | None, base: float | None,
+              hw_base: float | None) -> int | None:
+    """+1 / -1 when the difference from the base exceeds its half-width, 0 when it does
+    not (no sign can be told), None without numbers."""
+    if None in (ours, hw, base, hw_base):
+        return None
+    diff = ours - base  # type: ignore[operator]
+    return 0 if abs(diff) <= math.hypot(hw, hw_base) else (1 if diff > 0 else -1)  # type: ignore[arg-type]
+
+
+def _sign(x: float) -> int:
+    return 0 if x == 0 else (1 if x > 0 else -1)
+
+
+def amdahl_time_ratio(p_from: int, p_to: int, e2: float = MEASURED_EFFICIENCY_NP2) -> float:
+    """Wall time at ``p_to`` ranks over that at ``p_from``, by Amdahl's law with the serial
+    share s = 1/E2 - 1 that the measured np 1 -> 2 efficiency E2 implies (a bound: the
+    phases that scale as O(N/p) and O(C/p), docs/scaling.md, do better)."""
+    s = 1.0 / e2 - 1.0
+    return (s + (1 - s) / p_to) / (s + (1 - s) / p_from)
+
+
+def member_row(name: str, rec: dict[str, Any]) -> dict[str, Any]:
+    start = rec.get("start") or {"from": "rest"}
+    wall = (rec.get("wall_time_s") or {}).get("total")
+    return {
+        "member": name, "SI": _num(rec.get("SI")), "DI": _num(rec.get("DI")),
+        "SI_half_width_95": _num(rec.get("SI_half_width_95")),
+        "DI_half_width_95": _num(rec.get("DI_half_width_95")),
+        "relative_error_eq67_percent": _num(rec.get("relative_error_eq67_percent")),
+        "steady": rec.get("steady"), "steady_window_s": rec.get("steady_window_s"),
+        "start": {k: start.get(k) for k in ("from", "parent_case", "time") if k in start},
+        "wall_time_s": _num(wall), "wall_time_split_s": rec.get("wall_time_split_s"),
+        "core_hours": (_num(rec.get("core_seconds")) or 0.0) / 3600.0,
+        "n_procs": rec.get("n_procs"), "lost_particles": rec.get("lost_particles"),
+    }
+
+
+def table8_study(folder: Path) -> dict[str, Any]:
+    """summary.json of the Table 8 study from its member records."""
+    records = load_records(folder)
+    thesis = thesis_data()["table9"]
+    rows = {n: member_row(n, r) for n, r in records.items()}
+    base = rows.get(BASE)
+    t_base = thesis[BASE]
+    table9, agree, told = [], 0, 0
+    for case, t in thesis.items():
+        row = rows.get(case, {})
+        entry: dict[str, Any] = {"case": case, "change": t["change"],
+                                 "thesis": {k: t[k] for k in ("SI", "DI", "relative_error")},
+                                 "ours": {k: row.get(k) for k in (
+                                     "SI", "SI_half_width_95", "DI", "DI_half_width_95",
+                                     "relative_error_eq67_percent")} if row else None}
+        if row and base is not None and case != BASE:
+            entry["direction"] = {}
+            for k in ("SI", "DI"):
+                ours = direction(row[k], row[f"{k}_half_width_95"], base[k],
+                                 base[f"{k}_half_width_95"])
+                theirs = _sign(t[k] - t_base[k])
+                same = None if not ours or not theirs else ours == theirs
+                entry["direction"][k] = {"ours": ours, "thesis": theirs, "agree": same}
+                if same is not None:
+                    told += 1
+                    agree += int(same)
+        table9.append(entry)
+    return {"study": "thesis-table8", "base": BASE, "members": list(rows.values()),
+            "n_members": len(rows), "table9": table9,
+            "directions": {"told": told, "agree": agree,
+                           "rule": "a sign is told where |ours - base| > "
+                                   "sqrt(h_member^2 + h_base^2) and the thesis's differs "
+                                   "from its 1C"},
+            "cost": study_cost(list(rows.values()))}
+
+
+def study_cost(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """Core-hours here, and the wall time projected on a 64-core cluster: members in
+    waves of CLUSTER_MEMBERS, each on CLUSTER_RANKS ranks."""
+    walls = [(r["wall_time_s"] or 0.0, int(r["n_procs"] or 2)) for r in rows]
+    at_cluster = sorted((w * amdahl_time_ratio(p, CLUSTER_RANKS) for w, p in walls),
+                        reverse=True)
+    waves = [at_cluster[i:i + CLUSTER_MEMBERS] for i in range(0, len(at_cluster),
+                                                               CLUSTER_MEMBERS)]
+    return {"core_hours_here": sum(r["core_hours"] for r in rows),
+            "wall_hours_here": sum(w for w, _ in walls) / 3600.0,
+            "cluster": {"ranks_per_member": CLUSTER_RANKS, "members_at_once": CLUSTER_MEMBERS,
+                        "efficiency_np2": MEASURED_EFFICIENCY_NP2,
+                        "model": "Amdahl, serial share 1/E2 - 1",
+                        "wall_hours": sum(max(w) for w in waves) / 3600.0 if waves else 0.0}}
+
+
+def _f(x: Any, digits: int = 3) -> str:
+    return "—" if not isinstance(x, (int, float)) else f"{x:.{digits}f}"
+
+
+def _pm(x: Any, h: Any) -> str:
+    return _f(x) + (f" ± {_f(h)}" if isinstance(h, (int, float)) else "")
+
+
+def _arrow(d: dict[str, Any] | None) -> str:
+    if not d:
+        return "—"
+    mark = {1: "↑", -1: "↓", 0: "·", None: "—"}
+    agree = {True: " ✓", False: " ✗", None: ""}[d["agree"]]
+    return f"{mark[d['ours']]} / {mark[d['thesis']]}{agree}"
+
+
+def table8_markdown(study: dict[str, Any]) -> str:
+    lines = ["# Table 8 at tank scale: the thesis's sensitivity matrix", "",
+             f"{study['n_members']} member(s) recorded. SI and DI are means over each "
+             "member's steady window with 95 % half-widths (the frames' correlation "
+             "counted); the error is Eq. 67 against the experiment at 550 RPM (SI 0.947, "
+             "DI 0.693). Thesis values as its Table 9.", "",
+             "| case | change | SI thesis | DI thesis | error thesis | SI ours | DI ours | "
+             "error ours | SI dir. ours / thesis | DI dir. ours / thesis |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for e in study["table9"]:
+        o, t, d = e["ours"] or {}, e["thesis"], e.get("direction") or {}
+        lines.append(
+            f"| {e['case']} | {e['change']} | {t['SI']:.3f} | {t['DI']:.3f} | "
+            f"{t['relative_error']:.1f} % | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
+            f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
+            f"{_f(o.get('relative_error_eq67_percent'), 1)} % | {_arrow(d.get('SI'))} | "
+            f"{_arrow(d.get('DI'))} |")
+    dirs, cost = study["directions"], study["cost"]
+    lines += ["", f"Directions against the base 1C told by our half-widths: {dirs['told']}; "
+              f"the same as the thesis's: {dirs['agree']} (↑ up, ↓ down, · not told; "
+              f"{dirs['rule']}).", "", "| member | start | window (s) | wall (h) | "
+              "transient / averaging (h) | core-hours |", "|---|---|---|---|---|---|"]
+    for r in study["members"]:
+        start = r["start"]
+        how = "rest" if start.get("from") != "fork" else \
+            f"fork of {start.get('parent_case')} at {start.get('time')} s"
+        split = r.get("wall_time_split_s") or {}
+        lines.append(f"| {r['member']} | {how} | {r['steady_window_s']} | "
+                     f"{_f((r['wall_time_s'] or 0) / 3600, 2)} | "
+                     f"{_f((split.get('transient') or 0) / 3600, 2)} / "
+                     f"{_f((split.get('averaging') or 0) / 3600, 2)} | "
+                     f"{_f(r['core_hours'], 2)} |")
+    c = cost["cluster"]
+    lines += ["", f"Cost: {_f(cost['core_hours_here'], 1)} core-hours and "
+              f"{_f(cost['wall_hours_here'], 1)} h of wall time here; on a 64-core Slurm "
+              f"cluster ({c['members_at_once']} members × {c['ranks_per_member']} ranks, "
+              f"{c['model']}, E2 = {c['efficiency_np2']}) about {_f(c['wall_hours'], 1)} h.",
+              ""]
+    return "\n".join(lines)
+
+
+def write_table8_study(folder: Path) -> Path:
+    study = table8_study(folder)
+    (folder / "summary.json").write_text(json.dumps(study, indent=2) + "\n")
+    (folder / "summary.md").write_text(table8_markdown(study))
+    return folder / "summary.json"

@@ -1,0 +1,55 @@
+"""The study summary from member records: directions told only beyond the half-widths,
+compared with the thesis's Table 9, and the cost projected by Amdahl's law."""
+
+import json
+
+import pytest
+
+from stirtank_orchestrator.report.study import (
+    amdahl_time_ratio,
+    direction,
+    table8_study,
+    write_table8_study,
+)
+
+
+def test_a_direction_is_told_only_beyond_the_differences_half_width():
+    # |0.04| against sqrt(0.03^2 + 0.04^2) = 0.05: not beyond it, no sign
+    assert direction(0.64, 0.03, 0.60, 0.04) == 0
+    assert direction(0.66, 0.03, 0.60, 0.04) == 1
+    assert direction(0.54, 0.03, 0.60, 0.04) == -1
+    assert direction(None, 0.03, 0.60, 0.04) is None
+
+
+def test_amdahl_ratio_reproduces_the_measured_two_rank_efficiency():
+    # t2 / t1 = 1 / (2 E2) by construction of the serial share
+    assert amdahl_time_ratio(1, 2, 0.8) == pytest.approx(1 / 1.6)
+    # s = 0.25: t8 / t2 = (0.25 + 0.75 / 8) / (0.25 + 0.75 / 2)
+    assert amdahl_time_ratio(2, 8, 0.8) == pytest.approx(0.34375 / 0.625)
+
+
+def _record(folder, name, si, hsi, di, hdi, wall=1800.0):
+    (folder / name).mkdir()
+    (folder / name / "summary.json").write_text(json.dumps({
+        "SI": si, "SI_half_width_95": hsi, "DI": di, "DI_half_width_95": hdi,
+        "relative_error_eq67_percent": 50.0, "wall_time_s": {"total": wall},
+        "core_seconds": 2 * wall, "n_procs": 2, "start": {"from": "fork", "time": 7.1}}))
+
+
+def test_the_study_counts_the_directions_that_agree_with_table9(tmp_path):
+    # thesis: 1A lowers SI (0.466 < 0.571) and DI (-0.111 < 0.024); 2A lowers SI (0.565)
+    # and raises DI (0.104)
+    _record(tmp_path, "1C", 0.80, 0.02, 0.20, 0.03)
+    _record(tmp_path, "1A", 0.70, 0.02, 0.30, 0.03)  # SI down (agrees), DI up (disagrees)
+    _record(tmp_path, "2A", 0.81, 0.02, 0.21, 0.03)  # neither beyond its half-width
+    study = table8_study(tmp_path)
+    rows = {e["case"]: e for e in study["table9"]}
+    assert rows["1A"]["direction"]["SI"] == {"ours": -1, "thesis": -1, "agree": True}
+    assert rows["1A"]["direction"]["DI"] == {"ours": 1, "thesis": -1, "agree": False}
+    assert rows["2A"]["direction"]["SI"]["agree"] is None
+    assert study["directions"] == {**study["directions"], "told": 2, "agree": 1}
+    assert rows["3I"]["ours"] is None  # not run yet: the thesis row stands alone
+    assert study["cost"]["core_hours_here"] == pytest.approx(3 * 3600 / 3600)
+    path = write_table8_study(tmp_path)
+    assert json.loads(path.read_text())["n_members"] == 3
+    assert "| 1A | Di Felice drag |" in (tmp_path / "summary.md").read_text()
