@@ -53,3 +53,25 @@ def test_the_study_counts_the_directions_that_agree_with_table9(tmp_path):
     path = write_table8_study(tmp_path)
     assert json.loads(path.read_text())["n_members"] == 3
     assert "| 1A | Di Felice drag |" in (tmp_path / "summary.md").read_text()
+
+
+def test_eq67_half_width_is_the_linear_propagation_of_si_and_di():
+    from stirtank_orchestrator.report.study import eq67_half_width
+
+    # E = 50 (2 - SI/0.947 - DI/0.693): dE/dSI = -50/0.947, dE/dDI = -50/0.693
+    assert eq67_half_width(0.03, 0.0, 0.947, 0.693) == pytest.approx(50 * 0.03 / 0.947)
+    assert eq67_half_width(0.03, 0.04, 0.947, 0.693) == pytest.approx(
+        50 * ((0.03 / 0.947) ** 2 + (0.04 / 0.693) ** 2) ** 0.5)
+
+
+def test_fork_check_compares_each_member_run_both_ways(tmp_path):
+    from stirtank_orchestrator.report.study import fork_check
+
+    _record(tmp_path, "2B", 0.80, 0.02, 0.20, 0.03)
+    (tmp_path / "from-rest").mkdir()
+    _record(tmp_path / "from-rest", "2B", 0.82, 0.02, 0.10, 0.03)
+    check = fork_check(tmp_path)
+    m = check["members"]["2B"]
+    assert m["SI"]["agree"] and m["SI"]["difference"] == pytest.approx(-0.02)
+    assert not m["DI"]["agree"]  # 0.10 apart against sqrt(2) 0.03 = 0.042
+    assert not check["all_agree"]

@@ -246,3 +246,20 @@ def test_a_launch_of_some_members_keeps_the_others_in_the_manifest(tmp_path):
     write_sweep(load_sweep(str(path), Overrides(only=("a-rest",))), tmp_path / "out")
     names = [m["name"] for m in read_manifest(tmp_path / "out")["members"]]
     assert sorted(names) == ["a", "a-rest"]
+
+
+def test_a_member_recorded_elsewhere_is_not_launched_again(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text('name = "s"\n[base]\npreset = "settling"\n[axes]\n'
+                    'drag = ["DiFelice", "Gidaspow"]\n')
+    records = tmp_path / "records"
+    for name in ("drag-DiFelice", "drag-Gidaspow"):
+        (records / name).mkdir(parents=True)
+        (records / name / "summary.json").write_text("{}")
+    proc = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", "sweep",
+                           str(path), "--out", str(tmp_path / "out"), "--recorded",
+                           str(records)], capture_output=True, text=True, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert "0 to run" in proc.stdout and "not launched again: drag-DiFelice, drag-Gidaspow" \
+        in proc.stdout
+    assert not list((tmp_path / "out" / "members").glob("*/run.json"))

@@ -28,12 +28,57 @@ CLUSTER_RANKS, CLUSTER_MEMBERS = 8, 8
 MEASURED_EFFICIENCY_NP2 = 0.847
 
 
+#: where the same members' runs from rest are recorded, beside the forked ones
+FROM_REST = "from-rest"
+
+
 def load_records(folder: Path) -> dict[str, dict[str, Any]]:
-    """Member name -> its summary.json, for every member folder that has one."""
+    """Member name -> its summary.json, for every member folder that has one (a study's
+    own summary in a sub-folder is not a member)."""
     out = {}
     for path in sorted(folder.glob("*/summary.json")):
-        out[path.parent.name] = json.loads(path.read_text())
+        data = json.loads(path.read_text())
+        if "study" not in data:
+            out[path.parent.name] = data
     return out
+
+
+def eq67_half_width(hw_si: float, hw_di: float, si_exp: float, di_exp: float) -> float:
+    """Eq. 67 is linear in SI and DI: its half-width from theirs (taken independent)."""
+    return 50.0 * math.hypot(hw_si / si_exp, hw_di / di_exp)
+
+
+def fork_check(folder: Path) -> dict[str, Any] | None:
+    """Each member recorded both forked (``folder/<m>``) and from rest
+    (``folder/from-rest/<m>``): do the two agree within the uncertainty of their means?"""
+    rest = load_records(folder / FROM_REST) if (folder / FROM_REST).is_dir() else {}
+    forked = load_records(folder)
+    both = sorted(set(rest) & set(forked))
+    if not both:
+        return None
+    exp = thesis_data()["experiment"]["550"]
+    members = {}
+    for name in both:
+        a, b = forked[name], rest[name]
+        out: dict[str, Any] = {"forked_start": a.get("start"), "rest_start": b.get("start")}
+        for k in ("SI", "DI"):
+            diff = float(a[k]) - float(b[k])
+            hw = math.hypot(float(a[f"{k}_half_width_95"]), float(b[f"{k}_half_width_95"]))
+            out[k] = {"forked": a[k], "rest": b[k], "difference": diff, "half_width": hw,
+                      "agree": abs(diff) <= hw}
+        h = [eq67_half_width(float(r["SI_half_width_95"]), float(r["DI_half_width_95"]),
+                             exp["SI"], exp["DI"]) for r in (a, b)]
+        diff = float(a["relative_error_eq67_percent"]) - float(b["relative_error_eq67_percent"])
+        out["eq67"] = {"forked": a["relative_error_eq67_percent"],
+                       "rest": b["relative_error_eq67_percent"], "difference": diff,
+                       "half_width": math.hypot(*h), "agree": abs(diff) <= math.hypot(*h)}
+        out["agree"] = all(out[k]["agree"] for k in ("SI", "DI", "eq67"))
+        out["wall_time_s"] = {"forked": (a.get("wall_time_s") or {}).get("total"),
+                              "rest": (b.get("wall_time_s") or {}).get("total")}
+        members[name] = out
+    return {"rule": "agree where |forked - rest| <= sqrt(h_forked^2 + h_rest^2), the 95 % "
+                    "half-widths of the two means (Eq. 67's from SI's and DI's)",
+            "members": members, "all_agree": all(m["agree"] for m in members.values())}
 
 
 def _num(x: Any) -> float | None:
@@ -188,6 +233,9 @@ def table8_markdown(study: dict[str, Any]) -> str:
 
 
 def write_table8_study(folder: Path) -> Path:
+    check = fork_check(folder)
+    if check is not None:
+        (folder / "fork_check.json").write_text(json.dumps(check, indent=2) + "\n")
     study = table8_study(folder)
     (folder / "summary.json").write_text(json.dumps(study, indent=2) + "\n")
     (folder / "summary.md").write_text(table8_markdown(study))

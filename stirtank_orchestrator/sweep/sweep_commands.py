@@ -104,12 +104,16 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
               "(else the first of a group develops it and the others reuse it).")
 @click.option("--only", default=None, help="Comma-separated member names: expand and launch "
               "only these.")
+@click.option("--recorded", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="A folder of member records (stirtank validate SWEEP --out DIR): members "
+              "recorded there are not launched again, also when the sweep folder was lost.")
 @click.option("--json", "as_json", is_flag=True, help="Machine-readable output.")
 def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
                   partition: str | None,
                   time_limit: str | None, out: Path | None, dry_run: bool,
                   skip_refused: bool, fork_from: Path | None, fork_time: float | None,
-                  flow_from: Path | None, only: str | None, as_json: bool) -> None:
+                  flow_from: Path | None, only: str | None, recorded: Path | None,
+                  as_json: bool) -> None:
     """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
 
     Shipped: thesis-table8, thesis-rpm, cost-accuracy, cost-accuracy-thesis. Re-running on
@@ -155,11 +159,15 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
 
     folder = write_sweep(sweep, folder)
     rows = sweep_status(folder)
-    todo = [n for n in to_launch(rows) if n not in refused]
+    done = {n for n in to_launch(rows) if recorded is not None and
+            (recorded / n / "summary.json").is_file()}
+    todo = [n for n in to_launch(rows) if n not in refused and n not in done]
     for name in to_launch(rows):  # a finished or running member keeps its marker
         if name in refused:
             write_marker(folder, name, "failed", error=refused[name])
     kept = [r.name for r in rows if r.name not in todo and r.name not in refused]
+    if done and not as_json:
+        click.echo(f"recorded in {recorded}, not launched again: {', '.join(sorted(done))}")
     summary: dict[str, object] = {"sweep": str(folder), "backend": backend, "launched": todo,
                                   "kept": kept, "refused": sorted(refused), "job_id": None}
     if not as_json:
