@@ -155,3 +155,19 @@ def test_a_sweep_member_with_a_damaged_run_record_is_failed_with_the_reason(tmp_
     (case / "run.json").write_text("\x00\x00 not json")
     row = member_status(sweep, "m1", queue=None)
     assert row.state == "failed" and f"{case / 'run.json'}: damaged" in row.error
+
+
+def test_a_mesh_gmsh_cannot_make_is_refused_naming_the_key_with_nothing_written(tmp_path):
+    # the demo tank at 35 mm cells: gmsh stops on "overlapping facets" (at 30 mm it meshes)
+    case = tmp_path / "coarse"
+    data = preset_data("demo")
+    data["numerics"]["mesh_size"] = 0.035
+    case.mkdir()
+    (case / "case.toml").write_text(tomli_w.dumps(data))
+    before = checksum(case)
+    proc = _stirtank("mesh", case)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert "numerics.mesh_size: gmsh cannot mesh this tank with 0.035 m cells" in proc.stderr
+    assert "hint: mesh_size = 0.028" in proc.stderr
+    assert checksum(case) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["coarse"]  # no staging left

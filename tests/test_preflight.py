@@ -157,3 +157,41 @@ def test_the_neighbour_bins_judged_are_the_ones_the_tank_script_writes():
     bins = judge(setup).figures["dem_neighbour_bins"]
     # bins of d_p + skin, not LIGGGHTS' default half of it (8 times as many)
     assert bins == pytest.approx(dem_box_volume(spec) / (1.5 * d) ** 3, rel=1e-12)
+
+
+def _with(spec, section, **values):
+    return spec.model_copy(update={section: getattr(spec, section).model_copy(update=values)})
+
+
+def test_a_cell_wider_than_the_tanks_narrowest_span_is_refused_naming_the_span():
+    demo = from_preset("demo")
+    # demo: MRF radius 0.07 m, baffles' inner edges at 0.0985 m: a 28.5 mm span
+    issues, _ = preflight(_with(demo, "numerics", mesh_size=0.06), need_solver=False)
+    (issue,) = [i for i in issues if i.path == "numerics.mesh_size"]
+    assert "MRF zone to the baffles' inner edges (0.0285 m)" in str(issue)
+    assert "<= 0.057 m" in str(issue)
+    issues, _ = preflight(_with(demo, "numerics", mesh_size=0.5), need_solver=False)
+    assert [i.path for i in issues if i.path.startswith("numerics.mesh")] == [
+        "numerics.mesh_size"]
+    # 35 mm cells are left to gmsh (it stops on them: test_case_writes.py)
+    issues, _ = preflight(_with(demo, "numerics", mesh_size=0.035), need_solver=False)
+    assert not [i for i in issues if i.path == "numerics.mesh_size"]
+
+
+def test_beads_asked_for_but_none_planned_is_refused_with_the_arithmetic():
+    demo = from_preset("demo")
+    spec = _with(demo, "particles", weight_fraction=1e-9, count=None, volume_fraction=None)
+    issues, _ = preflight(spec, need_solver=False)
+    (issue,) = [i for i in issues if i.path == "particles.weight_fraction"]
+    v_one = math.pi * spec.particles.diameter ** 3 / 6
+    assert plan(spec).n_particles == 0
+    assert "0 beads planned" in str(issue) and f"({v_one:.3g} m3)" in str(issue)
+
+
+def test_a_dump_interval_longer_than_the_time_with_beads_is_refused():
+    demo = from_preset("demo")
+    with_beads = demo.schedule.end_time - demo.schedule.insertion_start
+    issues, _ = preflight(_with(demo, "numerics", dump_interval=with_beads * 1.5),
+                          need_solver=False)
+    (issue,) = [i for i in issues if i.path == "numerics.dump_interval"]
+    assert f"<= {with_beads:g} s" in str(issue)

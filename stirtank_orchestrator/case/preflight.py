@@ -10,6 +10,7 @@ Those are refused here, with the same key-path format, before minutes of meshing
 
 from __future__ import annotations
 
+import math
 import re
 import shutil
 from pathlib import Path
@@ -61,9 +62,80 @@ def case_path_issues(case_dir: Path) -> list[Issue]:
                   "move or rename the folder, e.g. replace spaces by '_'")]
 
 
+#: cells wider than twice the tank's narrowest span leave less than half a cell across it:
+#: refused before gmsh starts. Below that, whether gmsh can mesh a span is its own matter
+#: (the demo tank, MRF zone to baffle edges 28.5 mm: 30 mm cells meshed, 35 mm did not; the
+#: 0.4-scale tank, 11.4 mm: 20 mm cells meshed): `stirtank mesh` and `run` refuse what
+#: gmsh stops on, naming the key, with nothing written
+GAP_FACTOR = 2.0
+
+
+def gaps(spec: CaseSpec) -> dict[str, float]:
+    """The tank's narrowest spans that the bulk cells must bridge [m], by name."""
+    from stirtank_orchestrator.geometry.tank import TankGeometry
+
+    g = TankGeometry.from_spec(spec)
+    out = {"the tank's radius": g.radius, "the liquid's height": g.liquid_height}
+    if g.stirred and g.mrf_radius > 0:
+        low, high = g.clearance - 0.5 * g.mrf_height, g.clearance + 0.5 * g.mrf_height
+        out["the MRF zone's bottom to the floor"] = low
+        out["the MRF zone's top to the surface"] = g.liquid_height - high
+        if g.n_baffles:
+            out["the MRF zone to the baffles' inner edges"] = g.baffle_inner - g.mrf_radius
+    return {k: v for k, v in out.items() if v > 0}
+
+
+def mesh_size_issues(spec: CaseSpec) -> list[Issue]:
+    """A gmsh cell size larger than the tank's narrowest span: gmsh would stop on it."""
+    from stirtank_orchestrator.mesh.gmsh_tet import bulk_size
+
+    if spec.numerics.mesher != "gmsh":
+        return []
+    size = bulk_size(spec)
+    name, gap = min(gaps(spec).items(), key=lambda kv: kv[1])
+    if size <= GAP_FACTOR * gap:
+        return []
+    key = "numerics.mesh_size" if spec.numerics.mesh_size is not None else "numerics.mesh_level"
+    value = spec.numerics.mesh_size if spec.numerics.mesh_size is not None else \
+        spec.numerics.mesh_level
+    return [Issue(key, value, f"cells of {size:.4g} m are wider than {name} "
+                  f"({gap:.4g} m): gmsh cannot mesh that span", f"a cell size <= "
+                  f"{GAP_FACTOR * gap:.4g} m ({GAP_FACTOR:g} x the narrowest span)",
+                  f"mesh_size = {math.floor(1000 * gap) / 1000:g}")]
+
+
+def schedule_issues(spec: CaseSpec) -> list[Issue]:
+    """Beads asked for but none planned; dumps too far apart to see the beads at all."""
+    p, pl = spec.particles, plan(spec)
+    issues = []
+    asked = next(((k, v) for k, v in (("particles.weight_fraction", p.weight_fraction),
+                                      ("particles.volume_fraction", p.volume_fraction))
+                  if v), None)
+    if asked and pl.n_particles == 0:
+        v_one = math.pi * p.diameter**3 / 6.0
+        fraction = (p.volume_fraction if p.volume_fraction else
+                    p.weight_fraction * spec.fluid.density /
+                    (p.density * (1.0 - p.weight_fraction)))  # type: ignore[operator]
+        solids = fraction * pl.liquid_volume
+        issues.append(Issue(asked[0], asked[1], f"{asked[1]:g} of {pl.liquid_volume:.4g} "
+                            f"m3 of liquid is {solids:.3g} m3 of solids, less than half of "
+                            f"one bead of d_p = {p.diameter:g} m ({v_one:.3g} m3): 0 beads "
+                            "planned", f"a fraction that gives at least one bead (>= "
+                            f"{0.5 * v_one / pl.liquid_volume * (1 + 1e-9):.3g} by volume)",
+                            "raise the fraction, use smaller beads, or count = 0 for a "
+                            "liquid-only case"))
+    with_beads = spec.schedule.end_time - spec.schedule.insertion_start
+    if pl.coupled and spec.numerics.dump_interval > with_beads:
+        issues.append(Issue("numerics.dump_interval", spec.numerics.dump_interval,
+                            f"longer than the {with_beads:g} s with beads (end_time - "
+                            "insertion_start): no dump would show them",
+                            f"<= {with_beads:g} s", f"dump_interval = {with_beads / 20:g}"))
+    return issues
+
+
 def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], list[str]]:
     """(refusals, warnings) for ``spec``."""
-    issues: list[Issue] = []
+    issues: list[Issue] = [*mesh_size_issues(spec), *schedule_issues(spec)]
     warnings: list[str] = []
     for key, (need, why) in FORCE_NEEDS.items():
         on = getattr(spec.models, key.split(".")[1])

@@ -16,6 +16,7 @@ from __future__ import annotations
 import errno
 import hashlib
 import json
+import math
 import os
 import shutil
 import tempfile
@@ -34,7 +35,7 @@ from stirtank_orchestrator.contracts import (
     STATE_FILE,
     WRITTEN_SPEC_FILE,
 )
-from stirtank_orchestrator.exit_status import RunFailed
+from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.mesh.polymesh import MeshCheck, check_mesh, gmsh_to_foam
 from stirtank_orchestrator.runner.signals import stop_signals_held
@@ -227,9 +228,19 @@ def _mesh(tmp: Path, spec: CaseSpec) -> dict[str, object]:
         from stirtank_orchestrator.mesh.snappy import snappy_mesh
 
         return snappy_mesh(tmp, spec)
-    from stirtank_orchestrator.mesh.gmsh_tet import generate
+    from stirtank_orchestrator.mesh.gmsh_tet import bulk_size, generate
 
-    result = generate(spec, tmp / MESH_DIR)
+    try:
+        result = generate(spec, tmp / MESH_DIR)
+    except RunFailed as err:
+        if "gmsh: Exception(" not in str(err):  # a crash or a stop, not the geometry
+            raise
+        key = "numerics.mesh_size" if spec.numerics.mesh_size is not None else \
+            "numerics.mesh_level"
+        size = bulk_size(spec)
+        raise BadInput(f"{key}: gmsh cannot mesh this tank with {size:.4g} m cells ({err}); "
+                       f"allowed: smaller cells; hint: mesh_size = "
+                       f"{math.floor(800 * size) / 1000:g}") from None
     gmsh_to_foam(tmp, result.msh, inflow=spec.tank.inflow > 0)
     result.msh.unlink()  # the polyMesh holds it now
     return {"mesher": "gmsh", "tets": result.n_tets, "bulk_size": result.bulk_size,
