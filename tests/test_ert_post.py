@@ -252,3 +252,21 @@ def test_post_records_and_prints_each_index_mean_with_its_half_width(run_dir, se
     assert SETTLED <= u["mser_start_frame"] <= N_FRAMES // 2
     text = summary_text(serial)
     assert "95 % half-widths" in text and f"SI {u['SI']['mean']:.4f} ±" in text
+
+
+@pytest.mark.parametrize("args,match", [
+    (["--window", "50"], r"--window = 50: the run has 3 dump\(s\); allowed: 2 to 3"),
+    (["--rpm", "400"], r"--rpm = 400: the run turned at 550 RPM"),
+    (["--dt", "1e-3"], r"--dt = 0.001: the run's DEM step is 2e-05 s"),
+    (["--solid-internals-volume", "1"], r"not less than the liquid's"),
+])
+def test_an_option_the_run_does_not_have_is_bad_input_and_writes_nothing(tmp_path, args,
+                                                                         match):
+    import re
+
+    run = make_run(tmp_path, n_frames=3, settled=0,
+                   case='[impeller]\nrpm = 550\n[numerics]\ndem_dt = 2e-5\n')
+    out = CliRunner().invoke(post_command, [str(run), "--no-virtual-ert", *args])
+    assert out.exit_code == 2, out.output
+    assert re.search(match, out.output), out.output
+    assert not (run / "post").exists()

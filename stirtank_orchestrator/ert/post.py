@@ -205,8 +205,37 @@ def _gather(local: list[tuple[int, dict[str, Any]]], comm: Any | None):
 
 
 # assembling ---------------------------------------------------------------------------------
+def check_options(case: RunCase, options: PostOptions, n_dumps: int,
+                  window_given: bool = False) -> None:
+    """The options against the run they post-process: BadInput naming the option and the
+    range it allows (a speed, a DEM step or a volume the run does not have would give
+    numbers that look right and are not)."""
+    from stirtank_orchestrator.exit_status import BadInput
+
+    if window_given and options.n_window > n_dumps:
+        raise BadInput(f"--window = {options.n_window}: the run has {n_dumps} dump(s); "
+                       f"allowed: 2 to {n_dumps}")
+    spec = case.spec
+    if options.rpm and spec is not None and spec.impeller is not None and \
+            int(spec.impeller.rpm) != int(options.rpm):
+        raise BadInput(f"--rpm = {options.rpm}: the run turned at {spec.impeller.rpm:g} RPM "
+                       f"({CASE_FILE} impeller.rpm); allowed: {int(spec.impeller.rpm)}, or "
+                       "leave it out")
+    if options.dem_dt and case.dem_dt and \
+            abs(options.dem_dt - case.dem_dt) > 1e-9 * case.dem_dt:
+        raise BadInput(f"--dt = {options.dem_dt:g}: the run's DEM step is {case.dem_dt:g} s "
+                       f"({case.dem_dt_source}), and its dumps count steps of that size; "
+                       f"allowed: {case.dem_dt:g}, or leave it out")
+    if options.solid_internals_volume >= case.layout.liquid_volume:
+        raise BadInput(f"--solid-internals-volume = {options.solid_internals_volume:g} m3: "
+                       f"not less than the liquid's {case.layout.liquid_volume:.4g} m3; "
+                       f"allowed: [0, {case.layout.liquid_volume:.4g}) m3 (the baffles' and "
+                       "impeller's volume)")
+
+
 def post_process(
-    run_dir: str | Path, options: PostOptions | None = None, comm: Any | None = "auto"
+    run_dir: str | Path, options: PostOptions | None = None, comm: Any | None = "auto",
+    window_given: bool = False,
 ) -> dict[str, Any] | None:
     """Compute all results for a run; returns them on rank 0 (None on other ranks)."""
     options = options or PostOptions()
@@ -218,6 +247,7 @@ def post_process(
     files = find_dumps(str(run / options.dump_glob))
     if not files:
         raise ValueError(f"no particle dumps match {run / options.dump_glob}")
+    check_options(case, options, len(files), window_given)
     if comm == "auto":
         comm = world_comm()
     rank, size = (comm.Get_rank(), comm.Get_size()) if comm is not None else (0, 1)

@@ -16,7 +16,7 @@ from stirtank_orchestrator.ert.post import (
     summary_text,
     write_outputs,
 )
-from stirtank_orchestrator.exit_status import Failed, StatusCommand
+from stirtank_orchestrator.exit_status import BadInput, Failed, StatusCommand
 
 
 @click.command("post", cls=StatusCommand)
@@ -54,7 +54,8 @@ def post_command(run_dir: Path, **kw: Any) -> None:
     """Mixing indexes, steady state and virtual ERT for one run.
 
     Writes RUN_DIR/post/results.h5 and summary.txt (nothing when anything fails).
-    Exit status: 0 written, 1 refused or failed.
+    Exit status: 0 written, 2 an option the run does not have (--window, --rpm, --dt,
+    --solid-internals-volume), nothing written; 1 the run's files give no results.
 
     Example: stirtank post runs/550rpm --xt 0.0216
     """
@@ -66,11 +67,15 @@ def post_command(run_dir: Path, **kw: Any) -> None:
         steady_rule=kw["steady_rule"],
     )
     try:
-        results = post_process(run_dir, opts)
+        given = click.get_current_context().get_parameter_source("n_window")
+        results = post_process(run_dir, opts,
+                               window_given=given == click.core.ParameterSource.COMMANDLINE)
         if results is None:
             return
         h5 = write_outputs(run_dir, results, read_case(run_dir).text)
-    except ValueError as exc:  # refused or failed: the status is 1 either way (docs/cli.md)
+    except BadInput:  # an option the run does not have: 2, nothing written
+        raise
+    except ValueError as exc:  # the run's files cannot give results: 1 (docs/cli.md)
         raise Failed(str(exc)) from exc
     click.echo(summary_text(results), nl=False)
     click.echo(f"wrote {h5} and {Path(run_dir) / SUMMARY_FILE}")
