@@ -50,18 +50,41 @@ def _preflight(sweep: Sweep, skip_refused: bool) -> dict[str, str]:
     return refused
 
 
-def _dry_run(sweep: Sweep, as_json: bool) -> None:
+def sweep_cost(sweep: Sweep, n_procs: int) -> dict[str, float]:
+    """The whole sweep's estimated wall and core hours at ``n_procs`` ranks a member. A
+    forked member is priced at its stop rule's cap with no initial flow; members from
+    rest that share a liquid flow pay for it once."""
+    from stirtank_orchestrator.case.cost import estimate
+    from stirtank_orchestrator.sweep.spinup import liquid_key
+
+    wall, flows = 0.0, set()
+    for m in sweep.members:
+        cost = estimate(m.spec, n_procs)
+        if m.start == "fork" and sweep.fork is not None:
+            with_beads = max(m.spec.schedule.end_time - m.spec.schedule.insertion_start, 1e-9)
+            wall += cost.coupled_s * min(1.0, sweep.fork.stop.max_time / with_beads)
+            continue
+        key = liquid_key(m.spec)
+        wall += cost.coupled_s + (0.0 if key in flows or sweep.flow_from else
+                                  cost.initial_flow_s)
+        flows.add(key)
+    return {"wall_hours": wall / 3600.0, "core_hours": wall * n_procs / 3600.0}
+
+
+def _dry_run(sweep: Sweep, as_json: bool, n_procs: int = DEFAULT_NP) -> None:
     """The members and the same pre-flight verdict the launch gives each (the dry run
     must not list as runnable what the launch then refuses)."""
     refused = _refusals(sweep)
     members = [{"name": m.name, "settings": m.settings, "refused": refused.get(m.name),
                 "start": m.start, "start_note": m.start_note} for m in sweep.members]
+    cost = sweep_cost(sweep, n_procs)
     if as_json:
         click.echo(json.dumps({"name": sweep.name, "file": sweep.source,
                                "reference": sweep.reference, "experiment": sweep.experiment,
-                               "members": members}, indent=2))
+                               "members": members, "estimated_cost": cost}, indent=2))
         return
-    click.echo(f"sweep {sweep.name}: {len(members)} member(s)"
+    click.echo(f"sweep {sweep.name}: {len(members)} member(s), estimated {cost['wall_hours']:.3g}"
+               f" h one after another at --np {n_procs} ({cost['core_hours']:.3g} core-hours)"
                + (f", reference {sweep.reference}" if sweep.reference else "")
                + (f"; {len(refused)} refused by the pre-flight (the launch stops unless "
                   "--skip-refused)" if refused else "; every member passes the pre-flight"))
@@ -104,6 +127,8 @@ def _dry_run(sweep: Sweep, as_json: bool) -> None:
               "(else the first of a group develops it and the others reuse it).")
 @click.option("--only", default=None, help="Comma-separated member names: expand and launch "
               "only these.")
+@click.option("--max-members", type=click.IntRange(1), default=1000, show_default=True,
+              help="Refuse a sweep file that makes more members (counted before expanding).")
 @click.option("--recorded", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="A folder of member records (stirtank validate SWEEP --out DIR): members "
               "recorded there are not launched again, also when the sweep folder was lost.")
@@ -112,8 +137,8 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
                   partition: str | None,
                   time_limit: str | None, out: Path | None, dry_run: bool,
                   skip_refused: bool, fork_from: Path | None, fork_time: float | None,
-                  flow_from: Path | None, only: str | None, recorded: Path | None,
-                  as_json: bool) -> None:
+                  flow_from: Path | None, only: str | None, max_members: int,
+                  recorded: Path | None, as_json: bool) -> None:
     """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
 
     Shipped: thesis-table8, thesis-rpm, cost-accuracy, cost-accuracy-thesis. Re-running on
@@ -131,7 +156,8 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
         sweep = load_sweep(sweep_file, Overrides(
             fork_from=str(fork_from) if fork_from else None, fork_time=fork_time,
             flow_from=str(flow_from) if flow_from else None,
-            only=tuple(n.strip() for n in only.split(",") if n.strip()) if only else ()))
+            only=tuple(n.strip() for n in only.split(",") if n.strip()) if only else (),
+            max_members=max_members))
         if partition is not None:
             check_name(partition, "--partition")
         if nodes > 1 and backend != "slurm":
@@ -152,7 +178,7 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
         raise BadInput(f"{err}" + ("" if Path(sweep_file).exists() or "/" in sweep_file else
                                    f" (shipped sweeps: {', '.join(shipped_names())})")) from err
     if dry_run:
-        _dry_run(sweep, as_json)
+        _dry_run(sweep, as_json, n_procs)
         return
     refused = _preflight(sweep, skip_refused)
     from stirtank_orchestrator.sweep.expand import write_sweep

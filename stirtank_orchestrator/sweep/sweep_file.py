@@ -278,6 +278,18 @@ class Overrides:
     fork_time: float | None = None
     flow_from: str | None = None
     only: tuple[str, ...] = ()
+    max_members: int = 1000
+
+
+def member_count(raw: dict[str, Any]) -> int:
+    """How many members the file makes, counted before any is expanded (a product of
+    long axes is refused before it fills the memory)."""
+    if "variants" in raw:
+        return len(raw["variants"]) if isinstance(raw["variants"], list) else 0
+    count = 1
+    for values in flatten(raw.get("axes", {})).values():
+        count *= len(values) if isinstance(values, list) else 1
+    return count
 
 
 def _with_fork(raw: dict[str, Any], over: Overrides) -> dict[str, Any]:
@@ -343,6 +355,11 @@ def load_sweep(file_or_name: str, over: Overrides | None = None) -> Sweep:
     if ("axes" in raw) == ("variants" in raw):
         raise SweepError(f"{source}: give either [axes] (a product) or [[variants]], "
                          "exactly one")
+    count = member_count(raw)
+    if count > over.max_members:
+        raise SweepError(f"{source}: {count:,} members (the product of the axes' lengths); "
+                         f"allowed: at most --max-members = {over.max_members:,}; hint: fewer "
+                         "values per axis, or raise --max-members")
     labels = flatten(raw.get("labels", {}))
     raw_members = (_axis_members(raw["axes"], labels) if "axes" in raw
                    else _variant_members(raw["variants"]))
