@@ -323,13 +323,15 @@ def test_a_variant_added_to_the_sweep_file_later_is_launched_the_finished_one_ke
 
 
 def test_a_sweep_of_a_million_members_is_refused_before_it_is_expanded(tmp_path):
-    values = ", ".join(str(0.1 + 0.01 * i) for i in range(32))
+    def axis(start: float, step: float) -> str:
+        return "[" + ", ".join(f"{start + step * i:.4g}" for i in range(32)) + "]"
+
     path = tmp_path / "huge.toml"
     path.write_text('name = "huge"\n[base]\npreset = "settling"\n[axes]\n'
-                    f'"particles.sliding_friction" = [{values}]\n'
-                    f'"particles.rolling_friction" = [{values}]\n'
-                    f'"particles.restitution" = [{", ".join(str(0.6 + 0.01 * i) for i in range(32))}]\n'
-                    f'"particles.poisson_ratio" = [{", ".join(str(0.2 + 0.002 * i) for i in range(32))}]\n')
+                    f'"particles.sliding_friction" = {axis(0.1, 0.01)}\n'
+                    f'"particles.rolling_friction" = {axis(0.1, 0.01)}\n'
+                    f'"particles.restitution" = {axis(0.6, 0.01)}\n'
+                    f'"particles.poisson_ratio" = {axis(0.2, 0.002)}\n')
     # counted from the axes' lengths: expanding and validating them took > 100 s and 2 GB
     with pytest.raises(SweepError, match=r"1,048,576 members .* at most --max-members = 1,000"):
         load_sweep(str(path))
