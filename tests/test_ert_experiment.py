@@ -56,16 +56,36 @@ def test_csv_missing_pixels_are_reported(tmp_path):
 @pytest.mark.parametrize(
     "row, msg",
     [
-        ("0,5,0,9,0.02", "plane 5 outside"),
-        ("0,1,0,0,0.02", "outside the circle"),
-        ("0,1,0,9,2.5", r"volume fraction in \[-1, 1\]"),
-        ("0,1,0,25,0.1", "outside 0..19"),
+        ("0,5,0,9,0.02", r"tomo.csv:2: column plane = 5; allowed: 1 to 4"),
+        ("0,1,0,0,0.02", "tomo.csv:2: pixel \\(0, 0\\) lies outside the circle"),
+        ("0,1,0,9,2.5", r"tomo.csv:2: column x = '2.5'; allowed: a volume fraction in \[-1, 1\]"),
+        ("0,1,0,25,0.1", r"tomo.csv:2: columns row, col = \(0, 25\); allowed: 0 to 19"),
+        ("0,1,zero,9,0.1", r"tomo.csv:2: column row = 'zero'; allowed: a whole number"),
+        ("0,1,0,9,0.02\n0,1,0,9,0.03", r"tomo.csv:3: pixel \(0, 9\) of frame 0 plane 1 "
+                                      r"again \(first on line 2\)"),
     ],
 )
 def test_csv_bad_rows_name_line_and_value(tmp_path, row, msg):
+    from stirtank_orchestrator.exit_status import BadInput
+
     path = tmp_path / "tomo.csv"
     path.write_text("frame,plane,row,col,x\n" + row + "\n")
-    with pytest.raises(ValueError, match=msg):
+    with pytest.raises(BadInput, match=msg):
+        load_tomogram_csv(path)
+
+
+@pytest.mark.parametrize("text, msg", [
+    ("", "empty file"),
+    ("frame;plane;row;col;x\n0;1;0;9;0.1\n", "tomo.csv:1: the header is separated by ';'"),
+    ("frame,plane,row,column,x\n", r"tomo.csv:1: CSV lacks column\(s\) \['col'\]"),
+    ("frame,plane,row,col,x\n", "no tomogram rows after the header"),
+])
+def test_a_csv_that_is_not_the_format_is_named_with_what_is_wrong(tmp_path, text, msg):
+    from stirtank_orchestrator.exit_status import BadInput
+
+    path = tmp_path / "tomo.csv"
+    path.write_text(text)
+    with pytest.raises(BadInput, match=msg):
         load_tomogram_csv(path)
 
 

@@ -48,3 +48,19 @@ def test_bad_input_is_status_2_and_missing_target_is_named(tmp_path):
     out = CliRunner().invoke(main, ["report", str(tmp_path / "none"), "--no-render"])
     assert out.exit_code == 2 and "RUN_OR_SWEEP" in out.output
     assert CliRunner().invoke(main, ["report", "--bogus"]).exit_code == 2  # click usage
+
+
+def test_a_bad_experiment_csv_is_bad_input_naming_the_file_and_line(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "run").mkdir()
+    bad = tmp_path / "tomo.csv"
+    bad.write_text("frame,plane,row,col,x\n0,9,0,9,0.1\n")
+    proc = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", "report",
+                           str(tmp_path / "run"), "--experiment", str(bad), "--no-render",
+                           "--out", str(tmp_path / "rep")], capture_output=True, text=True,
+                          check=False)
+    assert proc.returncode == 2, proc.stdout + proc.stderr
+    assert "tomo.csv:2: column plane = 9; allowed: 1 to 4" in proc.stderr
+    assert "internal error" not in proc.stderr

@@ -29,6 +29,7 @@ from stirtank_orchestrator.ert.tomogram import (
     zone_concentrations,
     zone_of_pixels,
 )
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.indexes import element_indexes, time_averaged_indexes
 
 CSV_COLUMNS = ("frame", "plane", "row", "col", "x")
@@ -60,6 +61,63 @@ class Tomograms:
     grid: PixelGrid
 
 
+class CsvError(BadInput):
+    """A tomogram CSV that cannot be read: names the file, the line and the column."""
+
+
+def _header(path: str | os.PathLike[str], reader: csv.DictReader) -> list[str]:
+    cols = [c.strip() for c in (reader.fieldnames or [])]
+    if not cols:
+        raise CsvError(f"{path}: empty file; need a header line {','.join(CSV_COLUMNS)}")
+    if len(cols) == 1 and ";" in cols[0]:
+        raise CsvError(f"{path}:1: the header is separated by ';'; allowed: ',' (comma-"
+                       f"separated values); hint: {','.join(CSV_COLUMNS)}")
+    missing = [c for c in CSV_COLUMNS if c not in cols]
+    if missing:
+        raise CsvError(f"{path}:1: CSV lacks column(s) {missing}; need {list(CSV_COLUMNS)} "
+                       f"(got {cols})")
+    return cols
+
+
+def _integer(path: object, lineno: int, row: dict[str, str], col: str) -> int:
+    raw = (row.get(col) or "").strip()
+    try:
+        return int(raw)
+    except ValueError:
+        raise CsvError(f"{path}:{lineno}: column {col} = {raw!r}; allowed: a whole "
+                       "number") from None
+
+
+def _fraction(path: object, lineno: int, raw: str) -> float:
+    try:
+        x = float(raw) if raw else math.nan
+    except ValueError:
+        x = math.nan
+    if not (math.isfinite(x) and -1.0 <= x <= 1.0):
+        raise CsvError(f"{path}:{lineno}: column x = {raw!r}; allowed: a volume fraction in "
+                       "[-1, 1] (back-projected tomograms may dip below 0)")
+    return x
+
+
+def _pixel(path: object, lineno: int, row: dict[str, str], lut: np.ndarray, n_planes: int
+           ) -> tuple[int, int, int, str]:
+    """(frame, plane, pixel index or -1 outside the circle, raw x) of one row."""
+    f, p = _integer(path, lineno, row, "frame"), _integer(path, lineno, row, "plane")
+    r, c = _integer(path, lineno, row, "row"), _integer(path, lineno, row, "col")
+    n = lut.shape[0]
+    if not 1 <= p <= n_planes:
+        raise CsvError(f"{path}:{lineno}: column plane = {p}; allowed: 1 to {n_planes}")
+    if not (0 <= r < n and 0 <= c < n):
+        raise CsvError(f"{path}:{lineno}: columns row, col = ({r}, {c}); allowed: 0 to "
+                       f"{n - 1}")
+    raw = (row.get("x") or "").strip()
+    k = int(lut[r, c])
+    if k < 0 and raw and raw.lower() != "nan":
+        raise CsvError(f"{path}:{lineno}: pixel ({r}, {c}) lies outside the circle; leave "
+                       "it out")
+    return f, p, k, raw
+
+
 def load_tomogram_csv(
     path: str | os.PathLike[str], n_planes: int = 4, n_pixels: int = N_PIXELS
 ) -> Tomograms:
@@ -67,62 +125,52 @@ def load_tomogram_csv(
     grid = pixel_grid(1.0, n_pixels)
     lut = np.full((n_pixels, n_pixels), -1, dtype=np.int64)
     lut[grid.rows, grid.cols] = np.arange(grid.n_inside)
+    data: dict[int, np.ndarray] = {}
+    times: dict[int, float] = {}
+    seen: dict[tuple[int, int, int], int] = {}
     with open(path, newline="") as fh:
         reader = csv.DictReader(fh)
-        cols = [c.strip() for c in (reader.fieldnames or [])]
-        missing = [c for c in CSV_COLUMNS if c not in cols]
-        if missing:
-            raise ValueError(f"{path}: CSV lacks column(s) {missing}; need {list(CSV_COLUMNS)}")
-        reader.fieldnames = cols
-        has_time = "time" in cols
-        data: dict[int, np.ndarray] = {}
-        times: dict[int, float] = {}
+        reader.fieldnames = cols = _header(path, reader)
         for lineno, row in enumerate(reader, start=2):
-            try:
-                f, p = int(row["frame"]), int(row["plane"])
-                r, c = int(row["row"]), int(row["col"])
-                raw = (row["x"] or "").strip()
-            except (TypeError, ValueError) as exc:
-                raise ValueError(f"{path}:{lineno}: bad frame/plane/row/col ({exc})") from exc
-            if not 1 <= p <= n_planes:
-                raise ValueError(f"{path}:{lineno}: plane {p} outside 1..{n_planes}")
-            if not (0 <= r < n_pixels and 0 <= c < n_pixels):
-                raise ValueError(f"{path}:{lineno}: row/col ({r}, {c}) outside 0..{n_pixels - 1}")
-            k = lut[r, c]
+            f, p, k, raw = _pixel(path, lineno, row, lut, n_planes)
             if k < 0:
-                if raw and raw.lower() != "nan":
-                    raise ValueError(
-                        f"{path}:{lineno}: pixel ({r}, {c}) lies outside the circle; leave it out"
-                    )
                 continue
-            try:
-                x = float(raw) if raw else math.nan
-            except ValueError:
-                x = math.nan
-            if not (math.isfinite(x) and -1.0 <= x <= 1.0):
-                raise ValueError(
-                    f"{path}:{lineno}: x = {raw!r}; need a volume fraction in [-1, 1] "
-                    "(back-projected tomograms may dip below 0)"
-                )
+            if (f, p, k) in seen:
+                raise CsvError(f"{path}:{lineno}: pixel ({row['row'].strip()}, "
+                               f"{row['col'].strip()}) of frame {f} plane {p} again (first "
+                               f"on line {seen[f, p, k]}); give each pixel once")
+            seen[f, p, k] = lineno
             arr = data.setdefault(f, np.full((n_planes, grid.n_inside), np.nan))
-            arr[p - 1, k] = x
-            if has_time and row.get("time"):
-                times[f] = float(row["time"])
+            arr[p - 1, k] = _fraction(path, lineno, raw)
+            if "time" in cols and (row.get("time") or "").strip():
+                times[f] = _time_of(path, lineno, row["time"])
+    return _tomograms(path, data, times, grid)
+
+
+def _time_of(path: object, lineno: int, raw: str) -> float:
+    try:
+        return float(raw)
+    except ValueError:
+        raise CsvError(f"{path}:{lineno}: column time = {raw.strip()!r}; allowed: seconds, "
+                       "a number") from None
+
+
+def _tomograms(path: object, data: dict[int, np.ndarray], times: dict[int, float],
+               grid: PixelGrid) -> Tomograms:
     if not data:
-        raise ValueError(f"{path}: no tomogram rows")
+        raise CsvError(f"{path}: no tomogram rows after the header")
     frames = np.array(sorted(data))
     pix = np.stack([data[f] for f in frames])
     holes = np.isnan(pix)
     if holes.any():
         f, p, _ = np.argwhere(holes)[0]
-        raise ValueError(
-            f"{path}: frame {frames[f]} plane {p + 1} misses {int(holes[f, p].sum())} of "
-            f"{grid.n_inside} inside pixels"
-        )
+        raise CsvError(f"{path}: frame {frames[f]} plane {p + 1} misses "
+                       f"{int(holes[f, p].sum())} of {grid.n_inside} inside pixels; give "
+                       "every pixel inside the circle")
     t = None
-    if has_time and times:
+    if times:
         if set(times) != set(data):
-            raise ValueError(f"{path}: 'time' is given for some frames only")
+            raise CsvError(f"{path}: column time is given for some frames only")
         t = np.array([times[f] for f in frames])
     return Tomograms(frames, t, pix, grid)
 
