@@ -270,3 +270,23 @@ def test_an_option_the_run_does_not_have_is_bad_input_and_writes_nothing(tmp_pat
     assert out.exit_code == 2, out.output
     assert re.search(match, out.output), out.output
     assert not (run / "post").exists()
+
+
+def test_a_binary_dump_is_named_with_the_fix_and_a_truncated_results_file_too(tmp_path):
+    import os as _os
+
+    run = make_run(tmp_path, n_frames=3, settled=0)
+    (run / "DEM/post/dump9999999.liggghts").write_bytes(_os.urandom(4096) + b"\xff\xfe")
+    out = CliRunner().invoke(post_command, [str(run), "--no-virtual-ert"])
+    assert out.exit_code == 2, out.output
+    assert "dump9999999.liggghts: not a LIGGGHTS text dump" in out.output
+    (run / "DEM/post/dump9999999.liggghts").unlink()
+    out = CliRunner().invoke(post_command, [str(run), "--no-virtual-ert", "--window", "3"])
+    assert out.exit_code == 0, out.output
+    h5 = run / "post" / "results.h5"
+    h5.write_bytes(h5.read_bytes()[: h5.stat().st_size // 3])
+    from stirtank_orchestrator.exit_status import BadInput
+
+    with pytest.raises(BadInput, match=r"results.h5: damaged, not a readable HDF5 file.*"
+                                       r"hint: stirtank post"):
+        read_results(h5)

@@ -335,3 +335,25 @@ def test_a_sweep_of_a_million_members_is_refused_before_it_is_expanded(tmp_path)
     # counted from the axes' lengths: expanding and validating them took > 100 s and 2 GB
     with pytest.raises(SweepError, match=r"1,048,576 members .* at most --max-members = 1,000"):
         load_sweep(str(path))
+
+
+def test_status_after_sbatch_refused_says_failed_with_sbatchs_message(tmp_path):
+    import os
+
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    (bin_dir / "sbatch").write_text("#!/bin/sh\necho 'sbatch: error: invalid partition' >&2\n"
+                                    "exit 1\n")
+    (bin_dir / "sbatch").chmod(0o755)
+    path = tmp_path / "s.toml"
+    path.write_text('name = "s"\n[base]\npreset = "settling"\n[axes]\ndrag = ["DiFelice"]\n')
+    env = {**os.environ, "PATH": f"{bin_dir}:{os.environ['PATH']}"}
+    cli = [sys.executable, "-m", "stirtank_orchestrator.cli"]
+    proc = subprocess.run([*cli, "sweep", str(path), "--out", str(tmp_path / "out"),
+                           "--backend", "slurm"], capture_output=True, text=True, env=env,
+                          check=False)
+    assert proc.returncode == 3 and "invalid partition" in proc.stderr
+    proc = subprocess.run([*cli, "status", str(tmp_path / "out"), "--json"],
+                          capture_output=True, text=True, env=env, check=False)
+    (row,) = json.loads(proc.stdout)
+    assert row["state"] == "failed" and "sbatch: error: invalid partition" in row["error"]

@@ -99,10 +99,22 @@ def _parse_blocks(text: str, source: str) -> Iterator[ParticleFrame]:
         i += 9 + n
 
 
+def _dump_text(path: Path) -> str:
+    """A dump's text; one that is not text (binary, damaged) is named with the fix."""
+    from stirtank_orchestrator.exit_status import BadInput
+
+    try:
+        return path.read_text()
+    except UnicodeDecodeError as exc:
+        raise BadInput(f"{path}: not a LIGGGHTS text dump (byte {exc.start} is not UTF-8 "
+                       "text: binary or damaged); hint: remove it, or give --dumps a glob "
+                       "that leaves it out") from None
+
+
 def read_liggghts_dump(path: str | os.PathLike[str]) -> list[ParticleFrame]:
     """All frames in one dump file (usually one)."""
     p = Path(path)
-    return list(_parse_blocks(p.read_text(), str(p)))
+    return list(_parse_blocks(_dump_text(p), str(p)))
 
 
 _DIGITS = re.compile(r"(\d+)(?!.*\d)")
@@ -110,7 +122,7 @@ _DIGITS = re.compile(r"(\d+)(?!.*\d)")
 
 def dump_timestep(path: str | os.PathLike[str]) -> int:
     """Timestep of a dump file: from its first ``ITEM: TIMESTEP`` block (cheap read)."""
-    with open(path) as fh:
+    with open(path, errors="replace") as fh:  # the full read names a binary file
         first = fh.readline()
         if not first.startswith("ITEM: TIMESTEP"):
             m = _DIGITS.search(Path(path).name)

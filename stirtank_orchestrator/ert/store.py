@@ -7,6 +7,7 @@ the same folder), so a failed run never leaves a partial ``results.h5``.
 
 from __future__ import annotations
 
+import errno
 import os
 import platform
 import sys
@@ -121,6 +122,17 @@ def _read(group: h5py.Group) -> dict[str, Any]:
 
 
 def read_results(path: str | os.PathLike[str]) -> dict[str, Any]:
-    """The whole file as nested dicts of numpy arrays / Python scalars / strings."""
-    with h5py.File(path, "r") as fh:
-        return _read(fh)
+    """The whole file as nested dicts of numpy arrays / Python scalars / strings; a file
+    that is there but cannot be read (truncated, not HDF5) is named, never taken as
+    absent."""
+    from stirtank_orchestrator.exit_status import BadInput
+
+    if not Path(path).is_file():
+        raise FileNotFoundError(errno.ENOENT, "no post-processing results", str(path))
+    try:
+        with h5py.File(path, "r") as fh:
+            return _read(fh)
+    except OSError as exc:
+        run = Path(path).parent.parent
+        raise BadInput(f"{path}: damaged, not a readable HDF5 file ({exc}); hint: stirtank "
+                       f"post {run} writes it again") from None

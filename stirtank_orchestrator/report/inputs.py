@@ -150,11 +150,8 @@ def load_run(path: Path, name: str | None = None, settings: dict[str, Any] | Non
         run.problems.append(f"no {RUN_FILE}: the case has not been run (`stirtank run {path}`)")
     run.state = _read_json(path / STATE_FILE, run.problems)
     res = path / RESULTS_FILE
-    if res.is_file():
-        try:
-            run.results = read_results(res)
-        except (OSError, KeyError, ValueError) as exc:
-            run.problems.append(f"{res}: unreadable ({exc}); run `stirtank post {path}` again")
+    if res.is_file():  # a damaged file stops the report (BadInput names it and the fix)
+        run.results = read_results(res)
     else:
         run.problems.append(f"no {RESULTS_FILE}: run `stirtank post {path}` first")
     return run

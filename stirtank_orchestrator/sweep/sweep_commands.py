@@ -202,10 +202,15 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
                    + (f", {len(refused)} refused: {', '.join(refused)}" if refused else ""))
     failed: list[str] = []
     if todo and backend == "slurm":
-        from stirtank_orchestrator.sweep.slurm import submit
+        from stirtank_orchestrator.sweep.slurm import SlurmError, submit
 
-        summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition, time_limit,
-                                   nodes)
+        try:
+            summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition,
+                                       time_limit, nodes)
+        except SlurmError as err:  # status then says why, not "pending"
+            for name in todo:
+                write_marker(folder, name, "failed", error=str(err))
+            raise
         if not as_json:
             click.echo(f"submitted array job {summary['job_id']} ({len(todo)} element(s));"
                        f" follow it with: stirtank status {folder}")
