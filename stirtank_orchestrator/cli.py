@@ -16,6 +16,7 @@ from stirtank_orchestrator.case.case_commands import (
 )
 from stirtank_orchestrator.ert.post_command import post_command
 from stirtank_orchestrator.exit_status import StatusGroup, help_text
+from stirtank_orchestrator.export.export_command import export_command
 from stirtank_orchestrator.report.report_command import report_command
 from stirtank_orchestrator.report.validation import validate_command
 from stirtank_orchestrator.stability.stability_command import stability_command
@@ -50,6 +51,7 @@ main.add_command(status_command)
 main.add_command(report_command)
 main.add_command(validate_command)
 main.add_command(stability_command)
+main.add_command(export_command)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -28,7 +28,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # one case (write, mesh, run, resume); the verification scenes
     ("case", "verify"),
     # many cases and what is made of them: the stability matrix, sweeps, reports
-    ("stability", "sweep", "report"),
+    ("stability", "sweep", "report", "export"),
     # the benchmark (runs cases and scenes; reads sweeps the way the report does)
     ("bench",),
     # the ``stirtank`` command

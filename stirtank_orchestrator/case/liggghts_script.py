@@ -220,11 +220,14 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
     if restart is not None:
         box = f"read_restart    {restart}\nnewton          off"
     every = max(1, round(n.dump_interval / plan.dem_dt))
+    # the liquid's force on each bead (couple/cfd/force's per-atom dragforce) goes with it:
+    # stirtank export shows it
     dump = (f"dump dmp all custom {every} DEM/post/dump*.liggghts "
-            "id type x y z vx vy vz omegax omegay omegaz radius")
+            "id type x y z vx vy vz omegax omegay omegaz radius "
+            "f_dragforce[1] f_dragforce[2] f_dragforce[3]")
     if n.dump_digits > 6:  # LIGGGHTS' default is %g (6 digits)
         real = f"%.{n.dump_digits}g"
-        dump += f'\ndump_modify dmp format "%d %d {" ".join([real] * 10)}"'
+        dump += f'\ndump_modify dmp format "%d %d {" ".join([real] * 13)}"'
     text = render(
         LIGGGHTS_TEMPLATES / "stirred_tank.in", box=box, skin=SKIN_OVER_DIAMETER * p.diameter,
         neighbour_bin=neighbour_bin(p.diameter),

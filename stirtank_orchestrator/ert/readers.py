@@ -27,6 +27,8 @@ class ParticleFrame:
     velocities: np.ndarray | None
     omega: np.ndarray | None
     source: str = ""
+    #: the liquid's force on each bead (LIGGGHTS' dragforce), where the dump holds it
+    forces: np.ndarray | None = None
 
     @property
     def n(self) -> int:
@@ -95,6 +97,7 @@ def _parse_blocks(text: str, source: str) -> Iterator[ParticleFrame]:
             velocities=_vec(cols, data, ("vx", "vy", "vz")),
             omega=_vec(cols, data, ("omegax", "omegay", "omegaz")),
             source=source,
+            forces=_vec(cols, data, ("f_dragforce[1]", "f_dragforce[2]", "f_dragforce[3]")),
         )
         i += 9 + n
 
