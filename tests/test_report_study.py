@@ -75,3 +75,27 @@ def test_fork_check_compares_each_member_run_both_ways(tmp_path):
     assert m["SI"]["agree"] and m["SI"]["difference"] == pytest.approx(-0.02)
     assert not m["DI"]["agree"]  # 0.10 apart against sqrt(2) 0.03 = 0.042
     assert not check["all_agree"]
+
+
+def test_the_level_off_speed_is_where_si_stays_within_the_tops_uncertainty():
+    from stirtank_orchestrator.report.study import level_off_speed
+
+    pts = [{"rpm": n, "SI": si, "SI_half_width_95": 0.02} for n, si in
+           [(450, 0.70), (550, 0.85), (650, 0.93), (700, 0.95), (800, 0.96)]]
+    # within sqrt(2) 0.02 = 0.028 of the top, 0.96: 0.95 is (0.01 short), 0.93 is not
+    # (0.03 short): SI levels off from 700 RPM
+    assert level_off_speed(pts) == 700
+    assert level_off_speed(pts[:1]) is None
+
+
+def test_the_rpm_study_gathers_each_force_sets_speeds(tmp_path):
+    from stirtank_orchestrator.report.study import write_rpm_study
+
+    (tmp_path / "1C").mkdir()
+    for n, si in ((450, 0.5), (550, 0.6)):
+        _record(tmp_path / "1C", f"rpm-{n}", si, 0.02, 0.1, 0.03)
+    path = write_rpm_study(tmp_path)
+    study = json.loads(path.read_text())
+    assert [p["rpm"] for p in study["force_sets"]["1C"]["points"]] == [450.0, 550.0]
+    assert study["thesis"]["max_SI"] == 0.979
+    assert (tmp_path / "si_di_vs_rpm.png").is_file()

@@ -240,3 +240,107 @@ def write_table8_study(folder: Path) -> Path:
     (folder / "summary.json").write_text(json.dumps(study, indent=2) + "\n")
     (folder / "summary.md").write_text(table8_markdown(study))
     return folder / "summary.json"
+
+
+def level_off_speed(points: list[dict[str, Any]]) -> float | None:
+    """The lowest speed from which SI stays within the uncertainty of the highest SI:
+    SI(N') >= SI_max - sqrt(h(N')^2 + h_max^2) for every N' >= N."""
+    pts = sorted((p for p in points if p.get("SI") is not None), key=lambda p: p["rpm"])
+    if len(pts) < 2:
+        return None
+    top = max(pts, key=lambda p: p["SI"])
+    h_top = top.get("SI_half_width_95") or 0.0
+    level = None
+    for p in reversed(pts):
+        if p["SI"] >= top["SI"] - math.hypot(p.get("SI_half_width_95") or 0.0, h_top):
+            level = p["rpm"]
+        else:
+            break
+    return level
+
+
+def rpm_study(folder: Path) -> dict[str, Any]:
+    """summary.json of the speed study: per force set (sub-folder), each speed's record."""
+    data = thesis_data()
+    sets = {}
+    for sub in sorted(p for p in folder.iterdir() if p.is_dir()):
+        points = []
+        for name, rec in load_records(sub).items():
+            if not name.startswith("rpm-"):
+                continue
+            row = member_row(name, rec)
+            points.append({**row, "rpm": float(name[4:])})
+        points.sort(key=lambda p: p["rpm"])
+        if points:
+            sets[sub.name] = {"points": points, "level_off_rpm": level_off_speed(points),
+                              "cost": study_cost(points)}
+    exp = data["experiment"]["550"]
+    return {"study": "thesis-rpm", "force_sets": sets,
+            "experiment_550": {"rpm": 550, "SI": exp["SI"], "DI": exp["DI"]},
+            "thesis": {"max_SI": data["simulation_max_SI"],
+                       "plateau": "SI and DI rise with speed, then plateau at their maxima, "
+                                  "reached at higher speeds than in the experiment (§5.1)"},
+            "level_off_rule": "the lowest speed from which SI stays within "
+                              "sqrt(h^2 + h_max^2) of the highest SI"}
+
+
+def rpm_figure(study: dict[str, Any], path: Path) -> Path:
+    """SI and DI against speed for each force set, the experiment at 550 RPM and the
+    thesis's simulated maximum SI."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.6), sharex=True)
+    for name, s in study["force_sets"].items():
+        n = [p["rpm"] for p in s["points"]]
+        for ax, k in zip(axes, ("SI", "DI"), strict=True):
+            ax.errorbar(n, [p[k] for p in s["points"]],
+                        yerr=[p[f"{k}_half_width_95"] or 0 for p in s["points"]],
+                        marker="o", capsize=3, label=name)
+    e = study["experiment_550"]
+    for ax, k in zip(axes, ("SI", "DI"), strict=True):
+        ax.plot([e["rpm"]], [e[k]], "ks", label="experiment (ERT)")
+        ax.set_xlabel("impeller speed (RPM)")
+        ax.set_ylabel(k)
+        ax.grid(alpha=0.3)
+    axes[0].axhline(study["thesis"]["max_SI"], color="grey", ls="--",
+                    label="thesis: simulated max SI")
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def rpm_markdown(study: dict[str, Any]) -> str:
+    lines = ["# The speed study at tank scale (the thesis's Fig. 16)", "",
+             f"Experiment at 550 RPM: SI {study['experiment_550']['SI']}, DI "
+             f"{study['experiment_550']['DI']}. Thesis: simulated maximum SI "
+             f"{study['thesis']['max_SI']}; {study['thesis']['plateau']}.", "",
+             "![SI and DI against speed](si_di_vs_rpm.png)", ""]
+    for name, s in study["force_sets"].items():
+        lines += [f"## {name}", "", "| RPM | SI | DI | error | start | wall (h) |",
+                  "|---|---|---|---|---|---|"]
+        for p in s["points"]:
+            start = p["start"]
+            how = "rest" if start.get("from") != "fork" else \
+                f"fork of {start.get('parent_case')} at {start.get('time')} s"
+            lines.append(f"| {p['rpm']:g} | {_pm(p['SI'], p['SI_half_width_95'])} | "
+                         f"{_pm(p['DI'], p['DI_half_width_95'])} | "
+                         f"{_f(p['relative_error_eq67_percent'], 1)} % | {how} | "
+                         f"{_f((p['wall_time_s'] or 0) / 3600, 2)} |")
+        lo = s["level_off_rpm"]
+        lines += ["", f"SI levels off from {lo:g} RPM ({study['level_off_rule']})."
+                  if lo is not None else "Too few speeds to tell where SI levels off.", ""]
+    return "\n".join(lines)
+
+
+def write_rpm_study(folder: Path) -> Path:
+    study = rpm_study(folder)
+    (folder / "summary.json").write_text(json.dumps(study, indent=2) + "\n")
+    if study["force_sets"]:
+        rpm_figure(study, folder / "si_di_vs_rpm.png")
+    (folder / "summary.md").write_text(rpm_markdown(study))
+    return folder / "summary.json"

@@ -322,7 +322,7 @@ def _member_done(case: Path, forked: bool) -> bool:
 
 def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
     """Each complete member not recorded yet (all with --overwrite), then the study."""
-    from stirtank_orchestrator.report.study import write_table8_study
+    from stirtank_orchestrator.report.study import write_rpm_study, write_table8_study
 
     manifest = json.loads((sweep / SWEEP_FILE).read_text())
     for m in manifest.get("members", []):
@@ -334,3 +334,5 @@ def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
         click.echo(f"wrote {path}")
     if manifest.get("name") == "thesis-table8":
         click.echo(f"wrote {write_table8_study(out)}")
+    elif manifest.get("name") == "thesis-rpm":  # OUT is one force set's folder
+        click.echo(f"wrote {write_rpm_study(out.parent)}")
