@@ -143,49 +143,62 @@ def _stop_done(case: Path) -> bool:
         return False
 
 
+def _finished(case: Path, run: dict[str, Any], state: str, error: object, forked: bool
+              ) -> tuple[str, object] | None:
+    """(state, error) of a member whose run.json says complete; None otherwise. A forked
+    member is complete only when its stop rule says so."""
+    if run.get("status") != "complete":
+        return None
+    if not forked or _stop_done(case):
+        return "complete", None
+    if state in ("queued", "running"):  # a stretch is going on: the queue says
+        return None
+    if state == "failed":  # the stop rule failed: the marker says why
+        return state, error
+    return "interrupted", error or "the stop rule has not judged the last stretch; re-run " \
+        "the sweep"
+
+
+def _live(marker: dict[str, Any], run: dict[str, Any], state: str, error: object,
+          queue: dict[str, str] | None) -> tuple[str, object]:
+    """A queued or running marker against the queue (Slurm) or the worker's pid (local)."""
+    if marker.get("backend") == "slurm" and queue is not None:
+        alive = queue.get(str(marker.get("job_id")))
+        if alive is not None:
+            return alive, error
+        return ("interrupted" if run.get("status") == "interrupted" else "failed",
+                run.get("error") or "the job ended without a complete run (cancelled, killed "
+                "or out of time); re-run the sweep to resume it")
+    if marker.get("backend") == "local" and not _pid_alive(marker.get("pid")):
+        return "failed", run.get("error") or "the worker process is gone"
+    return state, error
+
+
 def member_status(sweep: Path, name: str, queue: dict[str, str] | None,
                   forked: bool = False) -> MemberStatus:
     """State of one member, reconciling its marker, its run.json and the queue."""
     case = member_dir(sweep, name)
     marker = read_marker(sweep, name)
-    state = str(marker.get("state", "pending"))
-    job = marker.get("job_id")
-    error = marker.get("error")
+    state, error = str(marker.get("state", "pending")), marker.get("error")
     try:
         run = read_run(case)
     except BadInput as err:  # a damaged record: the member is named failed, with why
         run, state, error = {}, "failed", str(err)
-    if run.get("status") == "complete" and forked and not _stop_done(case) and \
-            state not in ("queued", "running", "failed"):
-        state = "interrupted"
-        error = error or "the stop rule has not judged the last stretch; re-run the sweep"
-    elif run.get("status") == "complete" and (not forked or _stop_done(case)):
-        state, error = "complete", None
-    elif run.get("status") == "complete" and state == "failed":
-        pass  # a forked member whose stop rule failed: the marker says why
+    finished = _finished(case, run, state, error, forked)
+    if finished is not None:
+        state, error = finished
     elif state in ("queued", "running"):
-        if marker.get("backend") == "slurm" and queue is not None:
-            alive = queue.get(str(job))
-            if alive is not None:
-                state = alive
-            else:
-                state = "interrupted" if run.get("status") == "interrupted" else "failed"
-                error = run.get("error") or "the job ended without a complete run " \
-                    "(cancelled, killed or out of time); re-run the sweep to resume it"
-        elif marker.get("backend") == "local" and not _pid_alive(marker.get("pid")):
-            state = "failed"
-            error = run.get("error") or "the worker process is gone"
+        state, error = _live(marker, run, state, error, queue)
     elif state == "complete":  # marker says so, run.json does not: do not trust it
         state, error = "failed", "run.json is not complete"
-    sim = _num(run.get("simulated_time"))
+    sim, wall = _num(run.get("simulated_time")), _num(run.get("wall_time_s"))
     if state == "running":
         sim = _last_time(case) or sim
-    wall = _num(run.get("wall_time_s"))
-    if state == "running" and isinstance(marker.get("started"), (int, float)):
-        wall = time.time() - float(marker["started"])
-    end = _num(run.get("end_time"))
-    return MemberStatus(name, state, sim, end, wall, str(job) if job else None,
-                        str(error) if error else None)
+        if isinstance(marker.get("started"), (int, float)):
+            wall = time.time() - float(marker["started"])
+    job = marker.get("job_id")
+    return MemberStatus(name, state, sim, _num(run.get("end_time")), wall,
+                        str(job) if job else None, str(error) if error else None)
 
 
 def to_launch(rows: list[MemberStatus]) -> list[str]:

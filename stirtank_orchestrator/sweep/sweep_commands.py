@@ -8,6 +8,7 @@ member failed (local) or sbatch refused the job.
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import click
@@ -152,20 +153,46 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
     stirtank sweep thesis-rpm --backend slurm --np 8 --time 12:00:00 --out rpm;
     stirtank sweep thesis-table8 --backend slurm --np 64 --nodes 4 --time 24:00:00
     """
+    opts = LaunchOptions(backend, n_procs, nodes, partition, time_limit, skip_refused,
+                         recorded, as_json)
+    sweep, folder = _checked(sweep_file, opts, out, Overrides(
+        fork_from=str(fork_from) if fork_from else None, fork_time=fork_time,
+        flow_from=str(flow_from) if flow_from else None,
+        only=tuple(n.strip() for n in only.split(",") if n.strip()) if only else (),
+        max_members=max_members))
+    if dry_run:
+        _dry_run(sweep, as_json, n_procs)
+        return
+    _launch(sweep, folder, opts)
+
+
+@dataclass(frozen=True)
+class LaunchOptions:
+    """How the members are launched (the command line's)."""
+
+    backend: str
+    n_procs: int
+    nodes: int
+    partition: str | None
+    time_limit: str | None
+    skip_refused: bool
+    recorded: Path | None
+    as_json: bool
+
+
+def _checked(sweep_file: str, opts: LaunchOptions, out: Path | None,
+             over: Overrides) -> tuple[Sweep, Path]:
+    """The sweep and its folder, every option checked before anything is written."""
     try:
-        sweep = load_sweep(sweep_file, Overrides(
-            fork_from=str(fork_from) if fork_from else None, fork_time=fork_time,
-            flow_from=str(flow_from) if flow_from else None,
-            only=tuple(n.strip() for n in only.split(",") if n.strip()) if only else (),
-            max_members=max_members))
-        if partition is not None:
-            check_name(partition, "--partition")
-        if nodes > 1 and backend != "slurm":
-            raise BadInput(f"--nodes = {nodes}: only a Slurm member spans nodes; allowed "
+        sweep = load_sweep(sweep_file, over)
+        if opts.partition is not None:
+            check_name(opts.partition, "--partition")
+        if opts.nodes > 1 and opts.backend != "slurm":
+            raise BadInput(f"--nodes = {opts.nodes}: only a Slurm member spans nodes; allowed "
                            "with --backend local: 1; hint: --backend slurm")
-        check_nodes(nodes, n_procs)
+        check_nodes(opts.nodes, opts.n_procs)
         folder = check_path(out if out is not None else Path(sweep.name), "--out")
-        if time_limit is not None:
+        if opts.time_limit is not None:
             from stirtank_orchestrator.sweep.slurm import (
                 measured_checkpoint,
                 signal_lead,
@@ -173,57 +200,70 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
             )
 
             # the same lead sbatch will get: a limit too short to checkpoint is refused now
-            signal_lead(time_limit_seconds(time_limit), measured_checkpoint(folder))
+            signal_lead(time_limit_seconds(opts.time_limit), measured_checkpoint(folder))
     except ValueError as err:  # the sweep file, a name, or a time limit too short
         raise BadInput(f"{err}" + ("" if Path(sweep_file).exists() or "/" in sweep_file else
                                    f" (shipped sweeps: {', '.join(shipped_names())})")) from err
-    if dry_run:
-        _dry_run(sweep, as_json, n_procs)
-        return
-    refused = _preflight(sweep, skip_refused)
+    return sweep, folder
+
+
+def _plan_launch(sweep: Sweep, folder: Path, opts: LaunchOptions
+                 ) -> tuple[list[str], list[str], dict[str, str], set[str]]:
+    """(to run, kept, refused -> why, recorded elsewhere): the folder written, refused
+    members marked failed with the refusal."""
     from stirtank_orchestrator.sweep.expand import write_sweep
 
+    refused = _preflight(sweep, opts.skip_refused)
     folder = write_sweep(sweep, folder)
     rows = sweep_status(folder)
-    done = {n for n in to_launch(rows) if recorded is not None and
-            (recorded / n / "summary.json").is_file()}
-    todo = [n for n in to_launch(rows) if n not in refused and n not in done]
-    for name in to_launch(rows):  # a finished or running member keeps its marker
+    launchable = to_launch(rows)
+    done = {n for n in launchable if opts.recorded is not None and
+            (opts.recorded / n / "summary.json").is_file()}
+    todo = [n for n in launchable if n not in refused and n not in done]
+    for name in launchable:  # a finished or running member keeps its marker
         if name in refused:
             write_marker(folder, name, "failed", error=refused[name])
     kept = [r.name for r in rows if r.name not in todo and r.name not in refused]
-    if done and not as_json:
-        click.echo(f"recorded in {recorded}, not launched again: {', '.join(sorted(done))}")
-    summary: dict[str, object] = {"sweep": str(folder), "backend": backend, "launched": todo,
-                                  "kept": kept, "refused": sorted(refused), "job_id": None}
-    if not as_json:
-        click.echo(f"sweep {sweep.name} in {folder}: {len(todo)} to run, {len(kept)} "
-                   "finished or in flight (kept)"
-                   + (f", {len(refused)} refused: {', '.join(refused)}" if refused else ""))
-    failed: list[str] = []
-    if todo and backend == "slurm":
-        from stirtank_orchestrator.sweep.slurm import SlurmError, submit
+    return todo, kept, refused, done
 
-        try:
-            summary["job_id"] = submit(folder, sweep.name, todo, n_procs, partition,
-                                       time_limit, nodes)
-        except SlurmError as err:  # status then says why, not "pending"
-            for name in todo:
-                write_marker(folder, name, "failed", error=str(err))
-            raise
-        if not as_json:
-            click.echo(f"submitted array job {summary['job_id']} ({len(todo)} element(s));"
-                       f" follow it with: stirtank status {folder}")
+
+def _submit(sweep: Sweep, folder: Path, todo: list[str], opts: LaunchOptions) -> str:
+    from stirtank_orchestrator.sweep.slurm import SlurmError, submit
+
+    try:
+        return submit(folder, sweep.name, todo, opts.n_procs, opts.partition,
+                      opts.time_limit, opts.nodes)
+    except SlurmError as err:  # status then says why, not "pending"
+        for name in todo:
+            write_marker(folder, name, "failed", error=str(err))
+        raise
+
+
+def _launch(sweep: Sweep, folder: Path, opts: LaunchOptions) -> None:
+    folder = folder.resolve()
+    todo, kept, refused, done = _plan_launch(sweep, folder, opts)
+    say = (lambda _: None) if opts.as_json else click.echo
+    if done:
+        say(f"recorded in {opts.recorded}, not launched again: {', '.join(sorted(done))}")
+    summary: dict[str, object] = {"sweep": str(folder), "backend": opts.backend,
+                                  "launched": todo, "kept": kept, "refused": sorted(refused),
+                                  "job_id": None}
+    say(f"sweep {sweep.name} in {folder}: {len(todo)} to run, {len(kept)} finished or in "
+        "flight (kept)" + (f", {len(refused)} refused: {', '.join(refused)}" if refused else ""))
+    failed: list[str] = []
+    if todo and opts.backend == "slurm":
+        summary["job_id"] = _submit(sweep, folder, todo, opts)
+        say(f"submitted array job {summary['job_id']} ({len(todo)} element(s)); follow it "
+            f"with: stirtank status {folder}")
     elif todo:
         from stirtank_orchestrator.sweep.local import run_local
 
-        results = run_local(folder, todo, n_procs, echo=(lambda _: None) if as_json
-                            else click.echo)
+        results = run_local(folder, todo, opts.n_procs, echo=say)
         failed = [name for name, rc in results.items() if rc != 0]
-    if as_json:
+    if opts.as_json:
         summary["members"] = [s.to_dict() for s in sweep_status(folder)]
         click.echo(json.dumps(summary, indent=2))
-    elif backend == "local" and todo:
+    elif opts.backend == "local" and todo:
         _table(sweep_status(folder))
     if failed:
         raise RunFailed(f"{len(failed)} member(s) did not complete: {', '.join(failed)}; "

@@ -336,10 +336,8 @@ def _resolve_starts(members: list[Member], fork: ForkPlan | None) -> list[Member
     return out
 
 
-def load_sweep(file_or_name: str, over: Overrides | None = None) -> Sweep:
-    """Read, expand and validate a sweep file (or a shipped sweep by name)."""
-    over = over or Overrides()
-    path = resolve(file_or_name)
+def _read(path: Path) -> dict[str, Any]:
+    """The sweep file's tables, its top-level keys checked."""
     source = str(path)
     try:  # the one TOML reader of the package (case_model.io)
         raw = parse(path.read_text(), source)
@@ -348,50 +346,62 @@ def load_sweep(file_or_name: str, over: Overrides | None = None) -> Sweep:
     unknown = sorted(set(raw) - TOP_KEYS)
     if unknown:
         raise SweepError(f"{source}: unknown key(s) {unknown}; allowed: {sorted(TOP_KEYS)}")
+    if ("axes" in raw) == ("variants" in raw):
+        raise SweepError(f"{source}: give either [axes] (a product) or [[variants]], "
+                         "exactly one")
+    return raw
+
+
+def _member(member_name: str, sets: dict[str, Any], data: dict[str, Any], sweep_name: str,
+            base: CaseSpec, fork: ForkPlan | None) -> Member:
+    explicit = "start" in sets
+    start = _start(sets, member_name, fork)
+    check_name(member_name, f"member {member_name!r} name")
+    member_data = copy.deepcopy(data)
+    member_data["name"] = member_name
+    for key, value in sets.items():
+        if key == "name":
+            raise SweepError(f"member {member_name}: 'name' is the member's own")
+        set_path(member_data, key, value)
+    spec = _validate(member_data, f"sweep {sweep_name} member {member_name}")
+    return Member(member_name, {**sets, **({"start": start} if explicit else {})}, spec,
+                  _differences(base, spec), start)
+
+
+def load_sweep(file_or_name: str, over: Overrides | None = None) -> Sweep:
+    """Read, expand and validate a sweep file (or a shipped sweep by name)."""
+    over = over or Overrides()
+    path = resolve(file_or_name)
+    source = str(path)
+    raw = _read(path)
     name = check_name(raw.get("name", path.stem), "name")
     data = base_data(raw, source)
     data["name"] = name
     base = _validate(copy.deepcopy(data), f"sweep {name} base")
-    if ("axes" in raw) == ("variants" in raw):
-        raise SweepError(f"{source}: give either [axes] (a product) or [[variants]], "
-                         "exactly one")
     count = member_count(raw)
     if count > over.max_members:
         raise SweepError(f"{source}: {count:,} members (the product of the axes' lengths); "
                          f"allowed: at most --max-members = {over.max_members:,}; hint: fewer "
                          "values per axis, or raise --max-members")
-    labels = flatten(raw.get("labels", {}))
-    raw_members = (_axis_members(raw["axes"], labels) if "axes" in raw
+    raw_members = (_axis_members(raw["axes"], flatten(raw.get("labels", {}))) if "axes" in raw
                    else _variant_members(raw["variants"]))
-    fork = _fork_plan(_with_fork(raw, over), path)
-    members, seen = [], set()
-    for member_name, sets in raw_members:
-        explicit = "start" in sets
-        start = _start(sets, member_name, fork)
-        check_name(member_name, f"member {member_name!r} name")
-        if member_name in seen:
-            raise SweepError(f"{source}: member {member_name!r} appears twice")
-        seen.add(member_name)
-        member_data = copy.deepcopy(data)
-        member_data["name"] = member_name
-        for key, value in sets.items():
-            if key == "name":
-                raise SweepError(f"member {member_name}: 'name' is the member's own")
-            set_path(member_data, key, value)
-        spec = _validate(member_data, f"sweep {name} member {member_name}")
-        members.append(Member(member_name, {**sets, **({"start": start} if explicit else {})},
-                              spec, _differences(base, spec), start))
-    unknown_only = sorted(set(over.only) - seen)
+    names = [n for n, _ in raw_members]
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise SweepError(f"{source}: member {twice[0]!r} appears twice")
+    unknown_only = sorted(set(over.only) - set(names))
     if unknown_only:
         raise SweepError(f"--only {','.join(unknown_only)}: no such member; allowed: "
-                         f"{sorted(seen)}")
+                         f"{sorted(names)}")
+    fork = _fork_plan(_with_fork(raw, over), path)
+    members = [_member(n, sets, data, name, base, fork) for n, sets in raw_members]
     if over.only:
         members = [m for m in members if m.name in over.only]
     members = _resolve_starts(members, fork)
     reference = raw.get("reference")
-    if reference is not None and reference not in seen:
+    if reference is not None and reference not in names:
         raise SweepError(f"{source}: reference = {reference!r} is not a member; allowed: "
-                         f"{sorted(seen)}")
+                         f"{sorted(names)}")
     flow_from = str(Path(over.flow_from).resolve()) if over.flow_from else raw.get("flow_from")
     if flow_from is not None and not isinstance(flow_from, str):
         raise SweepError(f"{source}: flow_from = {flow_from!r}: give a run folder's path")
