@@ -34,21 +34,13 @@ lint: python
 	$(PYTHON) -m ruff check stirtank_orchestrator tests
 
 verify: all
-	stirtank verify settling
-	stirtank verify fluidized-bed
-	stirtank verify hindered-settling
-	stirtank verify single-phase-mrf
-	stirtank verify basset
-	stirtank verify virtual-mass
-	stirtank verify saffman
-	stirtank verify magnus
-	stirtank verify momentum-balance
+	stirtank verify --all
 
 demo: all
 	rm -rf demo && stirtank init --preset demo demo && stirtank run demo --np 2 && stirtank report demo --post
 
 bench: all
-	$(PYTHON) -m stirtank_orchestrator.bench  # BENCH_QUICK=1: demo only, one repeat; BENCH_THESIS_RUN=DIR: a real run's scenes
+	stirtank bench  # --quick: demo only, one repeat; --thesis-run DIR: a real run's scenes
 
 clean:
 	rm -rf build/bin build/lib openfoam_solver/*/Make/linux64* openfoam_solver/*/lnInclude

@@ -8,6 +8,7 @@ from __future__ import annotations
 import click
 
 from stirtank_orchestrator import __version__
+from stirtank_orchestrator.bench.bench_command import bench_command
 from stirtank_orchestrator.case.case_commands import (
     check_command,
     init_command,
@@ -20,6 +21,7 @@ from stirtank_orchestrator.export.export_command import export_command
 from stirtank_orchestrator.report.report_command import report_command
 from stirtank_orchestrator.report.validation import validate_command
 from stirtank_orchestrator.stability.stability_command import stability_command
+from stirtank_orchestrator.stability.study_command import study_command
 from stirtank_orchestrator.sweep.sweep_commands import status_command, sweep_command
 from stirtank_orchestrator.toolchain import doctor_command
 from stirtank_orchestrator.verify.verify_command import verify_command
@@ -52,6 +54,8 @@ main.add_command(report_command)
 main.add_command(validate_command)
 main.add_command(stability_command)
 main.add_command(export_command)
+main.add_command(study_command)
+main.add_command(bench_command)
 
 if __name__ == "__main__":  # pragma: no cover
     main()

@@ -21,7 +21,7 @@ PLAN_FILE = "plan.json"
 #: the solver's own diagnosis when its stability checks stopped it (exit status 3)
 DIVERGENCE_FILE = "divergence.json"
 #: the floor under the run's cost: LIGGGHTS alone and the fluid alone per coupling step
-#: (``python -m stirtank_orchestrator.case.floor``)
+#: (``stirtank bench floor``)
 FLOOR_FILE = "floor.json"
 #: where that measurement runs LIGGGHTS alone (links to the case's meshes and checkpoint)
 FLOOR_DIR = "floor"

@@ -117,12 +117,15 @@ def test_the_fluid_alone_runs_on_from_the_spin_ups_latest_time_writing_nothing()
 
 
 def test_an_earlier_floor_is_kept_unless_overwrite_is_given(tmp_path):
-    from stirtank_orchestrator.case.floor import main
+    from click.testing import CliRunner
+
+    from stirtank_orchestrator.cli import main
     from stirtank_orchestrator.contracts import FLOOR_FILE
 
     (tmp_path / FLOOR_FILE).write_text('{"coupled_over_floor": 1.1}')
-    with pytest.raises(BadInput, match="earlier floor measurement; hint: --overwrite"):
-        main([str(tmp_path)])
+    out = CliRunner().invoke(main, ["bench", "floor", str(tmp_path)])
+    assert out.exit_code == 2
+    assert "earlier floor measurement; hint: --overwrite" in out.output
     assert (tmp_path / FLOOR_FILE).read_text() == '{"coupled_over_floor": 1.1}'
 
 

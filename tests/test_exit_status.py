@@ -22,6 +22,7 @@ from stirtank_orchestrator.exit_status import (
     ExitStatus,
     Failed,
     StatusCommand,
+    StatusGroup,
     status_of,
 )
 from stirtank_orchestrator.numerical_limits import PreflightError
@@ -81,8 +82,16 @@ def test_system_faults_name_the_path_and_the_cause():
 
 
 def test_every_sub_command_ends_by_the_one_rule():
-    commands = main.commands
-    assert len(commands) >= 12
+    def leaves(group, prefix=""):
+        for name, cmd in group.commands.items():
+            if isinstance(cmd, click.Group):
+                assert isinstance(cmd, StatusGroup), name
+                yield from leaves(cmd, f"{prefix}{name} ")
+            else:
+                yield f"{prefix}{name}", cmd
+
+    commands = dict(leaves(main))
+    assert len(commands) >= 18  # with study's and bench's own
     assert [n for n, c in commands.items() if not isinstance(c, StatusCommand)] == []
 
 

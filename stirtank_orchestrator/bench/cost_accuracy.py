@@ -1,6 +1,6 @@
 """The lever table of the `cost-accuracy` sweep: error and speed-up of each speed lever.
 
-``python -m stirtank_orchestrator.bench.cost_accuracy SWEEP_DIR [--out bench/cost_accuracy]``
+``stirtank bench cost-accuracy SWEEP_DIR [--out bench/cost_accuracy]``
 reads a finished sweep folder the way `stirtank report` does (post-processing members that
 have dumps and no results), and writes ``<out>.json`` and ``<out>.md``.
 

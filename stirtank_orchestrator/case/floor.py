@@ -17,17 +17,14 @@ All three come from the run itself, on its particles, mesh and step:
   same stretch, timed just before the two alone (the sum of its coupling log's phases,
   median per step); the run's own log over that stretch, hours earlier, is kept beside it.
 
-``python -m stirtank_orchestrator.case.floor CASE`` writes ``CASE/floor.json``.
+``stirtank bench floor CASE`` writes ``CASE/floor.json``.
 """
 
 from __future__ import annotations
 
-import argparse
-import json
 import re
 import shutil
 import statistics
-import sys
 from pathlib import Path
 from typing import Any
 
@@ -36,7 +33,7 @@ from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script
 from stirtank_orchestrator.case.liquid_flow import INIT_DIR
 from stirtank_orchestrator.case.scratch_runs import restart_control, resume_copy, solver_args
 from stirtank_orchestrator.case_model import CaseSpec, load, plan
-from stirtank_orchestrator.contracts import FLOOR_DIR, FLOOR_FILE
+from stirtank_orchestrator.contracts import FLOOR_DIR
 from stirtank_orchestrator.ert.readers import latest_foam_time_name
 from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
@@ -241,27 +238,3 @@ def floor(case: Path, steps: int = 200, checkpoint: str | None = None,
                "liquid, as many steps, same ranks, timed right after the DEM alone "
                f"(cfd_spinup: the spin-up's own last {CFD_WINDOW_S} s, hours earlier)",
     }
-
-
-def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m stirtank_orchestrator.case.floor",
-                                     description=__doc__.split("\n\n")[0])
-    parser.add_argument("case", type=Path)
-    parser.add_argument("--steps", type=int, default=200, help="coupling steps timed")
-    parser.add_argument("--checkpoint", default=None, help="DEM checkpoint time name")
-    parser.add_argument("--np", dest="n_procs", type=int, default=None)
-    parser.add_argument("--overwrite", action="store_true",
-                        help="replace an earlier floor.json and floor/ of the case")
-    args = parser.parse_args(argv)
-    earlier = [p for p in (args.case / FLOOR_FILE, args.case / FLOOR_DIR) if p.exists()]
-    if earlier and not args.overwrite:
-        raise BadInput(f"{earlier[0]} holds an earlier floor measurement; hint: --overwrite "
-                       "replaces it")
-    record = floor(args.case, args.steps, args.checkpoint, args.n_procs)
-    (args.case / FLOOR_FILE).write_text(json.dumps(record, indent=2) + "\n")
-    print(json.dumps(record, indent=2))
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

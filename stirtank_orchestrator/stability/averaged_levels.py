@@ -27,8 +27,7 @@ from stirtank_orchestrator.case.impeller_numbers import PUBLISHED
 from stirtank_orchestrator.case.liquid_flow import INIT_DIR
 from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
 from stirtank_orchestrator.case_model import CaseSpec
-from stirtank_orchestrator.exit_status import BadInput, ExitStatus
-from stirtank_orchestrator.runner.signals import Interrupted
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.stability.flow_average import (
     AVERAGE_TIME,
     SETTLE_TIME,
@@ -206,35 +205,3 @@ def levels_of(arg: str | None) -> tuple[str, ...]:
     if not named or any(x not in LEVELS for x in named) or len(set(named)) < len(named):
         raise BadInput(f"LEVELS = {arg!r}: distinct levels from {', '.join(LEVELS)}")
     return tuple(sorted(named, key=LEVELS.index))
-
-
-def main(argv: list[str]) -> int:
-    """``python -m stirtank_orchestrator.stability.averaged_levels WORK KEEP [OUT.json
-    [LEVELS]]``: 0 with the table, 2 for bad input (nothing written), 4 when a stop signal
-    ended an average (checkpointed in WORK; the same command goes on)."""
-    if len(argv) < 2:
-        print("usage: averaged_levels WORK KEEP [OUT.json [coarse,medium,fine]]")
-        return int(ExitStatus.BAD_INPUT)
-    work, keep = Path(argv[0]), Path(argv[1])
-    try:
-        levels = levels_of(argv[3] if len(argv) > 3 else None)
-        for level in levels:  # refused before anything runs
-            kept_record(keep, level, settings_for(level, AVERAGE_TIME, START_ITERATIONS))
-        result = averaged_study(work, keep, levels)
-    except BadInput as err:
-        print(err)
-        return int(ExitStatus.BAD_INPUT)
-    except Interrupted as stop:
-        print(f"{stop}; the levels kept are in {keep}")
-        return int(ExitStatus.CHECKPOINTED)
-    text = json.dumps(result, indent=2)
-    print(text)
-    if len(argv) > 2:
-        write_whole(Path(argv[2]), result)
-    return int(ExitStatus.DONE)
-
-
-if __name__ == "__main__":
-    import sys
-
-    sys.exit(main(sys.argv[1:]))

@@ -15,7 +15,6 @@ judges the preset's interval and its PIMPLE settings together.
 from __future__ import annotations
 
 import io
-import json
 import time
 from contextlib import redirect_stdout
 from dataclasses import asdict, dataclass
@@ -106,15 +105,3 @@ def compare(work: Path, n_procs: int = 2,
             "limits": limits, "within": all(rel[k] <= v for k, v in limits.items()),
             "note": "coupled_torque is reported, not judged: the impeller torque right after "
                     "6,290 beads enter fluctuates step to step"}
-
-
-if __name__ == "__main__":  # python -m stirtank_orchestrator.stability.interval OUT.json
-    import sys
-    import tempfile
-
-    with tempfile.TemporaryDirectory(prefix="stirtank-interval-") as tmp:
-        result = compare(Path(tmp))
-    text = json.dumps(result, indent=2)
-    print(text)
-    if len(sys.argv) > 1:
-        Path(sys.argv[1]).write_text(text + "\n")

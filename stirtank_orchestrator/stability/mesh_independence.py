@@ -33,7 +33,6 @@ from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.ert.readers import latest_foam_time_name, read_foam_field
-from stirtank_orchestrator.exit_status import ExitStatus
 from stirtank_orchestrator.runner.local import ToolError
 from stirtank_orchestrator.stability.flow_average import line_below_impeller, min_cell_size
 from stirtank_orchestrator.stability.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
@@ -164,20 +163,3 @@ def study(work: Path, n_procs: int = 2, levels: tuple[str, ...] = LEVELS,
             "iterations": iterations,
             "limits": {"nrmsd": NRMSD_LIMIT, "torque": TORQUE_LIMIT, "source": "thesis §4.3.2"},
             "published": rows[levels[0]]["initial_flow"]["impeller"]["published"]}
-
-
-def main(argv: list[str]) -> int:
-    """``python -m stirtank_orchestrator.stability.mesh_independence WORK [OUT.json]``:
-    0 with the steady snapshots' table (the averaged flows: ``averaged_levels``)."""
-    result = study(Path(argv[0]))
-    text = json.dumps(result, indent=2)
-    print(text)
-    if len(argv) > 1:
-        Path(argv[1]).write_text(text + "\n")
-    return int(ExitStatus.DONE)
-
-
-if __name__ == "__main__":
-    import sys
-
-    sys.exit(main(sys.argv[1:]))
