@@ -19,19 +19,17 @@ class ExitStatus(IntEnum):
     """What a ``stirtank`` command's exit status means (``stirtank --help`` prints it)."""
 
     DONE = 0
-    #: the command did its work and the answer is no (verify target missed, a stability
-    #: defect, a toolchain gap), or a step after the input was accepted failed (post,
-    #: report, validate); also an internal error
-    FAILED = 1
     #: refused before anything is written or launched: case file, pre-flight, sweep file,
-    #: options, a locked case, a checkpoint that does not fit
+    #: options, a locked case, a checkpoint that does not fit, a damaged file named
     BAD_INPUT = 2
-    #: a tool or the solver failed, divergence included (the solver itself exits 3 on it)
+    #: failed: a tool or the solver (divergence included: the solver itself exits 3 on
+    #: it), a step after the input was accepted, or the answer is no (verify target
+    #: missed, a stability defect, a toolchain gap); also an internal error
     RUN_FAILED = 3
-    #: a run stopped on a signal after writing a checkpoint: ``stirtank run --resume``
+    FAILED = 3
+    #: stopped on a signal or Ctrl-C; a run after writing a checkpoint (``--resume``)
     CHECKPOINTED = 4
-    #: Ctrl-C
-    INTERRUPTED = 130
+    INTERRUPTED = 4
 
 
 class StatusError(Exception):
@@ -94,16 +92,15 @@ def status_of(exc: BaseException) -> tuple[ExitStatus, str]:
 def help_text() -> str:
     """The statuses as ``stirtank --help`` lists them (click's no-rewrap marker first)."""
     return """\b
-Exit status (docs/cli.md has each command's own meanings):
+Exit status, every command (docs/cli.md has each one's own cases):
   0  done (verify: target met)
-  1  failed: verify target missed, doctor finds a gap, stability defect,
-     post refused or failed, report failed while drawing
-  2  bad input, refused before anything is written or launched
-     (case file, pre-flight check, sweep file, options)
-  3  a tool or the solver failed, divergence included (the solver's
-     stability checks exit 3 and write divergence.json)
-  4  run interrupted after a checkpoint: stirtank run --resume DIR
-  130  stopped with Ctrl-C"""
+  2  bad input or refused, nothing written or launched (case file,
+     pre-flight check, sweep file, options, a damaged file named)
+  3  failed: a tool or the solver (divergence included: divergence.json),
+     verify target missed, doctor finds a gap, stability defect, post
+     found no results, report failed while drawing
+  4  interrupted (a signal, Ctrl-C); a run after writing a checkpoint:
+     stirtank run --resume DIR"""
 
 
 class _EndsWithStatus:

@@ -97,7 +97,7 @@ def test_every_sub_command_ends_by_the_one_rule():
 
 @pytest.mark.parametrize(("error", "status"), [
     (_spec_error(), 2), (ToolError("solver failed"), 3), (Interrupted("SIGTERM"), 4),
-    (Failed("no"), 1), (KeyboardInterrupt(), 130), (ZeroDivisionError("x"), 1),
+    (Failed("no"), 3), (KeyboardInterrupt(), 4), (ZeroDivisionError("x"), 3),
 ])
 def test_a_raised_error_becomes_the_status_and_one_line(error, status):
     @click.command(cls=StatusCommand)

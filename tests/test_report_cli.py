@@ -23,8 +23,9 @@ def _help(*args: str) -> str:
 def test_main_help_lists_exit_statuses_and_an_example():
     text = _help()
     assert "Example: stirtank" in text
-    for code in "01234":
+    for code in "0234":  # the one rule: done, bad input, failed, interrupted
         assert re.search(rf"^\s+{code}\s+\S", text, re.M), f"exit status {code} not listed"
+    assert not re.search(r"^\s+(1|130)\s+\S", text, re.M)
     for name in COMMANDS:
         assert re.search(rf"^\s+{name}\s", text, re.M)
 
@@ -40,7 +41,7 @@ def test_docs_cli_covers_every_command_and_status():
     doc = DOCS.read_text(encoding="utf-8")
     for name in COMMANDS:
         assert f"| `{name}" in doc, f"docs/cli.md lacks a row for {name}"
-    for code in "01234":
+    for code in "0234":
         assert f"\n| {code} |" in doc
 
 

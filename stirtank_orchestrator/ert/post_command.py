@@ -55,7 +55,7 @@ def post_command(run_dir: Path, **kw: Any) -> None:
 
     Writes RUN_DIR/post/results.h5 and summary.txt (nothing when anything fails).
     Exit status: 0 written, 2 an option the run does not have (--window, --rpm, --dt,
-    --solid-internals-volume), nothing written; 1 the run's files give no results.
+    --solid-internals-volume), nothing written; 3 the run's files give no results.
 
     Example: stirtank post runs/550rpm --xt 0.0216
     """
@@ -75,7 +75,7 @@ def post_command(run_dir: Path, **kw: Any) -> None:
         h5 = write_outputs(run_dir, results, read_case(run_dir).text)
     except BadInput:  # an option the run does not have: 2, nothing written
         raise
-    except ValueError as exc:  # the run's files cannot give results: 1 (docs/cli.md)
+    except ValueError as exc:  # the run's files cannot give results: 3 (docs/cli.md)
         raise Failed(str(exc)) from exc
     click.echo(summary_text(results), nl=False)
     click.echo(f"wrote {h5} and {Path(run_dir) / SUMMARY_FILE}")

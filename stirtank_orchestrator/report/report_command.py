@@ -36,7 +36,7 @@ def report_command(target: Path, out: Path | None, verify: tuple[Path, ...],
     Table 9 and trends for sweeps, error against run time with its Pareto front, and a
     pyvista particle snapshot and flow slice. Missing data is named, not fatal.
 
-    Exit status: 0 written, 1 failed while drawing, 2 bad input.
+    Exit status: 0 written, 2 bad input, 3 failed while drawing.
 
     Example: stirtank report runs/550rpm --out runs/550rpm/report
     """

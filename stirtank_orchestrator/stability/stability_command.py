@@ -1,6 +1,6 @@
 """``stirtank stability``: run the matrix, print one line per case, write JSON and the table.
 
-Exit status: 0 every case stable or refused, 1 a defect (a case ran and failed a check,
+Exit status: 0 every case stable or refused, 3 a defect (a case ran and failed a check,
 diverged or crashed), 2 bad input.
 """
 
@@ -30,7 +30,7 @@ def stability_command(json_path: Path | None, only: tuple[str, ...], n_procs: in
                       keep: Path | None, page: Path | None) -> None:
     """Stiff and extreme cases: each is stable or refused at pre-flight, never garbage.
 
-    Exit status: 0 every case stable or refused, 1 a defect, 2 bad input.
+    Exit status: 0 every case stable or refused, 2 bad input, 3 a defect.
 
     Example: stirtank stability --only base --only youngs-1GPa-raw --json s.json
     """

@@ -26,7 +26,12 @@ def _emit(result: dict[str, object], out: Path | None) -> None:
 @click.group("study", cls=StatusGroup)
 def study_command() -> None:
     """The thesis tank's numerical studies: mesh independence, the coupling interval,
-    and the time-averaged liquid flow on each mesh level."""
+    and the time-averaged liquid flow on each mesh level.
+
+    Exit status: 0 the study's table written, 2 bad input, 4 stopped (average goes on).
+
+    Example: stirtank study mesh-independence work --out three_levels_steady.json
+    """
 
 
 @study_command.command("mesh-independence", cls=StatusCommand)

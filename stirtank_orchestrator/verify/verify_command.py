@@ -60,8 +60,8 @@ def verify_command(scene: str | None, run_all: bool, sets: tuple[str, ...],
                    json_path: Path | None, keep: Path | None) -> None:
     """Run a small coupled scene and judge it against analytic physics.
 
-    Exit status: 0 target met (every scene with --all), 1 a target missed, 2 bad input,
-    3 the run failed.
+    Exit status: 0 target met (every scene with --all), 2 bad input, 3 a target missed
+    or the run failed.
 
     Example: stirtank verify settling --set dp=0.003 --json out.json;
     stirtank verify --all --json records
