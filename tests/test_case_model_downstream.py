@@ -73,12 +73,19 @@ def test_rayleigh_fraction_case_times_are_timestep_times_the_plans_step(tmp_path
     assert res["case"]["rpm"] == 550 and res["experiment"]["rpm"] == 550
 
 
-def test_explicit_options_win_over_the_case(tmp_path):
-    run = make_case(tmp_path, RAYLEIGH_CASE + "[impeller]\nrpm = 450\n")
+def test_options_the_case_contradicts_are_refused_and_win_where_it_says_nothing(tmp_path):
+    from stirtank_orchestrator.exit_status import BadInput
+
+    run = make_case(tmp_path / "a", RAYLEIGH_CASE + "[impeller]\nrpm = 450\n")
     res = post_process(run, OPTS, comm=None)
     assert res["case"]["rpm"] == 450 and "experiment" not in res  # no ERT data at 450 RPM
-    res = post_process(run, PostOptions(virtual_ert=False, n_window=2, dem_dt=1e-5, rpm=550),
-                       comm=None)
+    with pytest.raises(BadInput, match="--rpm = 550: the run turned at 450 RPM"):
+        post_process(run, PostOptions(virtual_ert=False, n_window=2, rpm=550), comm=None)
+    with pytest.raises(BadInput, match="--dt = 1e-05: the run's DEM step is"):
+        post_process(run, PostOptions(virtual_ert=False, n_window=2, dem_dt=1e-5), comm=None)
+    bare = make_case(tmp_path / "b", None)  # no case file: the options are all there is
+    res = post_process(bare, PostOptions(virtual_ert=False, n_window=2, dem_dt=1e-5,
+                                         rpm=550), comm=None)
     np.testing.assert_array_equal(res["frames"]["time"], np.array(STEPS) * 1e-5)
     assert res["dem_dt"]["source"] == "given (--dt)"
     assert res["experiment"]["rpm"] == 550 and res["case"]["rpm_source"] == "given (--rpm)"
@@ -168,7 +175,9 @@ def _sources() -> list[Path]:
 
 
 def test_no_raw_toml_read_and_no_case_file_literal_outside_contracts_and_case_model_io():
-    allowed = {PACKAGE / "contracts.py", PACKAGE / "case_model" / "io.py"}
+    # the model registry reads the package's own data/models.toml, never a case file
+    allowed = {PACKAGE / "contracts.py", PACKAGE / "case_model" / "io.py",
+               PACKAGE / "case_model" / "registry.py"}
     literal = re.compile(r"""["']case\.toml["']""")
     found = []
     for path in _sources():

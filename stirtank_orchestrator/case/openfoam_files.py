@@ -149,6 +149,17 @@ def write_system(case: Path, spec: CaseSpec, n_procs: int, steady: bool = False,
                   u_final_rel_tol=f"{n.final_u_rel_tol:g}", algorithm="PIMPLE", algorithm_body=body,
                   relaxation=outer_relaxation(spec))
     write_dict(case, "system/decomposeParDict", n_procs=n_procs, split=f"{n_procs} 1 1")
+    if spec.models.libraries:
+        control = case / "system" / "controlDict"
+        control.write_text(control.read_text() + library_entry(spec.models.libraries))
+
+
+def library_entry(libraries: list[str]) -> str:
+    """controlDict's ``libs``: the user's model libraries, a relative path from the case
+    folder (OpenFOAM expands $FOAM_CASE when it loads them)."""
+    paths = [lib if lib.startswith(("/", "$")) else f"$FOAM_CASE/{lib}" for lib in libraries]
+    return "\n// the user's model libraries (models.libraries)\nlibs (" + \
+        " ".join(f'"{p}"' for p in paths) + ");\n"
 
 
 def write_constant(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
@@ -195,6 +206,9 @@ def model_coeffs(spec: CaseSpec) -> str:
     if m.turbulent_drag == "Brucato":
         text += (f"BrucatoCoeffs\n{{\n    K               {m.brucato_k_value!r};"
                  "\n}\n")
+    for model, coeffs in sorted(m.coefficients.items()):  # a library model's constants
+        body = "".join(f"    {k} {float(v)!r};\n" for k, v in sorted(coeffs.items()))
+        text += f"{model}Coeffs\n{{\n{body}}}\n"
     return text
 
 

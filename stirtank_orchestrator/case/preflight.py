@@ -175,6 +175,10 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
             solver_path()
         except ToolError as err:
             issues.append(Issue("<toolchain>", "stirtankDemFoam", str(err), "", "make solver"))
+    if estimated_law(spec) != spec.models.drag:
+        warnings.append(f"models.drag = {spec.models.drag!r} (models.libraries) has no Python "
+                        "estimate: the time-step and response checks use "
+                        f"{estimated_law(spec)} instead")
     if plan(spec).coupled:
         judged = judge(case_setup(spec))
         issues.extend(judged.refusals())
@@ -203,7 +207,8 @@ def case_setup(spec: CaseSpec) -> Setup:
     p, f, m, n = spec.particles, spec.fluid, spec.models, spec.numerics
     pl = plan(spec)
     rho_p = max(p.density, f.density * (1 + 1e-6))  # neutrally buoyant: no settling slip
-    u_t = terminal_velocity(m.drag, 1.0, p.diameter, rho_p, f.density, f.viscosity)
+    law = estimated_law(spec)
+    u_t = terminal_velocity(law, 1.0, p.diameter, rho_p, f.density, f.viscosity)
     imp = spec.impeller
     eps = impeller_dissipation(imp.rpm, imp.diameter, pl.liquid_volume) if imp else 0.0
     keys = dict(KEYS)
@@ -219,8 +224,17 @@ def case_setup(spec: CaseSpec) -> Setup:
         collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
         blade_speed=pl.tip_speed, dem_box_volume=dem_box_volume(spec),
         dem_skin=SKIN_OVER_DIAMETER * p.diameter, dem_bin=neighbour_bin(p.diameter),
-        restitution=p.restitution, drag=m.drag,
+        restitution=p.restitution, drag=law,
         voidfraction_min=m.voidfraction_min, keys=keys)
+
+
+def estimated_law(spec: CaseSpec) -> str:
+    """The drag law the pre-flight's estimates use: the case's, or for a model of the
+    user's library (no Python copy) the default law (a warning says so)."""
+    from stirtank_orchestrator.case_model import registry
+    from stirtank_orchestrator.physics.drag import DRAG_LAWS
+
+    return spec.models.drag if spec.models.drag in DRAG_LAWS else registry.default("drag")
 
 
 def dem_box_volume(spec: CaseSpec) -> float:

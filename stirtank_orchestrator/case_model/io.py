@@ -89,6 +89,9 @@ def from_preset(name: str) -> CaseSpec:
 
 
 def _toml_value(value: Any) -> str:
+    if isinstance(value, dict):  # an inline table (tomli_w would open a [table])
+        return "{ " + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + " }" \
+            if value else "{}"
     return tomli_w.dumps({"v": value}).split("=", 1)[1].strip()
 
 

@@ -10,10 +10,20 @@ section (impeller inside the tank, time-step ratio ...) live in ``case_model.che
 from __future__ import annotations
 
 import math
+import re
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, StrictBool, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StrictBool,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
+from stirtank_orchestrator.case_model import registry
 from stirtank_orchestrator.case_model.units import (
     Angle,
     Density,
@@ -158,16 +168,24 @@ class Fluid(Section):
         return self.viscosity / self.density
 
 
-DragName = Literal["DiFelice", "Gidaspow", "SyamlalOBrien"]
-VoidFractionName = Literal["centre", "divided"]
+VoidFractionName = Literal[registry.names("void_fraction")]  # type: ignore[valid-type]
 TurbulenceName = Literal["laminar", "kEpsilon", "realizableKE"]
+#: a model name the solver's selection table can hold (a C++ identifier)
+_MODEL_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
 
 
 class Models(Section):
     """Which physics the solver uses; only the named models are built."""
 
-    drag: DragName = _f("SyamlalOBrien", "drag law (thesis Table 2)", "",
-                        "DiFelice | Gidaspow | SyamlalOBrien")
+    libraries: list[str] = _f(
+        [], "the user's own model libraries the solver loads (controlDict libs), e.g. "
+        "[\"lib/libmyDrag.so\"]; their models may then be named here", "",
+        "built with scripts/build_models.sh; relative paths from the case folder")
+    coefficients: dict[str, dict[str, float]] = _f(
+        {}, "per-model coefficients, written as <Model>Coeffs { key value; }, e.g. "
+        "{ myDrag = { factor = 2.0 } }", "", "for a library model's own constants")
+    drag: str = _f(registry.default("drag"), "drag law (thesis Table 2)", "",
+                   registry.hint("drag") + " | a model of models.libraries")
     pressure_gradient: StrictBool = _f(True, "pressure-gradient force (includes buoyancy)", "",
                                  "thesis base: on")
     buoyancy: StrictBool = _f(False, "plain buoyancy force (exclusive with pressure_gradient)", "",
@@ -191,8 +209,9 @@ class Models(Section):
                       "costs 57 numbers per particle")
     vans_form: Literal["A", "B"] = _f("A", "volume-averaged NS form (thesis Eq. 10 / 13)", "",
                                       "A | B")
-    void_fraction: VoidFractionName = _f("divided", "void-fraction model", "",
-                                         "centre | divided")
+    void_fraction: VoidFractionName = _f(registry.default("void_fraction"),
+                                         "void-fraction model", "",
+                                         registry.hint("void_fraction"))
     smoothing_length: float = _f(0.0, "void-fraction smoothing length (particle diameters)",
                                  "d_p", "0: off; 2-3 on fine meshes", ge=0, le=20)
     voidfraction_min: float = _f(0.3, "lower bound of the void fraction the fluid sees", "",
@@ -201,7 +220,7 @@ class Models(Section):
                                       "helps stiff drag")
     turbulence: TurbulenceName = _f("realizableKE", "turbulence model", "",
                                     "laminar | kEpsilon | realizableKE (thesis)")
-    turbulent_drag: Literal["none", "Brucato", "Pinelli"] = _f(
+    turbulent_drag: Literal[registry.names("turbulent_drag")] = _f(  # type: ignore[valid-type]
         "none", "drag raised by the liquid's turbulence, from d_p over the Kolmogorov length "
         "lambda of the cell's epsilon: Brucato et al. 1998, 1 + K (d_p/lambda)^3; Pinelli et"
         " al. 2001, (0.4 tanh(16 lambda/d_p - 1) + 0.6)^-2, at most 11.5", "",
@@ -211,6 +230,36 @@ class Models(Section):
         "(Pinelli has none)", "",
         "Khopkar2006 = 8.76e-5 (default; Khopkar et al. 2006, solid suspension in stirred "
         "tanks) | Brucato1998 = 8.76e-4 (Brucato et al.'s own fit) | a number in [0, 0.01]")
+
+    @field_validator("drag")
+    @classmethod
+    def _drag_known(cls, name: str, info: ValidationInfo) -> str:
+        """A shipped law, or any model name once a library of the user's is loaded."""
+        if name in registry.names("drag"):
+            return name
+        if info.data.get("libraries") and _MODEL_NAME.match(name):
+            return name
+        raise ValueError(f"unknown name; allowed: {', '.join(registry.names('drag'))}, or "
+                         "a model of models.libraries (a C++ identifier)")
+
+    @field_validator("coefficients")
+    @classmethod
+    def _coefficient_names(cls, coeffs: dict[str, dict[str, float]]
+                           ) -> dict[str, dict[str, float]]:
+        for model, table in coeffs.items():
+            bad = [n for n in (model, *table) if not _MODEL_NAME.match(n)]
+            if bad:
+                raise ValueError(f"{bad[0]!r}: model and coefficient names are C++ "
+                                 "identifiers (letters, digits, '_')")
+        return coeffs
+
+    @field_validator("libraries")
+    @classmethod
+    def _libraries_are_paths(cls, libs: list[str]) -> list[str]:
+        for lib in libs:
+            if not lib or any(c in lib for c in ' "\'\n;'):
+                raise ValueError(f"library {lib!r}: a path without spaces, quotes or ';'")
+        return libs
 
     @field_validator("brucato_k")
     @classmethod

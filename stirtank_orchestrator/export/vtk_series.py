@@ -111,7 +111,7 @@ def export_case(case: Path, out: Path, overwrite: bool = False) -> dict[str, int
         shutil.rmtree(out)
     run = read_case(case)
     if run.dem_dt is None:
-        raise BadInput(f"{case}: no DEM step known (no case.toml or plan.json); the dumps' "
+        raise BadInput(f"{case}: no DEM step known (no case file or plan.json); the dumps' "
                        "times need it")
     staging = out.with_name(f".{out.name}.tmp")
     shutil.rmtree(staging, ignore_errors=True)

@@ -98,7 +98,7 @@ def parent_checkpoint(parent: Path, at: float | None, n_procs: int) -> str:
     """The parent's checkpoint (time folder name) to fork from: ``at``, else its latest."""
     if not (parent / CASE_FILE).is_file() or not (parent / WRITTEN_SPEC_FILE).is_file():
         raise BadInput(f"fork: parent {parent} is not a written case folder; hint: give the "
-                       "folder of a run (it holds case.toml and .stirtank/)")
+                       "folder of a run (it holds its case file and written-case record)")
     earliest = earliest_fork(json.loads((parent / WRITTEN_SPEC_FILE).read_text()))
     latest = latest_checkpoint(parent, n_procs)
     if latest is None:
@@ -153,7 +153,7 @@ def _copy_logs(parent: Path, member: Path, name: str) -> None:
 
 def fork_case(parent: Path, member: Path, spec: CaseSpec, n_procs: int,
               at: float | None = None, keep: tuple[str, ...] = ()) -> dict[str, object]:
-    """Make ``member`` (holding only its case.toml) a copy of ``parent``'s checkpoint at
+    """Make ``member`` (holding only its case file) a copy of ``parent``'s checkpoint at
     ``at`` (default: its latest) with ``spec``'s changes; returns the ``forked_from``
     record, also written into the member's run.json (status interrupted at the fork).
     ``keep``: other files the folder may already hold (the sweep member's own log)."""
@@ -165,7 +165,7 @@ def fork_case(parent: Path, member: Path, spec: CaseSpec, n_procs: int,
         if member.is_dir() else []
     if extra:
         raise BadInput(f"fork: {member} already holds {', '.join(extra[:6])}; a fork writes "
-                       "into a folder with only its case.toml; hint: --resume goes on with "
+                       "into a folder with only its case file; hint: --resume goes on with "
                        "an earlier fork")
     name = parent_checkpoint(parent, at, n_procs)
     parent_spec = json.loads((parent / WRITTEN_SPEC_FILE).read_text())
@@ -214,7 +214,7 @@ def fork_case(parent: Path, member: Path, spec: CaseSpec, n_procs: int,
                "particles_final": parent_run.get("particles_final"),
                "wall_time_s": 0.0, "core_seconds": 0.0, "steps": 0}
         (staging / RUN_FILE).write_text(json.dumps(run, indent=2))
-        for item in staging.iterdir():  # the member's case.toml last: the fork is whole
+        for item in staging.iterdir():  # the member's case file last: the fork is whole
             if item.name != CASE_FILE:
                 item.replace(member / item.name)
         (staging / CASE_FILE).replace(member / CASE_FILE)

@@ -47,7 +47,7 @@ def job_id() -> tuple[str, str]:
 
 
 def set_end_time(case: Path, end: float) -> None:
-    """Move the member's end_time in its case.toml (a resume takes that change)."""
+    """Move the member's end_time in its case file (a resume takes that change)."""
     spec = load(case / CASE_FILE)
     spec = spec.model_copy(update={"schedule": spec.schedule.model_copy(
         update={"end_time": round(end, 9)})})
@@ -65,7 +65,7 @@ def _fork_if_new(case: Path, fork: dict[str, Any], n_procs: int, log: Any) -> fl
         if isinstance(record, dict) and isinstance(record.get("time"), (int, float)):
             return float(record["time"])
         raise BadInput(f"{case}: a forked member whose run.json records no fork; hint: "
-                       "remove its folder but case.toml to fork it again")
+                       "remove its folder but its case file to fork it again")
     parent = Path(fork["parent"])
     t_fork = float(parent_checkpoint(parent, fork.get("time"), n_procs))
     set_end_time(case, t_fork + float(fork["stop"]["min_time"]))
