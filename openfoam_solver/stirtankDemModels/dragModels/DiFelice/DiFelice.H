@@ -13,6 +13,13 @@ Description
     Cd|u-v| is formed as (0.63 sqrt|u-v| + 4.8 sqrt(mu/(eps rho dp)))^2 so a
     particle at rest relative to the fluid gives the Stokes limit, not 0*inf.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    dragModel           DiFelice;
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef DiFelice_H

@@ -13,6 +13,13 @@ Description
         Cd   = 24/Re (1 + 0.15 Re^0.687) (Re < 1000), 0.44 above,
         Re   = eps rho dp |u-v|/mu
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    dragModel           Gidaspow;
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef Gidaspow_H

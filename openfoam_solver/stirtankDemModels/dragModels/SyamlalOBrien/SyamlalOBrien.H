@@ -12,6 +12,13 @@ Description
         vrs  = (A - 0.06 Re + sqrt((0.06 Re)^2 + 0.12 Re (2B - A) + A^2))/2
         A = eps^4.14,  B = 0.8 eps^1.28 (eps <= 0.85), eps^2.65 above
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    dragModel           SyamlalOBrien;
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef SyamlalOBrien_H

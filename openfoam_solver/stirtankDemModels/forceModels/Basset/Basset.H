@@ -29,6 +29,13 @@ Description
     coupling time step must stay fixed. The fluid takes the reaction in
     both VANS forms.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    forceModels         (Basset);
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef Basset_H

@@ -28,6 +28,19 @@ Description
     Reads the particle spin: the DEM must transfer omega (spinCoupling).
     The fluid takes the reaction in both VANS forms.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    forceModels         (Magnus);
+    MagnusCoeffs
+    {
+        form                thesis;
+    }
+
+    | Property | Description | Required | Default |
+    |----------|-------------|----------|---------|
+    | form | thesis (Eq. 24 on 0.5 curl u - omega) or ownSpin | no | thesis |
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef Magnus_H

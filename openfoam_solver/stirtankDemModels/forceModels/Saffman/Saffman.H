@@ -11,6 +11,13 @@ Description
     with the vorticity of the particle's cell; zero where wc = 0. The fluid
     takes the reaction in both VANS forms.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    forceModels         (Saffman);
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef Saffman_H

@@ -12,6 +12,13 @@ Description
     hydrostatic head is removed from p); model B: the fluid takes it back,
     since there the fluid alone carries the pressure.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    forceModels         (buoyancy);
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef buoyancy_H

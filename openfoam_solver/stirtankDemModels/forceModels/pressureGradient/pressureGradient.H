@@ -23,6 +23,13 @@ Description
     particles' share comes back through the particle sum: the reaction is
     in fReaction (checked in the momentum-balance scene).
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    forceModels         (pressureGradient);
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef pressureGradient_H

@@ -23,6 +23,21 @@ Description
     coupling step, which a stiff drag (turbulent correction, dense cells)
     turns into a growing alternation.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    forceModels         (virtualMass);
+    virtualMassCoeffs
+    {
+        Cvm                 -1;
+        implicit            false;
+    }
+
+    | Property | Description | Required | Default |
+    |----------|-------------|----------|---------|
+    | Cvm | coefficient; < 0: Odar & Hamilton's from the flow | no | -1 |
+    | implicit | move each bead with its added mass | no | false |
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef virtualMass_H

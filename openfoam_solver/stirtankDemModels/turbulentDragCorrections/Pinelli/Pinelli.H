@@ -13,6 +13,13 @@ Description
     (0.6 - 0.4 tanh 1)^-2 = 11.5 however fine the eddies, where Brucato's
     cubic grows without limit; about 1 for dp ~ lambda.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    turbulentDrag       Pinelli;
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef Pinelli_H

@@ -9,6 +9,13 @@ Description
     The whole particle volume goes to the cell holding its centre. Cheapest;
     needs cells several diameters wide (thesis Eq. 25) or smoothing.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    voidFractionModel   centre;
+
+    No coefficients.
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef centre_H

@@ -20,6 +20,19 @@ Description
     cells, so cells down to about two diameters keep a meaningful void
     fraction.
 
+Usage
+    In constant/couplingProperties (the case file writes it):
+
+    voidFractionModel   divided;
+    dividedCoeffs
+    {
+        pointsPerDiameter   3;
+    }
+
+    | Property | Description | Required | Default |
+    |----------|-------------|----------|---------|
+    | pointsPerDiameter | lattice points across a bead | no | 3 |
+
 \*---------------------------------------------------------------------------*/
 
 #ifndef divided_H
