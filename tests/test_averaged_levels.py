@@ -22,7 +22,6 @@ from stirtank_orchestrator.stability.averaged_levels import (
     kept_record,
     levels_of,
     liquid_lattice,
-    main,
     settings_for,
 )
 from stirtank_orchestrator.stability.flow_average import AVERAGE_TIME, line_below_impeller
@@ -101,6 +100,15 @@ def test_kept_records_stand_for_their_levels(tmp_path):
     assert out["lattice_points"] == len(liquid_lattice(level_spec("fine")))
 
 
+def _study(*args: object) -> int:
+    """``stirtank study average ...``'s exit status."""
+    from click.testing import CliRunner
+
+    from stirtank_orchestrator.cli import main
+
+    return CliRunner().invoke(main, ["study", "average", *map(str, args)]).exit_code
+
+
 def test_a_record_with_other_settings_is_refused_and_kept(tmp_path):
     keep, work, out = tmp_path / "keep", tmp_path / "work", tmp_path / "out.json"
     keep.mkdir()
@@ -111,7 +119,7 @@ def test_a_record_with_other_settings_is_refused_and_kept(tmp_path):
     before = path.read_text()
     with pytest.raises(BadInput, match="other settings"):
         kept_record(keep, "coarse", settings_for("coarse", AVERAGE_TIME, START_ITERATIONS))
-    assert main([str(work), str(keep), str(out)]) == ExitStatus.BAD_INPUT
+    assert _study(work, keep, "--out", out) == ExitStatus.BAD_INPUT
     assert path.read_text() == before and not work.exists() and not out.exists()
 
 
@@ -122,8 +130,8 @@ def test_the_command_line_names_levels_coarse_to_fine(tmp_path):
         with pytest.raises(BadInput, match="LEVELS"):
             levels_of(bad)
     work = tmp_path / "work"
-    assert main([str(work), str(tmp_path / "keep"), str(tmp_path / "o.json"),
-                 "medium,huge"]) == ExitStatus.BAD_INPUT
+    assert _study(work, tmp_path / "keep", "--out", tmp_path / "o.json",
+                  "--levels", "medium,huge") == ExitStatus.BAD_INPUT
     assert not work.exists() and not (tmp_path / "o.json").exists()
 
 

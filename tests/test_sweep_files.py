@@ -156,7 +156,7 @@ def _sweep_file(tmp_path: Path, body: str) -> Path:
 
 
 @pytest.mark.parametrize("key, value, expected", [
-    ("models.drag", '"Stokes"', "'DiFelice', 'Gidaspow' or 'SyamlalOBrien'"),
+    ("models.drag", '"Stokes"', "allowed: SyamlalOBrien, DiFelice, Gidaspow"),
     ("particles.restitution", "1.5", "(0, 1]"),
     ("models.dragg", '"DiFelice"', "unknown key"),
 ])

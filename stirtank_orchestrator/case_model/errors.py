@@ -121,5 +121,8 @@ def issues_from_validation(err: ValidationError, root: type[BaseModel]) -> list[
             value = _NOT_GIVEN
         if isinstance(value, dict) and kind == "value_error":
             value = {k: v for k, v in value.items()}
-        out.append(Issue(path, value, problem, allowed_range(info, unit) if info else "", hint))
+        allowed = allowed_range(info, unit) if info else ""
+        if kind == "value_error" and "; allowed: " in problem:  # a validator names its range
+            problem, allowed = problem.split("; allowed: ", 1)
+        out.append(Issue(path, value, problem, allowed, hint))
     return out
