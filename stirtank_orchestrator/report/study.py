@@ -179,6 +179,10 @@ def _f(x: Any, digits: int = 3) -> str:
     return "—" if not isinstance(x, (int, float)) else f"{x:.{digits}f}"
 
 
+def _pct(x: Any) -> str:
+    return "—" if not isinstance(x, (int, float)) else f"{x:.1f} %"
+
+
 def _pm(x: Any, h: Any) -> str:
     return _f(x) + (f" ± {_f(h)}" if isinstance(h, (int, float)) else "")
 
@@ -206,7 +210,7 @@ def table8_markdown(study: dict[str, Any]) -> str:
             f"| {e['case']} | {e['change']} | {t['SI']:.3f} | {t['DI']:.3f} | "
             f"{t['relative_error']:.1f} % | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
             f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
-            f"{_f(o.get('relative_error_eq67_percent'), 1)} % | {_arrow(d.get('SI'))} | "
+            f"{_pct(o.get('relative_error_eq67_percent'))} | {_arrow(d.get('SI'))} | "
             f"{_arrow(d.get('DI'))} |")
     dirs, cost = study["directions"], study["cost"]
     lines += ["", f"Directions against the base 1C told by our half-widths: {dirs['told']}; "
@@ -218,7 +222,8 @@ def table8_markdown(study: dict[str, Any]) -> str:
         how = "rest" if start.get("from") != "fork" else \
             f"fork of {start.get('parent_case')} at {start.get('time')} s"
         split = r.get("wall_time_split_s") or {}
-        lines.append(f"| {r['member']} | {how} | {r['steady_window_s']} | "
+        window = r["steady_window_s"] or [None, None]
+        lines.append(f"| {r['member']} | {how} | {_f(window[0], 2)}–{_f(window[1], 2)} | "
                      f"{_f((r['wall_time_s'] or 0) / 3600, 2)} | "
                      f"{_f((split.get('transient') or 0) / 3600, 2)} / "
                      f"{_f((split.get('averaging') or 0) / 3600, 2)} | "
@@ -329,7 +334,7 @@ def rpm_markdown(study: dict[str, Any]) -> str:
                 f"fork of {start.get('parent_case')} at {start.get('time')} s"
             lines.append(f"| {p['rpm']:g} | {_pm(p['SI'], p['SI_half_width_95'])} | "
                          f"{_pm(p['DI'], p['DI_half_width_95'])} | "
-                         f"{_f(p['relative_error_eq67_percent'], 1)} % | {how} | "
+                         f"{_pct(p['relative_error_eq67_percent'])} | {how} | "
                          f"{_f((p['wall_time_s'] or 0) / 3600, 2)} |")
         lo = s["level_off_rpm"]
         lines += ["", f"SI levels off from {lo:g} RPM ({study['level_off_rule']})."
