@@ -85,33 +85,45 @@ def _complete(folder: Path, name: str) -> bool:
                for f in fields)
 
 
-def latest_checkpoint(case: Path, n_procs: int) -> str | None:
-    """The latest time (folder name) that can be continued on ``n_procs`` ranks, or None."""
+def _fluid_times(case: Path, n_procs: int) -> tuple[dict[str, float], list[Path]]:
+    """(fluid time folders every rank holds, the folders they are in); CheckpointError
+    when the checkpoint was written on another rank count."""
     procs = processor_dirs(case)
-    if n_procs > 1:
-        if procs and len(procs) != n_procs:
-            raise CheckpointError(f"{case}: the checkpoint is decomposed over {len(procs)} "
-                                  f"ranks, not {n_procs}; hint: resume with --np {len(procs)}")
-        if not procs and latest_checkpoint(case, 1) is not None:
-            raise CheckpointError(f"{case}: the checkpoint was written on 1 rank, not "
-                                  f"{n_procs}; hint: resume with --np 1")
-        fluid = [time_folders(p) for p in procs]
-        common = set(fluid[0]).intersection(*fluid[1:]) if fluid else set()
-        times = {n: fluid[0][n] for n in common}
-    else:
+    if n_procs == 1:
         times = time_folders(case)
         if len(procs) > 1 and not any(t > 0 for t in times.values()):
             raise CheckpointError(f"{case}: the checkpoint is decomposed over {len(procs)} "
                                   f"ranks; hint: resume with --np {len(procs)}")
-    folders = procs if n_procs > 1 else [case]
+        return times, [case]
+    if procs and len(procs) != n_procs:
+        raise CheckpointError(f"{case}: the checkpoint is decomposed over {len(procs)} "
+                              f"ranks, not {n_procs}; hint: resume with --np {len(procs)}")
+    if not procs and latest_checkpoint(case, 1) is not None:
+        raise CheckpointError(f"{case}: the checkpoint was written on 1 rank, not "
+                              f"{n_procs}; hint: resume with --np 1")
+    fluid = [time_folders(p) for p in procs]
+    common = set(fluid[0]).intersection(*fluid[1:]) if fluid else set()
+    return {n: fluid[0][n] for n in common}, procs
+
+
+def _with_dem_partner(case: Path, times: dict[str, float]) -> dict[str, float]:
+    """The times that have their LIGGGHTS restart (and Basset histories, when on)."""
+    if not is_coupled(case):
+        return times
+    dem = dem_restarts(case)
+    times = {n: t for n, t in times.items() if n in dem}
+    basset = dem_restarts(case, BASSET_PREFIX)
+    if basset:  # the Basset force is on: its histories belong to the checkpoint
+        times = {n: t for n, t in times.items() if n in basset}
+    return times
+
+
+def latest_checkpoint(case: Path, n_procs: int) -> str | None:
+    """The latest time (folder name) that can be continued on ``n_procs`` ranks, or None."""
+    times, folders = _fluid_times(case, n_procs)
     times = {n: t for n, t in times.items()
              if t > 0 and all(_complete(f, n) for f in folders)}
-    if is_coupled(case):
-        dem = dem_restarts(case)
-        times = {n: t for n, t in times.items() if n in dem}
-        basset = dem_restarts(case, BASSET_PREFIX)
-        if basset:  # the Basset force is on: its histories belong to the checkpoint
-            times = {n: t for n, t in times.items() if n in basset}
+    times = _with_dem_partner(case, times)
     return max(times, key=times.__getitem__) if times else None
 
 
