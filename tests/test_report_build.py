@@ -521,3 +521,23 @@ def test_report_renders_in_headless_chromium_with_every_image_and_the_answer(
     assert out.returncode == 0 and shot.is_file(), out.stderr[-2000:]
     pixels = np.asarray(Image.open(shot).convert("L"), dtype=float)
     assert pixels.shape == (1400, 1100) and pixels.std() > 10  # drawn, not a blank page
+
+
+def test_a_not_steady_banner_never_prints_inf_or_nan_and_the_case_table_folds():
+    from stirtank_orchestrator.report.answer import _steadiness
+    from stirtank_orchestrator.report.html import Page
+    from stirtank_orchestrator.report.inputs import RunData
+    from stirtank_orchestrator.report.sections import summary
+
+    page = Page("t")
+    _steadiness(page, {"steady": False, "t_start": 0.3, "t_end": 0.6, "n_frames": 30,
+                       "drift": {"SI": 0.05, "DI": float("inf")}, "drift_tol": 0.02})
+    text = "".join(page.parts)
+    assert "NOT steady" in text and "SI 0.05" in text and "DI not defined" in text
+    assert "inf" not in text.lower().replace("info", "") and "nan" not in text.lower()
+    page = Page("t")
+    run = RunData("r", Path("r"))
+    run.case = {"tank": {"diameter": 0.251, "liquid_height": 0.251}}
+    summary(page, run)
+    html = "".join(page.parts)
+    assert "<details><summary>The case file: 2 keys (click to open)</summary>" in html

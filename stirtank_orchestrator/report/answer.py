@@ -85,11 +85,17 @@ def answer(page: Page, run: RunData) -> None:
     page.p(RANGES)
 
 
+def _drift_text(value: Any) -> str:
+    """A fitted change as a number, or why there is none (never inf or NaN on the page)."""
+    v = _num(value)
+    return f"{v:.3g}" if math.isfinite(v) else "not defined (a frame where the index is not)"
+
+
 def _steadiness(page: Page, ss: Mapping[str, Any]) -> None:
     window = (f"t = {_num(ss.get('t_start')):.4g}–{_num(ss.get('t_end')):.4g} s "
               f"({ss.get('n_frames')} frames)")
     drift = ss.get("drift", {})
-    moved = ", ".join(f"{k} {_num(v):.3g}" for k, v in drift.items())
+    moved = ", ".join(f"{k} {_drift_text(v)}" for k, v in drift.items())
     tol = _num(ss.get("drift_tol"))
     if ss.get("steady"):
         text = (f"Steady: the indexes stopped drifting over {window} (fitted change across "

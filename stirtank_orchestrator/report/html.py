@@ -51,6 +51,13 @@ class Page:
         self.parts.append(f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}"
                           "</tbody></table>")
 
+    def folded_table(self, summary: str, header: Sequence[str],
+                     rows: Sequence[Sequence[str]]) -> None:
+        """A long table folded under one line that says what it holds (click to open)."""
+        self.parts.append(f"<details><summary>{escape(summary)}</summary>")
+        self.table(header, rows)
+        self.parts.append("</details>")
+
     def figure(self, png: Path, caption: str) -> None:
         """Reference a PNG that lies beside the report (by bare name)."""
         self.images.append(png.name)

@@ -70,15 +70,19 @@ def summary(page: Page, run: RunData) -> None:
         if isinstance(flow, Mapping):
             rows += [[f"initial flow: {label}", as_text(flow[k]), unit]
                      for k, label, unit in FLOW_KEYS if flow.get(k) not in (None, "")]
+    if rows:
+        page.table(["item", "value", "unit"], rows)
+    case_rows: list[list[str]] = []
     if run.case is not None:
         for table in ("tank", "impeller", "particles", "fluid", "models", "numerics",
                       "schedule"):
             section = run.case.get(table)
             if isinstance(section, Mapping):
-                rows += [[f"{table}.{k}", as_text(v), _unit(table, k)]
-                         for k, v in section.items()]
-    if rows:
-        page.table(["item", "value", "unit"], rows)
+                case_rows += [[f"{table}.{k}", as_text(v), _unit(table, k)]
+                              for k, v in section.items()]
+    if case_rows:  # every key of the case file: folded, the run's record stays in view
+        page.folded_table(f"The case file: {len(case_rows)} keys (click to open)",
+                          ["key", "value", "unit"], case_rows)
     page.items(run.problems)
 
 
