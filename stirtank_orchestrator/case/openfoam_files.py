@@ -16,13 +16,12 @@ from stirtank_orchestrator.case.insertion import batches
 from stirtank_orchestrator.case_model.derived import Plan
 from stirtank_orchestrator.case_model.model import CaseSpec
 from stirtank_orchestrator.geometry.tank import (
-    BAFFLES,
     BOTTOM,
     IMPELLER,
     SHAFT,
-    TANK,
     TOP,
     TankGeometry,
+    patch_names,
 )
 from stirtank_orchestrator.openfoam.coupling import write_coupling_properties
 from stirtank_orchestrator.openfoam.dictionaries import render_to, write_dict, write_field
@@ -39,8 +38,7 @@ def vec(v: tuple[float, float, float]) -> str:
 
 
 def patches(geo: TankGeometry) -> list[str]:
-    return [TANK, TOP] + ([BOTTOM] if geo.inflow else []) + (
-        [BAFFLES] if geo.n_baffles else []) + ([SHAFT, IMPELLER] if geo.stirred else [])
+    return patch_names(geo)
 
 
 def turbulent(spec: CaseSpec) -> bool:

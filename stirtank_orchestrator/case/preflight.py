@@ -39,10 +39,11 @@ FORCE_NEEDS = {
 PATH_BREAKERS = re.compile(r"[\s\"'#$*?\[\]]")
 
 
-#: the OpenFOAM tools each mesher runs (besides checkMesh and decomposePar)
-MESHER_TOOLS = {"gmsh": ("gmshToFoam",),
-                "snappy": ("blockMesh", "surfaceFeatureExtract", "snappyHexMesh",
-                           "createPatch")}
+def mesher_tools(spec: CaseSpec) -> tuple[str, ...]:
+    """The OpenFOAM tools the case's mesher runs (besides checkMesh and decomposePar)."""
+    from stirtank_orchestrator.mesh.meshers import mesher
+
+    return mesher(spec).tools
 
 def case_path_issues(case_dir: Path) -> list[Issue]:
     """The case folder's absolute path must survive OpenFOAM and LIGGGHTS unchanged.
@@ -163,7 +164,7 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
                             "'implicit' with turbulent_drag",
                             "set models.virtual_mass_form = 'implicit', or virtual_mass = "
                             "false"))
-    tools = [*MESHER_TOOLS[spec.numerics.mesher], "checkMesh", "decomposePar", "mpirun"]
+    tools = [*mesher_tools(spec), "checkMesh", "decomposePar", "mpirun"]
     if spec.schedule.initial_flow in ("steady", "steady-transient"):
         tools.append("simpleFoam")
     for tool in tools:

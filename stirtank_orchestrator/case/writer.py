@@ -16,7 +16,6 @@ from __future__ import annotations
 import errno
 import hashlib
 import json
-import math
 import os
 import shutil
 import tempfile
@@ -35,15 +34,15 @@ from stirtank_orchestrator.contracts import (
     STATE_FILE,
     WRITTEN_SPEC_FILE,
 )
-from stirtank_orchestrator.exit_status import BadInput, RunFailed
+from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry
-from stirtank_orchestrator.mesh.polymesh import MeshCheck, check_mesh, gmsh_to_foam
+from stirtank_orchestrator.mesh.polymesh import MeshCheck, check_mesh
 from stirtank_orchestrator.runner.signals import stop_signals_held
 
 STATE_DIR = CASE_STATE_DIR  # the writer's own folder in a case (contracts.py)
 #: the keys whose change forces a new mesh
 MESH_SECTIONS = ("tank", "baffles", "impeller", "mrf")
-MESH_NUMERICS = ("mesher", "mesh_level", "mesh_size")
+MESH_NUMERICS = ("mesher", "mesh_level", "mesh_size", "polymesh")
 
 
 @dataclass(frozen=True)
@@ -201,7 +200,7 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
         shutil.copytree(case / "constant" / "polyMesh", tmp / "constant" / "polyMesh")
         mesh_info = json.loads((case / MESH_FILE).read_text())
     else:
-        mesh_info = _mesh(tmp, spec)
+        mesh_info = _mesh(tmp, spec, case)
     check = check_mesh(tmp)
     if not check.ok:
         raise RunFailed(f"checkMesh failed {check.failed_checks} check(s) on the new mesh; "
@@ -223,28 +222,11 @@ def _build(tmp: Path, case: Path, spec: CaseSpec, n_procs: int
     return check, not reuse, report
 
 
-def _mesh(tmp: Path, spec: CaseSpec) -> dict[str, object]:
-    if spec.numerics.mesher == "snappy":
-        from stirtank_orchestrator.mesh.snappy import snappy_mesh
+def _mesh(tmp: Path, spec: CaseSpec, case: Path) -> dict[str, object]:
+    """The case's mesher (``mesh.meshers``) builds tmp/constant/polyMesh."""
+    from stirtank_orchestrator.mesh.meshers import mesher
 
-        return snappy_mesh(tmp, spec)
-    from stirtank_orchestrator.mesh.gmsh_tet import bulk_size, generate
-
-    try:
-        result = generate(spec, tmp / MESH_DIR)
-    except RunFailed as err:
-        if "gmsh: Exception(" not in str(err):  # a crash or a stop, not the geometry
-            raise
-        key = "numerics.mesh_size" if spec.numerics.mesh_size is not None else \
-            "numerics.mesh_level"
-        size = bulk_size(spec)
-        raise BadInput(f"{key}: gmsh cannot mesh this tank with {size:.4g} m cells ({err}); "
-                       f"allowed: smaller cells; hint: mesh_size = "
-                       f"{math.floor(800 * size) / 1000:g}") from None
-    gmsh_to_foam(tmp, result.msh, inflow=spec.tank.inflow > 0)
-    result.msh.unlink()  # the polyMesh holds it now
-    return {"mesher": "gmsh", "tets": result.n_tets, "bulk_size": result.bulk_size,
-            "liquid_volume_occ": result.liquid_volume, "seconds": result.seconds}
+    return mesher(spec).build(tmp, spec, case)
 
 
 def _generated(root: Path) -> list[str]:

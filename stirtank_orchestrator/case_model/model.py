@@ -285,8 +285,12 @@ class Numerics(Section):
         "0.1-0.4 is usual", gt=0, le=1)
     cfd_dt: Time = _f(1.0e-3, "CFD and coupling time step", "s", "thesis: 1e-3 s", gt=0,
                       le=1)
-    mesher: Literal["gmsh", "snappy"] = _f("gmsh", "mesher", "",
-                                           "gmsh (tetrahedra) | snappy (snappyHexMesh)")
+    mesher: Literal["gmsh", "snappy", "polymesh"] = _f(
+        "gmsh", "mesher", "", "gmsh (tetrahedra) | snappy (snappyHexMesh) | polymesh (your "
+        "own mesh: numerics.polymesh)")
+    polymesh: str | None = _f(
+        None, "with mesher = \"polymesh\": your OpenFOAM polyMesh folder, relative to the "
+        "case folder", "", "it needs the tank's patches and, stirred, the cellZone rotor")
     mesh_level: Literal["coarse", "medium", "fine"] | None = _f(
         None, "mesh level: the thesis's three meshes", "",
         "coarse ~45k, medium ~263k, fine ~468k cells")

@@ -94,3 +94,9 @@ class TankGeometry:
     @property
     def hub_top(self) -> float:
         return self.clearance + 0.5 * self.hub_height
+
+
+def patch_names(geo: TankGeometry) -> list[str]:
+    """The boundary patches of the tank's mesh, whichever mesher made it."""
+    return [TANK, TOP] + ([BOTTOM] if geo.inflow else []) + (
+        [BAFFLES] if geo.n_baffles else []) + ([SHAFT, IMPELLER] if geo.stirred else [])
