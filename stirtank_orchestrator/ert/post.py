@@ -295,6 +295,64 @@ def void_fraction_results(
     }
 
 
+def _dem_step(options: PostOptions, case: RunCase) -> tuple[float, str]:
+    if options.dem_dt:
+        return float(options.dem_dt), "given (--dt)"
+    if case.dem_dt:
+        return case.dem_dt, case.dem_dt_source
+    return DEFAULT_DEM_DT, f"default {DEFAULT_DEM_DT:g} s (thesis Table 7)"
+
+
+def _true_fraction(pvol: np.ndarray, liquid: float, options: PostOptions) -> tuple[float, str]:
+    if options.xt is not None:
+        xt, source = float(options.xt), "given (--xt)"
+    else:
+        xt, source = float(pvol.max() / liquid), "max particle volume over frames / liquid"
+    if not (math.isfinite(xt) and 0 < xt < 1):
+        raise ValueError(f"X_t = {xt!r} ({source}); need 0 < X_t < 1")
+    return xt, source
+
+
+def _speed(options: PostOptions, case: RunCase) -> tuple[int, str]:
+    if options.rpm:
+        return int(options.rpm), "given (--rpm)"
+    if case.spec is not None and case.spec.impeller is not None:
+        return int(case.spec.impeller.rpm), f"{CASE_FILE} impeller.rpm"
+    return DEFAULT_RPM, "default, the thesis's experiment"
+
+
+def _virtual_ert(rows: list[dict[str, Any]], win: slice, xt: float, layout: ErtLayout,
+                 times: np.ndarray) -> dict[str, Any]:
+    tomo = np.stack([r["tomograms"] for r in rows])
+    vi = tomogram_indexes(tomo[win], xt, layout, times=times[win])
+    return {
+        "tomograms": tomo,
+        "X_zones_mean": vi["X_zones"].mean(axis=0),
+        "index_of_mean": vi["rings"]["index_of_mean"],
+        "mean_of_indexes": vi["rings"]["mean_of_indexes"],
+        "std_of_indexes": vi["rings"]["std_of_indexes"],
+        "elements": {k: vi["elements"][k] for k in
+                     ("index_of_mean", "mean_of_indexes", "std_of_indexes")},
+    }
+
+
+def _experiment(results: dict[str, Any], rpm: int) -> dict[str, Any] | None:
+    """Eq. 67 against the experiment at ``rpm`` (None where the thesis measured none)."""
+    try:
+        ref = experiment_reference(rpm)
+    except ValueError:
+        return None
+    m = results["average"]["mean_of_indexes"]
+    comp: dict[str, Any] = {"rpm": rpm, "SI_exp": ref["SI"], "DI_exp": ref["DI"],
+                            "relative_error": relative_error(m["SI"], m["DI"], ref["SI"],
+                                                             ref["DI"])}
+    if "virtual_ert" in results:
+        v = results["virtual_ert"]["mean_of_indexes"]
+        comp["relative_error_virtual_ert"] = relative_error(v["SI"], v["DI"], ref["SI"],
+                                                            ref["DI"])
+    return comp
+
+
 def assemble(
     merged: list[tuple[int, dict[str, Any]]],
     files: Sequence[str],
@@ -304,22 +362,12 @@ def assemble(
 ) -> dict[str, Any]:
     rows = [r for _, r in merged]
     timesteps = np.array([r["timestep"] for r in rows], dtype=np.int64)
-    if options.dem_dt:
-        dt, dt_source = float(options.dem_dt), "given (--dt)"
-    elif case.dem_dt:
-        dt, dt_source = case.dem_dt, case.dem_dt_source
-    else:
-        dt, dt_source = DEFAULT_DEM_DT, f"default {DEFAULT_DEM_DT:g} s (thesis Table 7)"
+    dt, dt_source = _dem_step(options, case)
     times = timesteps * dt
     X = np.stack([r["X"] for r in rows])
-    pvol = np.array([r["particle_volume"] for r in rows])
     liquid = layout.liquid_volume - options.solid_internals_volume
-    if options.xt is not None:
-        xt, xt_source = float(options.xt), "given (--xt)"
-    else:
-        xt, xt_source = float(pvol.max() / liquid), "max particle volume over frames / liquid"
-    if not (math.isfinite(xt) and 0 < xt < 1):
-        raise ValueError(f"X_t = {xt!r} ({xt_source}); need 0 < X_t < 1")
+    xt, xt_source = _true_fraction(np.array([r["particle_volume"] for r in rows]), liquid,
+                                   options)
     per = [mixing_indexes(x, xt) for x in X]
     series = {k: np.array([p[k] for p in per]) for k in INDEX_NAMES}
     rule = mser_steady_state if options.steady_rule == "mser" else detect_steady_state
@@ -355,42 +403,16 @@ def assemble(
         },
     }
     if options.virtual_ert:
-        tomo = np.stack([r["tomograms"] for r in rows])
-        vi = tomogram_indexes(tomo[win], xt, layout, times=times[win])
-        results["virtual_ert"] = {
-            "tomograms": tomo,
-            "X_zones_mean": vi["X_zones"].mean(axis=0),
-            "index_of_mean": vi["rings"]["index_of_mean"],
-            "mean_of_indexes": vi["rings"]["mean_of_indexes"],
-            "std_of_indexes": vi["rings"]["std_of_indexes"],
-            "elements": {k: vi["elements"][k] for k in
-                         ("index_of_mean", "mean_of_indexes", "std_of_indexes")},
-        }
-    if options.rpm:
-        rpm, rpm_source = int(options.rpm), "given (--rpm)"
-    elif case.spec is not None and case.spec.impeller is not None:
-        rpm, rpm_source = int(case.spec.impeller.rpm), f"{CASE_FILE} impeller.rpm"
-    else:
-        rpm, rpm_source = DEFAULT_RPM, "default, the thesis's experiment"
+        results["virtual_ert"] = _virtual_ert(rows, win, xt, layout, times)
+    rpm, rpm_source = _speed(options, case)
     results["case"] = {"file": CASE_FILE, "validated": case.spec is not None,
                        "rpm": rpm, "rpm_source": rpm_source}
     if case.problem is not None:
         results["case"]["note"] = (f"{case.problem}; times use {dt_source}, the experiment "
                                    f"match {rpm} RPM ({rpm_source})")
-    try:
-        ref = experiment_reference(rpm)
-    except ValueError:
-        ref = None
-    if ref is not None:
-        comp: dict[str, Any] = {"rpm": rpm, "SI_exp": ref["SI"], "DI_exp": ref["DI"]}
-        m = avg["mean_of_indexes"]
-        comp["relative_error"] = relative_error(m["SI"], m["DI"], ref["SI"], ref["DI"])
-        if options.virtual_ert:
-            v = results["virtual_ert"]["mean_of_indexes"]
-            comp["relative_error_virtual_ert"] = relative_error(
-                v["SI"], v["DI"], ref["SI"], ref["DI"]
-            )
-        results["experiment"] = comp
+    experiment = _experiment(results, rpm)
+    if experiment is not None:
+        results["experiment"] = experiment
     return results
 
 
