@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 
 from stirtank_orchestrator.case_model.derived import (
+    Plan,
     blade_half_height,
     blade_tip_radius,
     plan,
@@ -93,9 +94,9 @@ def geometry_issues(spec: CaseSpec) -> list[Issue]:
     return out
 
 
-def numerics_issues(spec: CaseSpec) -> list[Issue]:
-    n, s, p = spec.numerics, spec.schedule, spec.particles
-    pl = plan(spec)
+def _step_issues(spec: CaseSpec, pl: Plan) -> list[Issue]:
+    """The DEM step against the CFD step and the Rayleigh step."""
+    n = spec.numerics
     out: list[Issue] = []
     lo, hi = DT_RATIO_RANGE
     ratio = pl.dem_steps_per_cfd
@@ -115,6 +116,13 @@ def numerics_issues(spec: CaseSpec) -> list[Issue]:
                          f"DEM step is {pl.rayleigh_fraction:.2f} x the Rayleigh step "
                          f"{pl.rayleigh_dt:.3g} s: contacts will blow up",
                          "<= 1 Rayleigh step", "0.1-0.4 of the Rayleigh step"))
+    return out
+
+
+def _interval_issues(spec: CaseSpec, pl: Plan) -> list[Issue]:
+    """Write, end and dump times on whole CFD steps; one of buoyancy and pressure gradient."""
+    n, s = spec.numerics, spec.schedule
+    out: list[Issue] = []
     for name, value in (("numerics.write_interval", n.write_interval),
                         ("schedule.end_time", s.end_time)):
         if not _whole_multiple(value, n.cfd_dt):
@@ -128,26 +136,41 @@ def numerics_issues(spec: CaseSpec) -> list[Issue]:
         out.append(Issue("models.buoyancy", True, "buoyancy and pressure_gradient exclude "
                          "each other (the pressure gradient holds the buoyancy)",
                          "one of them", "keep pressure_gradient"))
+    return out
+
+
+def _insertion_issues(spec: CaseSpec) -> list[Issue]:
+    """The insertion band's window and depth (when the beads enter through it)."""
+    s, p = spec.schedule, spec.particles
+    out: list[Issue] = []
+    if s.all_in_at_start:
+        return out
+    if s.insertion_start >= s.end_time:
+        out.append(Issue("schedule.insertion_start", s.insertion_start,
+                         "particles would start entering after the run ends",
+                         f"< end_time = {s.end_time:g} s",
+                         "lower insertion_start or raise end_time"))
+    elif s.insertion_start + s.insertion_duration > s.end_time:
+        out.append(Issue("schedule.insertion_duration", s.insertion_duration,
+                         "insertion window ends after the run",
+                         f"<= end_time - insertion_start = "
+                         f"{s.end_time - s.insertion_start:g} s", "lengthen end_time"))
+    top = spec.tank.liquid_height
+    floor = (spec.impeller.clearance + 0.5 * spec.mrf.height) if spec.mrf and spec.impeller \
+        else 0.0
+    if not 2 * p.diameter < s.insertion_depth < top - floor:
+        out.append(Issue("schedule.insertion_depth", s.insertion_depth,
+                         "insertion band must hold a particle and stay above the impeller",
+                         f"({2 * p.diameter:g}, {top - floor:.4g}) m", "a few cm"))
+    return out
+
+
+def numerics_issues(spec: CaseSpec) -> list[Issue]:
+    pl = plan(spec)
+    out = _step_issues(spec, pl) + _interval_issues(spec, pl)
     if not pl.coupled:
         return out
-    if not s.all_in_at_start:  # the band is used: its window and depth must fit
-        if s.insertion_start >= s.end_time:
-            out.append(Issue("schedule.insertion_start", s.insertion_start,
-                             "particles would start entering after the run ends",
-                             f"< end_time = {s.end_time:g} s",
-                             "lower insertion_start or raise end_time"))
-        elif s.insertion_start + s.insertion_duration > s.end_time:
-            out.append(Issue("schedule.insertion_duration", s.insertion_duration,
-                             "insertion window ends after the run",
-                             f"<= end_time - insertion_start = "
-                             f"{s.end_time - s.insertion_start:g} s", "lengthen end_time"))
-        top = spec.tank.liquid_height
-        floor = (spec.impeller.clearance + 0.5 * spec.mrf.height) if spec.mrf and spec.impeller \
-            else 0.0
-        if not 2 * p.diameter < s.insertion_depth < top - floor:
-            out.append(Issue("schedule.insertion_depth", s.insertion_depth,
-                             "insertion band must hold a particle and stay above the impeller",
-                             f"({2 * p.diameter:g}, {top - floor:.4g}) m", "a few cm"))
+    out += _insertion_issues(spec)
     if pl.x_t >= MAX_X_T:
         out.append(_charge_issue(spec, pl.x_t, pl.liquid_volume))
     return out
