@@ -212,19 +212,50 @@ def _verify_files(target: Path) -> list[Path]:
     return sorted(target.glob("*.json"))
 
 
+def _kind(target: Path) -> str:
+    """What ``target`` is: a sweep folder, a run (case) folder, or verification records."""
+    if not target.exists():
+        raise BadInput(f"RUN_OR_SWEEP = {str(target)!r} does not exist; give a case "
+                       "folder, a sweep folder or a `stirtank verify --json` file")
+    if target.is_dir() and is_sweep(target):
+        return "sweep"
+    if target.is_dir() and ((target / CASE_FILE).is_file() or (target / RUN_FILE).is_file()):
+        return "run"
+    return "verify"
+
+
+def _page(kind: str, target: Path, tmp: Path, exp_rings: Any, render: bool, post: bool,
+          records: list[dict[str, Any]]) -> tuple[Page, list[CostRow]]:
+    if kind == "sweep":
+        sweep = load_sweep(target, post=post)
+        page = Page(f"stirtank report: sweep {sweep.name}")
+        return page, _sweep_report(page, sweep, tmp, exp_rings, render, records)
+    if kind == "run":
+        run = load_run(target, post=post)
+        page = Page(f"stirtank report: run {run.name}")
+        return page, _run_report(page, run, tmp, exp_rings, render, records)
+    page = Page(f"stirtank report: verification ({len(records)} scene(s))")
+    return page, _verify_report(page, records, tmp)
+
+
+def _publish(tmp: Path, out: Path) -> None:
+    """The new report and its PNGs replace the old ones (never half of each)."""
+    out.mkdir(parents=True, exist_ok=True)
+    for old in [*out.glob("*.png"), out / REPORT_FILE]:
+        old.unlink(missing_ok=True)
+    for png in tmp.glob("*.png"):
+        os.replace(png, out / png.name)
+    os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
+
+
 def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path] = (),
                  experiment_csv: Path | None = None, render: bool = True,
                  post: bool = False) -> Report:
     """Write ``out``/report.html (default ``target``/report) and its PNGs; with ``post``,
     run `stirtank post` first on runs that have dumps but no results."""
-    if not target.exists():
-        raise BadInput(f"RUN_OR_SWEEP = {str(target)!r} does not exist; give a case "
-                       "folder, a sweep folder or a `stirtank verify --json` file")
+    kind = _kind(target)
     records = [load_verify(p) for p in verify]
     exp_rings = _experiment_rings(experiment_csv)
-    kind = ("sweep" if target.is_dir() and is_sweep(target) else
-            "run" if target.is_dir() and ((target / CASE_FILE).is_file()
-                                          or (target / RUN_FILE).is_file()) else "verify")
     if kind == "verify":
         files = _verify_files(target)
         if not files:
@@ -235,26 +266,11 @@ def build_report(target: Path, out: Path | None = None, *, verify: Sequence[Path
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=".report-", dir=out.parent))
     try:
-        if kind == "sweep":
-            sweep = load_sweep(target, post=post)
-            page = Page(f"stirtank report: sweep {sweep.name}")
-            rows = _sweep_report(page, sweep, tmp, exp_rings, render, records)
-        elif kind == "run":
-            run = load_run(target, post=post)
-            page = Page(f"stirtank report: run {run.name}")
-            rows = _run_report(page, run, tmp, exp_rings, render, records)
-        else:
-            page = Page(f"stirtank report: verification ({len(records)} scene(s))")
-            rows = _verify_report(page, records, tmp)
+        page, rows = _page(kind, target, tmp, exp_rings, render, post, records)
         page.parts.insert(0, _headline(rows))
         (tmp / REPORT_FILE).write_text(page.render(), encoding="utf-8")
         missing = [s for s in page.parts if 'class="missing"' in s]
-        out.mkdir(parents=True, exist_ok=True)
-        for old in [*out.glob("*.png"), out / REPORT_FILE]:
-            old.unlink(missing_ok=True)
-        for png in tmp.glob("*.png"):
-            os.replace(png, out / png.name)
-        os.replace(tmp / REPORT_FILE, out / REPORT_FILE)
+        _publish(tmp, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return Report(out / REPORT_FILE, [out / n for n in page.images], rows,
