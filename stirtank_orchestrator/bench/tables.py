@@ -44,22 +44,19 @@ def _fmt(v: Any) -> str:
     return str(v)
 
 
-def markdown(results: dict[str, Any], cost_accuracy: dict[str, Any] | None = None) -> str:
-    """The results table; ``cost_accuracy`` (bench/cost_accuracy.json) adds the lever table."""
-    m = results["machine"]
-    lines = [
-        "# Benchmark results", "",
-        f"Machine: {m['cpu']}, {m['cores']} cores, load average {m['load_average']} at the "
-        f"start ({m['note']}). Medians of {results['repeats']} runs; "
-        "`parallel_efficiency_np2` is the median of each repeat's own np 1 / (2 x np 2), "
-        "its two runs timed back to back (`_of_medians`: the ratio of the medians).", "",
-        "| figure | scene | value | target | met |", "|---|---|---|---|---|"]
+def _figure_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["| figure | scene | value | target | met |", "|---|---|---|---|---|"]
     for row in results["figures"]:
         goal_of = target(row["name"], row.get("dem_steps"))
         ok = met(row["name"], row["value"], row.get("dem_steps"))
         goal = "" if goal_of is None else ("≥ " if goal_of[1] else "≤ ") + _fmt(goal_of[0])
         lines.append(f"| `{row['name']}` | {row['scene']} | {_fmt(row['value'])} | {goal} | "
                      f"{'' if ok is None else ('yes' if ok else 'no')} |")
+    return lines
+
+
+def _phase_rows(results: dict[str, Any]) -> list[str]:
+    lines: list[str] = []
     for scene, split in results.get("phase_split", {}).items():
         two = results.get("phase_split_np2", {}).get(scene)
         lines += ["", f"Time split per coupling step, `{scene}` (coupling log, rank 0):", ""]
@@ -73,7 +70,11 @@ def markdown(results: dict[str, Any], cost_accuracy: dict[str, Any] | None = Non
             lines += ["| phase | np 1 s/step | share |", "|---|---|---|"]
             lines += [f"| {k} | {v['seconds_per_step']:.3g} | {v['share']:.0%} |"
                       for k, v in split.items()]
-    lines += ["", "Force costs:", ""]
+    return lines
+
+
+def _force_and_note_rows(results: dict[str, Any]) -> list[str]:
+    lines = ["", "Force costs:", ""]
     forces = results.get("force_costs")
     if isinstance(forces, list) and forces:
         keys = list(forces[0])
@@ -88,6 +89,19 @@ def markdown(results: dict[str, Any], cost_accuracy: dict[str, Any] | None = Non
     notes += [f"`{s}`: {n}" for s, n in results.get("scene_notes", {}).items()]
     if notes:
         lines += ["", "Notes:", ""] + [f"- {n}" for n in notes]
+    return lines
+
+
+def markdown(results: dict[str, Any], cost_accuracy: dict[str, Any] | None = None) -> str:
+    """The results table; ``cost_accuracy`` (bench/cost_accuracy.json) adds the lever table."""
+    m = results["machine"]
+    lines = [
+        "# Benchmark results", "",
+        f"Machine: {m['cpu']}, {m['cores']} cores, load average {m['load_average']} at the "
+        f"start ({m['note']}). Medians of {results['repeats']} runs; "
+        "`parallel_efficiency_np2` is the median of each repeat's own np 1 / (2 x np 2), "
+        "its two runs timed back to back (`_of_medians`: the ratio of the medians).", "",
+        *_figure_rows(results), *_phase_rows(results), *_force_and_note_rows(results)]
     tail, table = COST_ACCURACY, []
     if cost_accuracy is not None:
         from stirtank_orchestrator.bench.cost_accuracy import markdown as lever_table
