@@ -32,11 +32,11 @@ from stirtank_orchestrator.contracts import (
 from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.checkpoint import (
-    COUPLING_LOG,
     RESTART_DIR,
     RESTART_PREFIX,
     coupling_rows_until,
     latest_checkpoint,
+    prepend_coupling_rows,
     processor_dirs,
     time_folders,
 )
@@ -144,11 +144,7 @@ def _set_shaft_omega(folder: Path, omega: float) -> None:
 def _copy_logs(parent: Path, member: Path, name: str) -> None:
     """The coupling log up to the fork: the member's run.json counts beads over its own
     history, and its heartbeat reads the log's last row."""
-    header, rows = coupling_rows_until(parent, name)
-    if rows:
-        log = member / COUPLING_LOG
-        log.parent.mkdir(parents=True, exist_ok=True)
-        log.write_text("\n".join(([header] if header else []) + rows) + "\n")
+    prepend_coupling_rows(member, *coupling_rows_until(parent, name))
 
 
 def fork_case(parent: Path, member: Path, spec: CaseSpec, n_procs: int,
