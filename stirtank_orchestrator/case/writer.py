@@ -57,7 +57,10 @@ def mesh_key(spec: CaseSpec) -> str:
     """Hash of everything the mesh depends on."""
     data = {k: (getattr(spec, k).model_dump() if getattr(spec, k) else None)
             for k in MESH_SECTIONS}
-    data["numerics"] = {k: getattr(spec.numerics, k) for k in MESH_NUMERICS}
+    # polymesh only when given: meshes (and flow donors) made before the key existed keep
+    # their key
+    data["numerics"] = {k: getattr(spec.numerics, k) for k in MESH_NUMERICS
+                        if k != "polymesh" or spec.numerics.polymesh is not None}
     return hashlib.sha256(json.dumps(data, sort_keys=True).encode()).hexdigest()[:16]
 
 
