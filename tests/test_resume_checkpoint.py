@@ -38,18 +38,22 @@ def _tiny_case(case: Path) -> None:
     (case / "case.toml").write_text(tomli_w.dumps(data))
 
 
+RADIUS = 11  # the radius column: the liquid's force on the bead follows it
+
+
 def _dump(path: Path) -> np.ndarray:
-    """Rows of one LIGGGHTS dump, sorted by id: id type x y z ... radius."""
+    """Rows of one LIGGGHTS dump, sorted by id: id type x y z ... radius fx fy fz."""
     lines = path.read_text().splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
-    width = len(lines[start - 1].split()) - 2  # "ITEM: ATOMS id type x ..."
+    names = lines[start - 1].split()[2:]  # "ITEM: ATOMS id type x ..."
+    assert names[:5] == ["id", "type", "x", "y", "z"] and names[RADIUS] == "radius", names
     rows = np.array([[float(v) for v in line.split()] for line in lines[start:]]).reshape(
-        -1, width)
+        -1, len(names))
     return rows[np.argsort(rows[:, 0])]
 
 
 def _mass(rows: np.ndarray) -> float:
-    return float(np.sum(RHO_P * 4.0 / 3.0 * np.pi * rows[:, -1] ** 3))
+    return float(np.sum(RHO_P * 4.0 / 3.0 * np.pi * rows[:, RADIUS] ** 3))
 
 
 def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tmp_path):
