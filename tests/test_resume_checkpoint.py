@@ -15,45 +15,37 @@ from pathlib import Path
 import numpy as np
 import pytest
 import tomli_w
+from resume_cases import (
+    CFD_DT,
+    CONTACT_FREE_FROM,
+    DEM_DT,
+    END,
+    INSERT,
+    N_PLANNED,
+    NUDGE,
+    RHO_P,
+    SAME_END,
+    STOP_AFTER,
+    contacts,
+    dump,
+    dumps,
+    mass,
+    nudged_resume,
+    same_run_case,
+    tiny_case,
+)
 from solver_processes import solver_processes
 
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.contracts import STATE_FILE
 from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
 
-N_PLANNED = 40
-END, INSERT, CFD_DT, DEM_DT = 0.4, 0.2, 1.0e-3, 2.0e-5
-RHO_P = 2500.0
-STOP_AFTER = 0.07  # s: mid-insertion (particles enter until 0.2 s), after a write time
+WHOLE = "FoamFile {}\ninternalField uniform 0;\n\n// " + "*" * 73 + " //\n"
 
 
-def _tiny_case(case: Path) -> None:
-    data = preset_data("settling")
-    data["particles"] = {"count": N_PLANNED, "density": RHO_P}
-    data["schedule"].update(end_time=END, insertion_duration=INSERT, insertion_depth=0.03)
-    # 6.25 particle diameters per cell: the pre-flight's Eq. 25 limit is 6
-    data["numerics"].update(write_interval=0.05, dump_interval=CFD_DT, cfd_dt=CFD_DT,
-                            mesh_size=0.0125, dem_dt=DEM_DT)
-    case.mkdir()
-    (case / "case.toml").write_text(tomli_w.dumps(data))
-
-
-RADIUS = 11  # the radius column: the liquid's force on the bead follows it
-
-
-def _dump(path: Path) -> np.ndarray:
-    """Rows of one LIGGGHTS dump, sorted by id: id type x y z ... radius fx fy fz."""
-    lines = path.read_text().splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
-    names = lines[start - 1].split()[2:]  # "ITEM: ATOMS id type x ..."
-    assert names[:5] == ["id", "type", "x", "y", "z"] and names[RADIUS] == "radius", names
-    rows = np.array([[float(v) for v in line.split()] for line in lines[start:]]).reshape(
-        -1, len(names))
-    return rows[np.argsort(rows[:, 0])]
-
-
-def _mass(rows: np.ndarray) -> float:
-    return float(np.sum(RHO_P * 4.0 / 3.0 * np.pi * rows[:, RADIUS] ** 3))
+def _field(path: Path, text: str = WHOLE) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
 
 
 def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tmp_path):
@@ -62,27 +54,31 @@ def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tm
     restart = tmp_path / "DEM" / "restart"
     restart.mkdir(parents=True)
     for t in ("0", "0.05", "0.1"):
-        (tmp_path / t).mkdir()
-        (tmp_path / t / "U").write_text("field")
+        _field(tmp_path / t / "U")
     (restart / "liggghts.restart.0.05").write_text("x")
     (restart / "liggghts.restart.0.15").write_text("x")  # fluid folder missing
     assert latest_checkpoint(tmp_path, 1) == "0.05"  # 0.1 has no DEM partner
     (restart / "liggghts.restart.0.1").write_text("x")
     assert latest_checkpoint(tmp_path, 1) == "0.1"
     for t in ("0", "0.05"):
-        (tmp_path / t / "p").write_text("field")
+        _field(tmp_path / t / "p")
     assert latest_checkpoint(tmp_path, 1) == "0.05"  # 0.1 lacks p: killed while writing
-    (tmp_path / "0.05" / "p").write_text("")  # ... and an empty file is no field either
+    _field(tmp_path / "0.05" / "p", "")  # ... and an empty file is no field either
     assert latest_checkpoint(tmp_path, 1) is None
     for t in ("0.05", "0.1"):
-        (tmp_path / t / "p").write_text("field")
+        _field(tmp_path / t / "p")
     assert latest_checkpoint(tmp_path, 1) == "0.1"
+    # killed mid-write: a field cut short (one that 0/ does not hold, phi), or uniform/time
+    for cut in (tmp_path / "0.1" / "phi", tmp_path / "0.1" / "uniform" / "time"):
+        _field(cut, WHOLE[:len(WHOLE) // 2])
+        assert latest_checkpoint(tmp_path, 1) == "0.05", cut
+        _field(cut)
+        assert latest_checkpoint(tmp_path, 1) == "0.1"
     (restart / "basset.0.05").write_text("x")  # Basset on: its histories are needed too
     assert latest_checkpoint(tmp_path, 1) == "0.05"
     for p in ("processor0", "processor1"):
         for t in ("0", "0.05", "0.15"):
-            (tmp_path / p / t).mkdir(parents=True)
-            (tmp_path / p / t / "U").write_text("field")
+            _field(tmp_path / p / t / "U")
     (tmp_path / "processor1" / "0.15" / "U").unlink()  # one rank did not finish writing
     assert latest_checkpoint(tmp_path, 2) == "0.05"
     with pytest.raises(CheckpointError, match="--np 2"):
@@ -111,7 +107,7 @@ def _start_and_signal(case: Path, n_procs: int, signum: int, after: float):
 @pytest.mark.solver
 def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
     case = tmp_path / "tiny"
-    _tiny_case(case)
+    tiny_case(case)
     cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "1"]
     log = case / "log.stirtankDemFoam"
     code, out = _start_and_signal(case, 1, signal.SIGUSR1, STOP_AFTER)
@@ -129,7 +125,7 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
     assert rows_before[-1, 0] == pytest.approx(t_stop) and 0 < n_stop < N_PLANNED
     step = round(t_stop / DEM_DT)
     dump_file = case / "DEM" / "post" / f"dump{step}.liggghts"
-    before = _dump(dump_file)
+    before = dump(dump_file)
     saved = dump_file.read_text()
     dump_file.unlink()  # the resumed run writes the dump of its first step again
 
@@ -141,11 +137,11 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
     assert report["core_seconds"] > first["core_seconds"]
 
     # the particles read back are the ones written: same ids, positions, sizes, mass
-    after = _dump(dump_file)
+    after = dump(dump_file)
     assert after.shape == before.shape == (n_stop, before.shape[1])
     np.testing.assert_array_equal(after[:, 0], before[:, 0])
     np.testing.assert_allclose(after[:, 2:5], before[:, 2:5], rtol=0, atol=1e-12)
-    assert _mass(after) == pytest.approx(_mass(before), rel=1e-12)
+    assert mass(after) == pytest.approx(mass(before), rel=1e-12)
     assert re.search(rf"^\s*{n_stop} atoms", (case / "log.liggghts").read_text(), re.M)
     assert saved.count("\n") == dump_file.read_text().count("\n")
 
@@ -163,9 +159,9 @@ def test_sigusr1_checkpoint_then_resume_keeps_particles_mass_and_time(tmp_path):
         first["solver_wall_time_s"] + report["segment_solver_wall_time_s"], abs=1e-3)
     # insertion went on from where it stopped to the planned count, nothing twice
     assert rows[-1, 1] == N_PLANNED and report["particles_final"] == N_PLANNED
-    final = _dump(case / "DEM" / "post" / f"dump{round(END / DEM_DT)}.liggghts")
+    final = dump(case / "DEM" / "post" / f"dump{round(END / DEM_DT)}.liggghts")
     assert sorted(final[:, 0]) == list(range(1, N_PLANNED + 1))
-    assert _mass(final) == pytest.approx(N_PLANNED * RHO_P * np.pi / 6 * 0.002**3, rel=1e-12)
+    assert mass(final) == pytest.approx(N_PLANNED * RHO_P * np.pi / 6 * 0.002**3, rel=1e-12)
 
     again = subprocess.run([*cmd, "--resume"], capture_output=True, text=True, check=False)
     assert again.returncode == 0 and "nothing to resume" in again.stdout
@@ -196,7 +192,7 @@ def test_results_are_never_lost_and_a_finished_run_can_be_extended(tmp_path):
     end_time continues the finished run with --resume; any other change is refused by
     name; --overwrite starts again from the written initial fields."""
     case = tmp_path / "tiny"
-    _tiny_case(case)
+    tiny_case(case)
     text = (case / "case.toml").read_text()
     text = re.sub(r"^end_time = .*$", "end_time = 0.1", text, flags=re.M)
     text = re.sub(r"^insertion_duration = .*$", "insertion_duration = 0.05", text, flags=re.M)
@@ -252,7 +248,7 @@ def test_every_stop_signal_checkpoints_and_records_interrupted(tmp_path, signum,
     """Ctrl-C, a scheduler's SIGTERM and SIGUSR1 end alike: checkpoint, `interrupted`
     with the time reached and the signal named, exit 4, and the run resumes."""
     case = tmp_path / "tiny"
-    _tiny_case(case)
+    tiny_case(case)
     code, out = _start_and_signal(case, n_procs, signum, STOP_AFTER)
     assert code == 4, out[-3000:]
     report = json.loads((case / "run.json").read_text())
@@ -287,7 +283,7 @@ def test_stop_signals_reaching_the_ranks_apart_stop_them_at_one_checkpoint(tmp_p
     interrupted, neither hung nor failed. With OpenFOAM's own handler, 6 of 10 runs
     signalled 0-15 ms apart hung and 3 failed in MPI's finalise."""
     case = tmp_path / "tiny"
-    _tiny_case(case)
+    tiny_case(case)
     cmd = [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "2"]
     log = case / "log.stirtankDemFoam"
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -322,7 +318,7 @@ LONG_END = 3.0  # s: long enough that a solver running on alone would reach the 
 @pytest.mark.solver
 def test_a_killed_run_leaves_a_heartbeat_and_resume_counts_its_wall_time(tmp_path):
     case = tmp_path / "tiny"
-    _tiny_case(case)
+    tiny_case(case)
     # long enough for a few heartbeats (one per progress line, every 5 s of wall time)
     (case / "case.toml").write_text(re.sub(r"^end_time = .*$", f"end_time = {LONG_END}",
                                            (case / "case.toml").read_text(), flags=re.M))
@@ -392,50 +388,6 @@ def test_a_field_the_schema_gained_at_its_default_is_no_change_on_resume(tmp_pat
 
 
 # a resumed run is the same run ------------------------------------------------------------
-SAME_END = 0.25  # s: the last batch enters at 0.181 s, every bead moves on for 0.07 s more
-NUDGE = 1e-17  # m: a few ulp of a bead's x (~2 cm), the round-off one bead may carry
-
-
-def _same_run_case(case: Path) -> None:
-    _tiny_case(case)
-    text = (case / "case.toml").read_text()
-    text = re.sub(r"^end_time = .*$", f"end_time = {SAME_END}", text, flags=re.M)
-    # batches at DEM steps 50 + 1000 k, each a dump step (dumps every 50 steps)
-    text = re.sub(r"^(insertion_duration = .*)$", r"\1\ninsertion_start = 0.001", text,
-                  flags=re.M)
-    # dumps that hold a double exactly: beads compared bit for bit
-    text = re.sub(r"^(dump_interval = .*)$", r"\1\ndump_digits = 17", text, flags=re.M)
-    (case / "case.toml").write_text(text)
-
-
-def _dumps(case: Path) -> dict[int, np.ndarray]:
-    out = {}
-    for f in (case / "DEM" / "post").glob("dump*.liggghts"):
-        out[int(f.name[4:-9])] = _dump(f)
-    return out
-
-
-def _nudged_resume(case: Path, n_procs: int, name: str) -> None:
-    """Continue ``case`` from checkpoint ``name`` as ``stirtank run --resume`` does, with
-    bead 1 moved by NUDGE in x as it is read back: the spread one round-off grows into."""
-    from stirtank_orchestrator.case.resume import prepare_resume
-    from stirtank_orchestrator.case_model import load
-    from stirtank_orchestrator.runner.checkpoint import prune_after
-    from stirtank_orchestrator.runner.local import MPI_ROOT_FLAGS, run_tool, solver_path
-
-    prune_after(case, name)
-    prepare_resume(case, load(case), name)
-    script = case / "in.liggghts.resume"
-    # (displace_atoms refuses a restart's per-atom state; LIGGGHTS prints the sum with 15
-    # digits, which rounds it by up to ~1e-17 m more: the same order)
-    script.write_text(script.read_text() + f"variable nudged equal x[1]+{NUDGE!r}\n"
-                      "set atom 1 x ${nudged}\n")
-    solver = str(solver_path())
-    args = ([solver] if n_procs == 1 else
-            ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), solver, "-parallel"])
-    run_tool(case, args, log_name="stirtankDemFoam.nudged")
-
-
 @pytest.mark.slow
 @pytest.mark.solver
 @pytest.mark.parametrize("n_procs", [1, 2])
@@ -449,25 +401,35 @@ def test_a_resumed_run_is_the_uninterrupted_run(tmp_path, n_procs):
     Measured: A-B 0 at np 1 and 2 (the resume is exact), B-C ~1.1e-17 m. Before the fixes,
     A-B was 4.7 mm (10-digit fields), then 1.7-4.7 um: the set-up after a restart summed
     the forces with the new fluid force where the running DEM had the old one, and d(eps)/dt
-    was reset on the first resumed step."""
+    was reset on the first resumed step.
+
+    Exact only with no contact in progress at the checkpoint: LIGGGHTS sets up again after
+    reading the restart and recomputes each contact's damping from the step's end velocity,
+    where the running DEM kept the force of its half-step velocity (velocity Verlet). A
+    contact across a stop-signal checkpoint then moves the beads by ~1e-7 m (measured at
+    np 1, stopped at 0.07 s: a collision is under way at DEM step 3500). Write-time
+    checkpoints set up in both runs (test_fault_kill). So the stop lands in a stretch with
+    no contact, and the test says so from A's dump of that step."""
     a, b = tmp_path / "a", tmp_path / "b"
-    _same_run_case(a)
-    _same_run_case(b)
+    same_run_case(a)
+    same_run_case(b)
     whole = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(a),
                             "--np", str(n_procs)], capture_output=True, text=True, check=False)
     assert whole.returncode == 0, whole.stdout[-2000:] + whole.stderr[-2000:]
-    code, out = _start_and_signal(b, n_procs, signal.SIGUSR1, STOP_AFTER)
+    code, out = _start_and_signal(b, n_procs, signal.SIGUSR1, CONTACT_FREE_FROM)
     assert code == 4, out[-3000:]
     name = f"{json.loads((b / 'run.json').read_text())['simulated_time']:g}"
+    at_stop = dumps(a)[round(float(name) / DEM_DT)]
+    assert contacts(at_stop) == 0, f"a contact is under way at the checkpoint {name} s"
     c = tmp_path / "c"
     shutil.copytree(b, c, symlinks=True)
     resumed = subprocess.run([sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(b),
                               "--np", str(n_procs), "--resume"], capture_output=True,
                              text=True, check=False)
     assert resumed.returncode == 0, resumed.stdout[-2000:] + resumed.stderr[-2000:]
-    _nudged_resume(c, n_procs, name)
+    nudged_resume(c, n_procs, name)
 
-    da, db, dc = _dumps(a), _dumps(b), _dumps(c)
+    da, db, dc = dumps(a), dumps(b), dumps(c)
     step_stop, step_end = round(float(name) / DEM_DT), round(SAME_END / DEM_DT)
     coupling = (a / "constant" / "couplingProperties").read_text()
     batch_steps = [int(s) for s in re.findall(r"^\s+step\s+(\d+);", coupling, re.M)]
