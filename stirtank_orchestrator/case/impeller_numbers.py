@@ -37,10 +37,20 @@ SLAB = 0.1
 _ROW = re.compile(r"^\s*([-\d.eE+]+)\s+\(([^)]*)\)")
 
 
+def _folder_time(name: str) -> float:
+    try:
+        return float(name)
+    except ValueError:
+        return float("inf")
+
+
 def torque_history(case: Path) -> tuple[np.ndarray, np.ndarray]:
     """Times (s or iterations) and the axial torque M_z [N m] from moment.dat."""
     rows: dict[float, float] = {}
-    for f in sorted((case / "postProcessing" / TORQUE_FUNCTION).glob("*/moment*.dat")):
+    # a resumed run starts a folder at its start time: later folders' rows replace the
+    # rows a stopped or killed segment wrote past its checkpoint (folders in time order)
+    files = (case / "postProcessing" / TORQUE_FUNCTION).glob("*/moment*.dat")
+    for f in sorted(files, key=lambda f: _folder_time(f.parent.name)):
         for line in f.read_text().splitlines():
             m = _ROW.match(line)
             if m:

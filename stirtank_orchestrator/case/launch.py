@@ -30,9 +30,8 @@ from stirtank_orchestrator.contracts import RUN_FILE
 from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
-    coupling_rows_until,
+    cut_logs_after,
     latest_checkpoint,
-    prepend_coupling_rows,
     prune_after,
 )
 from stirtank_orchestrator.runner.local import DivergenceError, ToolError, solver_path
@@ -127,8 +126,8 @@ def _run_locked(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
         report.update(status="failed", error=str(err))
         raise
     finally:
-        with stop_signals_held():  # coupling.dat and run.json are rewritten whole
-            _finish_report(case, report, previous, seg.progress, seg.history, t0)
+        with stop_signals_held():  # run.json is rewritten whole
+            _finish_report(case, report, previous, seg.progress, t0)
 
 
 @dataclass
@@ -139,7 +138,6 @@ class Segment:
     previous: dict[str, object]
     t0: float
     stage: list[str] = field(default_factory=lambda: ["the initial flow"])
-    history: tuple[str, list[str]] = ("", [])
     progress: Progress | None = None
     lock_fds: tuple[int, ...] = ()
     flow_donor: Path | None = None  # the case whose developed liquid flow this one takes
@@ -180,7 +178,7 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
         start = 0.0
     else:
         prune_after(case, start_name)
-        seg.history = coupling_rows_until(case, start_name)
+        cut_logs_after(case, start_name)  # the solver appends its rows to these
         prepare_resume(case, spec, start_name)
         report["initial_flow"] = seg.previous.get("initial_flow", {"method": "resumed"})
         if "forked_from" in seg.previous:  # where a forked member came from stays said
@@ -224,8 +222,9 @@ def _heartbeat_report(seg: Segment, progress: Progress | None) -> dict[str, obje
             time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
             "wall_time_s": wall + _num(earlier, "wall_time_s"),
             "core_seconds": wall * n_procs + _num(earlier, "core_seconds")}
-    if progress is not None:
+    if progress is not None:  # a kill leaves these: the next segment adds its own to them
         beat.update(simulated_time=progress.sim_time, steps=progress.steps,
+                    solver_wall_time_s=progress.elapsed + _num(earlier, "solver_wall_time_s"),
                     max_courant=max(progress.max_courant, _num(earlier, "max_courant")))
     return beat
 
@@ -248,11 +247,21 @@ def _num(data: dict[str, object], key: str) -> float:
     return float(value) if isinstance(value, (int, float)) else 0.0
 
 
+def _steps(report: dict[str, object], rows: list[dict[str, float]], counted: int) -> int:
+    """The run's coupling steps: the log's rows after where it began (a fork starts with
+    its parent's rows up to the fork); ``counted`` where there is no coupling log."""
+    if not rows:
+        return counted
+    forked = report.get("forked_from")
+    origin = float(forked.get("time", 0.0)) if isinstance(forked, dict) else 0.0
+    return sum(r["time"] > origin * (1 + 1e-12) for r in rows)
+
+
 def _finish_report(case: Path, report: dict[str, object], previous: dict[str, object],
-                   progress: Progress | None, history: tuple[str, list[str]],
-                   t0: float) -> None:
-    """run.json: what this segment reached; cost summed with the segments it continues."""
-    prepend_coupling_rows(case, *history)
+                   progress: Progress | None, t0: float) -> None:
+    """run.json: what this segment reached; cost summed with the segments it continues.
+    Steps are the coupling log's rows (the whole history: a killed segment's steps after
+    its checkpoint were done again); wall and core seconds count every segment's."""
     rows = read_coupling_log(case / "postProcessing" / "coupling.dat")
     wall = time.perf_counter() - t0
     n_procs = int(_num(report, "n_procs"))
@@ -260,7 +269,7 @@ def _finish_report(case: Path, report: dict[str, object], previous: dict[str, ob
     if progress is not None:
         report["simulated_time"] = max(progress.sim_time, _num(report, "simulated_time"))
         # steps and solver wall time over every segment, this segment's beside them
-        report.update(steps=progress.steps + int(_num(earlier, "steps")),
+        report.update(steps=_steps(report, rows, progress.steps + int(_num(earlier, "steps"))),
                       solver_wall_time_s=progress.elapsed + _num(earlier, "solver_wall_time_s"),
                       segment_steps=progress.steps, segment_solver_wall_time_s=progress.elapsed,
                       max_courant=max(progress.max_courant, _num(earlier, "max_courant")))

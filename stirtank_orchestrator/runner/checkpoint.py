@@ -74,15 +74,37 @@ def is_coupled(case: Path) -> bool:
     return (case / "constant" / "couplingProperties").is_file()
 
 
+#: the divider OpenFOAM writes last in every field and dictionary file (ASCII and binary)
+_END_DIVIDER = b"// " + b"*" * 73 + b" //"
+
+
+def written_whole(path: Path) -> bool:
+    """OpenFOAM finished writing ``path``: it ends with the closing divider (a job killed
+    mid-write leaves a file cut anywhere, often far past its header). The case writes
+    uncompressed; a compressed file (a user's controlDict) counts when it is not empty."""
+    try:
+        size = path.stat().st_size
+        with path.open("rb") as f:
+            f.seek(max(0, size - 200))
+            tail = f.read()
+    except OSError:
+        return False
+    if path.suffix == ".gz":
+        return size > 0
+    return tail.rstrip().endswith(_END_DIVIDER)
+
+
 def _complete(folder: Path, name: str) -> bool:
-    """The time folder ``name`` holds every field of the initial one, none of them empty
-    (a job killed while the solver wrote it leaves some out)."""
+    """The time folder ``name`` holds every field of the initial one, and every file in it
+    (``uniform/`` too) was written to its end: a job killed while the solver wrote it
+    leaves files out, empty, or cut short."""
     first = min(time_folders(folder).items(), key=lambda kv: kv[1], default=None)
     if first is None:
         return False
     fields = [f.name for f in (folder / first[0]).iterdir() if f.is_file()]
-    return all((folder / name / f).is_file() and (folder / name / f).stat().st_size > 0
-               for f in fields)
+    here = folder / name
+    return all((here / f).is_file() for f in fields) and \
+        all(written_whole(f) for f in here.rglob("*") if f.is_file())
 
 
 def _fluid_times(case: Path, n_procs: int) -> tuple[dict[str, float], list[Path]]:
@@ -184,29 +206,53 @@ def clear_results(case: Path) -> None:
     (case / COUPLING_LOG).unlink(missing_ok=True)
 
 
-def coupling_rows_until(case: Path, name: str) -> tuple[str, list[str]]:
-    """(header, rows up to and including time ``name``) of the coupling log."""
-    path = case / COUPLING_LOG
-    if not path.is_file():
-        return "", []
-    lines = path.read_text().splitlines()
-    header = lines[0] if lines and lines[0].startswith("#") else ""
-    t0 = float(name)
-    rows = []
-    for line in lines[1 if header else 0:]:
+#: the solver's logs of one row per step (time first): a resumed or forked run appends
+LOGS = (COUPLING_LOG, Path("postProcessing") / "particleForces.dat")
+
+
+def _lines_until(path: Path, t0: float) -> list[str]:
+    """The header lines (``#``) and the rows of a log up to and including time ``t0``."""
+    kept = []
+    for line in path.read_text().splitlines():
         parts = line.split()
-        if parts and _as_time(parts[0]) is not None and float(parts[0]) <= t0 * (1 + 1e-12):
-            rows.append(line)
-    return header, rows
+        if line.startswith("#"):
+            kept.append(line)
+        elif parts and _as_time(parts[0]) is not None and \
+                float(parts[0]) <= t0 * (1 + 1e-12):
+            kept.append(line)
+    return kept
 
 
-def prepend_coupling_rows(case: Path, header: str, rows: list[str]) -> None:
-    """After a resumed run: the log holds the whole history, earlier segment first."""
-    if not rows:
-        return
-    path = case / COUPLING_LOG
-    new = path.read_text().splitlines() if path.is_file() else []
-    if new and new[0].startswith("#"):
-        header, new = new[0], new[1:]
+def _write_lines(path: Path, lines: list[str]) -> None:
+    """Whole or not at all: a kill mid-write must not cut the history short."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("\n".join(([header] if header else []) + rows + new) + "\n")
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text("".join(line + "\n" for line in lines))
+    tmp.replace(path)
+
+
+def cut_logs_after(case: Path, name: str) -> None:
+    """Before a resume from checkpoint ``name``: the logs keep their rows up to it (the
+    solver appends from there), dropping what a stopped or killed segment wrote later.
+    The function objects' files (``postProcessing/<function>/<start time>/*.dat``, the
+    impeller torque) are cut the same way; the resumed run starts a folder of its own."""
+    t0 = float(name)
+    for log in LOGS:
+        if (case / log).is_file():
+            _write_lines(case / log, _lines_until(case / log, t0))
+    for function in (case / "postProcessing").glob("*"):
+        for start, t in time_folders(function).items():
+            if t > t0 * (1 + 1e-12):
+                shutil.rmtree(function / start)
+                continue
+            for f in (function / start).glob("*.dat"):
+                kept = _lines_until(f, t0)
+                if len(kept) < len(f.read_text().splitlines()):
+                    _write_lines(f, kept)
+
+
+def copy_logs_until(parent: Path, member: Path, name: str) -> None:
+    """A fork's logs start as the parent's up to the fork time ``name``."""
+    for log in LOGS:
+        if (parent / log).is_file():
+            _write_lines(member / log, _lines_until(parent / log, float(name)))

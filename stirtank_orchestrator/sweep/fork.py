@@ -34,9 +34,8 @@ from stirtank_orchestrator.geometry.tank import TankGeometry
 from stirtank_orchestrator.runner.checkpoint import (
     RESTART_DIR,
     RESTART_PREFIX,
-    coupling_rows_until,
+    copy_logs_until,
     latest_checkpoint,
-    prepend_coupling_rows,
     processor_dirs,
     time_folders,
 )
@@ -144,7 +143,7 @@ def _set_shaft_omega(folder: Path, omega: float) -> None:
 def _copy_logs(parent: Path, member: Path, name: str) -> None:
     """The coupling log up to the fork: the member's run.json counts beads over its own
     history, and its heartbeat reads the log's last row."""
-    prepend_coupling_rows(member, *coupling_rows_until(parent, name))
+    copy_logs_until(parent, member, name)
 
 
 def fork_case(parent: Path, member: Path, spec: CaseSpec, n_procs: int,

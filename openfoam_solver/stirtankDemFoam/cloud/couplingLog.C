@@ -9,16 +9,39 @@
 namespace
 {
 
-Foam::autoPtr<Foam::OFstream> openLog(const Foam::Time& runTime, const Foam::word& name)
+//- Open a log of the master rank. A run that starts after t = 0 (a resume or
+//  a fork) appends: the rows before its start time, cut to the checkpoint by
+//  the Python side, stay, so the file holds the whole history even when the
+//  job is killed before it ends. hasHeader: the file already has its rows.
+Foam::autoPtr<Foam::OFstream> openLog
+(
+    const Foam::Time& runTime,
+    const Foam::word& name,
+    bool& hasHeader
+)
 {
+    hasHeader = false;
     if (!Foam::Pstream::master())
     {
         return nullptr;
     }
     const Foam::fileName dir(runTime.globalPath()/"postProcessing");
     Foam::mkDir(dir);
-    Foam::autoPtr<Foam::OFstream> os(new Foam::OFstream(dir/name));
+    const Foam::fileName file(dir/name);
+    const bool append = runTime.startTime().value() > 0 && Foam::fileSize(file) > 0;
+    Foam::autoPtr<Foam::OFstream> os
+    (
+        new Foam::OFstream
+        (
+            file,
+            Foam::IOstream::ASCII,
+            Foam::IOstream::currentVersion,
+            Foam::IOstream::UNCOMPRESSED,
+            append
+        )
+    );
     os().precision(12);
+    hasHeader = append;
     return os;
 }
 
@@ -27,9 +50,11 @@ Foam::autoPtr<Foam::OFstream> openLog(const Foam::Time& runTime, const Foam::wor
 
 Foam::couplingLog::couplingLog(const Time& runTime)
 :
-    os_(openLog(runTime, "coupling.dat"))
+    os_(nullptr)
 {
-    if (os_.valid())
+    bool hasHeader = false;
+    os_ = openLog(runTime, "coupling.dat", hasHeader);
+    if (os_.valid() && !hasHeader)
     {
         os_()
             << "# time nParticles nLost nNonFinite minVoidfractionRaw"
@@ -72,9 +97,11 @@ Foam::particleForceLog::particleForceLog
     const wordList& modelNames
 )
 :
-    os_(openLog(runTime, "particleForces.dat"))
+    os_(nullptr)
 {
-    if (os_.valid())
+    bool hasHeader = false;
+    os_ = openLog(runTime, "particleForces.dat", hasHeader);
+    if (os_.valid() && !hasHeader)
     {
         OFstream& os = os_();
         os  << "# time id x y z Ufx Ufy Ufz vx vy vz omegax omegay omegaz"
