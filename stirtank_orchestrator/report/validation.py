@@ -174,8 +174,7 @@ def _fmt(v: Any) -> str:
 
 def _floor_line(f: dict[str, Any] | None) -> str:
     if not f:
-        return "Cost floor (DEM alone, CFD alone): not measured (`python -m " \
-            "stirtank_orchestrator.case.floor CASE`)."
+        return "Cost floor (DEM alone, CFD alone): not measured (`stirtank bench floor CASE`)."
     return (f"Cost floor over {f['coupling_steps']} coupling steps after t = "
             f"{f['checkpoint']:g} s at np {f['n_procs']} (s per step): coupled "
             f"{f['coupled_s_per_step']:.3g}, LIGGGHTS alone "
@@ -322,7 +321,11 @@ def _member_done(case: Path, forked: bool) -> bool:
 
 def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
     """Each complete member not recorded yet (all with --overwrite), then the study."""
-    from stirtank_orchestrator.report.study import write_rpm_study, write_table8_study
+    from stirtank_orchestrator.report.study import (
+        FROM_REST,
+        write_rpm_study,
+        write_table8_study,
+    )
 
     manifest = json.loads((sweep / SWEEP_FILE).read_text())
     for m in manifest.get("members", []):
@@ -334,5 +337,8 @@ def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
         click.echo(f"wrote {path}")
     if manifest.get("name") == "thesis-table8":
         click.echo(f"wrote {write_table8_study(out)}")
+        if out.name == FROM_REST and (out.parent / "summary.json").is_file():
+            # the forked members' study beside it: its fork check pairs them with these
+            click.echo(f"wrote {write_table8_study(out.parent)}")
     elif manifest.get("name") == "thesis-rpm":  # OUT is one force set's folder
         click.echo(f"wrote {write_rpm_study(out.parent)}")
