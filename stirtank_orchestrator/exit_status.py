@@ -83,8 +83,12 @@ def status_of(exc: BaseException) -> tuple[ExitStatus, str]:
     if isinstance(exc, OSError):
         where = f"{exc.filename}: " if exc.filename else ""
         hint = _OS_HINTS.get(exc.errno or 0)
-        return ExitStatus.BAD_INPUT, (f"error: {where}{exc.strerror or exc}"
-                                      + (f"; hint: {hint}" if hint else ""))
+        # a folder the user named that cannot be written is refused input; a disk that
+        # fills on the way is a failure of the step that was writing
+        status = ExitStatus.FAILED if exc.errno in (errno.ENOSPC, errno.EDQUOT) else \
+            ExitStatus.BAD_INPUT
+        return status, (f"error: {where}{exc.strerror or exc}"
+                        + (f"; hint: {hint}" if hint else ""))
     return ExitStatus.FAILED, (f"error: internal error: {type(exc).__name__}: {exc} (run again "
                                "with STIRTANK_DEBUG=1 for the traceback, and please report it)")
 

@@ -74,6 +74,9 @@ def test_system_faults_name_the_path_and_the_cause():
     status, line = status_of(OSError(errno.EROFS, "Read-only file system", "/ro/case"))
     assert status == ExitStatus.BAD_INPUT
     assert "/ro/case" in line and "read-only" in line
+    # a disk that fills on the way is the step's failure, not the user's input
+    status, line = status_of(OSError(errno.ENOSPC, "No space left on device", "/d/run.json"))
+    assert status == ExitStatus.FAILED and "/d/run.json" in line and "disk is full" in line
     status, line = status_of(UnicodeDecodeError("utf-8", b"\xff", 0, 1, "invalid start byte"))
     assert status == ExitStatus.BAD_INPUT and "UTF-8" in line
     status, line = status_of(KeyError("U"))

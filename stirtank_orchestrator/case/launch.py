@@ -34,6 +34,12 @@ from stirtank_orchestrator.runner.checkpoint import (
     latest_checkpoint,
     prune_after,
 )
+from stirtank_orchestrator.runner.disk import (
+    RESERVE_FILE,
+    is_no_space,
+    keep_reserve,
+    release_reserve,
+)
 from stirtank_orchestrator.runner.local import DivergenceError, ToolError, solver_path
 from stirtank_orchestrator.runner.lock import case_lock
 from stirtank_orchestrator.runner.progress import Progress, read_coupling_log
@@ -112,6 +118,7 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
 def _run_locked(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None],
                 start_name: str | None, seg: Segment) -> dict[str, object]:
     report, previous, t0 = seg.report, seg.previous, seg.t0
+    keep_reserve(case)
     try:
         with stop_signals_interrupt(seg.stage):
             _write_run(case, _heartbeat_report(seg, None))
@@ -128,6 +135,7 @@ def _run_locked(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
     finally:
         with stop_signals_held():  # run.json is rewritten whole
             _finish_report(case, report, previous, seg.progress, t0)
+            release_reserve(case)
 
 
 @dataclass
@@ -237,8 +245,17 @@ def _continues(report: dict[str, object]) -> bool:
 
 
 def _write_run(case: Path, report: dict[str, object]) -> None:
+    """Whole or not at all; on a full disk the run's reserve makes room for it."""
     tmp = case / (RUN_FILE + ".tmp")
-    tmp.write_text(json.dumps(report, indent=2))
+    text = json.dumps(report, indent=2)
+    try:
+        tmp.write_text(text)
+    except OSError as err:
+        tmp.unlink(missing_ok=True)
+        if not is_no_space(err) or not (case / RESERVE_FILE).is_file():
+            raise
+        release_reserve(case)
+        tmp.write_text(text)
     tmp.replace(case / RUN_FILE)
 
 

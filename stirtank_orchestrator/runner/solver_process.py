@@ -7,6 +7,7 @@ way, and the spin-up's module must not import the module that runs the whole cas
 
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import time
@@ -14,6 +15,8 @@ from collections.abc import Callable
 from pathlib import Path
 
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE
+from stirtank_orchestrator.runner.checkpoint import latest_checkpoint
+from stirtank_orchestrator.runner.disk import disk_full_error, is_full, is_no_space
 from stirtank_orchestrator.runner.local import (
     ToolError,
     divergence_error,
@@ -71,14 +74,24 @@ def run_logged(case: Path, app: str, n_procs: int, end: float,
         last = 0.0
         while proc.poll() is None:
             time.sleep(0.5)
-            progress.update(log)
-            if time.perf_counter() - last >= PROGRESS_EVERY:
-                line = progress.fresh_line()
-                if line is not None:
-                    echo("  " + line)
-                last = time.perf_counter()
-                if heartbeat is not None:
-                    heartbeat(progress)
+            try:
+                progress.update(log)
+                full = is_full(case)
+                if not full and time.perf_counter() - last >= PROGRESS_EVERY:
+                    line = progress.fresh_line()
+                    if line is not None:
+                        echo("  " + line)
+                    last = time.perf_counter()
+                    if heartbeat is not None:
+                        heartbeat(progress)
+            except OSError as err:
+                if not is_no_space(err):
+                    raise
+                full = True
+            if full:  # its writes are failing: every later checkpoint would be cut short
+                _stop_now(proc)
+                raise disk_full_error(case, progress.sim_time,
+                                      latest_checkpoint(case, n_procs))
     progress.update(log)
     line = progress.fresh_line()
     if line is not None:  # the last line once, not again when nothing moved since
@@ -95,3 +108,18 @@ def run_logged(case: Path, app: str, n_procs: int, end: float,
         raise ToolError(f"{Path(app).name} failed with status {proc.returncode}; log {log}:"
                         f"\n{tail}")
     return progress
+
+
+def _stop_now(proc: subprocess.Popen[bytes]) -> None:
+    """End the solver without a checkpoint (there is no room for one): mpirun passes
+    SIGTERM to the ranks; whatever is left after 10 s is killed."""
+    for sig, wait in ((signal.SIGTERM, 10.0), (signal.SIGKILL, 30.0)):
+        try:
+            os.killpg(proc.pid, sig)
+        except ProcessLookupError:
+            break
+        try:
+            proc.wait(timeout=wait)
+            break
+        except subprocess.TimeoutExpired:
+            continue
