@@ -4,6 +4,7 @@ limit, writes nothing, and no traceback reaches the screen."""
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import pytest
@@ -75,21 +76,26 @@ OPTION_CASES = [
 ]
 
 
-def _files(folder: Path) -> list[str]:
-    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*"))
+def _files(folder: Path) -> dict[str, str]:
+    """Every path under ``folder`` with its content's SHA-256 (folders: "dir"): a refusal
+    leaves names and contents as they were."""
+    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+            if p.is_file() else "dir" for p in sorted(folder.rglob("*"))}
 
 
+@pytest.mark.parametrize("command", ["check", "mesh", "run"])
 @pytest.mark.parametrize(("text", "key", "limit"), CASE_FILE_CASES,
                          ids=[c[1] + ":" + c[0].split("\n")[-1] for c in CASE_FILE_CASES])
-def test_bad_case_file_is_refused_naming_key_and_limit(tmp_path, text, key, limit):
+def test_bad_case_file_is_refused_naming_key_and_limit(tmp_path, text, key, limit, command):
     (tmp_path / "case.toml").write_text(f'name = "walk"\n{text}\n')
-    result = CliRunner().invoke(main, ["check", str(tmp_path)])
+    before = _files(tmp_path)
+    result = CliRunner().invoke(main, [command, str(tmp_path)])
     out = result.output
     assert result.exit_code == 2, out
     assert isinstance(result.exception, SystemExit), result.exception  # no traceback
     assert f"{key} = " in out and limit in out, out
     assert "allowed:" in out or "exactly one" in out
-    assert _files(tmp_path) == ["case.toml"]
+    assert _files(tmp_path) == before
 
 
 @pytest.mark.parametrize(("argv", "option"), OPTION_CASES,
