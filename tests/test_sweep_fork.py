@@ -195,19 +195,21 @@ def test_a_member_the_restart_cannot_take_starts_from_rest_and_says_why(tmp_path
     ('[fork]\ntime = 7.1\n', r"\[fork\] takes parent"),
     ('[fork]\nparent = "p"\n[stop]\nSI = -1\n', r"stop\.SI = -1: allowed a number"),
     ('[fork]\nparent = "p"\n[stop]\nmin_time = 3\nmax_time = 2\n', r"min_time = 3 is after"),
+    ('[fork]\nparent = "p"\n[stop]\nmin_n_eff = 1\n', r"stop\.min_n_eff = 1: allowed"),
 ])
 def test_a_bad_fork_or_stop_table_is_refused_naming_the_key(tmp_path, extra, match):
     with pytest.raises(SweepError, match=match):
         load_sweep(str(_sweep_file(tmp_path, extra)))
 
 
-STOP = {"min_time": 1.0, "max_time": 3.0, "step": 0.5, "targets": {"SI": 0.03, "DI": 0.05}}
+STOP = {"min_time": 1.0, "max_time": 3.0, "step": 0.5, "targets": {"SI": 0.03, "DI": 0.05},
+        "min_n_eff": 5.0}
 
 
-def _results(steady: bool, hw_si: float, hw_di: float) -> dict:
+def _results(steady: bool, hw_si: float, hw_di: float, n_eff: float = 8.0) -> dict:
     return {"steady_state": {"steady": steady, "t_start": 7.5},
-            "uncertainty": {"SI": {"half_width": hw_si, "mean": 0.9},
-                            "DI": {"half_width": hw_di, "mean": 0.2}}}
+            "uncertainty": {"SI": {"half_width": hw_si, "mean": 0.9, "n_eff": n_eff},
+                            "DI": {"half_width": hw_di, "mean": 0.2, "n_eff": n_eff}}}
 
 
 def test_the_stop_rule_waits_for_min_time_steadiness_and_both_targets_or_the_cap():
@@ -215,6 +217,8 @@ def test_the_stop_rule_waits_for_min_time_steadiness_and_both_targets_or_the_cap
     assert not verdict(_results(True, 0.01, 0.01), STOP, 7.1, 7.6)["done"]  # before min
     assert not verdict(_results(False, 0.01, 0.01), STOP, 7.1, 8.6)["done"]  # not steady
     assert not verdict(_results(True, 0.01, 0.06), STOP, 7.1, 8.6)["done"]  # DI too wide
+    few = verdict(_results(True, 0.01, 0.01, n_eff=2.8), STOP, 7.1, 8.6)  # tau not known
+    assert not few["done"] and "n_eff < 5" in few["reason"]
     cap = verdict(_results(True, 0.01, 0.06), STOP, 7.1, 10.1)
     assert cap["done"] and cap["reason"] == "cap reached"
     assert next_end_time(8.1, STOP, 7.1) == pytest.approx(8.6)

@@ -5,7 +5,10 @@ indexes' correlation are its own, and the study needs each mean to a stated prec
 (to tell the sign of a change from the base) at the least cost. After each stretch the
 member is post-processed with the MSER window (``ert.steady.mser_steady_state``): it
 stops when the window is steady, ``min_time`` has passed since the fork and both 95 %
-half-widths are at most their targets, or when ``max_time`` has passed (the cap). Every
+half-widths are at most their targets, each over at least ``min_n_eff`` correlation times
+(with fewer, the correlation time itself is too uncertain: Table 8's forked 2B gave
+DI +- 0.263, 0.008 and 0.054 at three judgements 0.5 s apart, the last at n_eff 2.8),
+or when ``max_time`` has passed (the cap). Every
 judgement is appended to the member's ``stop.json``: the report splits its cost from it.
 """
 
@@ -44,18 +47,24 @@ def verdict(results: dict[str, Any], stop: dict[str, Any], t_fork: float,
     """The stop rule on one post-processing result (see the module's docstring)."""
     ss, u = results["steady_state"], results["uncertainty"]
     hw = {k: float(u[k]["half_width"]) for k in ("SI", "DI")}
+    n_eff = {k: float(u[k].get("n_eff", float("inf"))) for k in hw}
     elapsed = end_time - t_fork
-    met = bool(ss["steady"]) and all(hw[k] <= float(stop["targets"][k]) for k in hw)
+    few = [k for k in hw if n_eff[k] < float(stop.get("min_n_eff", 0.0))]
+    met = bool(ss["steady"]) and not few and all(hw[k] <= float(stop["targets"][k])
+                                                 for k in hw)
     if met and elapsed >= float(stop["min_time"]) - TIME_EPS:
         reason = "half-widths met the targets"
     elif elapsed >= float(stop["max_time"]) - TIME_EPS:
         reason = "cap reached"
     else:
         reason = ""
+    waiting = (f"too few correlation times in the window ({', '.join(few)}: n_eff < "
+               f"{float(stop['min_n_eff']):g})") if few and ss["steady"] else \
+        "a half-width is wider than its target"
     return {"end_time": end_time, "since_fork": elapsed, "steady": bool(ss["steady"]),
-            "window_start": float(ss["t_start"]), "half_widths": hw,
+            "window_start": float(ss["t_start"]), "half_widths": hw, "n_eff": n_eff,
             "means": {k: float(u[k]["mean"]) for k in hw}, "done": bool(reason),
-            "reason": reason or "a half-width is wider than its target"}
+            "reason": reason or waiting}
 
 
 def judge(case: Path, stop: dict[str, Any], t_fork: float, log: Any) -> dict[str, Any]:

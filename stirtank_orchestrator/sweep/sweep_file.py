@@ -27,6 +27,9 @@ A sweep file (TOML)::
     step = 0.5                         # simulated s added while a half-width is wide
     SI = 0.03                          # 95 % half-width targets of the means
     DI = 0.05
+    min_n_eff = 5                      # and each mean over at least this many
+                                       # correlation times (a shorter series' tau is
+                                       # too uncertain for its half-width to count)
     flow_from = "runs/spinup"          # optional: the liquid flow of members from rest
 
 Keys are the case file's dotted paths (``models.drag``, ``impeller.rpm``,
@@ -94,13 +97,15 @@ class Sweep:
 
 @dataclass(frozen=True)
 class StopRule:
-    """When a forked member has averaged enough: both half-widths at most their targets
-    after ``min_time``, or ``max_time`` of simulated time after the fork."""
+    """When a forked member has averaged enough: both half-widths at most their targets,
+    each over at least ``min_n_eff`` correlation times, after ``min_time``; or
+    ``max_time`` of simulated time after the fork."""
 
     min_time: float = 1.5
     max_time: float = 3.0
     step: float = 0.5
     targets: dict[str, float] = field(default_factory=lambda: {"SI": 0.03, "DI": 0.05})
+    min_n_eff: float = 5.0
 
 
 @dataclass(frozen=True)
@@ -215,8 +220,10 @@ def _fork_plan(raw: dict[str, Any], source: Path) -> ForkPlan | None:
     if not isinstance(fork, dict) or set(fork) - {"parent", "time"} or "parent" not in fork:
         raise SweepError(f"{source}: [fork] takes parent = \"run folder\" and optionally "
                          "time = <checkpoint s>")
-    if not isinstance(stop, dict) or set(stop) - {"min_time", "max_time", "step", "SI", "DI"}:
-        raise SweepError(f"{source}: [stop] takes min_time, max_time, step, SI, DI")
+    keys = {"min_time", "max_time", "step", "SI", "DI", "min_n_eff"}
+    if not isinstance(stop, dict) or set(stop) - keys:
+        raise SweepError(f"{source}: [stop] takes min_time, max_time, step, SI, DI, "
+                         "min_n_eff")
     parent = (source.parent / str(fork["parent"])).resolve()
     default = StopRule()
     rule = StopRule(
@@ -224,7 +231,8 @@ def _fork_plan(raw: dict[str, Any], source: Path) -> ForkPlan | None:
         max_time=_number(stop, "max_time", "stop", default.max_time, 0, 100.0) or 0.0,
         step=_number(stop, "step", "stop", default.step, 0, 100.0) or 0.0,
         targets={k: _number(stop, k, "stop", default.targets[k], 0, 1.0) or 0.0
-                 for k in ("SI", "DI")})
+                 for k in ("SI", "DI")},
+        min_n_eff=_number(stop, "min_n_eff", "stop", default.min_n_eff, 2.0, 1e4) or 2.0)
     if rule.min_time > rule.max_time:
         raise SweepError(f"stop.min_time = {rule.min_time:g} is after stop.max_time = "
                          f"{rule.max_time:g}; allowed: min_time <= max_time")
