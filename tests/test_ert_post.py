@@ -290,3 +290,21 @@ def test_a_binary_dump_is_named_with_the_fix_and_a_truncated_results_file_too(tm
     with pytest.raises(BadInput, match=r"results.h5: damaged, not a readable HDF5 file.*"
                                        r"hint: stirtank post"):
         read_results(h5)
+
+
+def test_no_window_reaches_back_into_the_insertion(tmp_path):
+    """Beads still entering are no suspension: 12 frames every 0.05 s, the last bead in at
+    0.3 s (frame 6 of 12), a 10-frame window that cannot fit after it. Not steady, and its
+    window is the 7 frames from 0.3 s on, not the last 10 (which start at 0.15 s)."""
+    case = "[schedule]\ninsertion_duration = 0.3\nend_time = 2.0\n"
+    run = make_run(tmp_path, n_frames=12, settled=0, case=case)
+    res = post_process(run, PostOptions(virtual_ert=False, n_window=10), comm=None)
+    ss, t = res["steady_state"], res["frames"]["time"]
+    assert ss["insertion_end"] == pytest.approx(0.3)
+    assert not ss["steady"]
+    assert t[ss["start"]] == pytest.approx(0.3) and ss["n_frames"] == 7
+    # with every frame before the last bead is in, the record is judged whole, not steady
+    early = make_run(tmp_path / "early", n_frames=5, settled=0,
+                     case="[schedule]\ninsertion_duration = 1.0\nend_time = 2.0\n")
+    res = post_process(early, PostOptions(virtual_ert=False, n_window=2), comm=None)
+    assert not res["steady_state"]["steady"] and res["steady_state"]["start"] >= 0

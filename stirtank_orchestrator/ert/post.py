@@ -19,7 +19,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -353,6 +353,14 @@ def _experiment(results: dict[str, Any], rpm: int) -> dict[str, Any] | None:
     return comp
 
 
+def _insertion_end(case: RunCase) -> float | None:
+    """When the last bead is in (s), from the case file; None without one."""
+    if case.spec is None:
+        return None
+    sch = case.spec.schedule
+    return float(sch.insertion_start + sch.insertion_duration)
+
+
 def assemble(
     merged: list[tuple[int, dict[str, Any]]],
     files: Sequence[str],
@@ -371,10 +379,18 @@ def assemble(
     per = [mixing_indexes(x, xt) for x in X]
     series = {k: np.array([p[k] for p in per]) for k in INDEX_NAMES}
     rule = mser_steady_state if options.steady_rule == "mser" else detect_steady_state
+    # no window, steady or not, reaches back into the insertion: beads still entering
+    # are not a suspension (a record with no frame after it is judged whole, not steady)
+    ends = _insertion_end(case)
+    first = int(np.searchsorted(times, ends - 1e-9)) if ends is not None else 0
+    during = times.size - first < 2  # (almost) every frame is before the last bead is in
+    first = 0 if during else first
     ss = rule(
-        times, {"SI": series["SI"], "DI": series["DI"]},
+        times[first:], {"SI": series["SI"][first:], "DI": series["DI"][first:]},
         n_window=options.n_window, drift_tol=options.drift_tol,
     )
+    ss = replace(ss, start=ss.start + first, stop=ss.stop + first,
+                 steady=ss.steady and not during)
     win = slice(ss.start, ss.stop)
     avg = time_averaged_indexes(X[win], xt, times=times[win])
     results: dict[str, Any] = {
@@ -391,7 +407,7 @@ def assemble(
             "X": X,
             "indexes": series,
         },
-        "steady_state": ss.to_mapping(),
+        "steady_state": {**ss.to_mapping(), "insertion_end": ends},
         "uncertainty": _uncertainty(times, series, win),
         "average": {
             "n_frames": avg["n_frames"],
@@ -475,7 +491,9 @@ def summary_text(results: Mapping[str, Any]) -> str:
         *([f"times: timestep × {results['dem_dt']['value']:.6g} s "
            f"({results['dem_dt']['source']})"] if "dem_dt" in results else []),
         f"steady: {ss['steady']} from t = {ss['t_start']:.4g} s to {ss['t_end']:.4g} s "
-        f"({ss['n_frames']} frames; test: {_steady_test(results)})",
+        f"({ss['n_frames']} frames; test: {_steady_test(results)})"
+        + (f"; the last bead was in at t = {ss['insertion_end']:.4g} s, no window starts "
+           "before" if ss.get("insertion_end") is not None else ""),
         "index        mean-of-frames ± std    index-of-mean",
     ]
     tail = _uncertainty_line(results)
