@@ -10,7 +10,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${STIRTANK_BUILD:-$ROOT/build}"
 SRC_PARENT="$BUILD/openfoam-src"
 FOAM_SRC_DIR="$SRC_PARENT/OpenFOAM-v1912"
-PACKAGES=(openfoam libopenfoam liggghts libliggghts-dev libopenmpi-dev openmpi-bin gmsh m4 g++ make flex libglu1-mesa libxcursor1 libxft2 libxinerama1 libegl1 libegl-mesa0 libgl1-mesa-dri slurm-wlm munge chromium)
+PACKAGES=(openfoam libopenfoam liggghts libliggghts-dev libopenmpi-dev openmpi-bin gmsh m4 g++ make flex libglu1-mesa libxcursor1 libxft2 libxinerama1 libegl1 libegl-mesa0 libgl1-mesa-dri slurm-wlm munge iproute2 chromium)
 SRC_SUBSET=(META-INFO etc bin wmake
   src/OpenFOAM src/OSspecific src/finiteVolume src/meshTools src/TurbulenceModels
   src/transportModels src/fvOptions src/sampling src/dynamicMesh src/dynamicFvMesh
