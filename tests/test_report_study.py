@@ -99,3 +99,21 @@ def test_the_rpm_study_gathers_each_force_sets_speeds(tmp_path):
     assert [p["rpm"] for p in study["force_sets"]["1C"]["points"]] == [450.0, 550.0]
     assert study["thesis"]["max_SI"] == 0.979
     assert (tmp_path / "si_di_vs_rpm.png").is_file()
+
+
+def test_a_record_names_runs_outside_its_repository_by_their_folder(tmp_path):
+    """Committed records must not hold paths a clone lacks: a fork's parent or a flow
+    donor elsewhere is named by its folder; paths inside the repository and other text
+    stay as they are."""
+    from stirtank_orchestrator.report.validation import portable
+
+    repo = tmp_path / "repo"
+    record = {"start": {"parent": "/scratch/runs/rerun-1c", "time": 7.1},
+              "initial_flow": {"reused_from": "/scratch/runs/spinup-550"},
+              "figures": [str(repo / "validation" / "x.png"), "/other/a.png"],
+              "note": "a/b", "error": "/x/y\nwhat failed"}
+    out = portable(record, repo)
+    assert out["start"] == {"parent": "rerun-1c", "time": 7.1}
+    assert out["initial_flow"]["reused_from"] == "spinup-550"
+    assert out["figures"] == [str(repo / "validation" / "x.png"), "a.png"]
+    assert out["note"] == "a/b" and out["error"] == "/x/y\nwhat failed"

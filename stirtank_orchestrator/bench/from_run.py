@@ -128,7 +128,8 @@ def bench_run_scene(scene: str, run: Path, work: Path, repeats: int, window: int
     dem_steps = window * n
     one, two = metrics.phase_split(split[1]), metrics.phase_split(split[2])
     return {
-        "scene": scene, "from_run": str(run), "checkpoint": float(checkpoint),
+        # the run by its folder's name: the table is committed, a clone has no such path
+        "scene": scene, "from_run": Path(run).name, "checkpoint": float(checkpoint),
         "cells": meshed_cells(run),
         "n_particles_planned": pl.n_particles, "n_particles_in_window": particles,
         "window_coupling_steps": window, "dem_steps_per_coupling_step": n,

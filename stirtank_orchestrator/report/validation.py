@@ -265,15 +265,30 @@ def _start_line(s: dict[str, Any]) -> str:
     return line
 
 
+def portable(value: Any, inside: Path) -> Any:
+    """A record to commit names the runs it came from (a fork's parent, a flow donor) by
+    their folder name when they lie outside ``inside``: a clone has no such path."""
+    if isinstance(value, dict):
+        return {k: portable(v, inside) for k, v in value.items()}
+    if isinstance(value, list):
+        return [portable(v, inside) for v in value]
+    if isinstance(value, str) and value.startswith("/") and "\n" not in value:
+        path = Path(value)
+        if not path.is_relative_to(inside):
+            return path.name
+    return value
+
+
 def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
-    """summary.json, summary.md and the report's PNGs into ``out``."""
+    """summary.json, summary.md and the report's PNGs into ``out``; paths outside the
+    folder the record goes into (its repository) are given by their last part."""
     target = out / "summary.json"
     if target.exists() and not overwrite:
         raise BadInput(f"{target} exists; pass --overwrite to replace it")
     if not (case / RUN_FILE).is_file():
         raise BadInput(f"{case}: no {RUN_FILE}, the case has not run; a summary of it would "
                        f"hold no result. hint: stirtank run {case}, then post and report")
-    summary = validation_summary(case)
+    summary = portable(validation_summary(case), _repository_of(out))
     out.mkdir(parents=True, exist_ok=True)
     tmp = out / "summary.json.tmp"
     tmp.write_text(json.dumps(summary, indent=2, default=str) + "\n")
@@ -284,6 +299,14 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
     for png in sorted(report.glob("*.png")) if report.is_dir() else []:
         shutil.copy2(png, out / png.name)
     return target
+
+
+def _repository_of(folder: Path) -> Path:
+    """The git work tree ``folder`` is in (where a record is committed), else itself."""
+    for parent in [folder.resolve(), *folder.resolve().parents]:
+        if (parent / ".git").exists():
+            return parent
+    return folder.resolve()
 
 
 @click.command("validate", cls=StatusCommand)
