@@ -74,6 +74,12 @@ def test_latest_checkpoint_needs_fluid_and_dem_at_the_same_time_on_every_rank(tm
         assert latest_checkpoint(tmp_path, 1) == "0.05", cut
         _field(cut)
         assert latest_checkpoint(tmp_path, 1) == "0.1"
+    # killed before the last file: 0.1 lacks what the whole 0.05 holds (the function
+    # objects' state, written after the fields)
+    _field(tmp_path / "0.05" / "uniform" / "functionObjects" / "functionObjectProperties")
+    assert latest_checkpoint(tmp_path, 1) == "0.05"
+    _field(tmp_path / "0.1" / "uniform" / "functionObjects" / "functionObjectProperties")
+    assert latest_checkpoint(tmp_path, 1) == "0.1"
     (restart / "basset.0.05").write_text("x")  # Basset on: its histories are needed too
     assert latest_checkpoint(tmp_path, 1) == "0.05"
     for p in ("processor0", "processor1"):

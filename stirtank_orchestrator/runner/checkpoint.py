@@ -94,17 +94,26 @@ def written_whole(path: Path) -> bool:
     return tail.rstrip().endswith(_END_DIVIDER)
 
 
+def _files(folder: Path) -> set[Path]:
+    return {f.relative_to(folder) for f in folder.rglob("*") if f.is_file()}
+
+
 def _complete(folder: Path, name: str) -> bool:
-    """The time folder ``name`` holds every field of the initial one, and every file in it
-    (``uniform/`` too) was written to its end: a job killed while the solver wrote it
-    leaves files out, empty, or cut short."""
-    first = min(time_folders(folder).items(), key=lambda kv: kv[1], default=None)
-    if first is None:
+    """The time folder ``name`` holds every field of the initial one and every file of the
+    time written before it (``uniform/`` too: the function objects' state comes last), and
+    each was written to its end: a job killed while the solver wrote it leaves files out,
+    empty, or cut short."""
+    times = sorted(time_folders(folder).items(), key=lambda kv: kv[1])
+    if not times:
         return False
-    fields = [f.name for f in (folder / first[0]).iterdir() if f.is_file()]
+    t = dict(times)[name]
+    required = {f for f in _files(folder / times[0][0]) if len(f.parts) == 1}
+    before = [n for n, tn in times if 0 < tn < t]
+    if before:  # an earlier checkpoint is whole: the solver went on past it
+        required |= _files(folder / before[-1])
     here = folder / name
-    return all((here / f).is_file() for f in fields) and \
-        all(written_whole(f) for f in here.rglob("*") if f.is_file())
+    present = _files(here)
+    return required <= present and all(written_whole(here / f) for f in present)
 
 
 def _fluid_times(case: Path, n_procs: int) -> tuple[dict[str, float], list[Path]]:
@@ -210,10 +219,10 @@ def clear_results(case: Path) -> None:
 LOGS = (COUPLING_LOG, Path("postProcessing") / "particleForces.dat")
 
 
-def _lines_until(path: Path, t0: float) -> list[str]:
+def _rows_until(lines: list[str], t0: float) -> list[str]:
     """The header lines (``#``) and the rows of a log up to and including time ``t0``."""
     kept = []
-    for line in path.read_text().splitlines():
+    for line in lines:
         parts = line.split()
         if line.startswith("#"):
             kept.append(line)
@@ -221,6 +230,15 @@ def _lines_until(path: Path, t0: float) -> list[str]:
                 float(parts[0]) <= t0 * (1 + 1e-12):
             kept.append(line)
     return kept
+
+
+def _cut(path: Path, t0: float, to: Path | None = None) -> None:
+    """``path``'s rows up to ``t0`` into ``to`` (default: ``path`` itself, rewritten only
+    when something is cut)."""
+    lines = path.read_text().splitlines()
+    kept = _rows_until(lines, t0)
+    if to is not None or len(kept) < len(lines):
+        _write_lines(to or path, kept)
 
 
 def _write_lines(path: Path, lines: list[str]) -> None:
@@ -239,20 +257,18 @@ def cut_logs_after(case: Path, name: str) -> None:
     t0 = float(name)
     for log in LOGS:
         if (case / log).is_file():
-            _write_lines(case / log, _lines_until(case / log, t0))
+            _cut(case / log, t0)
     for function in (case / "postProcessing").glob("*"):
         for start, t in time_folders(function).items():
             if t > t0 * (1 + 1e-12):
                 shutil.rmtree(function / start)
                 continue
             for f in (function / start).glob("*.dat"):
-                kept = _lines_until(f, t0)
-                if len(kept) < len(f.read_text().splitlines()):
-                    _write_lines(f, kept)
+                _cut(f, t0)
 
 
 def copy_logs_until(parent: Path, member: Path, name: str) -> None:
     """A fork's logs start as the parent's up to the fork time ``name``."""
     for log in LOGS:
         if (parent / log).is_file():
-            _write_lines(member / log, _lines_until(parent / log, float(name)))
+            _cut(parent / log, float(name), to=member / log)
