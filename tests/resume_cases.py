@@ -5,6 +5,7 @@ ulp, run on from a checkpoint) that "the same run" is judged against."""
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -103,3 +104,31 @@ def nudged_resume(case: Path, n_procs: int, name: str) -> None:
     args = ([solver] if n_procs == 1 else
             ["mpirun", *MPI_ROOT_FLAGS, "-np", str(n_procs), solver, "-parallel"])
     run_tool(case, args, log_name="stirtankDemFoam.nudged")
+
+
+#: the fault tests' checkpoint interval: one every 10 coupling steps, 25 in the run
+WRITE = 0.01
+
+
+def checkpointed_case(case: Path) -> None:
+    """The same-run case with a checkpoint every ``WRITE``: many moments to fail at."""
+    same_run_case(case)
+    text = (case / "case.toml").read_text()
+    (case / "case.toml").write_text(
+        re.sub(r"^write_interval = .*$", f"write_interval = {WRITE}", text, flags=re.M))
+
+
+def run_cmd(case: Path, n_procs: int, *extra: str) -> list[str]:
+    """``stirtank run CASE --np N ...`` as a child process runs it."""
+    return [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np",
+            str(n_procs), *extra]
+
+
+def same_lines(b: Path, a: Path) -> bool:
+    """Every file of time folder ``b`` has as many lines as the uninterrupted run's ``a``
+    (a judge apart from the checkpoint code's own: what the whole run wrote)."""
+    files = [f for f in a.rglob("*") if f.is_file()]
+    return bool(files) and all(
+        (b / f.relative_to(a)).is_file() and
+        (b / f.relative_to(a)).read_bytes().count(b"\n") == f.read_bytes().count(b"\n")
+        for f in files)

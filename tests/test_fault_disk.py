@@ -10,13 +10,23 @@ import re
 import shutil
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from resume_cases import CFD_DT, DEM_DT, N_PLANNED, SAME_END, dumps, nudged_resume, same_run_case
+from resume_cases import (
+    CFD_DT,
+    DEM_DT,
+    N_PLANNED,
+    SAME_END,
+    WRITE,
+    checkpointed_case,
+    dumps,
+    nudged_resume,
+    run_cmd,
+    same_lines,
+)
 from solver_processes import solver_processes
 
 from stirtank_orchestrator.runner.checkpoint import (
@@ -27,21 +37,12 @@ from stirtank_orchestrator.runner.checkpoint import (
 )
 from stirtank_orchestrator.runner.progress import read_coupling_log
 
-WRITE = 0.01  # s: a checkpoint every 10 coupling steps
 FILL_AFTER = 0.1  # s: the disk fills as the first checkpoint after this is being written
 APP = "stirtankDemFoam"
 
 
-def _case(case: Path) -> None:
-    same_run_case(case)
-    text = (case / "case.toml").read_text()
-    (case / "case.toml").write_text(
-        re.sub(r"^write_interval = .*$", f"write_interval = {WRITE}", text, flags=re.M))
 
 
-def _cmd(case: Path, *extra: str) -> list[str]:
-    return [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np", "1",
-            *extra]
 
 
 @pytest.fixture
@@ -66,25 +67,18 @@ def _fill(path: Path) -> None:
             pass
 
 
-def _same_lines(b: Path, a: Path) -> bool:
-    """Every file of time folder ``b`` has as many lines as the uninterrupted run's ``a``."""
-    files = [f for f in a.rglob("*") if f.is_file()]
-    return bool(files) and all(
-        (b / f.relative_to(a)).is_file() and
-        (b / f.relative_to(a)).read_bytes().count(b"\n") == f.read_bytes().count(b"\n")
-        for f in files)
 
 
 @pytest.mark.slow
 @pytest.mark.solver
 def test_a_disk_that_fills_mid_checkpoint_fails_by_name_and_resumes(tmp_path, small_disk):
     a, b = tmp_path / "a", small_disk / "b"
-    _case(a)
-    _case(b)
-    whole = subprocess.run(_cmd(a), capture_output=True, text=True, check=False)
+    checkpointed_case(a)
+    checkpointed_case(b)
+    whole = subprocess.run(run_cmd(a, 1), capture_output=True, text=True, check=False)
     assert whole.returncode == 0, whole.stdout[-2000:] + whole.stderr[-2000:]
 
-    proc = subprocess.Popen(_cmd(b), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    proc = subprocess.Popen(run_cmd(b, 1), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True)
     log, writing = b / f"log.{APP}", None
     deadline = time.time() + 180
@@ -109,7 +103,7 @@ def test_a_disk_that_fills_mid_checkpoint_fails_by_name_and_resumes(tmp_path, sm
             os.kill(pid, signal.SIGSTOP)
         name = new[0][len(RESTART_PREFIX):]
         seen.add(new[0])
-        if (b / name).is_dir() and _same_lines(b / name, a / name):
+        if (b / name).is_dir() and same_lines(b / name, a / name):
             for pid in held:
                 os.kill(pid, signal.SIGCONT)
             continue
@@ -131,11 +125,11 @@ def test_a_disk_that_fills_mid_checkpoint_fails_by_name_and_resumes(tmp_path, sm
     name = named.group(1)
     assert latest_checkpoint(b, 1) == name
     # the one taken is whole by the uninterrupted run's measure, and no later one is
-    assert _same_lines(b / name, a / name)
+    assert same_lines(b / name, a / name)
     restart = RESTART_DIR / (RESTART_PREFIX + name)
     assert (b / restart).stat().st_size == (a / restart).stat().st_size
     later = sorted((n for n in time_folders(b) if float(n) > float(name)), key=float)
-    cut = [n for n in later if not _same_lines(b / n, a / n)]
+    cut = [n for n in later if not same_lines(b / n, a / n)]
     print(f"disk filled while writing t = {writing}; resumes from {name}; later folders "
           f"{later}, cut short: {cut}")
     # the checkpoint being written when the disk filled is not the one taken: the one
@@ -143,7 +137,8 @@ def test_a_disk_that_fills_mid_checkpoint_fails_by_name_and_resumes(tmp_path, sm
     assert float(name) < float(writing) and float(name) >= float(writing) - WRITE - 1e-9
 
     (small_disk / "ballast").unlink()
-    done = subprocess.run(_cmd(b, "--resume"), capture_output=True, text=True, check=False)
+    done = subprocess.run(run_cmd(b, 1, "--resume"), capture_output=True, text=True,
+                          check=False)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     assert f"resuming from the checkpoint at t = {name} s" in done.stdout
     report = json.loads((b / "run.json").read_text())

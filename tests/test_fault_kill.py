@@ -13,13 +13,22 @@ import re
 import shutil
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from resume_cases import CFD_DT, DEM_DT, N_PLANNED, SAME_END, dumps, nudged_resume, same_run_case
+from resume_cases import (
+    CFD_DT,
+    DEM_DT,
+    N_PLANNED,
+    SAME_END,
+    checkpointed_case,
+    dumps,
+    nudged_resume,
+    run_cmd,
+    same_lines,
+)
 from solver_processes import solver_processes
 
 from stirtank_orchestrator.runner.checkpoint import (
@@ -31,21 +40,12 @@ from stirtank_orchestrator.runner.checkpoint import (
 from stirtank_orchestrator.runner.progress import read_coupling_log
 
 KILLS = 20
-WRITE = 0.01  # s: a checkpoint every 10 coupling steps, 25 in the run
 RANKS = 2
 APP = "stirtankDemFoam"
 
 
-def _case(case: Path) -> None:
-    same_run_case(case)
-    text = (case / "case.toml").read_text()
-    (case / "case.toml").write_text(
-        re.sub(r"^write_interval = .*$", f"write_interval = {WRITE}", text, flags=re.M))
 
 
-def _cmd(case: Path, *extra: str) -> list[str]:
-    return [sys.executable, "-m", "stirtank_orchestrator.cli", "run", str(case), "--np",
-            str(RANKS), *extra]
 
 
 def _times_on_disk(case: Path) -> set[str]:
@@ -72,7 +72,7 @@ def _kill_everything(proc: subprocess.Popen[str], case: Path) -> None:
 def _run_and_kill(case: Path, moment: float, at_write: bool, resume: bool) -> str:
     """Start ``stirtank run`` and kill everything once the solver is past ``moment``
     (``at_write``: as soon as a new checkpoint folder appears after it); its output."""
-    proc = subprocess.Popen(_cmd(case, *(["--resume"] if resume else [])),
+    proc = subprocess.Popen(run_cmd(case, RANKS, *(["--resume"] if resume else [])),
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             start_new_session=True)
     log = case / f"log.{APP}"
@@ -91,23 +91,15 @@ def _run_and_kill(case: Path, moment: float, at_write: bool, resume: bool) -> st
     return proc.communicate(timeout=60)[0]
 
 
-def _same_lines(b: Path, a: Path) -> bool:
-    """Every file of time folder ``b`` has as many lines as the uninterrupted run's ``a``
-    (a judge apart from the checkpoint code's own: what the whole run wrote)."""
-    files = [f for f in a.rglob("*") if f.is_file()]
-    return bool(files) and all(
-        (b / f.relative_to(a)).is_file() and
-        (b / f.relative_to(a)).read_bytes().count(b"\n") == f.read_bytes().count(b"\n")
-        for f in files)
 
 
 @pytest.mark.slow
 @pytest.mark.solver
 def test_a_job_killed_at_twenty_moments_resumes_to_the_uninterrupted_end(tmp_path):
     a, b = tmp_path / "a", tmp_path / "b"
-    _case(a)
-    _case(b)
-    whole = subprocess.run(_cmd(a), capture_output=True, text=True, check=False)
+    checkpointed_case(a)
+    checkpointed_case(b)
+    whole = subprocess.run(run_cmd(a, RANKS), capture_output=True, text=True, check=False)
     assert whole.returncode == 0, whole.stdout[-2000:] + whole.stderr[-2000:]
 
     rng = random.Random(KILLS)
@@ -125,10 +117,11 @@ def test_a_job_killed_at_twenty_moments_resumes_to_the_uninterrupted_end(tmp_pat
         later = {n for n in _times_on_disk(b) if float(n) > float(name)}
         half_written += bool(later)  # a folder the kill cut short, passed over
         for p in ("processor0", "processor1"):  # the one taken was written whole
-            assert _same_lines(b / p / name, a / p / name), (k, name)
+            assert same_lines(b / p / name, a / p / name), (k, name)
         restart = RESTART_DIR / (RESTART_PREFIX + name)
         assert (b / restart).stat().st_size == (a / restart).stat().st_size, (k, name)
-    final = subprocess.run(_cmd(b, "--resume"), capture_output=True, text=True, check=False)
+    final = subprocess.run(run_cmd(b, RANKS, "--resume"), capture_output=True, text=True,
+                           check=False)
     assert final.returncode == 0, final.stdout[-2000:] + final.stderr[-2000:]
     print(f"{KILLS} kills; checkpoints resumed from {taken}; {half_written} kill(s) left a "
           "checkpoint folder half-written, each passed over")
