@@ -14,27 +14,12 @@ CONF="$DIR/slurm.conf"
 MUNGE="$DIR/munge"
 export SLURM_CONF="$CONF"
 
-log() { printf '[slurm-localhost] %s\n' "$*" >&2; }
+LOG_TAG=slurm-localhost
+# shellcheck source=scripts/slurm_common.sh
+. "$ROOT/scripts/slurm_common.sh"
 need() { command -v "$1" >/dev/null || { log "$1 not found: install slurm-wlm munge (scripts/toolchain.sh)"; exit 1; }; }
 
-munge_up() { [ -S "$MUNGE/munge.socket" ] && munge -S "$MUNGE/munge.socket" -n 2>/dev/null | unmunge -S "$MUNGE/munge.socket" >/dev/null 2>&1; }
-ctld_up() { [ -f "$CONF" ] && scontrol ping 2>/dev/null | grep -q "is UP"; }
 node_idle() { sinfo -h -N -o "%T" 2>/dev/null | grep -Eq "^(idle|mixed|allocated)"; }
-
-start_munge() {
-  if munge_up; then return; fi
-  mkdir -p "$MUNGE"
-  chmod 0700 "$MUNGE"
-  if [ ! -s "$MUNGE/munge.key" ]; then
-    dd if=/dev/urandom of="$MUNGE/munge.key" bs=1024 count=1 status=none
-    chmod 0400 "$MUNGE/munge.key"
-  fi
-  munged --force --socket="$MUNGE/munge.socket" --key-file="$MUNGE/munge.key" \
-    --pid-file="$MUNGE/munged.pid" --seed-file="$MUNGE/munged.seed" \
-    --log-file="$MUNGE/munged.log"
-  for _ in $(seq 50); do munge_up && return; sleep 0.1; done
-  log "munged did not come up; see $MUNGE/munged.log"; exit 1
-}
 
 write_conf() {
   local host cpus mem
@@ -47,31 +32,11 @@ write_conf() {
 # Written by scripts/slurm_localhost.sh: a one-node cluster for tests.
 ClusterName=stirtank
 SlurmctldHost=$host
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-AuthInfo=socket=$MUNGE/munge.socket
-CredType=cred/munge
-MpiDefault=none
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-SchedulerType=sched/backfill
-AccountingStorageType=accounting_storage/none
-JobAcctGatherType=jobacct_gather/none
-JobCompType=jobcomp/none
-MailProg=/bin/true
-ReturnToService=2
-KillWait=5
-MinJobAge=600
+$(conf_common)
 SlurmctldPort=${STIRTANK_SLURMCTLD_PORT:-6817}
 SlurmdPort=${STIRTANK_SLURMD_PORT:-6818}
-StateSaveLocation=$DIR/state
 SlurmdSpoolDir=$DIR/spool
-SlurmctldPidFile=$DIR/slurmctld.pid
 SlurmdPidFile=$DIR/slurmd.pid
-SlurmctldLogFile=$DIR/slurmctld.log
 SlurmdLogFile=$DIR/slurmd.log
 NodeName=$host CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
@@ -95,18 +60,6 @@ start() {
   node_idle || { log "node not ready: $(sinfo -h -N -o '%T %E' 2>&1)"; exit 1; }
   log "up: $(sinfo -h -N -o '%N %c CPUs %T')"
   echo "export SLURM_CONF=$CONF"
-}
-
-stop_pid() {
-  local file="$1"
-  if [ -f "$file" ]; then
-    local pid; pid="$(cat "$file")"
-    if kill -0 "$pid" 2>/dev/null; then
-      kill "$pid"
-      for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-    fi
-    rm -f "$file"
-  fi
 }
 
 stop() {

@@ -20,10 +20,9 @@ BRIDGE=stbr0
 NODES=(stn1 stn2)
 export SLURM_CONF="$CONF"
 
-log() { printf '[slurm-twonodes] %s\n' "$*" >&2; }
-
-munge_up() { [ -S "$MUNGE/munge.socket" ] && munge -S "$MUNGE/munge.socket" -n 2>/dev/null | unmunge -S "$MUNGE/munge.socket" >/dev/null 2>&1; }
-ctld_up() { [ -f "$CONF" ] && scontrol ping 2>/dev/null | grep -q "is UP"; }
+LOG_TAG=slurm-twonodes
+# shellcheck source=scripts/slurm_common.sh
+. "$ROOT/scripts/slurm_common.sh"
 nodes_idle() { [ "$(sinfo -h -N -o '%T' 2>/dev/null | grep -Ec '^(idle|mixed|allocated)')" = 2 ]; }
 
 network() {
@@ -46,20 +45,6 @@ network() {
   done
 }
 
-start_munge() {
-  munge_up && return
-  mkdir -p "$MUNGE" && chmod 0700 "$MUNGE"
-  if [ ! -s "$MUNGE/munge.key" ]; then
-    dd if=/dev/urandom of="$MUNGE/munge.key" bs=1024 count=1 status=none
-    chmod 0400 "$MUNGE/munge.key"
-  fi
-  munged --force --socket="$MUNGE/munge.socket" --key-file="$MUNGE/munge.key" \
-    --pid-file="$MUNGE/munged.pid" --seed-file="$MUNGE/munged.seed" \
-    --log-file="$MUNGE/munged.log"
-  for _ in $(seq 50); do munge_up && return; sleep 0.1; done
-  log "munged did not come up; see $MUNGE/munged.log"; exit 1
-}
-
 write_conf() {
   local host mem
   host="$(hostname -s)"
@@ -70,32 +55,12 @@ write_conf() {
 # Written by scripts/slurm_twonodes.sh: two nodes in network namespaces, for tests.
 ClusterName=stirtank2
 SlurmctldHost=$host($NET.1)
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-AuthInfo=socket=$MUNGE/munge.socket
-CredType=cred/munge
-MpiDefault=none
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-SchedulerType=sched/backfill
-AccountingStorageType=accounting_storage/none
-JobAcctGatherType=jobacct_gather/none
-JobCompType=jobcomp/none
-MailProg=/bin/true
-ReturnToService=2
+$(conf_common)
 SlurmdTimeout=10
-KillWait=5
-MinJobAge=600
 SlurmctldPort=${STIRTANK_SLURM2_CTLD_PORT:-6827}
 SlurmdPort=${STIRTANK_SLURM2_SLURMD_PORT:-6828}
-StateSaveLocation=$DIR/state
 SlurmdSpoolDir=$DIR/spool/%n
-SlurmctldPidFile=$DIR/slurmctld.pid
 SlurmdPidFile=$DIR/slurmd.%n.pid
-SlurmctldLogFile=$DIR/slurmctld.log
 SlurmdLogFile=$DIR/slurmd.%n.log
 NodeName=stn1 NodeAddr=$NET.11 CPUs=1 RealMemory=$mem State=UNKNOWN
 NodeName=stn2 NodeAddr=$NET.12 CPUs=1 RealMemory=$mem State=UNKNOWN
@@ -137,17 +102,6 @@ env_lines() {
   # waiting rank yields its core (both nodes share this machine's cores)
   echo "export OMPI_MCA_btl=self,tcp OMPI_MCA_btl_tcp_if_include=$NET.0/24" \
        "OMPI_MCA_oob_tcp_if_include=$NET.0/24 OMPI_MCA_mpi_yield_when_idle=1"
-}
-
-stop_pid() {
-  local file="$1"
-  [ -f "$file" ] || return 0
-  local pid; pid="$(cat "$file")"
-  if kill -0 "$pid" 2>/dev/null; then
-    kill "$pid"
-    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
-  fi
-  rm -f "$file"
 }
 
 stop() {
