@@ -8,23 +8,22 @@ from __future__ import annotations
 import click
 
 from stirtank_orchestrator import __version__
-from stirtank_orchestrator.bench.bench_command import bench_command
-from stirtank_orchestrator.case.case_commands import (
+from stirtank_orchestrator.bench.commands import bench_command
+from stirtank_orchestrator.ert.commands import post_command
+from stirtank_orchestrator.exit_status import StatusGroup, help_text
+from stirtank_orchestrator.export.commands import export_command
+from stirtank_orchestrator.launch.commands import (
     check_command,
     init_command,
     mesh_command,
     run_command,
 )
-from stirtank_orchestrator.ert.post_command import post_command
-from stirtank_orchestrator.exit_status import StatusGroup, help_text
-from stirtank_orchestrator.export.export_command import export_command
-from stirtank_orchestrator.report.report_command import report_command
-from stirtank_orchestrator.report.validation import validate_command
-from stirtank_orchestrator.stability.stability_command import stability_command
-from stirtank_orchestrator.stability.study_command import study_command
-from stirtank_orchestrator.sweep.sweep_commands import status_command, sweep_command
-from stirtank_orchestrator.toolchain import doctor_command
-from stirtank_orchestrator.verify.verify_command import verify_command
+from stirtank_orchestrator.report.commands import report_command, validate_command
+from stirtank_orchestrator.stability.commands import stability_command
+from stirtank_orchestrator.studies.commands import study_command
+from stirtank_orchestrator.sweep.commands import status_command, sweep_command
+from stirtank_orchestrator.toolchain.commands import doctor_command
+from stirtank_orchestrator.verify.commands import verify_command
 
 
 @click.group(cls=StatusGroup, context_settings={"help_option_names": ["-h", "--help"]},

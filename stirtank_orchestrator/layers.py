@@ -25,12 +25,19 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("geometry", "openfoam", "liggghts", "runner", "numerical_limits", "toolchain"),
     # meshes; ERT post-processing (reads what a run wrote)
     ("mesh", "ert"),
-    # one case (write, mesh, run, resume); the verification scenes
+    # one case written: its OpenFOAM and LIGGGHTS files, the mesh call, the pre-flight,
+    # its run record, scratch runs from a checkpoint; the verification scenes
     ("case", "verify"),
-    # many cases and what is made of them: the stability matrix, sweeps, reports
+    # the liquid flow before the beads (spin-up, steady start, reuse, impeller numbers,
+    # time average); what a run costs (the estimate and the measured floor)
+    ("flow", "cost"),
+    # one case run from files to results (flow, coupled run, resume) and its commands
+    ("launch",),
+    # many cases and what is made of them: the stability matrix, sweeps, reports, export
     ("stability", "sweep", "report", "export"),
-    # the benchmark (runs cases and scenes; reads sweeps the way the report does)
-    ("bench",),
+    # the benchmark (runs cases and scenes; reads sweeps the way the report does); the
+    # thesis tank's numerical studies (built on the stability matrix's scenes)
+    ("bench", "studies"),
     # the ``stirtank`` command
     ("cli",),
 )

@@ -1,4 +1,4 @@
-"""A stopped time average (``stability.flow_average``) goes on from its checkpoint, with
+"""A stopped time average (``flow.time_average``) goes on from its checkpoint, with
 OpenFOAM's running mean carried over, to the mean an unstopped average reaches.
 
 Why it matters: the fine mesh's average for the mesh study is over an hour here; one that
@@ -25,7 +25,7 @@ from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.ert.readers import read_foam_field
-from stirtank_orchestrator.stability.flow_average import (
+from stirtank_orchestrator.flow.time_average import (
     AVERAGE_DIR,
     AVERAGE_STATE,
     MEAN_FIELD,
@@ -44,7 +44,7 @@ _SCRIPT = """
 import sys
 from pathlib import Path
 from stirtank_orchestrator.case_model.io import validate
-from stirtank_orchestrator.stability.flow_average import average_flow
+from stirtank_orchestrator.flow.time_average import average_flow
 import json
 spec = validate(json.loads(Path(sys.argv[2]).read_text()), source="test")
 try:

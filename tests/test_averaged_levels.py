@@ -1,5 +1,5 @@
 """The meshes' time-averaged flows compared from their small records
-(``stability.averaged_levels``), from Eq. 66's definition: a uniform offset of U_z is the
+(``studies.averaged_levels``), from Eq. 66's definition: a uniform offset of U_z is the
 offset over the reference's range, on the line and on the lattice; a kept record stands
 for its level (nothing solved) and one with other settings is refused, not overwritten."""
 
@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from stirtank_orchestrator.exit_status import BadInput, ExitStatus
-from stirtank_orchestrator.stability.averaged_levels import (
+from stirtank_orchestrator.flow.time_average import AVERAGE_TIME, line_below_impeller
+from stirtank_orchestrator.studies.averaged_levels import (
     DIGITS,
     LATTICE_SPACING,
     RECORD,
@@ -24,8 +25,7 @@ from stirtank_orchestrator.stability.averaged_levels import (
     liquid_lattice,
     settings_for,
 )
-from stirtank_orchestrator.stability.flow_average import AVERAGE_TIME, line_below_impeller
-from stirtank_orchestrator.stability.mesh_independence import level_spec
+from stirtank_orchestrator.studies.mesh_independence import level_spec
 
 
 def _field(points: np.ndarray, r: float, offset: float) -> np.ndarray:
@@ -136,7 +136,7 @@ def test_the_command_line_names_levels_coarse_to_fine(tmp_path):
 
 
 def test_a_record_is_written_whole_and_reads_back_the_same(tmp_path):
-    from stirtank_orchestrator.stability.averaged_levels import write_whole
+    from stirtank_orchestrator.studies.averaged_levels import write_whole
 
     record = _record("coarse", 0.0, 0.18)
     path = tmp_path / "keep" / RECORD.format(level="coarse")

@@ -217,9 +217,9 @@ def test_contracts_is_the_lowest_layer_and_old_names_still_import():
     imports = [n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
     assert all(isinstance(n, ast.ImportFrom) and n.module == "__future__" for n in imports)
 
-    from stirtank_orchestrator.case.launch import RUN_FILE
     from stirtank_orchestrator.case.writer import STATE_DIR
     from stirtank_orchestrator.case_model import CASE_FILE
+    from stirtank_orchestrator.launch.run_case import RUN_FILE
     from stirtank_orchestrator.report.inputs import RESULTS_FILE, STATE_FILE, SWEEP_FILE
     from stirtank_orchestrator.sweep.state import MANIFEST, MEMBERS_DIR
 

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from stirtank_orchestrator.case.case_commands import mesh_command, run_command
+from stirtank_orchestrator.launch.commands import mesh_command, run_command
 from stirtank_orchestrator.runner.local import DEFAULT_NP
-from stirtank_orchestrator.sweep.sweep_commands import sweep_command
+from stirtank_orchestrator.sweep.commands import sweep_command
 
 
 def _stirtank(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:

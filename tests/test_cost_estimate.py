@@ -7,8 +7,10 @@ import json
 import pytest
 from click.testing import CliRunner
 
-from stirtank_orchestrator.case.case_commands import check_command
-from stirtank_orchestrator.case.cost import (
+from stirtank_orchestrator.case_model import from_preset, plan
+from stirtank_orchestrator.case_model.io import validate
+from stirtank_orchestrator.case_model.presets import preset_data
+from stirtank_orchestrator.cost.estimate import (
     DEFAULT_RATES,
     STARTUP_S,
     estimate,
@@ -17,9 +19,7 @@ from stirtank_orchestrator.case.cost import (
     machine_rates,
     mean_beads,
 )
-from stirtank_orchestrator.case_model import from_preset, plan
-from stirtank_orchestrator.case_model.io import validate
-from stirtank_orchestrator.case_model.presets import preset_data
+from stirtank_orchestrator.launch.commands import check_command
 from stirtank_orchestrator.templates import REPO_ROOT
 
 RATES = {"cfd_cell_iterations_per_core_s": 1e5, "dem_particle_steps_per_core_s": 1e6,

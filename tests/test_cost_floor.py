@@ -1,4 +1,4 @@
-"""The floor under a run's cost (case/floor.py): what is timed, and from which steps.
+"""The floor under a run's cost (cost/floor.py): what is timed, and from which steps.
 
 The figures are timings and cannot be asserted; what can is that the floor times the right
 things: the settling drag that stands in for the fluid gives a bead its terminal velocity,
@@ -13,7 +13,9 @@ import math
 
 import pytest
 
-from stirtank_orchestrator.case.floor import (
+from stirtank_orchestrator.case.scratch_runs import restart_control
+from stirtank_orchestrator.case_model import from_preset
+from stirtank_orchestrator.cost.floor import (
     cfd_spinup,
     coupled_rows,
     dem_alone_script,
@@ -21,8 +23,6 @@ from stirtank_orchestrator.case.floor import (
     settling_drag,
     steps_logged,
 )
-from stirtank_orchestrator.case.scratch_runs import restart_control
-from stirtank_orchestrator.case_model import from_preset
 from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.physics.references import G, terminal_velocity
 
@@ -144,7 +144,7 @@ def test_the_coupled_stretch_is_timed_again_on_a_scratch_resume_that_is_the_run(
     import numpy as np
     from stirred_cases import stirred_tiny
 
-    from stirtank_orchestrator.case.floor import floor
+    from stirtank_orchestrator.cost.floor import floor
 
     case = tmp_path / "stirred"
     # 0.01 s of spin-up, 20 beads in over 0.002 s, 20 coupling steps (extended below)

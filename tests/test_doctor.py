@@ -7,7 +7,8 @@ import sys
 
 from click.testing import CliRunner
 
-from stirtank_orchestrator.toolchain import doctor_command, offscreen_render, slurm_answers
+from stirtank_orchestrator.toolchain.checks import offscreen_render, slurm_answers
+from stirtank_orchestrator.toolchain.commands import doctor_command
 
 
 def test_sinfo_without_a_controller_is_a_gap_with_the_fix(monkeypatch, tmp_path):
@@ -37,4 +38,4 @@ def test_optional_gaps_do_not_fail_the_doctor(monkeypatch, tmp_path):
     rows = {r["name"]: r for r in json.loads(result.output)}
     assert not rows["Slurm controller answers (sinfo)"]["ok"]
     required = [r for n, r in rows.items() if not n.startswith(("Slurm", "3-D"))]
-    assert result.exit_code == (0 if all(r["ok"] for r in required) else 1)
+    assert result.exit_code == (0 if all(r["ok"] for r in required) else 3)

@@ -11,6 +11,7 @@ from click.testing import CliRunner
 from dump_files import H, R, write_dump
 
 from stirtank_orchestrator.ert import ErtLayout
+from stirtank_orchestrator.ert.commands import post_command
 from stirtank_orchestrator.ert.post import (
     PostOptions,
     post_process,
@@ -18,7 +19,6 @@ from stirtank_orchestrator.ert.post import (
     summary_text,
     write_outputs,
 )
-from stirtank_orchestrator.ert.post_command import post_command
 from stirtank_orchestrator.ert.readers import find_dumps
 from stirtank_orchestrator.ert.store import read_results
 

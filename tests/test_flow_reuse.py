@@ -18,12 +18,12 @@ import tomli_w
 import tomllib
 from stirred_cases import stirred_tiny
 
-from stirtank_orchestrator.case.flow_reuse import BEAD_ONLY, liquid_differences
 from stirtank_orchestrator.case_model import from_preset
 from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.contracts import INIT_DIR
 from stirtank_orchestrator.ert.readers import latest_foam_time
 from stirtank_orchestrator.exit_status import ExitStatus
+from stirtank_orchestrator.flow.reuse import BEAD_ONLY, liquid_differences
 
 
 def _changed(name: str, **sections: dict[str, object]) -> dict[str, object]:

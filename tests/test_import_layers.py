@@ -280,3 +280,18 @@ def test_a_synthetic_graph_shows_its_cycle_and_its_back_import():
         "stirtank_orchestrator.contracts:3 imports stirtank_orchestrator.case_model.io: contracts "
         "(layer 0) may only import layers below it, case_model is in layer 1"]
     assert cycles(unit_graph(graph)) == [["case_model", "contracts", "case_model"]]
+
+
+def test_every_subcommand_lives_in_its_packages_commands_module():
+    """One naming rule for command modules: each ``stirtank`` subcommand is defined in
+    ``<package>.commands`` of the package that does its work, and ``cli.py`` defines none."""
+    from stirtank_orchestrator.cli import main
+
+    homes = {name: cmd.callback.__module__ for name, cmd in main.commands.items()}
+    assert len(homes) >= 15  # every tool the README's quick start and docs/cli.md name
+    wrong = {name: mod for name, mod in homes.items()
+             if not (mod.startswith(f"{PACKAGE}.") and mod.endswith(".commands")
+                     and mod.count(".") == 2)}
+    assert not wrong, f"subcommands outside a package's commands.py: {wrong}"
+    loose = [p.relative_to(ROOT).as_posix() for p in ROOT.rglob("*_command*.py")]
+    assert not loose, f"command modules not named commands.py: {loose}"

@@ -7,14 +7,14 @@ import math
 import numpy as np
 import pytest
 
-from stirtank_orchestrator.case.initial_flow import (
+from stirtank_orchestrator.case_model import from_preset, plan
+from stirtank_orchestrator.flow.spinup import CONVERGED_RESIDUAL_DROP
+from stirtank_orchestrator.flow.steady_start import (
     MAX_TIP_SPEED_MULTIPLE,
     MIN_RESIDUAL_DROP,
     judge,
     residual_history,
 )
-from stirtank_orchestrator.case.liquid_flow import CONVERGED_RESIDUAL_DROP
-from stirtank_orchestrator.case_model import from_preset, plan
 
 #: flow number Q / (N D^3) of a 4-blade 45-degree PBT is ~0.7-0.8 in the literature; a
 #: coarse MRF tet mesh under-resolves the discharge, so the band is wide but excludes a
@@ -64,8 +64,8 @@ def test_a_flow_faster_than_the_tips_or_unconverged_is_refused(tmp_path):
 
 @pytest.fixture(scope="module")
 def steady_flow(tmp_path_factory):
-    from stirtank_orchestrator.case.liquid_flow import INIT_DIR, develop_flow
     from stirtank_orchestrator.case.writer import write_case
+    from stirtank_orchestrator.flow.spinup import INIT_DIR, develop_flow
     from stirtank_orchestrator.runner.local import run_tool
 
     spec = from_preset("demo")

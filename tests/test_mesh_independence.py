@@ -1,4 +1,4 @@
-"""Eq. 66 between two meshes (``stability.mesh_independence``), from its definition: the
+"""Eq. 66 between two meshes (``studies.mesh_independence``), from its definition: the
 coarser mesh's cell centres take the finest mesh's value at the nearest centre, and the
 NRMSD is the RMS difference over the range of the reference values compared."""
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from stirtank_orchestrator.stability.mesh_independence import LEVELS, compare_to, level_spec
+from stirtank_orchestrator.studies.mesh_independence import LEVELS, compare_to, level_spec
 
 
 def _grid(n: int) -> np.ndarray:
@@ -56,7 +56,7 @@ def test_each_level_is_the_thesis_preset_without_beads_solved_steady():
 
 
 def test_a_finer_mesh_gets_the_step_that_keeps_the_coarse_courant_number():
-    from stirtank_orchestrator.stability.flow_average import BASE_DT, step_for
+    from stirtank_orchestrator.flow.time_average import BASE_DT, step_for
 
     assert step_for(2.4e-3, 2.4e-3) == BASE_DT
     assert step_for(5.0e-3, 2.4e-3) == BASE_DT  # never above the thesis's step
@@ -66,7 +66,7 @@ def test_a_finer_mesh_gets_the_step_that_keeps_the_coarse_courant_number():
 
 
 def test_the_smallest_cell_is_the_tetrahedron_of_the_smallest_volume():
-    from stirtank_orchestrator.stability.flow_average import min_cell_size
+    from stirtank_orchestrator.flow.time_average import min_cell_size
 
     a = 2.0e-3  # a regular tetrahedron's volume is a^3 / (6 sqrt 2)
     v = a**3 / (6 * np.sqrt(2))
@@ -75,7 +75,7 @@ def test_the_smallest_cell_is_the_tetrahedron_of_the_smallest_volume():
 
 def test_the_mean_velocity_enters_the_functions_block_once():
     from stirtank_orchestrator.exit_status import RunFailed
-    from stirtank_orchestrator.stability.flow_average import with_average
+    from stirtank_orchestrator.flow.time_average import with_average
 
     control = "application x;\nfunctions\n{\n    impellerTorque\n    {\n    }\n}\n"
     out = with_average(control, 0.1)
@@ -87,7 +87,7 @@ def test_the_mean_velocity_enters_the_functions_block_once():
 
 def test_the_thesis_line_lies_below_the_impeller_wall_to_wall():
     from stirtank_orchestrator.case_model.derived import blade_half_height
-    from stirtank_orchestrator.stability.flow_average import line_below_impeller
+    from stirtank_orchestrator.flow.time_average import line_below_impeller
 
     spec = level_spec("coarse")
     line = line_below_impeller(spec)
@@ -98,8 +98,8 @@ def test_the_thesis_line_lies_below_the_impeller_wall_to_wall():
 
 
 def test_the_line_nrmsd_is_the_offset_over_the_reference_range_on_the_line():
-    from stirtank_orchestrator.stability.flow_average import line_below_impeller
-    from stirtank_orchestrator.stability.mesh_independence import line_nrmsd
+    from stirtank_orchestrator.flow.time_average import line_below_impeller
+    from stirtank_orchestrator.studies.mesh_independence import line_nrmsd
 
     spec = level_spec("coarse")
     c, ref = _tank_grid_field(spec)
@@ -128,12 +128,12 @@ def test_the_mean_velocity_is_the_mean_of_the_steps_after_the_settling_time(tmp_
     from stirtank_orchestrator.case_model.io import validate
     from stirtank_orchestrator.case_model.presets import preset_data
     from stirtank_orchestrator.ert.readers import foam_time_dirs, read_foam_field
-    from stirtank_orchestrator.runner.local import run_solver
-    from stirtank_orchestrator.stability.flow_average import (
+    from stirtank_orchestrator.flow.time_average import (
         MEAN_FIELD,
         average_flow,
         averaged,
     )
+    from stirtank_orchestrator.runner.local import run_solver
 
     data = preset_data("demo")
     data["particles"] = {"count": 0, "weight_fraction": None}
@@ -176,7 +176,7 @@ def test_the_study_compares_each_level_with_the_finest_from_their_records(tmp_pa
     import json
 
     from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
-    from stirtank_orchestrator.stability.mesh_independence import study
+    from stirtank_orchestrator.studies.mesh_independence import study
 
     spec = level_spec("coarse")
     c, ref = _tank_grid_field(spec)
@@ -196,7 +196,7 @@ def test_the_study_compares_each_level_with_the_finest_from_their_records(tmp_pa
     against = out["against_fine"]["coarse"]
     span = ref[:, 2].max() - ref[:, 2].min()
     assert against["nrmsd_Uz"] == pytest.approx(0.002 / span, rel=1e-9)
-    from stirtank_orchestrator.stability.flow_average import line_below_impeller
+    from stirtank_orchestrator.flow.time_average import line_below_impeller
 
     _, on = cKDTree(c).query(line_below_impeller(spec))
     assert against["line_Uz"] == pytest.approx(0.002 / (ref[on, 2].max() - ref[on, 2].min()),

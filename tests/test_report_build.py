@@ -25,7 +25,7 @@ from stirtank_orchestrator.case_model.io import write_preset
 from stirtank_orchestrator.ert.post import PostOptions, post_process, write_outputs
 from stirtank_orchestrator.ert.store import read_results
 from stirtank_orchestrator.report.build import build_report
-from stirtank_orchestrator.report.report_command import report_command
+from stirtank_orchestrator.report.commands import report_command
 from stirtank_orchestrator.report.table9 import fmt
 from stirtank_orchestrator.runner.local import foam_env
 

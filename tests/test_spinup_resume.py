@@ -19,8 +19,8 @@ import pytest
 from solver_processes import solver_processes
 from stirred_cases import stirred_tiny
 
-from stirtank_orchestrator.case.liquid_flow import INIT_DIR
 from stirtank_orchestrator.ert.readers import read_foam_field
+from stirtank_orchestrator.flow.spinup import INIT_DIR
 
 SPINUP, CFD_DT = 0.04, 2.0e-4  # 200 fluid steps before the beads
 STOP_AT = 0.015  # s: the stop comes once the spin-up has passed this

@@ -12,7 +12,7 @@ import pytest
 from foamlib import FoamFile
 
 from stirtank_orchestrator.case_model import from_preset
-from stirtank_orchestrator.stability.interval import PRESET_DT, compare
+from stirtank_orchestrator.studies.interval import PRESET_DT, compare
 
 pytestmark = [pytest.mark.slow, pytest.mark.solver]
 

@@ -1,6 +1,6 @@
 """Benchmark scenes taken from a real thesis run: its suspended charge at a checkpoint,
 run on for a window in scratch copies (``case.scratch_runs``), coupled at np 1 and np 2,
-LIGGGHTS alone and the CFD alone beside them (``case.floor``).
+LIGGGHTS alone and the CFD alone beside them (``cost.floor``).
 
 Why: the moving scenes (``bench.scenes``) spread the charge evenly through the liquid at
 t = 0, which the DEM finds cheap (0.30 s per step at np 2 on the thesis tank); the real
@@ -18,15 +18,15 @@ from typing import Any
 
 from stirtank_orchestrator.bench import metrics
 from stirtank_orchestrator.bench.timing import window_seconds
-from stirtank_orchestrator.case.cost import (
+from stirtank_orchestrator.case.scratch_runs import resume_copy, solver_args
+from stirtank_orchestrator.case_model import CaseSpec, from_preset, load, plan
+from stirtank_orchestrator.case_model.presets import PRESETS
+from stirtank_orchestrator.cost.estimate import (
     fluid_iteration_weight,
     meshed_cells,
     pressure_solves,
 )
-from stirtank_orchestrator.case.floor import cfd_alone, checkpoints, dem_alone
-from stirtank_orchestrator.case.scratch_runs import resume_copy, solver_args
-from stirtank_orchestrator.case_model import CaseSpec, from_preset, load, plan
-from stirtank_orchestrator.case_model.presets import PRESETS
+from stirtank_orchestrator.cost.floor import cfd_alone, checkpoints, dem_alone
 from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.runner.local import run_tool
 from stirtank_orchestrator.runner.progress import read_coupling_log

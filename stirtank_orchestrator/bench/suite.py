@@ -27,15 +27,15 @@ from stirtank_orchestrator.bench.scenes import (
     bench_spec,
 )
 from stirtank_orchestrator.bench.tables import TARGETS
-from stirtank_orchestrator.case.cost import fluid_iteration_weight, pressure_solves
 from stirtank_orchestrator.case_model import plan
+from stirtank_orchestrator.cost.estimate import fluid_iteration_weight, pressure_solves
 from stirtank_orchestrator.runner.progress import read_coupling_log
 
 
 def bench_scene(scene: str, work: Path, repeats: int, window: int, np2: bool = True,
                 echo: Any = print) -> dict[str, Any]:
-    from stirtank_orchestrator.case.liquid_flow import develop_flow
     from stirtank_orchestrator.case.writer import write_case
+    from stirtank_orchestrator.flow.spinup import develop_flow
 
     spec = bench_spec(scene, window)
     pl = plan(spec)
@@ -148,7 +148,7 @@ def machine_rates(scene: dict[str, Any]) -> dict[str, Any]:
     beads, cells = scene["n_particles_in_window"], scene["cells"]
     coupling = sum(split[k]["seconds_per_step"] for k in metrics.COUPLING_PHASES)
     return {
-        # in the rates' iterations of 4 pressure solves (case.cost.fluid_iteration_weight)
+        # in the rates' iterations of 4 pressure solves (cost.estimate.fluid_iteration_weight)
         "cfd_cell_iterations_per_core_s": cells * scene["n_outer_correctors"]
         * scene.get("fluid_iteration_weight", 1.0)
         / (split["fluid"]["seconds_per_step"] * ranks),

@@ -14,7 +14,7 @@ from collections.abc import Mapping
 from html import escape
 from typing import Any
 
-from stirtank_orchestrator.case.cost import duration_text
+from stirtank_orchestrator.cost.estimate import duration_text
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM
 from stirtank_orchestrator.report.html import Page
 from stirtank_orchestrator.report.inputs import RunData

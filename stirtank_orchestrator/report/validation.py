@@ -15,21 +15,17 @@ import shutil
 from pathlib import Path
 from typing import Any
 
-import click
-
-from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.case.run_record import read_run
 from stirtank_orchestrator.case_model import load, plan
 from stirtank_orchestrator.contracts import (
     CASE_FILE,
     FLOOR_FILE,
-    MEMBERS_DIR,
     REPORT_DIR,
     RESULTS_FILE,
     RUN_FILE,
-    SWEEP_FILE,
 )
 from stirtank_orchestrator.ert.experiment import DEFAULT_RPM, thesis_data
-from stirtank_orchestrator.exit_status import BadInput, StatusCommand
+from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.runner.progress import COUPLING_PHASES, read_coupling_log
 
 
@@ -100,7 +96,7 @@ def results_record(case: Path) -> dict[str, Any]:
 
 
 def _floor(case: Path) -> dict[str, Any] | None:
-    """The run's cost floor (``case.floor``: DEM alone, CFD alone), if it was measured."""
+    """The run's cost floor (``cost.floor``: DEM alone, CFD alone), if it was measured."""
     path = case / FLOOR_FILE
     return json.loads(path.read_text()) if path.is_file() else None
 
@@ -307,61 +303,3 @@ def _repository_of(folder: Path) -> Path:
         if (parent / ".git").exists():
             return parent
     return folder.resolve()
-
-
-@click.command("validate", cls=StatusCommand)
-@click.argument("case_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
-@click.option("--out", type=click.Path(file_okay=False, path_type=Path), required=True,
-              help="Folder for summary.json, summary.md and the report's PNGs.")
-@click.option("--overwrite", is_flag=True, help="Replace an existing summary.")
-def validate_command(case_dir: Path, out: Path, overwrite: bool) -> None:
-    """Write the committable summary of a run (after `stirtank post` and `report`), or of
-    each complete member of a sweep folder into OUT/<member>/, then the study's summary
-    from every member record in OUT (members recorded earlier are kept as they are).
-
-    Exit status: 0 written, 2 refused, nothing written (the summary exists: give
-    --overwrite; the case has not run; its run.json is damaged).
-
-    Example: stirtank validate runs/thesis-550rpm --out validation/thesis-550rpm;
-    stirtank validate t8 --out validation/thesis-table8
-    """
-    if (case_dir / SWEEP_FILE).is_file():
-        _validate_sweep(case_dir, out, overwrite)
-        return
-    path = write_validation(case_dir, out, overwrite)
-    click.echo(f"wrote {path} and {path.with_suffix('.md')}")
-
-
-def _member_done(case: Path, forked: bool) -> bool:
-    """Run complete, and for a forked member its stop rule satisfied (stop.json)."""
-    try:
-        if read_run(case).get("status") != "complete":
-            return False
-        return not forked or bool(json.loads((case / "stop.json").read_text()).get("done"))
-    except (BadInput, OSError, ValueError):
-        return False
-
-
-def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
-    """Each complete member not recorded yet (all with --overwrite), then the study."""
-    from stirtank_orchestrator.report.study import (
-        FROM_REST,
-        write_rpm_study,
-        write_table8_study,
-    )
-
-    manifest = json.loads((sweep / SWEEP_FILE).read_text())
-    for m in manifest.get("members", []):
-        case, target = sweep / MEMBERS_DIR / m["name"], out / m["name"] / "summary.json"
-        if not _member_done(case, m.get("start") == "fork") or \
-                (target.exists() and not overwrite):
-            continue
-        path = write_validation(case, out / m["name"], overwrite)
-        click.echo(f"wrote {path}")
-    if manifest.get("name") == "thesis-table8":
-        click.echo(f"wrote {write_table8_study(out)}")
-        if out.name == FROM_REST and (out.parent / "summary.json").is_file():
-            # the forked members' study beside it: its fork check pairs them with these
-            click.echo(f"wrote {write_table8_study(out.parent)}")
-    elif manifest.get("name") == "thesis-rpm":  # OUT is one force set's folder
-        click.echo(f"wrote {write_rpm_study(out.parent)}")

@@ -71,27 +71,7 @@ def run_logged(case: Path, app: str, n_procs: int, end: float,
             proc.wait()
             raise Interrupted(f"interrupted by {signal.Signals(signals.received).name} as "
                               f"{Path(app).name} started")
-        last = 0.0
-        while proc.poll() is None:
-            time.sleep(0.5)
-            try:
-                progress.update(log)
-                full = is_full(case)
-                if not full and time.perf_counter() - last >= PROGRESS_EVERY:
-                    line = progress.fresh_line()
-                    if line is not None:
-                        echo("  " + line)
-                    last = time.perf_counter()
-                    if heartbeat is not None:
-                        heartbeat(progress)
-            except OSError as err:
-                if not is_no_space(err):
-                    raise
-                full = True
-            if full:  # its writes are failing: every later checkpoint would be cut short
-                _stop_now(proc)
-                raise disk_full_error(case, progress.sim_time,
-                                      latest_checkpoint(case, n_procs))
+        _watch(proc, case, log, progress, echo, heartbeat, n_procs)
     progress.update(log)
     line = progress.fresh_line()
     if line is not None:  # the last line once, not again when nothing moved since
@@ -99,15 +79,49 @@ def run_logged(case: Path, app: str, n_procs: int, end: float,
     progress.signal = signals.received
     if signals.received_at is not None:
         progress.checkpoint_s = time.perf_counter() - signals.received_at
-    # under mpirun the solver's exit status 3 can arrive as 0: trust the diagnosis file
+    _judge_exit(proc, case, app, log, stopped=signals.received is not None and not checkpoints)
+    return progress
+
+
+def _watch(proc: subprocess.Popen[bytes], case: Path, log: Path, progress: Progress,
+           echo: Callable[[str], None], heartbeat: Callable[[Progress], None] | None,
+           n_procs: int) -> None:
+    """Follow the solver's log until it exits: a progress line every few seconds, and a
+    stop without a checkpoint once the disk is full (each later one would be cut short)."""
+    last = 0.0
+    while proc.poll() is None:
+        time.sleep(0.5)
+        try:
+            progress.update(log)
+            full = is_full(case)
+            if not full and time.perf_counter() - last >= PROGRESS_EVERY:
+                line = progress.fresh_line()
+                if line is not None:
+                    echo("  " + line)
+                last = time.perf_counter()
+                if heartbeat is not None:
+                    heartbeat(progress)
+        except OSError as err:
+            if not is_no_space(err):
+                raise
+            full = True
+        if full:
+            _stop_now(proc)
+            raise disk_full_error(case, progress.sim_time, latest_checkpoint(case, n_procs))
+
+
+def _judge_exit(proc: subprocess.Popen[bytes], case: Path, app: str, log: Path,
+                stopped: bool) -> None:
+    """Raise what the solver's end means: a divergence (its diagnosis file: under mpirun
+    its exit status 3 can arrive as 0), or a failure with the log's tail; ``stopped``: a
+    stage without checkpoints ended by our own signal, which is no failure."""
     diverged = divergence_error(case, Path(app).name)
     if diverged is not None:
         raise diverged
-    if proc.returncode != 0 and not (signals.received is not None and not checkpoints):
+    if proc.returncode != 0 and not stopped:
         tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
         raise ToolError(f"{Path(app).name} failed with status {proc.returncode}; log {log}:"
                         f"\n{tail}")
-    return progress
 
 
 def _stop_now(proc: subprocess.Popen[bytes]) -> None:

@@ -15,10 +15,10 @@ from contextlib import redirect_stdout
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case.launch import run_case
 from stirtank_orchestrator.case.preflight import case_setup, preflight
 from stirtank_orchestrator.case.writer import STATE_DIR, mesh_key, write_case
 from stirtank_orchestrator.case_model import CaseSpec, SpecError, plan
+from stirtank_orchestrator.launch.run_case import run_case
 from stirtank_orchestrator.numerical_limits import judge
 from stirtank_orchestrator.stability.checks import measure
 from stirtank_orchestrator.stability.matrix import Case

@@ -22,7 +22,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.case.run_record import read_run
 from stirtank_orchestrator.case_model import dumps, load
 from stirtank_orchestrator.contracts import CASE_FILE, RUN_FILE
 from stirtank_orchestrator.exit_status import BadInput, ExitStatus, StatusError, status_of

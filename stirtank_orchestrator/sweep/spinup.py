@@ -1,7 +1,7 @@
 """Members from rest that share one liquid spin-up.
 
 Why: the spin-up depends on the tank, the impeller and its speed, the liquid, the mesh
-and the numerics, not on the beads (``case.flow_reuse``); a force or contact study at one
+and the numerics, not on the beads (``flow.reuse``); a force or contact study at one
 speed needs it once. The members of one group (same liquid keys and mesh key) take a
 lock file in the sweep folder: the first develops the flow while holding it and lets go
 once its run.json records the developed flow; the others, waiting on the lock, then find
@@ -18,10 +18,10 @@ import os
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case.flow_reuse import donor_flow, liquid_keys
 from stirtank_orchestrator.case.writer import flat_keys, mesh_key
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.exit_status import BadInput
+from stirtank_orchestrator.flow.reuse import donor_flow, liquid_keys
 from stirtank_orchestrator.sweep.state import member_dir
 
 SPINUP_DIR = "spinups"

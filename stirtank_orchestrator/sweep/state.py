@@ -18,7 +18,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.case.run_record import read_run
 from stirtank_orchestrator.contracts import MARKERS_DIR, MEMBERS_DIR, SWEEP_FILE
 from stirtank_orchestrator.exit_status import BadInput
 

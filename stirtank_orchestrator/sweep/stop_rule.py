@@ -20,7 +20,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case.launch import read_run
+from stirtank_orchestrator.case.run_record import read_run
 from stirtank_orchestrator.contracts import RESULTS_FILE
 from stirtank_orchestrator.exit_status import RunFailed
 from stirtank_orchestrator.sweep.state import STOP_FILE

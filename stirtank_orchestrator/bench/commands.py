@@ -85,8 +85,8 @@ def floor_command(case_dir: Path, steps: int, checkpoint: str | None, n_procs: i
     Exit status: 0 written, 2 an earlier floor without --overwrite.
     Example: stirtank bench floor runs/t --checkpoint 6.5 --np 2
     """
-    from stirtank_orchestrator.case.floor import floor
     from stirtank_orchestrator.contracts import FLOOR_DIR, FLOOR_FILE
+    from stirtank_orchestrator.cost.floor import floor
 
     earlier = [p for p in (case_dir / FLOOR_FILE, case_dir / FLOOR_DIR) if p.exists()]
     if earlier and not overwrite:

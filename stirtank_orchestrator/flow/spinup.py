@@ -22,12 +22,12 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from stirtank_orchestrator.case.impeller_numbers import ImpellerNumbers, impeller_numbers
-from stirtank_orchestrator.case.initial_flow import FlowVerdict, judge
 from stirtank_orchestrator.case.openfoam_files import TORQUE_FUNCTION, turbulent, write_system
 from stirtank_orchestrator.case_model import CaseSpec, plan
 from stirtank_orchestrator.contracts import INIT_DIR, STEADY_INIT_DIR
 from stirtank_orchestrator.ert.readers import latest_foam_time
+from stirtank_orchestrator.flow.impeller_numbers import ImpellerNumbers, impeller_numbers
+from stirtank_orchestrator.flow.steady_start import FlowVerdict, judge
 from stirtank_orchestrator.runner.checkpoint import (
     CheckpointError,
     latest_checkpoint,

@@ -55,7 +55,7 @@ def sweep_cost(sweep: Sweep, n_procs: int) -> dict[str, float]:
     """The whole sweep's estimated wall and core hours at ``n_procs`` ranks a member. A
     forked member is priced at its stop rule's cap with no initial flow; members from
     rest that share a liquid flow pay for it once."""
-    from stirtank_orchestrator.case.cost import estimate
+    from stirtank_orchestrator.cost.estimate import estimate
     from stirtank_orchestrator.sweep.spinup import liquid_key
 
     wall, flows = 0.0, set()

@@ -22,13 +22,13 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from stirtank_orchestrator.case.cost import pressure_solves
-from stirtank_orchestrator.case.impeller_numbers import PUBLISHED
-from stirtank_orchestrator.case.liquid_flow import INIT_DIR
 from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
 from stirtank_orchestrator.case_model import CaseSpec
+from stirtank_orchestrator.cost.estimate import pressure_solves
 from stirtank_orchestrator.exit_status import BadInput
-from stirtank_orchestrator.stability.flow_average import (
+from stirtank_orchestrator.flow.impeller_numbers import PUBLISHED
+from stirtank_orchestrator.flow.spinup import INIT_DIR
+from stirtank_orchestrator.flow.time_average import (
     AVERAGE_TIME,
     SETTLE_TIME,
     average_flow,
@@ -36,8 +36,8 @@ from stirtank_orchestrator.stability.flow_average import (
     mean_velocity,
     step_for,
 )
-from stirtank_orchestrator.stability.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
-from stirtank_orchestrator.stability.mesh_independence import (
+from stirtank_orchestrator.studies.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
+from stirtank_orchestrator.studies.mesh_independence import (
     LEVELS,
     latest_time,
     level_spec,
@@ -88,7 +88,7 @@ def settings_for(level: str, average_time: float,
 
 def average_level(work: Path, row: dict[str, object], h_min_base: float, n_procs: int,
                   average_time: float) -> dict[str, object]:
-    """The level's flow averaged in time from its steady start (flow_average), at the
+    """The level's flow averaged in time from its steady start (flow.time_average), at the
     step that keeps the coarsest level's Courant number: its record, with the mean
     velocity saved beside the snapshot's."""
     level = str(row["level"])

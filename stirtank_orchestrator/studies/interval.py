@@ -22,11 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.case.impeller_numbers import torque_history
-from stirtank_orchestrator.case.launch import run_case
 from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.contracts import INIT_DIR
 from stirtank_orchestrator.ert.readers import read_foam_field, read_liggghts_dumps
+from stirtank_orchestrator.flow.impeller_numbers import torque_history
+from stirtank_orchestrator.launch.run_case import run_case
 from stirtank_orchestrator.runner.progress import read_coupling_log
 from stirtank_orchestrator.stability.matrix import THESIS_TANK
 from stirtank_orchestrator.stability.scene import _merge, scene_spec

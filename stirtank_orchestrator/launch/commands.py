@@ -137,7 +137,7 @@ def check_command(n_procs: int, case_dir: Path) -> None:
 
     Example: stirtank check d --np 8
     """
-    from stirtank_orchestrator.case.cost import estimate, meshed_cells
+    from stirtank_orchestrator.cost.estimate import estimate, meshed_cells
 
     spec = _load(case_dir)
     _print_plan(spec)
@@ -184,7 +184,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, flow_from: Path | N
     Example: stirtank run d --np 2; stirtank run d --np 2 --resume;
     stirtank run d2 --np 2 --flow-from d
     """
-    from stirtank_orchestrator.case.launch import run_case
+    from stirtank_orchestrator.launch.run_case import run_case
     from stirtank_orchestrator.runner.lock import case_lock
     from stirtank_orchestrator.runner.signals import Interrupted, stop_signals_interrupt
 
@@ -197,7 +197,7 @@ def run_command(n_procs: int, resume: bool, overwrite: bool, flow_from: Path | N
     _print_plan(spec)
     _preflight_or_exit(spec, need_solver=True)
     if flow_from is not None:  # refused before anything is written
-        from stirtank_orchestrator.case.flow_reuse import donor_flow
+        from stirtank_orchestrator.flow.reuse import donor_flow
 
         if flow_from.resolve() == case_dir.resolve():
             raise BadInput(f"--flow-from {flow_from} is this case itself: a fresh run here "
@@ -232,7 +232,7 @@ def _ready_to_run(case_dir: Path, spec: CaseSpec, n_procs: int, resume: bool,
                   overwrite: bool) -> bool:
     """Refuse (exit 2) what would lose results or resume a different case; clear what
     --overwrite says; move a raised end_time. True when the case must be (re)written."""
-    from stirtank_orchestrator.case.launch import read_run, run_complete
+    from stirtank_orchestrator.case.run_record import read_run, run_complete
     from stirtank_orchestrator.case.writer import is_current
     from stirtank_orchestrator.runner.checkpoint import delete_results, results_present
 
@@ -253,13 +253,13 @@ def _ready_to_run(case_dir: Path, spec: CaseSpec, n_procs: int, resume: bool,
 
 def _resume_changes(case_dir: Path, spec: CaseSpec, n_procs: int) -> bool:
     """A stale case on --resume: only a moved end_time continues; else refuse by name."""
-    from stirtank_orchestrator.case.liquid_flow import spinup_checkpoint
     from stirtank_orchestrator.case.writer import (
         RESUMABLE_CHANGES,
         changed_keys,
         extend_end_time,
         record_written,
     )
+    from stirtank_orchestrator.flow.spinup import spinup_checkpoint
     from stirtank_orchestrator.runner.checkpoint import CheckpointError, latest_checkpoint
 
     try:

@@ -1,7 +1,7 @@
 """Run a written case: develop the liquid flow, decompose, run the coupled solver with live
 progress, keep every log, and write ``run.json`` saying what was done.
 
-The liquid flow before the beads is ``case.liquid_flow``'s; a stop there or in the coupled
+The liquid flow before the beads is ``flow.spinup``'s; a stop there or in the coupled
 run is a checkpoint that ``resume`` goes on from, and run.json sums the segments' cost.
 """
 
@@ -16,18 +16,18 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from stirtank_orchestrator.case.flow_reuse import reuse_flow
-from stirtank_orchestrator.case.liquid_flow import (
+from stirtank_orchestrator.case.openfoam_files import TORQUE_FUNCTION
+from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
+from stirtank_orchestrator.case.run_record import number, read_run, run_complete
+from stirtank_orchestrator.case.writer import restore_initial_fields
+from stirtank_orchestrator.case_model import CaseSpec
+from stirtank_orchestrator.contracts import RUN_FILE
+from stirtank_orchestrator.flow.reuse import reuse_flow
+from stirtank_orchestrator.flow.spinup import (
     FlowInterrupted,
     develop_flow,
     spinup_checkpoint,
 )
-from stirtank_orchestrator.case.openfoam_files import TORQUE_FUNCTION
-from stirtank_orchestrator.case.resume import prepare_fresh, prepare_resume
-from stirtank_orchestrator.case.writer import restore_initial_fields
-from stirtank_orchestrator.case_model import CaseSpec
-from stirtank_orchestrator.contracts import RUN_FILE
-from stirtank_orchestrator.exit_status import BadInput
 from stirtank_orchestrator.runner.checkpoint import (
     clear_results,
     cut_logs_after,
@@ -51,30 +51,6 @@ from stirtank_orchestrator.runner.signals import (
 from stirtank_orchestrator.runner.solver_process import run_logged
 
 
-def read_run(case: Path) -> dict[str, object]:
-    """The case's run.json, or {} when it has none; a damaged one is refused by name
-    (BadInput, exit 2), never taken as absent: it would make a finished run look new."""
-    path = case / RUN_FILE
-    if not path.is_file():
-        return {}
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, UnicodeDecodeError, ValueError) as err:
-        raise BadInput(f"{path}: damaged, not a JSON run record ({err}); hint: restore it "
-                       f"from a copy, or stirtank run {case} --overwrite starts again") from None
-    if not isinstance(data, dict):
-        raise BadInput(f"{path}: damaged, a JSON {type(data).__name__} where a run record "
-                       f"(object) belongs; hint: restore it, or stirtank run {case} --overwrite")
-    return data
-
-
-def run_complete(previous: dict[str, object], spec: CaseSpec) -> bool:
-    """Whether a run record ``previous`` reached this case's end time: a resume of it has
-    nothing to do (and so writes nothing)."""
-    return previous.get("status") == "complete" and \
-        _num(previous, "simulated_time") >= spec.schedule.end_time - 0.5 * spec.numerics.cfd_dt
-
-
 def run_case(case: Path, spec: CaseSpec, n_procs: int,
              echo: Callable[[str], None] = print, resume: bool = False,
              lock_fd: int | None = None, flow_donor: Path | None = None) -> dict[str, object]:
@@ -86,7 +62,7 @@ def run_case(case: Path, spec: CaseSpec, n_procs: int,
     run.json is written also when the run fails or is interrupted, so the time reached and
     the cost so far are never lost; wall and core seconds add up over resumed segments.
     ``flow_donor``: a fresh run takes that case's developed liquid flow
-    (``case.flow_reuse``) instead of developing its own.
+    (``flow.reuse``) instead of developing its own.
     """
     t0 = time.perf_counter()
     previous = read_run(case) if resume else {}
@@ -154,7 +130,7 @@ class Segment:
 def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], None],
                 start_name: str | None, seg: Segment) -> dict[str, object]:
     """The initial flow (fresh) or the resume set-up, then the coupled run."""
-    from stirtank_orchestrator.case.cost import estimate, meshed_cells
+    from stirtank_orchestrator.cost.estimate import estimate, meshed_cells
 
     end = spec.schedule.end_time
     report = seg.report
@@ -225,15 +201,15 @@ def _heartbeat_report(seg: Segment, progress: Progress | None) -> dict[str, obje
     report = seg.report
     earlier = seg.previous if _continues(report) else {}
     wall = time.perf_counter() - seg.t0
-    n_procs = int(_num(report, "n_procs"))
+    n_procs = int(number(report, "n_procs"))
     beat = {**report, "status": "running", "error": None, "heartbeat_utc":
             time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
-            "wall_time_s": wall + _num(earlier, "wall_time_s"),
-            "core_seconds": wall * n_procs + _num(earlier, "core_seconds")}
+            "wall_time_s": wall + number(earlier, "wall_time_s"),
+            "core_seconds": wall * n_procs + number(earlier, "core_seconds")}
     if progress is not None:  # a kill leaves these: the next segment adds its own to them
         beat.update(simulated_time=progress.sim_time, steps=progress.steps,
-                    solver_wall_time_s=progress.elapsed + _num(earlier, "solver_wall_time_s"),
-                    max_courant=max(progress.max_courant, _num(earlier, "max_courant")))
+                    solver_wall_time_s=progress.elapsed + number(earlier, "solver_wall_time_s"),
+                    max_courant=max(progress.max_courant, number(earlier, "max_courant")))
     return beat
 
 
@@ -259,11 +235,6 @@ def _write_run(case: Path, report: dict[str, object]) -> None:
     tmp.replace(case / RUN_FILE)
 
 
-def _num(data: dict[str, object], key: str) -> float:
-    value = data.get(key, 0.0)
-    return float(value) if isinstance(value, (int, float)) else 0.0
-
-
 def _steps(report: dict[str, object], rows: list[dict[str, float]], counted: int) -> int:
     """The run's coupling steps: the log's rows after where it began (a fork starts with
     its parent's rows up to the fork); ``counted`` where there is no coupling log."""
@@ -281,21 +252,21 @@ def _finish_report(case: Path, report: dict[str, object], previous: dict[str, ob
     its checkpoint were done again); wall and core seconds count every segment's."""
     rows = read_coupling_log(case / "postProcessing" / "coupling.dat")
     wall = time.perf_counter() - t0
-    n_procs = int(_num(report, "n_procs"))
+    n_procs = int(number(report, "n_procs"))
     earlier = previous if _continues(report) else {}
     if progress is not None:
-        report["simulated_time"] = max(progress.sim_time, _num(report, "simulated_time"))
+        report["simulated_time"] = max(progress.sim_time, number(report, "simulated_time"))
         # steps and solver wall time over every segment, this segment's beside them
-        report.update(steps=_steps(report, rows, progress.steps + int(_num(earlier, "steps"))),
-                      solver_wall_time_s=progress.elapsed + _num(earlier, "solver_wall_time_s"),
+        report.update(steps=_steps(report, rows, progress.steps + int(number(earlier, "steps"))),
+                      solver_wall_time_s=progress.elapsed + number(earlier, "solver_wall_time_s"),
                       segment_steps=progress.steps, segment_solver_wall_time_s=progress.elapsed,
-                      max_courant=max(progress.max_courant, _num(earlier, "max_courant")))
+                      max_courant=max(progress.max_courant, number(earlier, "max_courant")))
     report.update(
         particles_final=int(rows[-1]["nParticles"]) if rows else (
             progress.particles if progress else 0),
         lost_particles_max=max((int(r["nLost"]) for r in rows), default=0),
         segment_wall_time_s=wall,
-        wall_time_s=wall + _num(earlier, "wall_time_s"),
-        core_seconds=wall * n_procs + _num(earlier, "core_seconds"),
+        wall_time_s=wall + number(earlier, "wall_time_s"),
+        core_seconds=wall * n_procs + number(earlier, "core_seconds"),
     )
     _write_run(case, report)

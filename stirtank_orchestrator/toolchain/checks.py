@@ -1,16 +1,12 @@
-"""``stirtank doctor``: what the coupled toolchain has, and the command that fixes what it lacks."""
+"""What the coupled toolchain has, each check with the command that fixes what it lacks."""
 
 from __future__ import annotations
 
-import json
 import shutil
 import subprocess
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
-import click
-
-from stirtank_orchestrator.exit_status import Failed, StatusCommand
 from stirtank_orchestrator.templates import REPO_ROOT
 
 BUILD = REPO_ROOT / "build"
@@ -130,27 +126,3 @@ def offscreen_render(python: tuple[str, ...] = ()) -> Check:
     env = {"PYVISTA_OFF_SCREEN": "true", **os.environ}  # as the report's render child
     ok, said = _probe([*python, "-c", _RENDER_PROBE], env=env)
     return Check(name, ok, said if ok else f"cannot draw: {said}", fix)
-
-
-@click.command("doctor", cls=StatusCommand)
-@click.option("--json", "as_json", is_flag=True, help="Print the checks as JSON.")
-def doctor_command(as_json: bool) -> None:
-    """Report the toolchain: OpenFOAM, headers, LIGGGHTS, MPI, the solver, Slurm, renders.
-
-    Exit status: 0 everything a coupled run needs is there (Slurm and the 3-D renders are
-    optional: their gaps are reported, with the fix, but do not fail), 1 a gap.
-
-    Example: stirtank doctor
-    """
-    found = checks()
-    if as_json:
-        click.echo(json.dumps([asdict(c) for c in found], indent=2))
-    else:
-        for c in found:
-            mark = "ok " if c.ok else ("optional" if c.name.startswith(OPTIONAL)
-                                       else "MISSING")
-            line = f"[{mark}] {c.name}: {c.found}"
-            click.echo(line if c.ok else f"{line}\n          fix: {c.fix}")
-    gaps = [c.name for c in found if not c.ok and not c.name.startswith(OPTIONAL)]
-    if gaps:
-        raise Failed(f"the toolchain lacks: {', '.join(gaps)} (each fix is above)")

@@ -18,7 +18,7 @@ def _emit(result: dict[str, object], out: Path | None) -> None:
     text = json.dumps(result, indent=2)
     click.echo(text)
     if out is not None:
-        from stirtank_orchestrator.stability.averaged_levels import write_whole
+        from stirtank_orchestrator.studies.averaged_levels import write_whole
 
         write_whole(out, result)
 
@@ -44,7 +44,7 @@ def mesh_independence(work: Path, out: Path | None) -> None:
 
     Exit status: 0 the table written. Example: stirtank study mesh-independence w
     """
-    from stirtank_orchestrator.stability.mesh_independence import study
+    from stirtank_orchestrator.studies.mesh_independence import study
 
     _emit(study(work), out)
 
@@ -58,7 +58,7 @@ def interval(out: Path | None) -> None:
 
     Exit status: 0 the comparison written. Example: stirtank study interval --out i.json
     """
-    from stirtank_orchestrator.stability.interval import compare
+    from stirtank_orchestrator.studies.interval import compare
 
     with tempfile.TemporaryDirectory(prefix="stirtank-interval-") as tmp:
         _emit(compare(Path(tmp)), out)
@@ -79,7 +79,7 @@ def average(work: Path, keep: Path, out: Path | None, levels: str | None) -> Non
     average (checkpointed; the same command goes on).
     Example: stirtank study average w keep --out three_levels.json
     """
-    from stirtank_orchestrator.stability.averaged_levels import (
+    from stirtank_orchestrator.studies.averaged_levels import (
         AVERAGE_TIME,
         START_ITERATIONS,
         averaged_study,

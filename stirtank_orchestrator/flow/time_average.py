@@ -20,12 +20,12 @@ from pathlib import Path
 
 import numpy as np
 
-from stirtank_orchestrator.case.impeller_numbers import torque_history
-from stirtank_orchestrator.case.liquid_flow import init_case
 from stirtank_orchestrator.case.openfoam_files import TORQUE_FUNCTION
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.case_model.derived import blade_half_height
 from stirtank_orchestrator.ert.readers import latest_foam_time, read_foam_field
+from stirtank_orchestrator.flow.impeller_numbers import torque_history
+from stirtank_orchestrator.flow.spinup import init_case
 from stirtank_orchestrator.runner.checkpoint import (
     CheckpointError,
     latest_checkpoint,

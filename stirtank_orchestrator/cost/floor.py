@@ -28,12 +28,11 @@ import statistics
 from pathlib import Path
 from typing import Any
 
-from stirtank_orchestrator.case.launch import read_run
 from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script
-from stirtank_orchestrator.case.liquid_flow import INIT_DIR
+from stirtank_orchestrator.case.run_record import read_run
 from stirtank_orchestrator.case.scratch_runs import restart_control, resume_copy, solver_args
 from stirtank_orchestrator.case_model import CaseSpec, load, plan
-from stirtank_orchestrator.contracts import FLOOR_DIR
+from stirtank_orchestrator.contracts import FLOOR_DIR, INIT_DIR
 from stirtank_orchestrator.ert.readers import latest_foam_time_name
 from stirtank_orchestrator.exit_status import BadInput, RunFailed
 from stirtank_orchestrator.geometry.tank import TankGeometry

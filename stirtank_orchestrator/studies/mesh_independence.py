@@ -26,17 +26,17 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from stirtank_orchestrator.case.impeller_numbers import _cell_data, impeller_numbers
-from stirtank_orchestrator.case.liquid_flow import INIT_DIR, develop_flow
 from stirtank_orchestrator.case.openfoam_files import STEADY_DIV_U
 from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.ert.readers import latest_foam_time_name, read_foam_field
+from stirtank_orchestrator.flow.impeller_numbers import _cell_data, impeller_numbers
+from stirtank_orchestrator.flow.spinup import INIT_DIR, develop_flow
+from stirtank_orchestrator.flow.time_average import line_below_impeller, min_cell_size
 from stirtank_orchestrator.runner.local import ToolError
-from stirtank_orchestrator.stability.flow_average import line_below_impeller, min_cell_size
-from stirtank_orchestrator.stability.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
 from stirtank_orchestrator.stability.scene import _merge
+from stirtank_orchestrator.studies.interval import NRMSD_LIMIT, TORQUE_LIMIT, nrmsd
 
 LEVELS = ("coarse", "medium", "fine")
 #: SIMPLE iterations per mesh: the residuals must fall 3 orders (the convergence check) and the

@@ -15,12 +15,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from stirtank_orchestrator.case.liquid_flow import copy_flow_fields, flow_fields
 from stirtank_orchestrator.case.writer import flat_keys, mesh_key
 from stirtank_orchestrator.case_model import CaseSpec
 from stirtank_orchestrator.contracts import INIT_DIR, RUN_FILE, STATE_FILE, WRITTEN_SPEC_FILE
 from stirtank_orchestrator.ert.readers import latest_foam_time
 from stirtank_orchestrator.exit_status import BadInput
+from stirtank_orchestrator.flow.spinup import copy_flow_fields, flow_fields
 
 OPTION = "--flow-from"
 #: case-file keys (prefixes) the liquid-only spin-up never reads: the beads, their forces
