@@ -97,28 +97,7 @@ int main(int argc, char *argv[])
         }
 
         const auto tFluid0 = std::chrono::steady_clock::now();
-        if (!monitor.failed())
-        {
-            while (pimple.loop())
-            {
-                #include "UEqn.H"
-
-                while (!monitor.failed() && pimple.correct())
-                {
-                    #include "pEqn.H"
-                }
-                if (monitor.failed())
-                {
-                    break;
-                }
-
-                if (pimple.turbCorr())
-                {
-                    laminarTransport.correct();
-                    turbulence->correct();
-                }
-            }
-        }
+        #include "pimpleLoop.H"
         const scalar tFluid = std::chrono::duration<double>
         (
             std::chrono::steady_clock::now() - tFluid0
@@ -148,38 +127,7 @@ int main(int argc, char *argv[])
             break;
         }
 
-        // Checkpoints at the write times, at a stop signal, and always at the
-        // end, so a finished or stopped run can be continued from where it is
-        const bool stopped = stop.agreed();
-        const bool lastStep =
-            stopped
-         || runTime.value() > runTime.endTime().value() - 0.5*runTime.deltaTValue();
-        const bool checkpoint = runTime.writeTime() || lastStep;
-        if (coupling.valid() && checkpoint)
-        {
-            coupling->writeRestart
-            (
-                "DEM/restart/liggghts.restart." + runTime.timeName()
-            );
-        }
-        if (checkpoint && !runTime.writeTime())
-        {
-            runTime.writeNow();
-        }
-        else
-        {
-            runTime.write();
-        }
-        lastGoodTime = runTime.value();
-
-        runTime.printExecutionTime(Info);
-        if (stopped)
-        {
-            // ends the loop as the end time does (function objects end too)
-            Info<< "Signal " << stop.signal() << ": checkpoint written at t = "
-                << runTime.timeName() << ", stopping\n" << endl;
-            runTime.setEndTime(runTime.value());
-        }
+        #include "writeCheckpoint.H"
     }
 
     const bool failed = monitor.failed();

@@ -231,69 +231,90 @@ void Foam::demExchange::clearPushed()
 }
 
 
-void Foam::demExchange::push(const labelList& cells)
+Foam::demExchange::atomArrays::atomArrays
+(
+    const label nAtoms,
+    const bool implicit,
+    const bool torque
+)
+:
+    implicit(implicit),
+    torqued(torque),
+    drag(3*nAtoms, 0.0),
+    K(implicit ? nAtoms : 0, 0.0),
+    uf(implicit ? 3*nAtoms : 0, 0.0),
+    torque(torque ? 3*nAtoms : 0, 0.0)
+{}
+
+
+void Foam::demExchange::atomArrays::write(const label i, const scalar* r)
 {
-    const label nAtoms = dem_.nLocal();
-    if (nAtoms != nOwn_)
+    for (direction d = 0; d < 3; ++d)
     {
-        FatalErrorInFunction
-            << "LIGGGHTS holds " << nAtoms << " atoms here, " << nOwn_
-            << " were pulled: no DEM step may run between pull and push"
-            << exit(FatalError);
-    }
-    std::vector<double> drag(3*nAtoms, 0.0);
-    std::vector<double> K(implicit_ ? nAtoms : 0, 0.0);
-    std::vector<double> uf(implicit_ ? 3*nAtoms : 0, 0.0);
-    std::vector<double> torque(pushesTorque_ ? 3*nAtoms : 0, 0.0);
-    const auto write = [&](const label i, const scalar* r)
-    {
-        for (direction d = 0; d < 3; ++d)
+        drag[3*i + d] = r[d];
+        if (implicit)
         {
-            drag[3*i + d] = r[d];
-            if (implicit_)
-            {
-                uf[3*i + d] = r[4 + d];
-            }
-            if (pushesTorque_)
-            {
-                torque[3*i + d] = r[7 + d];
-            }
+            uf[3*i + d] = r[4 + d];
         }
+        if (torqued)
+        {
+            torque[3*i + d] = r[7 + d];
+        }
+    }
+    if (implicit)
+    {
+        K[i] = r[3];
+    }
+}
+
+
+void Foam::demExchange::record(const label k, scalar* rec) const
+{
+    for (direction d = 0; d < 3; ++d)
+    {
+        rec[1 + d] = force_[k][d];
+        rec[5 + d] = implicit_ ? uf_[k][d] : 0;
+        rec[8 + d] = pushesTorque_ ? torque_[k][d] : 0;
+    }
+    rec[4] = implicit_ ? K_[k] : 0;
+}
+
+
+void Foam::demExchange::prefetch(const atomArrays& out, const label k) const
+{
+    if (k + prefetchAhead < nOwn_)
+    {
+        const label a = beads_[k + prefetchAhead].atom;
+        __builtin_prefetch(out.drag.data() + 3*a, 1);
         if (implicit_)
         {
-            K[i] = r[3];
+            __builtin_prefetch(out.K.data() + a, 1);
+            __builtin_prefetch(out.uf.data() + 3*a, 1);
         }
-    };
+    }
+}
 
-    List<DynamicList<scalar>> back(Pstream::nProcs());
+
+void Foam::demExchange::sortResults
+(
+    const labelList& cells,
+    atomArrays& out,
+    List<DynamicList<scalar>>& back
+) const
+{
     scalar rec[resultWidth];
     forAll(beads_, k)
     {
-        if (k + prefetchAhead < nOwn_)
-        {
-            const label a = beads_[k + prefetchAhead].atom;
-            __builtin_prefetch(drag.data() + 3*a, 1);
-            if (implicit_)
-            {
-                __builtin_prefetch(K.data() + a, 1);
-                __builtin_prefetch(uf.data() + 3*a, 1);
-            }
-        }
+        prefetch(out, k);
         if (k >= cells.size() || cells[k] < 0 || k >= force_.size())
         {
             continue;
         }
         const bead& b = beads_[k];
-        for (direction d = 0; d < 3; ++d)
-        {
-            rec[1 + d] = force_[k][d];
-            rec[5 + d] = implicit_ ? uf_[k][d] : 0;
-            rec[8 + d] = pushesTorque_ ? torque_[k][d] : 0;
-        }
-        rec[4] = implicit_ ? K_[k] : 0;
+        record(k, rec);
         if (k < nOwn_)
         {
-            write(b.atom, rec + 1);
+            out.write(b.atom, rec + 1);
         }
         else
         {
@@ -304,6 +325,41 @@ void Foam::demExchange::push(const labelList& cells)
             }
         }
     }
+}
+
+
+void Foam::demExchange::keepVelocities()
+{
+    double* const* vp = dem_.atomProperty(velocityProperty);
+    for (label k = 0; k < nOwn_; ++k)
+    {
+        if (k + prefetchAhead < nOwn_)
+        {
+            __builtin_prefetch(vp[beads_[k + prefetchAhead].atom], 1);
+        }
+        const bead& b = beads_[k];
+        for (direction d = 0; d < 3; ++d)
+        {
+            vp[b.atom][d] = b.v[d];
+        }
+        vp[b.atom][3] = finiteVelocity(k) ? 1 : 0;
+    }
+}
+
+
+void Foam::demExchange::push(const labelList& cells)
+{
+    const label nAtoms = dem_.nLocal();
+    if (nAtoms != nOwn_)
+    {
+        FatalErrorInFunction
+            << "LIGGGHTS holds " << nAtoms << " atoms here, " << nOwn_
+            << " were pulled: no DEM step may run between pull and push"
+            << exit(FatalError);
+    }
+    atomArrays out(nAtoms, implicit_, pushesTorque_);
+    List<DynamicList<scalar>> back(Pstream::nProcs());
+    sortResults(cells, out, back);
     const List<scalarList> recv(exchangeRecords(back));
     forAll(recv, proci)
     {
@@ -314,34 +370,21 @@ void Foam::demExchange::push(const labelList& cells)
         const scalarList& r = recv[proci];
         for (label j = 0; j + resultWidth <= r.size(); j += resultWidth)
         {
-            write(label(r[j]), &r[j + 1]);
+            out.write(label(r[j]), &r[j + 1]);
         }
     }
     dem_.pushLocalFluidForce
     (
-        drag.data(),
-        implicit_ ? K.data() : nullptr,
-        implicit_ ? uf.data() : nullptr
+        out.drag.data(),
+        implicit_ ? out.K.data() : nullptr,
+        implicit_ ? out.uf.data() : nullptr
     );
     if (pushesTorque_)
     {
-        dem_.pushLocalTorque(torque.data());
+        dem_.pushLocalTorque(out.torque.data());
     }
     if (keepsVelocity_)
     {
-        double* const* vp = dem_.atomProperty(velocityProperty);
-        for (label k = 0; k < nOwn_; ++k)
-        {
-            if (k + prefetchAhead < nOwn_)
-            {
-                __builtin_prefetch(vp[beads_[k + prefetchAhead].atom], 1);
-            }
-            const bead& b = beads_[k];
-            for (direction d = 0; d < 3; ++d)
-            {
-                vp[b.atom][d] = b.v[d];
-            }
-            vp[b.atom][3] = finiteVelocity(k) ? 1 : 0;
-        }
+        keepVelocities();
     }
 }

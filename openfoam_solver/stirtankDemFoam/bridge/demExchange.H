@@ -27,6 +27,7 @@ Description
 #define demExchange_H
 
 #include <cmath>
+#include <vector>
 
 #include "vector.H"
 #include "point.H"
@@ -82,6 +83,36 @@ private:
     DynamicList<scalar> K_;
     DynamicList<vector> uf_;
     DynamicList<vector> torque_;
+
+    //- What goes to LIGGGHTS, in its per-atom layout (3 per vector)
+    struct atomArrays
+    {
+        const bool implicit;
+        const bool torqued;
+        std::vector<double> drag;
+        std::vector<double> K;      //!< empty unless implicit drag
+        std::vector<double> uf;     //!< empty unless implicit drag
+        std::vector<double> torque; //!< empty unless torques are pushed
+
+        atomArrays(label nAtoms, bool implicit, bool torque);
+
+        //- Atom i's drag, K, uf and torque from a result record r
+        void write(label i, const scalar* r);
+    };
+
+    //- Bead k's result record (rec[0], the atom, left to the caller)
+    void record(label k, scalar* rec) const;
+    //- Prefetch the arrays of an own bead a few ahead of k
+    void prefetch(const atomArrays& out, label k) const;
+    //- Own beads' results into out, handed-over ones into back[origin]
+    void sortResults
+    (
+        const labelList& cells,
+        atomArrays& out,
+        List<DynamicList<scalar>>& back
+    ) const;
+    //- This step's velocity into every own atom, for the next dv/dt
+    void keepVelocities();
 
     static bool finiteVector(const vector& w)
     {

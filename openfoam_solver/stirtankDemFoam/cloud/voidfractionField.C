@@ -50,6 +50,65 @@ Foam::voidfractionField::voidfractionField
 }
 
 
+Foam::List<Foam::DynamicList<Foam::scalar>>
+Foam::voidfractionField::placeTheirPieces
+(
+    const List<scalarList>& theirs,
+    scalarField& solid
+) const
+{
+    List<DynamicList<scalar>> replies(Pstream::nProcs());
+    const vectorField& Cf = mesh_.faceCentres();
+    forAll(theirs, proci)
+    {
+        if (proci == Pstream::myProcNo())
+        {
+            continue;
+        }
+        const scalarList& h = theirs[proci];
+        label bead = -1;
+        scalar placed = 0;
+        for (label j = 0; j + 6 <= h.size(); j += 6)
+        {
+            if (label(h[j + 5]) != bead)
+            {
+                if (placed > 0)
+                {
+                    replies[proci].append(scalar(bead));
+                    replies[proci].append(placed);
+                }
+                bead = label(h[j + 5]);
+                placed = 0;
+            }
+            const label facei = locator_.faceFrom(proci, label(h[j]));
+            if (facei < 0)
+            {
+                continue;
+            }
+            const point p(h[j + 1], h[j + 2], h[j + 3]);
+            const label seed = mesh_.faceOwner()[facei];
+            label exitFace = -1;
+            label c = locator_.walk(Cf[facei], seed, p, exitFace);
+            if (c < 0 && exitFace < 0)
+            {
+                c = locator_.findNear(p, seed);
+            }
+            if (c >= 0)
+            {
+                solid[c] += h[j + 4];
+                placed += h[j + 4];
+            }
+        }
+        if (placed > 0)
+        {
+            replies[proci].append(scalar(bead));
+            replies[proci].append(placed);
+        }
+    }
+    return replies;
+}
+
+
 Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
 (
     const UList<point>& x,
@@ -108,54 +167,7 @@ Foam::tmp<Foam::scalarField> Foam::voidfractionField::solidVolume
     // The pieces of other ranks' beads beyond their processor faces: each
     // is found by a walk from this side of the face it crossed
     const List<scalarList> theirs(exchangeRecords(send));
-    List<DynamicList<scalar>> replies(Pstream::nProcs());
-    const vectorField& Cf = mesh_.faceCentres();
-    forAll(theirs, proci)
-    {
-        if (proci == Pstream::myProcNo())
-        {
-            continue;
-        }
-        const scalarList& h = theirs[proci];
-        label bead = -1;
-        scalar placed = 0;
-        for (label j = 0; j + 6 <= h.size(); j += 6)
-        {
-            if (label(h[j + 5]) != bead)
-            {
-                if (placed > 0)
-                {
-                    replies[proci].append(scalar(bead));
-                    replies[proci].append(placed);
-                }
-                bead = label(h[j + 5]);
-                placed = 0;
-            }
-            const label facei = locator_.faceFrom(proci, label(h[j]));
-            if (facei < 0)
-            {
-                continue;
-            }
-            const point p(h[j + 1], h[j + 2], h[j + 3]);
-            const label seed = mesh_.faceOwner()[facei];
-            label exitFace = -1;
-            label c = locator_.walk(Cf[facei], seed, p, exitFace);
-            if (c < 0 && exitFace < 0)
-            {
-                c = locator_.findNear(p, seed);
-            }
-            if (c >= 0)
-            {
-                solid[c] += h[j + 4];
-                placed += h[j + 4];
-            }
-        }
-        if (placed > 0)
-        {
-            replies[proci].append(scalar(bead));
-            replies[proci].append(placed);
-        }
-    }
+    const List<DynamicList<scalar>> replies(placeTheirPieces(theirs, solid));
     const List<scalarList> got(exchangeRecords(replies));
     forAll(got, proci)
     {

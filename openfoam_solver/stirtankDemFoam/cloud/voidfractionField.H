@@ -79,6 +79,15 @@ class voidfractionField
     //- Solid volume per cell of beads held here (centre in local cell
     //  cells[k]), with the parts of them that lie in other ranks' cells
     //  added there and the parts of theirs that lie here
+    //- Other ranks' pieces beyond their processor faces into solid, each
+    //  found by a walk from this side of the face it crossed; per rank, the
+    //  (bead, volume placed) replies
+    List<DynamicList<scalar>> placeTheirPieces
+    (
+        const List<scalarList>& theirs,
+        scalarField& solid
+    ) const;
+
     tmp<scalarField> solidVolume
     (
         const UList<point>& x,
