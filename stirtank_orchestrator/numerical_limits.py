@@ -22,7 +22,8 @@ Limits (thesis §4.2, Eq. 7, Eq. 25):
   write its ``soft_particles``/``hard_particles`` override outside that range, and the
   pre-flight judges what softness really costs: the Hertz overlap at the collision speed
   must stay <= 10 % of d_p (so the void fraction and the contact law keep their meaning);
-- restitution > 0.05: LIGGGHTS 3.8 stops at or below it, with no override;
+- restitution > 0.05 with the Hertz contact: LIGGGHTS 3.8 stops at or below it, with no
+  override; the linear ``hooke/stiffness`` contact takes any e (``physics.contact``);
 - LIGGGHTS' neighbour bins (the script's bin, else its default: half of d_p + skin) over
   the DEM box: more than 5e7 bins do not fit in memory (30 um beads in a 0.1 m tank: 1e11
   bins at the default, the run aborts);
@@ -87,6 +88,7 @@ class Setup:
     dem_skin: float = 0.0  # m, the neighbour skin
     dem_bin: float = 0.0  # m, the neighbour bin the script sets; 0 = LIGGGHTS' default
     restitution: float | None = None  # None = not checked
+    contact_model: str = "hertz"  # LIGGGHTS' floor on e holds for Hertz only
     drag: str = ""  # the drag law; "" = judge the lone-particle response only
     voidfraction_min: float = 1.0  # the densest void fraction the drag can see
     keys: Mapping[str, str] = field(default_factory=dict)
@@ -150,11 +152,14 @@ def _contacts(s: Setup, out: Judgement) -> None:
             "lose their meaning",
             f">= {y_min:.3g} Pa (overlap <= {OVERLAP_MAX:.0%} of d_p)",
             "use 1-10 MPa (thesis: 10 MPa; it found Y changes the mixing indexes little)"))
-    if s.restitution is not None and s.restitution <= LIGGGHTS_RESTITUTION_MIN:
+    if s.restitution is not None and s.restitution <= LIGGGHTS_RESTITUTION_MIN and \
+            s.contact_model == "hertz":
         out.issues.append(Issue(
             s.key("restitution"), s.restitution,
-            "LIGGGHTS 3.8 stops on restitution coefficients of 0.05 or less",
-            f"({LIGGGHTS_RESTITUTION_MIN}, 1]", "use 0.1 for nearly plastic contacts"))
+            "LIGGGHTS 3.8 stops on Hertz restitution coefficients of 0.05 or less",
+            f"({LIGGGHTS_RESTITUTION_MIN}, 1] with the Hertz contact",
+            'set particles.contact_model = "hooke/stiffness" (a linear contact that takes '
+            "any e), or use 0.1"))
     t_r = rayleigh_time_step(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio)
     t_c = hertz_contact_time(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
                              s.collision_speed)

@@ -17,6 +17,7 @@ import json
 import math
 from pathlib import Path
 
+from stirtank_orchestrator.case.contact import case_linear_contact
 from stirtank_orchestrator.case.insertion import (
     INSERTION_FIX,
     SETUP_STEP,
@@ -31,6 +32,7 @@ from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import liggghts_walls
 from stirtank_orchestrator.geometry.tank import TANK, TankGeometry
 from stirtank_orchestrator.liggghts.scripts import (
+    LINEAR_WALL_MODEL,
     SEEDS,
     WALL_MODEL,
     contact_range_command,
@@ -185,19 +187,50 @@ def tube_radius(case: Path, geo: TankGeometry) -> float:
     return geo.radius
 
 
-def _walls(geo: TankGeometry, plan: Plan, stl: list[str], tube: float) -> str:
+def contact_commands(spec: CaseSpec) -> tuple[str, str]:
+    """(the material properties and pair style, the wall model) of the case's contact:
+    Hertz-Mindlin from Y, nu and e, or the linear contact (``case.contact``)."""
+    p = spec.particles
+    friction = [f"fix m4 all property/global coefficientFriction peratomtypepair 1 "
+                f"{p.sliding_friction!r}",
+                f"fix m5 all property/global coefficientRollingFriction peratomtypepair 1 "
+                f"{p.rolling_friction!r}"]
+    if p.contact_model == "hertz":
+        lines = ["# Hertz-Mindlin with Coulomb limit and rolling friction (thesis Eqs. 40-52, "
+                 "Table 7)",
+                 f"fix m1 all property/global youngsModulus peratomtype {p.youngs_modulus!r}",
+                 f"fix m2 all property/global poissonsRatio peratomtype {p.poisson_ratio!r}",
+                 f"fix m3 all property/global coefficientRestitution peratomtypepair 1 "
+                 f"{p.restitution!r}",
+                 *friction, f"pair_style      gran {WALL_MODEL}"]
+        return "\n".join(lines), WALL_MODEL
+    c = case_linear_contact(spec)
+    lines = [f"# Linear spring-dashpot: the Hertz contact's duration at the collision speed, "
+             f"e = {c.restitution_pair:.3g} between beads",
+             f"# at this DEM step (damping ratio {c.zeta_pair:.4g}; at a wall, sharing the "
+             f"beads' type, e = {c.restitution_wall:.3g}), Coulomb limit, rolling friction",
+             f"fix m1 all property/global kn peratomtypepair 1 {c.kn!r}",
+             f"fix m2 all property/global kt peratomtypepair 1 {c.kt!r}",
+             f"fix m3 all property/global gamman peratomtypepair 1 {c.gamman!r}",
+             f"fix m6 all property/global gammat peratomtypepair 1 {c.gammat!r}",
+             *friction, f"pair_style      gran {LINEAR_WALL_MODEL}"]
+    return "\n".join(lines), LINEAR_WALL_MODEL
+
+
+def _walls(geo: TankGeometry, plan: Plan, stl: list[str], tube: float,
+           model: str = WALL_MODEL) -> str:
     lines = [f"fix {name} all mesh/surface file {MESH_DIR}/{name}.stl type 1 "
              "curvature_tolerant yes" for name in stl]
     if "impeller" in stl:
         lines.append(f"fix spin all move/mesh mesh impeller rotate origin 0.0 0.0 0.0 "
                      f"axis {vec(geo.axis)} period {omega_period(plan)!r}")
     if stl:
-        lines.append(f"fix walls all wall/gran {WALL_MODEL} mesh n_meshes {len(stl)} "
+        lines.append(f"fix walls all wall/gran {model} mesh n_meshes {len(stl)} "
                      f"meshes {' '.join(stl)}")
-    lines += [f"fix tankwall all wall/gran {WALL_MODEL} primitive type 1 zcylinder "
+    lines += [f"fix tankwall all wall/gran {model} primitive type 1 zcylinder "
               f"{tube!r} 0.0 0.0",
-              f"fix bottom all wall/gran {WALL_MODEL} primitive type 1 zplane 0.0",
-              f"fix surface all wall/gran {WALL_MODEL} primitive type 1 zplane "
+              f"fix bottom all wall/gran {model} primitive type 1 zplane 0.0",
+              f"fix surface all wall/gran {model} primitive type 1 zplane "
               f"{geo.liquid_height!r}"]
     return "\n".join(lines)
 
@@ -228,14 +261,14 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
     if n.dump_digits > 6:  # LIGGGHTS' default is %g (6 digits)
         real = f"%.{n.dump_digits}g"
         dump += f'\ndump_modify dmp format "%d %d {" ".join([real] * 13)}"'
+    contact, wall_model = contact_commands(spec)
     text = render(
         LIGGGHTS_TEMPLATES / "stirred_tank.in", box=box, skin=SKIN_OVER_DIAMETER * p.diameter,
         neighbour_bin=neighbour_bin(p.diameter),
-        youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio,
-        contact_range=contact_range_command(p.youngs_modulus),
-        restitution=p.restitution, sliding_friction=p.sliding_friction,
-        rolling_friction=p.rolling_friction, dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
-        walls=_walls(geo, plan, stl, tube_radius(case, geo)), n_particles=plan.n_particles,
+        contact_range=contact_range_command(p.youngs_modulus), contact=contact,
+        dem_time_step=plan.dem_dt, g_magnitude=GRAVITY,
+        walls=_walls(geo, plan, stl, tube_radius(case, geo), wall_model),
+        n_particles=plan.n_particles,
         insertion_duration=spec.schedule.insertion_duration,
         insertion=_insertion(spec, geo, plan, resumed=restart is not None),
         force_variant=force_fix_options(spec.models.implicit_particle_drag,

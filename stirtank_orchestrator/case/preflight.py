@@ -15,6 +15,11 @@ import re
 import shutil
 from pathlib import Path
 
+from stirtank_orchestrator.case.contact import (
+    case_collision_speed,
+    estimated_law,
+    settling_slip,
+)
 from stirtank_orchestrator.case.liggghts_script import (
     PAD_OVER_DIAMETER,
     SKIN_OVER_DIAMETER,
@@ -22,8 +27,6 @@ from stirtank_orchestrator.case.liggghts_script import (
 )
 from stirtank_orchestrator.case_model import CaseSpec, Issue, plan
 from stirtank_orchestrator.numerical_limits import Setup, judge
-from stirtank_orchestrator.physics.references import terminal_velocity
-from stirtank_orchestrator.physics.stability import collision_speed, impeller_dissipation
 from stirtank_orchestrator.runner.local import ToolError, solver_path
 
 #: spec key of a force -> (spec key of what it needs, why)
@@ -207,11 +210,7 @@ def case_setup(spec: CaseSpec) -> Setup:
 
     p, f, m, n = spec.particles, spec.fluid, spec.models, spec.numerics
     pl = plan(spec)
-    rho_p = max(p.density, f.density * (1 + 1e-6))  # neutrally buoyant: no settling slip
     law = estimated_law(spec)
-    u_t = terminal_velocity(law, 1.0, p.diameter, rho_p, f.density, f.viscosity)
-    imp = spec.impeller
-    eps = impeller_dissipation(imp.rpm, imp.diameter, pl.liquid_volume) if imp else 0.0
     keys = dict(KEYS)
     if n.dem_dt is None:
         keys["dt_dem"] = "numerics.dem_dt_rayleigh_fraction"
@@ -222,20 +221,11 @@ def case_setup(spec: CaseSpec) -> Setup:
         youngs_modulus=p.youngs_modulus, poisson_ratio=p.poisson_ratio, dt_dem=pl.dem_dt,
         dt_cfd=n.cfd_dt, cell_size=bulk_size(spec), void_fraction_model=m.void_fraction,
         smoothing_length=m.smoothing_length, implicit_particle_drag=m.implicit_particle_drag,
-        collision_speed=collision_speed(u_t, p.diameter, eps), slip_speed=u_t,
+        collision_speed=case_collision_speed(spec), slip_speed=settling_slip(spec),
         blade_speed=pl.tip_speed, dem_box_volume=dem_box_volume(spec),
         dem_skin=SKIN_OVER_DIAMETER * p.diameter, dem_bin=neighbour_bin(p.diameter),
-        restitution=p.restitution, drag=law,
+        restitution=p.restitution, contact_model=p.contact_model, drag=law,
         voidfraction_min=m.voidfraction_min, keys=keys)
-
-
-def estimated_law(spec: CaseSpec) -> str:
-    """The drag law the pre-flight's estimates use: the case's, or for a model of the
-    user's library (no Python copy) the default law (a warning says so)."""
-    from stirtank_orchestrator.case_model import registry
-    from stirtank_orchestrator.physics.drag import DRAG_LAWS
-
-    return spec.models.drag if spec.models.drag in DRAG_LAWS else registry.default("drag")
 
 
 def dem_box_volume(spec: CaseSpec) -> float:

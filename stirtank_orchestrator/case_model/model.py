@@ -120,7 +120,7 @@ class Mrf(Section):
 
 
 class Particles(Section):
-    """Spherical particles and their Hertz-Mindlin contact (thesis Table 7).
+    """Spherical particles and their contact (thesis Table 7: Hertz-Mindlin).
 
     Give exactly one of ``weight_fraction``, ``volume_fraction``, ``count``; the count
     is then derived from the geometry's liquid volume.
@@ -141,6 +141,11 @@ class Particles(Section):
     poisson_ratio: float = _f(0.25, "Poisson's ratio", "", "thesis: 0.25", gt=0, lt=0.5)
     restitution: float = _f(0.9, "coefficient of restitution e", "", "thesis: 0.9", gt=0,
                             le=1)
+    contact_model: Literal["hertz", "hooke/stiffness"] = _f(
+        "hertz", "contact law: Hertz-Mindlin from Y, nu and e (thesis Eqs. 40-52); or a "
+        "linear spring-dashpot with the Hertz contact's duration at the collision speed, "
+        "damped to rebound at e between beads at the DEM step (LIGGGHTS takes e <= 0.05 "
+        "only so)", "", "hertz (thesis) | hooke/stiffness (for e <= 0.05, Table 8's 3H)")
     sliding_friction: float = _f(0.3, "sliding friction mu_s", "", "thesis: 0.3", ge=0, le=10)
     rolling_friction: float = _f(0.1, "rolling friction mu_r", "", "thesis: 0.1", ge=0, le=10)
 

@@ -13,6 +13,8 @@ from pathlib import Path
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
 
 WALL_MODEL = "model hertz tangential history rolling_friction cdt"
+#: the linear contact (``physics.contact``): stiffness and damping given, not derived
+LINEAR_WALL_MODEL = "model hooke/stiffness tangential history rolling_friction cdt"
 # LIGGGHTS wants large primes as seeds
 SEEDS = (15485863, 32452843, 49979693)
 

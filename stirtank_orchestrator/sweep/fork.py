@@ -20,7 +20,8 @@ from pathlib import Path
 
 from stirtank_orchestrator.case.openfoam_files import write_constant, write_system
 from stirtank_orchestrator.case.writer import flat_keys, record_written
-from stirtank_orchestrator.case_model import CaseSpec, dumps, plan
+from stirtank_orchestrator.case_model import CaseSpec, SpecError, dumps, plan
+from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.contracts import (
     CASE_FILE,
     CASE_STATE_DIR,
@@ -43,7 +44,8 @@ from stirtank_orchestrator.runner.checkpoint import (
 #: keys (prefixes) a fork may change: what the restarted LIGGGHTS script and the rewritten
 #: dictionaries take. ``models.turbulence`` is the liquid's and needs its own fields.
 FORKABLE = ("name", "models.", "particles.sliding_friction", "particles.rolling_friction",
-            "particles.restitution", "particles.youngs_modulus", "particles.poisson_ratio",
+            "particles.restitution", "particles.contact_model", "particles.youngs_modulus",
+            "particles.poisson_ratio",
             "impeller.rpm", "numerics.cfd_dt", "numerics.dump_", "numerics.write_interval",
             "schedule.end_time", "ert.")
 NOT_FORKABLE = ("models.turbulence",)
@@ -67,7 +69,12 @@ COPIED = ("constant", "system", "0", "0.orig", "meshes", PLAN_FILE, CASE_STATE_D
 
 def fork_changes(parent_spec: dict[str, object], spec: CaseSpec) -> dict[str, list[object]]:
     """Key -> [parent's value, member's value] for every key that differs; BadInput naming
-    the keys a restart cannot take."""
+    the keys a restart cannot take. A key the parent's record lacks (written before the
+    key existed) counts at its default, as the parent ran."""
+    try:
+        parent_spec = validate(parent_spec).model_dump(mode="json")
+    except (SpecError, ValueError):
+        pass  # a record the model no longer reads: compared as written
     a, b = flat_keys(parent_spec), flat_keys(spec.model_dump(mode="json"))
     changed = {k: [a.get(k), b.get(k)] for k in sorted(a.keys() | b.keys())
                if a.get(k) != b.get(k)}

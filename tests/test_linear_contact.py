@@ -1,0 +1,140 @@
+"""The linear contact (``particles.contact_model = "hooke/stiffness"``) that gives Table 8's
+e = 0.01, which LIGGGHTS 3.8's Hertz refuses: its damping ratio from e, its stiffness from
+the Hertz contact's duration, and one bounce in LIGGGHTS itself, bead on bead and bead on
+wall, with the contact lines the case's script holds."""
+
+from __future__ import annotations
+
+import math
+import shutil
+import subprocess
+
+import pytest
+
+from stirtank_orchestrator.case.contact import case_collision_speed, case_linear_contact
+from stirtank_orchestrator.case.liggghts_script import contact_commands
+from stirtank_orchestrator.case.preflight import case_setup
+from stirtank_orchestrator.case_model import plan
+from stirtank_orchestrator.case_model.io import validate
+from stirtank_orchestrator.case_model.presets import preset_data
+from stirtank_orchestrator.numerical_limits import judge
+from stirtank_orchestrator.physics.contact import (
+    damping_ratio,
+    linear_contact,
+    mean_rebound,
+    restitution_of,
+    verlet_rebound,
+)
+from stirtank_orchestrator.physics.stability import hertz_contact_time
+
+DP, RHO, Y, NU = 0.002, 2500.0, 1.0e7, 0.25
+
+
+def _spec(e: float, model: str = "hooke/stiffness"):
+    data = preset_data("thesis-550rpm")
+    data["particles"].update(restitution=e, sliding_friction=0.9, contact_model=model)
+    return validate(data)
+
+
+@pytest.mark.parametrize("e", [0.01, 0.1, 0.5, 0.9, 1.0])
+def test_the_damping_ratio_gives_back_e(e):
+    assert restitution_of(damping_ratio(e)) == pytest.approx(e, rel=1e-12, abs=1e-15)
+
+
+def test_the_stiffness_lasts_as_long_as_the_hertz_contact():
+    """Undamped, a pair of beads stays in contact pi / w0 = pi sqrt(m*/k_n): the Hertz
+    contact's duration at the collision speed, so the DEM step sees as many steps."""
+    v = 0.5
+    c = linear_contact(DP, RHO, Y, NU, 0.01, v)  # the exact motion's damping
+    m_pair = RHO * math.pi * DP**3 / 12
+    assert math.pi * math.sqrt(m_pair / c.kn) == pytest.approx(
+        hertz_contact_time(DP, RHO, Y, NU, v), rel=1e-12)
+    assert c.kt == pytest.approx(2 / 7 * c.kn, rel=1e-12)
+    # a wall contact has twice the pair's effective mass: ratio sqrt(2) zeta, overdamped
+    assert c.zeta_pair * math.sqrt(2) > 1 and c.restitution_wall == 0.0
+
+
+def test_the_pre_flight_takes_e_001_only_with_the_linear_contact():
+    hertz = judge(case_setup(_spec(0.01, "hertz"))).refusals()
+    assert any(i.path == "particles.restitution" and "hooke/stiffness" in i.hint
+               for i in hertz)
+    assert not [i for i in judge(case_setup(_spec(0.01))).refusals()
+                if i.path == "particles.restitution"]
+
+
+def test_a_hertz_case_writes_the_hertz_contact():
+    text, wall = contact_commands(_spec(0.9, "hertz"))
+    assert "coefficientRestitution peratomtypepair 1 0.9" in text and "hertz" in wall
+    assert "kn" not in text
+
+
+def _bounce(tmp_path, spec, dt: float, wall: bool) -> tuple[float, float]:
+    """(approach, rebound) normal speed of one head-on bounce in LIGGGHTS alone, no
+    gravity: two beads each moving at half the collision speed, or one bead at the
+    collision speed into a plane wall."""
+    v = case_collision_speed(spec)
+    contact, wall_model = contact_commands(spec)
+    gap = 0.5 * DP  # free flight before the contact
+    if wall:
+        atoms = [(0.0, 0.0, DP / 2 + gap, -v)]
+        walls = f"fix floor all wall/gran {wall_model} primitive type 1 zplane 0.0"
+    else:
+        atoms = [(0.0, 0.0, -(DP + gap) / 2, v / 2), (0.0, 0.0, (DP + gap) / 2, -v / 2)]
+        walls = ""
+    steps = int(math.ceil((gap / v + 4 * case_linear_contact(spec).contact_time) / dt))
+    lines = ["atom_style granular", "atom_modify map array", "boundary f f f",
+             "newton off", "communicate single vel yes", "units si",
+             "region domain block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box",
+             "create_box 1 domain", f"neighbor {DP / 2!r} bin", "neigh_modify delay 0",
+             contact, "pair_coeff * *", f"timestep {dt!r}", walls,
+             "fix integr all nve/sphere"]
+    for i, (x, y, z, vz) in enumerate(atoms, start=1):
+        lines += [f"create_atoms 1 single {x!r} {y!r} {z!r} units box",
+                  f"set atom {i} diameter {DP!r} density {RHO!r}",
+                  f"set atom {i} vx 0.0 vy 0.0 vz {vz!r}"]
+    lines += [f"run {steps}", "dump out all custom 1 out.dump id vz", "run 0"]
+    (tmp_path / "in.bounce").write_text("\n".join(lines) + "\n")
+    proc = subprocess.run([shutil.which("liggghts") or "liggghts", "-in", "in.bounce",
+                           "-log", "log.bounce", "-echo", "none"], cwd=tmp_path,
+                          capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    lines = (tmp_path / "out.dump").read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
+    vz = {int(r.split()[0]): float(r.split()[1]) for r in lines[start:] if r.strip()}
+    rebound = vz[1] if wall else vz[1] - vz[2]
+    return v, -rebound if not wall else rebound
+
+
+@pytest.mark.solver
+@pytest.mark.parametrize(("e", "wall"), [(0.01, False), (0.5, False), (0.5, True),
+                                         (0.01, True), (0.9, False)])
+def test_one_bounce_in_liggghts_gives_e_at_the_cases_step(tmp_path, e, wall):
+    """At the case's DEM step LIGGGHTS' rebound is the one ``verlet_rebound`` integrates
+    for where in a step this contact begins (to 2e-4: the dump's 6 digits, and the last
+    step's sign test), and the calibrated e within the spread over start phases."""
+    spec = _spec(e)
+    dt = plan(spec).dem_dt
+    c = case_linear_contact(spec)
+    m_pair = RHO * math.pi * DP**3 / 12
+    w0_dt = math.sqrt(c.kn / (2 * m_pair if wall else m_pair)) * dt
+    zeta = c.gamman * dt / (2 * w0_dt)
+    v, rebound = _bounce(tmp_path, spec, dt, wall)
+    flight = 0.5 * DP / (v * dt)  # the free flight before the contact, in steps
+    phase = 1.0 - (flight - math.floor(flight))
+    assert rebound / v == pytest.approx(verlet_rebound(w0_dt, zeta, phase), abs=2e-4)
+    target = c.restitution_wall if wall else e
+    spread = max(abs(verlet_rebound(w0_dt, zeta, (k + 0.5) / 16) - target) for k in range(16))
+    assert rebound / v == pytest.approx(target, abs=spread + 2e-4)
+
+
+def test_the_calibration_undoes_the_integrators_extra_damping():
+    """At ~20 steps a contact the exact-motion zeta for e = 0.01 rebounds at ~1e-4 when
+    integrated; the calibrated one at 0.01 within 5 % (the mean over start phases jumps
+    where one phase's contact gains a step, by ~2 % here: the bisection lands on a jump)."""
+    v = 0.5
+    exact = linear_contact(DP, RHO, Y, NU, 0.01, v)
+    w0_dt = math.pi / hertz_contact_time(DP, RHO, Y, NU, v) * 2.0e-5
+    assert mean_rebound(w0_dt, exact.zeta_pair) < 0.002
+    tuned = linear_contact(DP, RHO, Y, NU, 0.01, v, dem_dt=2.0e-5)
+    assert tuned.restitution_pair == pytest.approx(0.01, rel=0.05)
+    assert mean_rebound(w0_dt, tuned.zeta_pair) == pytest.approx(0.01, rel=0.05)
