@@ -11,13 +11,16 @@ from stirtank_orchestrator.case_model import from_preset, plan
 from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.cost.estimate import (
+    DEFAULT_OPTION_RATES,
     DEFAULT_RATES,
+    OPTION_NAMES,
     STARTUP_S,
     estimate,
     estimated_cells,
     fluid_iteration_weight,
     machine_rates,
     mean_beads,
+    option_rates,
 )
 from stirtank_orchestrator.launch.commands import check_command
 from stirtank_orchestrator.templates import REPO_ROOT
@@ -157,3 +160,75 @@ def test_loose_last_solves_are_priced_as_measured(final_p, final_u, factor):
 def test_the_thesis_preset_is_priced_with_its_loose_last_solves():
     num = from_preset("thesis-550rpm").numerics
     assert fluid_iteration_weight(num) == pytest.approx(0.625 * 0.78, rel=1e-12)
+
+
+def _models(spec, **models):
+    return spec.model_copy(update={"models": spec.models.model_copy(update=models)})
+
+
+@pytest.mark.parametrize(("models", "priced"), [
+    ({}, []),
+    ({"virtual_mass_form": "implicit"}, ["implicit_virtual_mass"]),
+    ({"virtual_mass_form": "implicit", "turbulent_drag": "Pinelli"},
+     ["turbulent_drag", "implicit_virtual_mass"]),
+    ({"virtual_mass": False, "virtual_mass_form": "implicit"}, []),  # no virtual mass at all
+    ({"basset": True}, ["basset"]),
+    ({"spin_coupling": True, "magnus": True}, ["spin_coupling"]),
+])
+def test_each_option_adds_its_rate_per_bead_and_step(models, priced):
+    """An option adds steps x mean beads x its core-seconds per bead-step / ranks to the
+    coupled wall time, named in the estimate; the rest of the price is the base's."""
+    rate = {"turbulent_drag": 1e-6, "implicit_virtual_mass": 2e-6, "basset": 4e-6,
+            "spin_coupling": 8e-6}
+    rates = RATES | {"option_core_s_per_bead_step": rate}
+    base_spec = from_preset("thesis-550rpm")
+    spec = _models(base_spec, **models)
+    base, cost = (estimate(s, 2, cells=45_697, rates=rates) for s in (base_spec, spec))
+    steps = round(spec.schedule.end_time / spec.numerics.cfd_dt)
+    beads = mean_beads(spec)
+    assert sorted(cost.options_s) == sorted(priced)
+    for option in priced:
+        assert cost.options_s[option] == pytest.approx(steps * beads * rate[option] / 2,
+                                                       rel=1e-12)
+    assert cost.coupled_s - base.coupled_s == pytest.approx(sum(cost.options_s.values()),
+                                                            rel=1e-12, abs=1e-9)
+    for option in priced:
+        assert f"{OPTION_NAMES[option]} +" in cost.line()
+
+
+def test_a_rates_file_may_carry_the_option_rates(tmp_path, monkeypatch):
+    path = tmp_path / "rates.json"
+    path.write_text(json.dumps({"option_core_s_per_bead_step": {"basset": 3e-6,
+                                                                "unknown": 1.0}}))
+    monkeypatch.setenv("STIRTANK_RATES", str(path))
+    rates = option_rates(machine_rates())
+    assert rates["basset"] == 3e-6 and "unknown" not in rates
+    assert rates["spin_coupling"] == DEFAULT_OPTION_RATES["spin_coupling"]
+
+
+OPTION_COSTS = REPO_ROOT / "validation" / "option-costs"
+
+
+def test_the_default_option_rates_are_the_committed_measurement():
+    """DEFAULT_OPTION_RATES are the thesis run's measured rates (3 significant digits)."""
+    record = json.loads((OPTION_COSTS / "option_costs.json").read_text())
+    measured = record["option_core_s_per_bead_step"]
+    assert set(measured) == set(DEFAULT_OPTION_RATES)
+    for option, rate in measured.items():
+        assert DEFAULT_OPTION_RATES[option] == pytest.approx(float(f"{rate:.3g}"),
+                                                             rel=1e-12, abs=1e-15), option
+
+
+def test_the_option_rates_price_a_second_measured_run_of_each_option():
+    """Each option's window from another checkpoint of the thesis run (6.5 s, measured
+    apart) spends what the default rates price, within twice the windows' combined
+    standard error: recomputed here from that record's windows."""
+    record = json.loads((OPTION_COSTS / "check.json").read_text())
+    windows, n_procs = record["windows"], record["n_procs"]
+    for option, against in record["priced_against"].items():
+        w, base = windows[option], windows[against]
+        priced = DEFAULT_OPTION_RATES[option] * w["beads"] / n_procs
+        measured = w["option_s"] - base["option_s"]
+        tol = 2 * (w["option_s_se"] ** 2 + base["option_s_se"] ** 2) ** 0.5
+        # the rates carry 3 digits: their rounding is below 1e-3 of the price
+        assert abs(priced - measured) <= tol + 1e-3 * priced, (option, priced, measured, tol)

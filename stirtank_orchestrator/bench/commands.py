@@ -95,3 +95,49 @@ def floor_command(case_dir: Path, steps: int, checkpoint: str | None, n_procs: i
     record = floor(case_dir, steps, checkpoint, n_procs)
     (case_dir / FLOOR_FILE).write_text(json.dumps(record, indent=2) + "\n")
     click.echo(json.dumps(record, indent=2))
+
+
+@bench_command.command("option-costs", cls=StatusCommand)
+@click.argument("run_dir", type=click.Path(exists=True, file_okay=False, path_type=Path))
+@click.option("--checkpoint", required=True, help="The run's checkpoint (time name) to fork.")
+@click.option("--steps", type=click.IntRange(5), default=30, show_default=True,
+              help="Coupling steps in each window.")
+@click.option("--np", "n_procs", type=click.IntRange(1), default=2, show_default=True,
+              help="Ranks (the run's own count: a checkpoint is not re-decomposed).")
+@click.option("--work", type=click.Path(file_okay=False, path_type=Path), required=True,
+              help="Folder for the scratch forks (one per option).")
+@click.option("--out", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="The record (JSON) to write.")
+@click.option("--rounds", type=click.IntRange(1), default=3, show_default=True,
+              help="Times every window is run, in turn.")
+@click.option("--check", "check_record", type=click.Path(exists=True, dir_okay=False,
+                                                          path_type=Path), default=None,
+              help="A record measured elsewhere: its rates are checked against these windows.")
+@click.option("--overwrite", is_flag=True, help="Replace an earlier record.")
+def option_costs_command(run_dir: Path, checkpoint: str, steps: int, n_procs: int,
+                         work: Path, out: Path, rounds: int, check_record: Path | None,
+                         overwrite: bool) -> None:
+    """What turbulent drag, implicit virtual mass, Basset and spin each add per bead and
+    coupling step, each forked alone from a real run's checkpoint beside the base.
+
+    Exit status: 0 written, 2 an earlier record without --overwrite.
+    Example: stirtank bench option-costs runs/1c --checkpoint 7.1 --work /tmp/oc
+    --out validation/option-costs/option_costs.json
+    """
+    from stirtank_orchestrator.bench.option_costs import check, measure, write_record
+
+    if out.exists() and not overwrite:
+        raise BadInput(f"{out} holds an earlier record; hint: --overwrite replaces it")
+    rates = None
+    if check_record is not None:
+        try:
+            rates = json.loads(check_record.read_text())["option_core_s_per_bead_step"]
+        except (ValueError, KeyError, TypeError) as err:
+            raise BadInput(f"{check_record}: not an option-costs record ({err})") from None
+    record = measure(run_dir, work, checkpoint, steps, n_procs, rounds)
+    click.echo(json.dumps(record["option_core_s_per_bead_step"], indent=2))
+    if rates is not None:
+        record["check"] = {"rates_from": check_record.name,
+                           **check(rates, record["windows"], n_procs)}
+        click.echo(json.dumps(record["check"], indent=2))
+    click.echo(f"wrote {write_record(record, out)}")

@@ -14,7 +14,7 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from stirtank_orchestrator.case_model import CaseSpec, plan
@@ -38,6 +38,22 @@ DEFAULT_RATES = {
     "coupling_particles_per_core_s": 7.39e5,
     "source": "thesis-550rpm rerun, np 2 (validation/thesis-550rpm/rerun-loose-final-solves)",
 }
+#: what each option a case turns on adds to a coupling step, in core-seconds per bead,
+#: beyond the base (the thesis preset's explicit virtual mass, Saffman, pressure gradient):
+#: the force and exchange phases of the thesis run's suspended state, all 62,904 beads in,
+#: each option forked alone from its 7.1 s checkpoint, 30 steps x 3 rounds at np 2 on the
+#: development machine (validation/option-costs, checked against windows from 6.5 s).
+#: Each is 1-3 % of a 0.6 s step: the Basset history 0.017 s, the implicit virtual mass
+#: 0.009 s; the turbulent drag (on top of the implicit virtual mass) and the spin (on top
+#: of the explicit drag it needs) are within the rounds' spread of nothing.
+DEFAULT_OPTION_RATES: dict[str, float] = {
+    "turbulent_drag": 0.0,
+    "implicit_virtual_mass": 2.86e-07,
+    "basset": 5.39e-07,
+    "spin_coupling": 3.83e-08,
+}
+OPTION_NAMES = {"turbulent_drag": "turbulent drag", "implicit_virtual_mass":
+                "implicit virtual mass", "basset": "Basset", "spin_coupling": "spin"}
 RATES_FILE = REPO_ROOT / "bench" / "rates.json"
 #: the rates' fluid iteration (an outer corrector) holds 4 pressure solves (2 correctors,
 #: each with one non-orthogonal solve); the rest of it (momentum, turbulence, assembly)
@@ -77,6 +93,8 @@ class CostEstimate:
     coupled_s: float
     core_hours: float
     rates_source: str
+    #: wall seconds each priced option adds (included in ``coupled_s``)
+    options_s: dict[str, float] = field(default_factory=dict)
 
     @property
     def wall_s(self) -> float:
@@ -87,10 +105,12 @@ class CostEstimate:
 
     def line(self) -> str:
         cells = f"{self.cells:,} cells" + ("" if self.cells_measured else " (estimated)")
+        options = "".join(f", {OPTION_NAMES[k]} +{duration_text(v)}"
+                          for k, v in self.options_s.items())
         return (f"estimated cost at --np {self.n_procs}: wall {duration_text(self.wall_s)} "
                 f"(initial flow {duration_text(self.initial_flow_s)}, coupled "
-                f"{duration_text(self.coupled_s)}), {self.core_hours:.3g} core-hours; {cells}; "
-                f"rates: {self.rates_source}")
+                f"{duration_text(self.coupled_s)}{options}), {self.core_hours:.3g} core-hours;"
+                f" {cells}; rates: {self.rates_source}")
 
     def warning(self) -> str | None:
         if self.wall_s <= WARN_WALL_H * 3600:
@@ -125,7 +145,28 @@ def machine_rates() -> dict[str, object]:
         if key != "source" and isinstance(found.get(key), (int, float)) and found[key] > 0:
             rates[key] = float(found[key])
     rates["source"] = str(found.get("source", path))
+    options = found.get("option_core_s_per_bead_step")
+    if isinstance(options, dict):
+        rates["option_core_s_per_bead_step"] = {
+            k: float(v) for k, v in options.items()
+            if k in DEFAULT_OPTION_RATES and isinstance(v, (int, float)) and v >= 0}
     return rates
+
+
+def priced_options(spec: CaseSpec) -> list[str]:
+    """The options of ``spec`` the estimate prices beyond the base rates."""
+    m = spec.models
+    on = {"turbulent_drag": m.turbulent_drag != "none",
+          "implicit_virtual_mass": m.virtual_mass and m.virtual_mass_form == "implicit",
+          "basset": m.basset, "spin_coupling": m.spin_coupling}
+    return [k for k in DEFAULT_OPTION_RATES if on[k]]
+
+
+def option_rates(rates: dict[str, object]) -> dict[str, float]:
+    """Core-seconds per bead and coupling step of each option: the rates' own, else the
+    defaults."""
+    given = rates.get("option_core_s_per_bead_step")
+    return DEFAULT_OPTION_RATES | (given if isinstance(given, dict) else {})
 
 
 def estimated_cells(spec: CaseSpec) -> int:
@@ -204,9 +245,12 @@ def estimate(spec: CaseSpec, n_procs: int, cells: int | None = None,
     coupled_core_s = steps * (outer * n_cells / cfd
                               + beads * pl.dem_steps_per_cfd / dem
                               + (beads / couple if pl.coupled else 0.0))
+    per_option = option_rates(rates)
+    options_s = {k: steps * beads * per_option[k] / n_procs
+                 for k in (priced_options(spec) if pl.coupled else [])}
     flow_s = flow_core_s / n_procs + (STARTUP_S if flow_iterations else 0.0)
-    coupled_s = coupled_core_s / n_procs + STARTUP_S
+    coupled_s = coupled_core_s / n_procs + STARTUP_S + sum(options_s.values())
     return CostEstimate(n_procs=n_procs, cells=n_cells, cells_measured=cells is not None,
                         initial_flow_s=flow_s, coupled_s=coupled_s,
                         core_hours=(flow_s + coupled_s) * n_procs / 3600,
-                        rates_source=str(rates["source"]))
+                        rates_source=str(rates["source"]), options_s=options_s)
