@@ -145,7 +145,7 @@ class Particles(Section):
         "hertz", "contact law: Hertz-Mindlin from Y, nu and e (thesis Eqs. 40-52); or a "
         "linear spring-dashpot with the Hertz contact's duration at the collision speed, "
         "damped to rebound at e between beads at the DEM step (LIGGGHTS takes e <= 0.05 "
-        "only so)", "", "hertz (thesis) | hooke/stiffness (for e <= 0.05, Table 8's 3H)")
+        "only so)", "", "hertz (thesis) | hooke/stiffness (any e; not yet tank-proof)")
     sliding_friction: float = _f(0.3, "sliding friction mu_s", "", "thesis: 0.3", ge=0, le=10)
     rolling_friction: float = _f(0.1, "rolling friction mu_r", "", "thesis: 0.1", ge=0, le=10)
 
