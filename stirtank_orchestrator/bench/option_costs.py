@@ -24,6 +24,7 @@ import numpy as np
 from stirtank_orchestrator.case_model import CaseSpec, load
 from stirtank_orchestrator.case_model.io import dumps, validate
 from stirtank_orchestrator.contracts import CASE_FILE
+from stirtank_orchestrator.ert.store import atomic_path
 from stirtank_orchestrator.launch.run_case import run_case
 from stirtank_orchestrator.runner.checkpoint import COUPLING_LOG
 from stirtank_orchestrator.runner.progress import read_coupling_log
@@ -167,8 +168,6 @@ def check(rates: dict[str, float], windows: dict[str, dict[str, float]],
 
 def write_record(record: dict[str, Any], out: Path) -> Path:
     """``out`` (JSON), written whole or not at all."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_suffix(".tmp")
-    tmp.write_text(json.dumps(record, indent=2) + "\n")
-    tmp.replace(out)
+    with atomic_path(out) as tmp:
+        tmp.write_text(json.dumps(record, indent=2) + "\n")
     return out
