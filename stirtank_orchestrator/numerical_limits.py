@@ -158,8 +158,8 @@ def _contacts(s: Setup, out: Judgement) -> None:
             s.key("restitution"), s.restitution,
             "LIGGGHTS 3.8 stops on Hertz restitution coefficients of 0.05 or less",
             f"({LIGGGHTS_RESTITUTION_MIN}, 1] with the Hertz contact",
-            'use 0.1; particles.contact_model = "hooke/stiffness" takes any e, but does not '
-            "yet keep every bead in a stirred tank (docs/cases.md, Contacts)"))
+            'use particles.contact_model = "hooke/stiffness", which takes any e '
+            "(docs/cases.md, Contacts)"))
     t_r = rayleigh_time_step(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio)
     t_c = hertz_contact_time(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
                              s.collision_speed)

@@ -19,10 +19,11 @@ from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.numerical_limits import judge
 from stirtank_orchestrator.physics.contact import (
-    damping_ratio,
+    DASHPOT_STEP_MAX,
+    clipped_restitution,
+    exact_ratio,
     linear_contact,
     mean_rebound,
-    restitution_of,
     verlet_rebound,
 )
 from stirtank_orchestrator.physics.stability import hertz_contact_time
@@ -36,22 +37,69 @@ def _spec(e: float, model: str = "hooke/stiffness"):
     return validate(data)
 
 
-@pytest.mark.parametrize("e", [0.01, 0.1, 0.5, 0.9, 1.0])
-def test_the_damping_ratio_gives_back_e(e):
-    assert restitution_of(damping_ratio(e)) == pytest.approx(e, rel=1e-12, abs=1e-15)
+@pytest.mark.parametrize("zeta", [0.05, 0.3, 0.7, 0.75, 1.0, 1.5, 4.8])
+def test_a_fine_step_gives_the_clipped_contacts_exact_rebound(zeta):
+    """The scheme at w0 dt = 1e-3 against the closed form of the clipped exact motion,
+    either side of zeta = 1/sqrt(2) (where the release phase passes pi/2) and of 1: to
+    1 % (the step's own damping is ~w0 dt zeta of e, the release's step ~w0 dt)."""
+    assert verlet_rebound(1e-3, zeta, 0.5) == pytest.approx(clipped_restitution(zeta),
+                                                            rel=0.01)
+
+
+def test_the_clipped_contact_needs_more_damping_than_the_free_one():
+    """The free oscillator, exp(-pi zeta / sqrt(1 - zeta^2)), gives e = 0.01 at
+    zeta = 0.826; clipped, the contact leaves once the dashpot outweighs the spring, and
+    e = 0.01 needs zeta = 4.8; for large zeta the rebound tends to 1 / (4 zeta^2) (to
+    0.9 % at zeta = 20: the next term is a factor (4 zeta^2)^(-1 / (2 zeta^2)))."""
+    free = math.log(0.01) / math.sqrt(math.pi**2 + math.log(0.01) ** 2)
+    assert math.exp(math.pi * free / math.sqrt(1 - free**2)) == pytest.approx(0.01)
+    assert -free == pytest.approx(0.826, abs=1e-3)
+    zeta = exact_ratio(0.01)
+    assert clipped_restitution(zeta) == pytest.approx(0.01, rel=1e-9)
+    assert zeta == pytest.approx(4.8, abs=0.1)
+    assert clipped_restitution(20.0) == pytest.approx(1 / (4 * 20.0**2), rel=0.01)
 
 
 def test_the_stiffness_lasts_as_long_as_the_hertz_contact():
-    """Undamped, a pair of beads stays in contact pi / w0 = pi sqrt(m*/k_n): the Hertz
-    contact's duration at the collision speed, so the DEM step sees as many steps."""
+    """Where e's dashpot is resolved at the step, a pair of beads stays in contact
+    pi / w0 = pi sqrt(m*/k_n) undamped: the Hertz contact's duration at the collision
+    speed, so the DEM step sees as many steps."""
     v = 0.5
-    c = linear_contact(DP, RHO, Y, NU, 0.01, v)  # the exact motion's damping
+    c = linear_contact(DP, RHO, Y, NU, 0.5, v, dem_dt=2.0e-5)
     m_pair = RHO * math.pi * DP**3 / 12
+    assert c.softened == 1.0
     assert math.pi * math.sqrt(m_pair / c.kn) == pytest.approx(
         hertz_contact_time(DP, RHO, Y, NU, v), rel=1e-12)
     assert c.kt == pytest.approx(2 / 7 * c.kn, rel=1e-12)
-    # a wall contact has twice the pair's effective mass: ratio sqrt(2) zeta, overdamped
-    assert c.zeta_pair * math.sqrt(2) > 1 and c.restitution_wall == 0.0
+
+
+def test_e_001_softens_the_spring_until_the_dashpot_is_resolved():
+    """At the thesis's step the Hertz-duration spring would need a dashpot that takes more
+    than half the relative speed in a step; the spring is softened until it takes
+    DASHPOT_STEP_MAX. The dashpot then stops an impact: the deepest wall overlap at the
+    blade tip's 2.97 m/s is within 1.3 times the Hertz contact's there (its closed form,
+    (15 m v^2 / (16 E* sqrt(R)))^(2/5), E* = Y / (2 (1 - nu^2)) for a wall of the beads'
+    type)."""
+    dt = 2.0e-5
+    c = linear_contact(DP, RHO, Y, NU, 0.01, 0.5, dem_dt=dt)
+    assert c.softened > 1
+    assert c.gamman * dt == pytest.approx(DASHPOT_STEP_MAX, rel=1e-6)
+    m = RHO * math.pi * DP**3 / 6
+    w_wall = math.sqrt(c.kn / m)
+    zeta_wall = c.gamman / (2 * w_wall)
+    # the wall contact integrated in metres: approach 2.97 m/s, track the deepest overlap
+    d, u, a, deepest = 0.0, 2.97, 0.0, 0.0
+    for _ in range(10_000):
+        half = u + 0.5 * a * dt
+        d += half * dt
+        a = min(0.0, -w_wall**2 * d - 2 * zeta_wall * w_wall * half) if d > 0 else 0.0
+        u = half + 0.5 * a * dt
+        deepest = max(deepest, d)
+        if d <= 0 < deepest:
+            break
+    e_star = Y / (2 * (1 - NU**2))
+    hertz = (15 * m * 2.97**2 / (16 * e_star * math.sqrt(DP / 2))) ** 0.4
+    assert hertz < deepest < 1.3 * hertz
 
 
 def test_the_pre_flight_takes_e_001_only_with_the_linear_contact():
@@ -64,7 +112,8 @@ def test_the_pre_flight_takes_e_001_only_with_the_linear_contact():
 
 def test_a_hertz_case_writes_the_hertz_contact():
     text, wall = contact_commands(_spec(0.9, "hertz"))
-    assert "coefficientRestitution peratomtypepair 1 0.9" in text and "hertz" in wall
+    assert "coefficientRestitution peratomtypepair 1 0.9" in text and "hertz" in wall.models
+    assert "limitForce" not in text
     assert "kn" not in text
 
 
@@ -77,7 +126,7 @@ def _bounce(tmp_path, spec, dt: float, wall: bool) -> tuple[float, float]:
     gap = 0.5 * DP  # free flight before the contact
     if wall:
         atoms = [(0.0, 0.0, DP / 2 + gap, -v)]
-        walls = f"fix floor all wall/gran {wall_model} primitive type 1 zplane 0.0"
+        walls = wall_model.wall("floor", "primitive type 1 zplane 0.0")
     else:
         atoms = [(0.0, 0.0, -(DP + gap) / 2, v / 2), (0.0, 0.0, (DP + gap) / 2, -v / 2)]
         walls = ""
@@ -128,13 +177,11 @@ def test_one_bounce_in_liggghts_gives_e_at_the_cases_step(tmp_path, e, wall):
 
 
 def test_the_calibration_undoes_the_integrators_extra_damping():
-    """At ~20 steps a contact the exact-motion zeta for e = 0.01 rebounds at ~1e-4 when
-    integrated; the calibrated one at 0.01 within 5 % (the mean over start phases jumps
-    where one phase's contact gains a step, by ~2 % here: the bisection lands on a jump)."""
-    v = 0.5
-    exact = linear_contact(DP, RHO, Y, NU, 0.01, v)
-    w0_dt = math.pi / hertz_contact_time(DP, RHO, Y, NU, v) * 2.0e-5
-    assert mean_rebound(w0_dt, exact.zeta_pair) < 0.002
-    tuned = linear_contact(DP, RHO, Y, NU, 0.01, v, dem_dt=2.0e-5)
-    assert tuned.restitution_pair == pytest.approx(0.01, rel=0.05)
-    assert mean_rebound(w0_dt, tuned.zeta_pair) == pytest.approx(0.01, rel=0.05)
+    """Near-exact motion's zeta for e = 0.01, integrated at the case's (softened) step,
+    rebounds at less than 0.01 by the step's own damping; the calibrated zeta at 0.01
+    (the clipped rebound has no jumps between phases, so to 1e-6)."""
+    tuned = linear_contact(DP, RHO, Y, NU, 0.01, 0.5, dem_dt=2.0e-5)
+    w0_dt = math.sqrt(tuned.kn / (RHO * math.pi * DP**3 / 12)) * 2.0e-5
+    assert mean_rebound(w0_dt, exact_ratio(0.01)) < 0.009
+    assert tuned.restitution_pair == pytest.approx(0.01, rel=1e-6)
+    assert mean_rebound(w0_dt, tuned.zeta_pair) == pytest.approx(0.01, rel=1e-6)

@@ -36,7 +36,8 @@ TABLE8 = {
     # 100 MPa: a 2.5x shorter DEM step (the thesis: 3B ran 60.4 % shorter than 3G)
     "3G": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e8,
            "numerics.dem_dt": 8.0e-6},
-    "3H": {"particles.sliding_friction": 0.9, "particles.restitution": 0.01},
+    "3H": {"particles.sliding_friction": 0.9, "particles.restitution": 0.01,
+           "particles.contact_model": "hooke/stiffness"},
     "3I": {"particles.sliding_friction": 0.9, "particles.restitution": 0.7},
 }
 
@@ -85,9 +86,9 @@ def test_cost_accuracy_thesis_is_the_27_product_with_the_finest_member_as_refere
 
 
 @pytest.mark.parametrize("name, may_refuse", [
-    # thesis values beyond LIGGGHTS 3.8's own guards: 3H's e = 0.01 (<= 0.05 with Hertz;
-    # 3F's Y = 1 MPa runs with soft_particles)
-    ("thesis-table8", {"3H"}),
+    # thesis values beyond LIGGGHTS 3.8's own guards: 3H's e = 0.01 runs with the linear
+    # contact, 3F's Y = 1 MPa with soft_particles
+    ("thesis-table8", set()),
     ("thesis-rpm", set()),
     ("cost-accuracy", set()),
     ("cost-accuracy-thesis", set()),
@@ -139,8 +140,8 @@ def test_dry_run_json_lists_members_with_their_differences_and_writes_nothing(tm
 def test_dry_run_marks_the_members_the_launch_refuses(tmp_path):
     """The dry run runs each member's full pre-flight: a member asking e = 0.01 of the
     Hertz contact (LIGGGHTS 3.8 cannot take it) is marked, naming the linear contact as
-    the fix, the others pass, and Table 8's 3H (the same e) is marked; nothing is
-    written."""
+    the fix, the others pass, and Table 8's 3H (the same e, on the linear contact) is
+    not; nothing is written."""
     path = _sweep_file(tmp_path, '[[variants]]\nname = "ok"\n[[variants]]\nname = "soft"\n'
                                  "particles.restitution = 0.01\n")
     work = tmp_path / "work"
@@ -154,7 +155,7 @@ def test_dry_run_marks_the_members_the_launch_refuses(tmp_path):
     text = _cli("sweep", str(path), "--dry-run", cwd=work)
     assert "1 refused by the pre-flight" in text.stdout and "REFUSED" in text.stdout
     table8 = _cli("sweep", "thesis-table8", "--dry-run", "--json", cwd=work)
-    assert [m["name"] for m in json.loads(table8.stdout)["members"] if m["refused"]] == ["3H"]
+    assert [m["name"] for m in json.loads(table8.stdout)["members"] if m["refused"]] == []
     assert list(work.iterdir()) == []
 
 

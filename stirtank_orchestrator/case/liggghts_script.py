@@ -32,9 +32,10 @@ from stirtank_orchestrator.geometry.stl import write_ascii_stl
 from stirtank_orchestrator.geometry.surfaces import liggghts_walls
 from stirtank_orchestrator.geometry.tank import TANK, TankGeometry
 from stirtank_orchestrator.liggghts.scripts import (
-    LINEAR_WALL_MODEL,
+    HERTZ,
+    LINEAR,
     SEEDS,
-    WALL_MODEL,
+    GranModel,
     contact_range_command,
     force_fix_options,
 )
@@ -187,7 +188,7 @@ def tube_radius(case: Path, geo: TankGeometry) -> float:
     return geo.radius
 
 
-def contact_commands(spec: CaseSpec) -> tuple[str, str]:
+def contact_commands(spec: CaseSpec) -> tuple[str, GranModel]:
     """(the material properties and pair style, the wall model) of the case's contact:
     Hertz-Mindlin from Y, nu and e, or the linear contact (``case.contact``)."""
     p = spec.particles
@@ -202,36 +203,35 @@ def contact_commands(spec: CaseSpec) -> tuple[str, str]:
                  f"fix m2 all property/global poissonsRatio peratomtype {p.poisson_ratio!r}",
                  f"fix m3 all property/global coefficientRestitution peratomtypepair 1 "
                  f"{p.restitution!r}",
-                 *friction, f"pair_style      gran {WALL_MODEL}"]
-        return "\n".join(lines), WALL_MODEL
+                 *friction, HERTZ.pair_style()]
+        return "\n".join(lines), HERTZ
     c = case_linear_contact(spec)
-    lines = [f"# Linear spring-dashpot: the Hertz contact's duration at the collision speed, "
-             f"e = {c.restitution_pair:.3g} between beads",
-             f"# at this DEM step (damping ratio {c.zeta_pair:.4g}; at a wall, sharing the "
-             f"beads' type, e = {c.restitution_wall:.3g}), Coulomb limit, rolling friction",
+    stiffness = ("the Hertz contact's duration at the collision speed" if c.softened == 1
+                 else f"{c.softened:.3g} times softer than Hertz's, to resolve the dashpot")
+    lines = [f"# Linear spring-dashpot, never attractive (limitForce): {stiffness};",
+             f"# e = {c.restitution_pair:.3g} between beads at this DEM step (damping ratio "
+             f"{c.zeta_pair:.4g}; at a wall, sharing the beads' type, e = "
+             f"{c.restitution_wall:.3g}), Coulomb limit, rolling friction",
              f"fix m1 all property/global kn peratomtypepair 1 {c.kn!r}",
              f"fix m2 all property/global kt peratomtypepair 1 {c.kt!r}",
              f"fix m3 all property/global gamman peratomtypepair 1 {c.gamman!r}",
              f"fix m6 all property/global gammat peratomtypepair 1 {c.gammat!r}",
-             *friction, f"pair_style      gran {LINEAR_WALL_MODEL}"]
-    return "\n".join(lines), LINEAR_WALL_MODEL
+             *friction, LINEAR.pair_style()]
+    return "\n".join(lines), LINEAR
 
 
 def _walls(geo: TankGeometry, plan: Plan, stl: list[str], tube: float,
-           model: str = WALL_MODEL) -> str:
+           model: GranModel = HERTZ) -> str:
     lines = [f"fix {name} all mesh/surface file {MESH_DIR}/{name}.stl type 1 "
              "curvature_tolerant yes" for name in stl]
     if "impeller" in stl:
         lines.append(f"fix spin all move/mesh mesh impeller rotate origin 0.0 0.0 0.0 "
                      f"axis {vec(geo.axis)} period {omega_period(plan)!r}")
     if stl:
-        lines.append(f"fix walls all wall/gran {model} mesh n_meshes {len(stl)} "
-                     f"meshes {' '.join(stl)}")
-    lines += [f"fix tankwall all wall/gran {model} primitive type 1 zcylinder "
-              f"{tube!r} 0.0 0.0",
-              f"fix bottom all wall/gran {model} primitive type 1 zplane 0.0",
-              f"fix surface all wall/gran {model} primitive type 1 zplane "
-              f"{geo.liquid_height!r}"]
+        lines.append(model.wall("walls", f"mesh n_meshes {len(stl)} meshes {' '.join(stl)}"))
+    lines += [model.wall("tankwall", f"primitive type 1 zcylinder {tube!r} 0.0 0.0"),
+              model.wall("bottom", "primitive type 1 zplane 0.0"),
+              model.wall("surface", f"primitive type 1 zplane {geo.liquid_height!r}")]
     return "\n".join(lines)
 
 

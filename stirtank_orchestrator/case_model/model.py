@@ -143,9 +143,10 @@ class Particles(Section):
                             le=1)
     contact_model: Literal["hertz", "hooke/stiffness"] = _f(
         "hertz", "contact law: Hertz-Mindlin from Y, nu and e (thesis Eqs. 40-52); or a "
-        "linear spring-dashpot with the Hertz contact's duration at the collision speed, "
-        "damped to rebound at e between beads at the DEM step (LIGGGHTS takes e <= 0.05 "
-        "only so)", "", "hertz (thesis) | hooke/stiffness (any e; not yet tank-proof)")
+        "linear spring-dashpot with the Hertz contact's duration at the collision speed "
+        "(softer where its dashpot needs it), damped to rebound at e between beads at the "
+        "DEM step, never attractive (LIGGGHTS takes e <= 0.05 only so)", "",
+        "hertz (thesis) | hooke/stiffness (any e)")
     sliding_friction: float = _f(0.3, "sliding friction mu_s", "", "thesis: 0.3", ge=0, le=10)
     rolling_friction: float = _f(0.1, "rolling friction mu_r", "", "thesis: 0.1", ge=0, le=10)
 

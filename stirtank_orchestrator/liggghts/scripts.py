@@ -13,8 +13,31 @@ from pathlib import Path
 from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
 
 WALL_MODEL = "model hertz tangential history rolling_friction cdt"
-#: the linear contact (``physics.contact``): stiffness and damping given, not derived
-LINEAR_WALL_MODEL = "model hooke/stiffness tangential history rolling_friction cdt"
+
+
+@dataclass(frozen=True)
+class GranModel:
+    """A granular contact as LIGGGHTS takes it: the model words, then keyword settings,
+    which a pair style reads after every model and a wall after its mesh or primitive."""
+
+    models: str
+    settings: str = ""
+
+    def _tail(self) -> str:
+        return f" {self.settings}" if self.settings else ""
+
+    def pair_style(self) -> str:
+        return f"pair_style      gran {self.models}{self._tail()}"
+
+    def wall(self, name: str, where: str) -> str:
+        return f"fix {name} all wall/gran {self.models} {where}{self._tail()}"
+
+
+HERTZ = GranModel(WALL_MODEL)
+#: the linear contact (``physics.contact``): stiffness and damping given, not derived;
+#: its normal force never attractive (the dashpot would pull as a contact parts)
+LINEAR = GranModel("model hooke/stiffness tangential history rolling_friction cdt",
+                   "limitForce on")
 # LIGGGHTS wants large primes as seeds
 SEEDS = (15485863, 32452843, 49979693)
 
