@@ -43,6 +43,7 @@ from typing import Any
 
 from stirtank_orchestrator.case_model.errors import Issue
 from stirtank_orchestrator.exit_status import BadInput
+from stirtank_orchestrator.physics.contact import linear_contact
 from stirtank_orchestrator.physics.drag import drag_coefficient
 from stirtank_orchestrator.physics.stability import (
     hertz_contact_time,
@@ -139,7 +140,28 @@ def _bins(s: Setup, out: Judgement) -> None:
             " m", "use larger particles or a smaller tank"))
 
 
+def _linear_overlap(s: Setup, out: Judgement) -> None:
+    """The linear contact's deepest wall overlap at the collision speed: its spring is
+    softened to resolve a heavy dashpot, so it may sink deeper than Hertz would."""
+    c = linear_contact(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
+                       s.restitution if s.restitution is not None else 0.9,
+                       s.collision_speed, s.dt_dem)
+    overlap = c.wall_overlap_per_speed * s.collision_speed / s.dp
+    out.figures.update(linear_overlap_fraction=overlap, linear_softened=c.softened)
+    if overlap > OVERLAP_MAX:
+        out.issues.append(Issue(
+            s.key("restitution"), s.restitution,
+            f"the linear contact, its spring {c.softened:.3g} times softer than Hertz's to "
+            f"resolve this e's dashpot at the DEM step, overlaps a wall by {overlap:.0%} of "
+            f"d_p at the collision speed {s.collision_speed:.3g} m/s",
+            f"overlap <= {OVERLAP_MAX:.0%} of d_p",
+            "use a shorter numerics.dem_dt (the spring then needs less softening) or a "
+            "larger e"))
+
+
 def _contacts(s: Setup, out: Judgement) -> None:
+    if s.contact_model == "hooke/stiffness":
+        _linear_overlap(s, out)
     overlap = hertz_max_overlap(s.dp, s.rho_p, s.youngs_modulus, s.poisson_ratio,
                                 s.collision_speed) / s.dp
     out.figures["hertz_overlap_fraction"] = overlap

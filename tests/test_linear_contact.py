@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import shutil
 import subprocess
+from dataclasses import replace
 
 import pytest
 
@@ -100,6 +101,8 @@ def test_e_001_softens_the_spring_until_the_dashpot_is_resolved():
     e_star = Y / (2 * (1 - NU**2))
     hertz = (15 * m * 2.97**2 / (16 * e_star * math.sqrt(DP / 2))) ** 0.4
     assert hertz < deepest < 1.3 * hertz
+    # the record's per-speed overlap (the deepest start phase, in steps) says the same
+    assert c.wall_overlap_per_speed * 2.97 == pytest.approx(deepest, rel=0.02)
 
 
 def test_the_pre_flight_takes_e_001_only_with_the_linear_contact():
@@ -108,6 +111,21 @@ def test_the_pre_flight_takes_e_001_only_with_the_linear_contact():
                for i in hertz)
     assert not [i for i in judge(case_setup(_spec(0.01))).refusals()
                 if i.path == "particles.restitution"]
+
+
+def test_the_pre_flight_judges_the_softened_springs_overlap():
+    """The softened spring's deepest wall overlap is that of its own scheme, linear in the
+    speed: 3H's at the collision speed is ~2 % of d_p and passes; at 20 times that speed
+    it would pass 10 % and is refused, naming the restitution and the DEM step."""
+    setup = case_setup(_spec(0.01))
+    j = judge(setup)
+    c = case_linear_contact(_spec(0.01))
+    assert j.figures["linear_overlap_fraction"] == pytest.approx(
+        c.wall_overlap_per_speed * setup.collision_speed / DP, rel=1e-12)
+    assert 0.01 < j.figures["linear_overlap_fraction"] < 0.03
+    fast = judge(replace(setup, collision_speed=20 * setup.collision_speed)).refusals()
+    hit = [i for i in fast if i.path == "particles.restitution"]
+    assert hit and "numerics.dem_dt" in hit[0].hint and "overlaps a wall" in hit[0].problem
 
 
 def test_a_hertz_case_writes_the_hertz_contact():

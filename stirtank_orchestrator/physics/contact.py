@@ -65,23 +65,29 @@ _MAX_PERIODS = 50
 PHASES = 16
 
 
-def verlet_rebound(omega0_dt: float, zeta: float, phase: float = 0.0) -> float:
-    """Rebound over approach speed of one linear contact integrated as LIGGGHTS does
-    (velocity Verlet, the force at the half-step velocity, clipped at zero), in units of
-    the step: ``omega0_dt`` = w0 dt; ``phase`` in [0, 1): where in a step the overlap
-    begins. 0 for a contact that does not end within 50 natural periods."""
+def verlet_bounce(omega0_dt: float, zeta: float, phase: float = 0.0) -> tuple[float, float]:
+    """(rebound over approach speed, deepest overlap over approach speed x dt) of one
+    linear contact integrated as LIGGGHTS does (velocity Verlet, the force at the
+    half-step velocity, clipped at zero), in units of the step: ``omega0_dt`` = w0 dt;
+    ``phase`` in [0, 1): where in a step the overlap begins. Rebound 0 for a contact that
+    does not end within 50 natural periods."""
     w2, g = omega0_dt**2, 2 * zeta * omega0_dt
     d, u, a = -(1.0 - phase), 1.0, 0.0  # overlap and its rate, in (approach speed x dt)
-    inside = False
+    deepest = 0.0
     for _ in range(int(_MAX_PERIODS * 2 * math.pi / omega0_dt) + 2):
         half = u + 0.5 * a
         d += half
         a = min(0.0, -w2 * d - g * half) if d > 0 else 0.0
         u = half + 0.5 * a
-        inside = inside or d > 0
-        if inside and d <= 0:
-            return max(0.0, -u)
-    return 0.0
+        deepest = max(deepest, d)
+        if deepest > 0 and d <= 0:
+            return max(0.0, -u), deepest
+    return 0.0, deepest
+
+
+def verlet_rebound(omega0_dt: float, zeta: float, phase: float = 0.0) -> float:
+    """The rebound of :func:`verlet_bounce`."""
+    return verlet_bounce(omega0_dt, zeta, phase)[0]
 
 
 def mean_rebound(omega0_dt: float, zeta: float) -> float:
@@ -172,6 +178,7 @@ class LinearContact:
     restitution_wall: float  # the same at a wall (twice the effective mass)
     softened: float  # the Hertz-duration stiffness over kn (1: not softened)
     contact_time: float  # of a bead pair, undamped [s]: the time scale the test runs use
+    wall_overlap_per_speed: float  # deepest overlap at a wall per m/s of approach [s]
 
 
 def linear_contact(dp: float, rho_p: float, youngs_modulus: float, poisson_ratio: float,
@@ -194,4 +201,8 @@ def linear_contact(dp: float, rho_p: float, youngs_modulus: float, poisson_ratio
         restitution_pair=mean_rebound(x, zeta),
         # a wall: w0 / sqrt(2), the same gamma_n, so the ratio sqrt(2) zeta
         restitution_wall=mean_rebound(x / math.sqrt(2), zeta * math.sqrt(2)),
-        softened=(w_hertz / w0) ** 2, contact_time=math.pi / w0)
+        softened=(w_hertz / w0) ** 2, contact_time=math.pi / w0,
+        # the deepest of a wall contact's start phases: the overlap is linear in the speed
+        wall_overlap_per_speed=dem_dt * max(
+            verlet_bounce(x / math.sqrt(2), zeta * math.sqrt(2), (k + 0.5) / PHASES)[1]
+            for k in range(PHASES)))
