@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from stirtank_orchestrator.case_model.io import validate
 from stirtank_orchestrator.sweep.expand import write_sweep
 from stirtank_orchestrator.sweep.local import pool_size
 from stirtank_orchestrator.sweep.slurm import BATCH_SCRIPT, sbatch_argv, signal_lead
@@ -70,6 +71,20 @@ def test_thesis_rpm_spans_450_to_800_rpm_in_50_rpm_steps():
     assert sweep.members[2].settings == {}  # the base speed
 
 
+def test_thesis_rpm_pinelli_vm_is_the_same_speeds_on_the_best_force_set():
+    """The speed study's second force set: the same eight speeds, every member the
+    Pinelli-drag, implicit-virtual-mass preset at its speed and nothing else changed."""
+    from stirtank_orchestrator.case_model.presets import preset_data
+
+    base, best = load_sweep("thesis-rpm"), load_sweep("thesis-rpm-pinelli-vm")
+    assert [m.name for m in best.members] == [m.name for m in base.members]
+    preset = validate(preset_data("thesis-550rpm-pinelli-vm"))
+    for m in best.members:
+        assert m.spec.models == preset.models and m.spec.particles == preset.particles
+        assert m.spec.impeller.rpm == float(m.name[4:])
+    assert best.experiment is True
+
+
 def test_cost_accuracy_thesis_is_the_27_product_with_the_finest_member_as_reference():
     sweep = load_sweep("cost-accuracy-thesis")
     assert len(sweep.members) == 3 * 3 * 3
@@ -90,6 +105,7 @@ def test_cost_accuracy_thesis_is_the_27_product_with_the_finest_member_as_refere
     # contact, 3F's Y = 1 MPa with soft_particles
     ("thesis-table8", set()),
     ("thesis-rpm", set()),
+    ("thesis-rpm-pinelli-vm", set()),
     ("cost-accuracy", set()),
     ("cost-accuracy-thesis", set()),
 ])

@@ -100,6 +100,7 @@ def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
     """Each complete member not recorded yet (all with --overwrite), then the study."""
     from stirtank_orchestrator.report.study import (
         FROM_REST,
+        RPM_STUDIES,
         write_rpm_study,
         write_table8_study,
     )
@@ -117,5 +118,5 @@ def _validate_sweep(sweep: Path, out: Path, overwrite: bool) -> None:
         if out.name == FROM_REST and (out.parent / "summary.json").is_file():
             # the forked members' study beside it: its fork check pairs them with these
             click.echo(f"wrote {write_table8_study(out.parent)}")
-    elif manifest.get("name") == "thesis-rpm":  # OUT is one force set's folder
+    elif manifest.get("name") in RPM_STUDIES:  # OUT is one force set's folder
         click.echo(f"wrote {write_rpm_study(out.parent)}")

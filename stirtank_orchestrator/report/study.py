@@ -264,6 +264,10 @@ def level_off_speed(points: list[dict[str, Any]]) -> float | None:
     return level
 
 
+#: the shipped sweeps whose records make the speed study, one force set each
+RPM_STUDIES = ("thesis-rpm", "thesis-rpm-pinelli-vm")
+
+
 def rpm_study(folder: Path) -> dict[str, Any]:
     """summary.json of the speed study: per force set (sub-folder), each speed's record."""
     data = thesis_data()

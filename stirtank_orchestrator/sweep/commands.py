@@ -142,7 +142,8 @@ def sweep_command(sweep_file: str, backend: str, n_procs: int, nodes: int,
                   recorded: Path | None, as_json: bool) -> None:
     """Expand a sweep (a TOML file or a shipped name) into member runs and launch them.
 
-    Shipped: thesis-table8, thesis-rpm, cost-accuracy, cost-accuracy-thesis. Re-running on
+    Shipped: thesis-table8, thesis-rpm, thesis-rpm-pinelli-vm, cost-accuracy,
+    cost-accuracy-thesis. Re-running on
     an existing sweep launches only members that are missing, failed or incomplete (they
     resume from their last checkpoint); finished members are never rerun.
 
