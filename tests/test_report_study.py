@@ -53,6 +53,7 @@ def test_the_study_counts_the_directions_that_agree_with_table9(tmp_path):
     path = write_table8_study(tmp_path)
     assert json.loads(path.read_text())["n_members"] == 3
     assert "| 1A | Di Felice drag |" in (tmp_path / "summary.md").read_text()
+    assert (tmp_path / "error_vs_cost.png").stat().st_size > 1000
 
 
 def test_eq67_half_width_is_the_linear_propagation_of_si_and_di():
@@ -99,6 +100,8 @@ def test_the_rpm_study_gathers_each_force_sets_speeds(tmp_path):
     assert [p["rpm"] for p in study["force_sets"]["1C"]["points"]] == [450.0, 550.0]
     assert study["thesis"]["max_SI"] == 0.979
     assert (tmp_path / "si_di_vs_rpm.png").is_file()
+    assert (tmp_path / "error_vs_cost.png").is_file()
+    assert "](error_vs_cost.png)" in (tmp_path / "summary.md").read_text()
 
 
 def test_a_record_names_runs_outside_its_repository_by_their_folder(tmp_path):

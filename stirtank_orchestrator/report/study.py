@@ -30,6 +30,8 @@ MEASURED_EFFICIENCY_NP2 = 0.847
 
 #: where the same members' runs from rest are recorded, beside the forked ones
 FROM_REST = "from-rest"
+#: the study's error-against-cost figure, beside its summary.md
+ERROR_COST_PNG = "error_vs_cost.png"
 
 
 def load_records(folder: Path) -> dict[str, dict[str, Any]]:
@@ -197,6 +199,7 @@ def _arrow(d: dict[str, Any] | None) -> str:
 
 def table8_markdown(study: dict[str, Any]) -> str:
     lines = ["# Table 8 at tank scale: the thesis's sensitivity matrix", "",
+             f"![Eq. 67 error against cost]({ERROR_COST_PNG})", "",
              f"{study['n_members']} member(s) recorded. SI and DI are means over each "
              "member's steady window with 95 % half-widths (the frames' correlation "
              "counted); the error is Eq. 67 against the experiment at 550 RPM (SI 0.947, "
@@ -244,6 +247,14 @@ def write_table8_study(folder: Path) -> Path:
     study = table8_study(folder)
     (folder / "summary.json").write_text(json.dumps(study, indent=2) + "\n")
     (folder / "summary.md").write_text(table8_markdown(study))
+    if study["members"]:
+        forked = [r for r in study["members"] if r["start"].get("from") == "fork"]
+        rest = [r for r in study["members"] if r["start"].get("from") != "fork"]
+        # the fork check's runs from rest too: what forking saved, at what error
+        rest += [member_row(n, r) for n, r in load_records(folder / FROM_REST).items()] \
+            if (folder / FROM_REST).is_dir() else []
+        error_cost_figure({"forked": forked, "from rest": rest}, folder / ERROR_COST_PNG,
+                          thesis_data()["table9"][BASE]["relative_error"])
     return folder / "summary.json"
 
 
@@ -293,6 +304,35 @@ def rpm_study(folder: Path) -> dict[str, Any]:
                               "sqrt(h^2 + h_max^2) of the highest SI"}
 
 
+def error_cost_figure(groups: dict[str, list[dict[str, Any]]], path: Path,
+                      thesis_error: float | None = None) -> Path:
+    """Each member's Eq. 67 error against its core-hours here, one marker per group
+    (forked or from rest, or a force set), labelled; the thesis's base error as a line."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.8))
+    for (label, rows), mark in zip(groups.items(), "osD^v", strict=False):
+        rows = [r for r in rows if r.get("relative_error_eq67_percent") is not None]
+        ax.plot([r["core_hours"] for r in rows],
+                [r["relative_error_eq67_percent"] for r in rows], mark, label=label)
+        for r in rows:
+            ax.annotate(r["member"], (r["core_hours"], r["relative_error_eq67_percent"]),
+                        fontsize=7, xytext=(3, 3), textcoords="offset points")
+    if thesis_error is not None:
+        ax.axhline(thesis_error, color="grey", ls="--", label="thesis 1C (Table 9)")
+    ax.set_xlabel("cost here (core-hours)")
+    ax.set_ylabel("Eq. 67 error (%)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
 def rpm_figure(study: dict[str, Any], path: Path) -> Path:
     """SI and DI against speed for each force set, the experiment at 550 RPM and the
     thesis's simulated maximum SI."""
@@ -328,7 +368,8 @@ def rpm_markdown(study: dict[str, Any]) -> str:
              f"Experiment at 550 RPM: SI {study['experiment_550']['SI']}, DI "
              f"{study['experiment_550']['DI']}. Thesis: simulated maximum SI "
              f"{study['thesis']['max_SI']}; {study['thesis']['plateau']}.", "",
-             "![SI and DI against speed](si_di_vs_rpm.png)", ""]
+             "![SI and DI against speed](si_di_vs_rpm.png)", "",
+             f"![Eq. 67 error against cost]({ERROR_COST_PNG})", ""]
     for name, s in study["force_sets"].items():
         lines += [f"## {name}", "", "| RPM | SI | DI | error | start | wall (h) |",
                   "|---|---|---|---|---|---|"]
@@ -351,5 +392,7 @@ def write_rpm_study(folder: Path) -> Path:
     (folder / "summary.json").write_text(json.dumps(study, indent=2) + "\n")
     if study["force_sets"]:
         rpm_figure(study, folder / "si_di_vs_rpm.png")
+        error_cost_figure({name: s["points"] for name, s in study["force_sets"].items()},
+                          folder / ERROR_COST_PNG)
     (folder / "summary.md").write_text(rpm_markdown(study))
     return folder / "summary.json"
