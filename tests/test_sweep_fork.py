@@ -221,6 +221,19 @@ def test_the_stop_rule_waits_for_min_time_steadiness_and_both_targets_or_the_cap
     assert not few["done"] and "n_eff < 5" in few["reason"]
     cap = verdict(_results(True, 0.01, 0.06), STOP, 7.1, 10.1)
     assert cap["done"] and cap["reason"] == "cap reached"
+
+
+def test_a_waiting_member_is_told_every_condition_it_misses():
+    """The reason names what is missing, each once: a window that is not steady with
+    half-widths inside their targets must not read as a half-width too wide."""
+    unsteady = verdict(_results(False, 0.01, 0.01), STOP, 7.1, 8.6)["reason"]
+    assert unsteady == "the MSER window is not steady"
+    both = verdict(_results(False, 0.01, 0.06, n_eff=3.0), STOP, 7.1, 8.6)["reason"]
+    assert both == ("the MSER window is not steady; too few correlation times in the "
+                    "window (SI, DI: n_eff < 5); half-width wider than its target "
+                    "(DI ± 0.06 > 0.05)")
+    early = verdict(_results(True, 0.01, 0.01), STOP, 7.1, 7.6)["reason"]
+    assert early == "before min_time (1 s)"
     assert next_end_time(8.1, STOP, 7.1) == pytest.approx(8.6)
     assert next_end_time(9.9, STOP, 7.1) == pytest.approx(10.1)  # never past the cap
 

@@ -58,13 +58,22 @@ def verdict(results: dict[str, Any], stop: dict[str, Any], t_fork: float,
         reason = "cap reached"
     else:
         reason = ""
-    waiting = (f"too few correlation times in the window ({', '.join(few)}: n_eff < "
-               f"{float(stop['min_n_eff']):g})") if few and ss["steady"] else \
-        "a half-width is wider than its target"
     return {"end_time": end_time, "since_fork": elapsed, "steady": bool(ss["steady"]),
             "window_start": float(ss["t_start"]), "half_widths": hw, "n_eff": n_eff,
             "means": {k: float(u[k]["mean"]) for k in hw}, "done": bool(reason),
-            "reason": reason or waiting}
+            "reason": reason or _waiting(bool(ss["steady"]), few, hw, stop)}
+
+
+def _waiting(steady: bool, few: list[str], hw: dict[str, float],
+             stop: dict[str, Any]) -> str:
+    """Every condition the member still misses, so its log says why it goes on."""
+    wide = [f"{k} ± {hw[k]:.3g} > {float(stop['targets'][k]):g}" for k in hw
+            if hw[k] > float(stop["targets"][k])]
+    missing = (["the MSER window is not steady"] if not steady else []) + \
+        ([f"too few correlation times in the window ({', '.join(few)}: n_eff < "
+          f"{float(stop['min_n_eff']):g})"] if few else []) + \
+        ([f"half-width wider than its target ({', '.join(wide)})"] if wide else [])
+    return "; ".join(missing) or f"before min_time ({float(stop['min_time']):g} s)"
 
 
 def judge(case: Path, stop: dict[str, Any], t_fork: float, log: Any) -> dict[str, Any]:
