@@ -131,6 +131,26 @@ def test_a_damaged_run_record_is_named_never_taken_as_absent(complete_run, tmp_p
     assert not (tmp_path / "summary").exists()
 
 
+@pytest.mark.slow
+@pytest.mark.solver
+def test_validate_draws_the_figures_of_a_run_never_reported(complete_run, tmp_path):
+    """A sweep member is posted by its stop rule but never reported: its record must
+    still carry the index-against-time and ring figures, drawn from its own results."""
+    import shutil
+
+    case = tmp_path / "posted"
+    shutil.copytree(complete_run, case)
+    shutil.rmtree(case / "report", ignore_errors=True)
+    posted = _stirtank("post", case)
+    assert posted.returncode == 0, posted.stderr[-2000:]
+    out = tmp_path / "record"
+    done = _stirtank("validate", case, "--out", out)
+    assert done.returncode == 0, done.stderr[-2000:]
+    pngs = {p.name for p in out.glob("*.png")}
+    assert {"indexes.png", "timeseries.png", "rings.png"} <= pngs, pngs
+    assert all((out / n).stat().st_size > 1000 for n in pngs)
+
+
 def test_validate_refuses_a_case_that_never_ran_and_an_existing_summary(tmp_path):
     case = tmp_path / "new"
     _case(case)

@@ -115,3 +115,21 @@ def test_particles_in_outer_ring_show_up_in_outer_zone(vert):
     assert tomo.shape == (4, 316) and zones.shape == (4, 6)
     assert np.argmax(zones[1]) == 5  # Plane 2 (z = 0.135), outermost zone
     assert abs(tomo[0]).max() < 1e-9  # Plane 1 saw nothing
+
+
+def test_a_small_tank_gets_the_thesis_instrument_shrunk_to_fit():
+    """The thesis's 16 one-inch electrodes cover half the thesis tank's wall; on a 25 mm
+    radius (the settling scene) they would overlap (pitch 9.8 mm), so they shrink to the
+    same share, and a uniform field still images uniform. The thesis tank keeps 1 inch."""
+    from stirtank_orchestrator.ert.layout import DEFAULT_TANK_RADIUS
+    from stirtank_orchestrator.ert.virtual_ert import ErtInstrument
+
+    assert ErtInstrument.for_radius(DEFAULT_TANK_RADIUS) == ErtInstrument()
+    assert ErtInstrument.for_radius(0.5).electrode_width == 0.0254
+    small = ErtLayout(tank_radius=0.025, liquid_height=0.05, plane_heights=(0.015, 0.035),
+                      slab_thickness=0.01)
+    v = VirtualErt(small)
+    share = 16 * v.instrument.electrode_width / (2 * math.pi * 0.025)
+    assert share == pytest.approx(16 * 0.0254 / (2 * math.pi * DEFAULT_TANK_RADIUS))
+    x = v.image_fractions(np.full(len(v.mesh.tris), 0.0216))
+    np.testing.assert_allclose(x, 0.0216, rtol=1e-3)

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from stirtank_orchestrator.ert.fem import CemSolver, DiscMesh, disc_mesh
-from stirtank_orchestrator.ert.layout import ErtLayout
+from stirtank_orchestrator.ert.layout import DEFAULT_TANK_RADIUS, ErtLayout
 from stirtank_orchestrator.ert.maxwell import (
     conductivity_from_fraction,
     fraction_from_conductivity,
@@ -56,6 +56,15 @@ class ErtInstrument:
     n_pixels: int = N_PIXELS
     mesh_layers: int = 20
 
+    @classmethod
+    def for_radius(cls, radius: float) -> ErtInstrument:
+        """The thesis's instrument on a tank of ``radius``: its 1-inch electrodes cover
+        half of the thesis tank's wall, and on a smaller tank (a test scene, a scaled
+        tank) they would overlap, so there they shrink to keep that share of the wall."""
+        thesis = cls()
+        return cls(electrode_width=thesis.electrode_width * min(1.0, radius /
+                                                                 DEFAULT_TANK_RADIUS))
+
 
 def adjacent_protocol(n_electrodes: int) -> tuple[np.ndarray, np.ndarray]:
     """(drive, measure) pair indices: drive pair d = (d, d+1); measure pair m = (m, m+1) for
@@ -77,7 +86,8 @@ class VirtualErt:
 
     def __init__(self, layout: ErtLayout | None = None, instrument: ErtInstrument | None = None):
         self.layout = layout or ErtLayout.default()
-        self.instrument = inst = instrument or ErtInstrument()
+        self.instrument = inst = instrument or ErtInstrument.for_radius(
+            self.layout.tank_radius)
         R = self.layout.tank_radius
         self.mesh: DiscMesh = disc_mesh(
             R, inst.n_electrodes, inst.electrode_width, n_layers=inst.mesh_layers

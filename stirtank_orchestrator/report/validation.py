@@ -276,8 +276,9 @@ def portable(value: Any, inside: Path) -> Any:
 
 
 def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
-    """summary.json, summary.md and the report's PNGs into ``out``; paths outside the
-    folder the record goes into (its repository) are given by their last part."""
+    """summary.json, summary.md and the report's PNGs into ``out`` (the report drawn
+    first where the case has none); paths outside the folder the record goes into (its
+    repository) are given by their last part."""
     target = out / "summary.json"
     if target.exists() and not overwrite:
         raise BadInput(f"{target} exists; pass --overwrite to replace it")
@@ -292,7 +293,13 @@ def write_validation(case: Path, out: Path, overwrite: bool = False) -> Path:
     (out / "summary.md").write_text(summary_markdown(summary))
     _write_series(case, out)
     report = case / REPORT_DIR
-    for png in sorted(report.glob("*.png")) if report.is_dir() else []:
+    if not (report.is_dir() and any(report.glob("*.png"))):
+        # a sweep member is posted by its stop rule, never reported: the record's index
+        # and ring figures come from a report drawn now (no 3-D renderings: kept small)
+        from stirtank_orchestrator.report.build import build_report
+
+        build_report(case, render=False)
+    for png in sorted(report.glob("*.png")):
         shutil.copy2(png, out / png.name)
     return target
 
