@@ -337,6 +337,43 @@ def test_rerun_launches_missing_failed_and_interrupted_members_never_complete_on
     assert to_launch(sweep_status(out)) == ["drag-Gidaspow", "drag-SyamlalOBrien"]
 
 
+def _fake_squeue(folder: Path, body: str) -> None:
+    fake = folder / "squeue"
+    fake.write_text("#!/bin/sh\n" + body)
+    fake.chmod(0o755)
+
+
+def test_a_queue_that_cannot_be_read_is_named_never_taken_as_ended(tmp_path, monkeypatch):
+    """squeue out of reach (no SLURM_CONF, slurmctld down) must not turn a queued member
+    into an ended one, which a re-run sweep would launch a second time: status stops
+    (exit 3) naming squeue and the fix, the marker untouched. A queue that answers is
+    read whole (squeue -j exits 1 on ids it has forgotten): an element it does not list
+    has ended, other users' and other arrays' jobs are not ours."""
+    import os
+
+    from stirtank_orchestrator.exit_status import RunFailed
+    from stirtank_orchestrator.sweep.state import read_marker
+
+    path = _sweep_file(tmp_path, '[[variants]]\nname = "a"\n[[variants]]\nname = "b"\n')
+    out = write_sweep(load_sweep(str(path)), tmp_path / "out")
+    write_marker(out, "a", "queued", job_id="15_0", backend="slurm")
+    write_marker(out, "b", "queued", job_id="15_1", backend="slurm")
+    bin_dir = tmp_path / "bin"
+    bin_dir.mkdir()
+    monkeypatch.setenv("PATH", f"{bin_dir}{os.pathsep}{os.environ['PATH']}")
+    _fake_squeue(bin_dir, "echo 'squeue: error: fetch_config: DNS SRV lookup failed' >&2\n"
+                          "exit 1\n")
+    with pytest.raises(RunFailed, match=r"squeue failed \(exit 1: .*DNS SRV.*SLURM_CONF"):
+        sweep_status(out)
+    status = _cli("status", str(out))
+    assert status.returncode == 3 and "squeue failed" in status.stderr
+    assert read_marker(out, "a")["state"] == "queued"
+    _fake_squeue(bin_dir, 'case "$*" in *-j*) exit 1;; esac\n'
+                          "echo '15_1 RUNNING'\necho '16_0 RUNNING'\n")
+    rows = {r.name: r.state for r in sweep_status(out)}
+    assert rows == {"a": "failed", "b": "running"}
+
+
 def test_a_variant_added_to_the_sweep_file_later_is_launched_the_finished_one_kept(tmp_path):
     path = _sweep_file(tmp_path, '[[variants]]\nname = "a"\n')
     out = write_sweep(load_sweep(str(path)), tmp_path / "out")

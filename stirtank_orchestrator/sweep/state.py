@@ -9,6 +9,7 @@ alive. A member whose job vanished without a complete run.json is failed (it can
 
 from __future__ import annotations
 
+import getpass
 import json
 import os
 import shutil
@@ -20,7 +21,7 @@ from typing import Any
 
 from stirtank_orchestrator.case.run_record import read_run
 from stirtank_orchestrator.contracts import MARKERS_DIR, MEMBERS_DIR, SWEEP_FILE
-from stirtank_orchestrator.exit_status import BadInput
+from stirtank_orchestrator.exit_status import BadInput, RunFailed
 
 MANIFEST = SWEEP_FILE  # the names of contracts.py under this module's older names
 STATE_DIR = MARKERS_DIR
@@ -86,19 +87,30 @@ def read_manifest(sweep: Path) -> dict[str, Any]:
 
 
 def slurm_queue(job_ids: set[str]) -> dict[str, str] | None:
-    """Array element id ('123_4') -> our state, from squeue; None when squeue is absent."""
+    """Array element id ('123_4') -> our state, from squeue; None when squeue is absent.
+
+    The user's whole queue, not ``-j`` with our ids: squeue exits 1 on ids it no longer
+    knows, and that must not read as the controller being out of reach. A squeue that
+    fails is RunFailed: with the queue unknown, a live job would read as ended, and a
+    re-run sweep would launch a second job into the same member."""
     exe = shutil.which("squeue")
     if exe is None:
         return None
-    arrays = sorted({j.split("_")[0] for j in job_ids})
+    arrays = {j.split("_")[0] for j in job_ids}
     if not arrays:
         return {}
-    proc = subprocess.run([exe, "-h", "-r", "-o", "%i %T", "-j", ",".join(arrays)],
+    proc = subprocess.run([exe, "-h", "-r", "-o", "%i %T", "-u", getpass.getuser()],
                           capture_output=True, text=True, check=False)
+    if proc.returncode != 0:
+        said = (proc.stderr.strip().splitlines() or ["no message"])[-1]
+        raise RunFailed(f"squeue failed (exit {proc.returncode}: {said}); without the queue "
+                        "a queued or running member cannot be told from an ended one; "
+                        "hint: set SLURM_CONF to the cluster's slurm.conf, or check that "
+                        "slurmctld is up")
     out = {}
     for line in proc.stdout.splitlines():
         parts = line.split()
-        if len(parts) == 2:
+        if len(parts) == 2 and parts[0].split("_")[0] in arrays:
             out[parts[0]] = _SLURM_STATE.get(parts[1], "failed")
     return out
 
@@ -209,8 +221,10 @@ def to_launch(rows: list[MemberStatus]) -> list[str]:
 def sweep_status(sweep: Path) -> list[MemberStatus]:
     manifest = read_manifest(sweep)
     names = [m["name"] for m in manifest["members"]]
-    jobs = {str(read_marker(sweep, n).get("job_id")) for n in names
-            if read_marker(sweep, n).get("backend") == "slurm"}
+    markers = [read_marker(sweep, n) for n in names]
+    # only a queued or running marker asks the queue (the others say what happened)
+    jobs = {str(m.get("job_id")) for m in markers
+            if m.get("backend") == "slurm" and m.get("state") in ("queued", "running")}
     queue = slurm_queue(jobs - {"None"}) if jobs - {"None"} else {}
     forked = {m["name"] for m in manifest["members"] if m.get("start") == "fork"}
     return [member_status(sweep, n, queue, n in forked) for n in names]
