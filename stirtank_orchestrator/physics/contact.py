@@ -40,6 +40,7 @@ bead's mass, twice a bead pair's: w0 / sqrt(2), the ratio sqrt(2) zeta, the same
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -96,6 +97,15 @@ def mean_rebound(omega0_dt: float, zeta: float) -> float:
                for k in range(PHASES)) / PHASES
 
 
+def _bisect(below: Callable[[float], bool], lo: float, hi: float,
+            steps: int) -> tuple[float, float]:
+    """The bracket [lo, hi] halved ``steps`` times toward where ``below`` turns false."""
+    for _ in range(steps):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if below(mid) else (lo, mid)
+    return lo, hi
+
+
 @lru_cache(maxsize=64)
 def calibrated_ratio(restitution: float, omega0_dt: float) -> float:
     """The damping ratio whose clipped Verlet rebound at ``omega0_dt`` is ``restitution``,
@@ -108,9 +118,7 @@ def calibrated_ratio(restitution: float, omega0_dt: float) -> float:
         return lo
     if mean_rebound(omega0_dt, hi) > restitution:
         return hi
-    for _ in range(50):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if mean_rebound(omega0_dt, mid) > restitution else (lo, mid)
+    lo, hi = _bisect(lambda z: mean_rebound(omega0_dt, z) > restitution, lo, hi, 50)
     return 0.5 * (lo + hi)
 
 
@@ -142,9 +150,7 @@ def exact_ratio(restitution: float) -> float:
     lo, hi = 0.0, 1.0
     while clipped_restitution(hi) > restitution:
         lo, hi = hi, 2 * hi
-    for _ in range(80):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if clipped_restitution(mid) > restitution else (lo, mid)
+    lo, hi = _bisect(lambda z: clipped_restitution(z) > restitution, lo, hi, 80)
     return 0.5 * (lo + hi)
 
 
@@ -157,11 +163,8 @@ def resolved_omega0_dt(restitution: float, omega0_dt: float) -> float:
     DASHPOT_STEP_MAX (bisection: the dashpot step grows with the spring's)."""
     if _dashpot_step(restitution, omega0_dt) < DASHPOT_STEP_MAX * (1 - 1e-9):
         return omega0_dt
-    lo, hi = 0.0, omega0_dt
-    for _ in range(30):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if _dashpot_step(restitution, mid) < DASHPOT_STEP_MAX * (
-            1 - 1e-9) else (lo, mid)
+    lo, _ = _bisect(lambda x: _dashpot_step(restitution, x) < DASHPOT_STEP_MAX * (1 - 1e-9),
+                    0.0, omega0_dt, 30)
     return lo
 
 
