@@ -44,10 +44,6 @@ RANKS = 2
 APP = "stirtankDemFoam"
 
 
-
-
-
-
 def _times_on_disk(case: Path) -> set[str]:
     return {n for p in case.glob("processor*") for n, t in time_folders(p).items() if t > 0}
 
@@ -69,6 +65,18 @@ def _kill_everything(proc: subprocess.Popen[str], case: Path) -> None:
     assert not solver_processes(APP, case)
 
 
+def _fresh_times(log: Path, started: float) -> list[str]:
+    """The solver times in ``log`` if this segment wrote it; none while the resume is still
+    moving the last segment's log aside (it can vanish between any two looks)."""
+    try:
+        if log.stat().st_mtime <= started:  # not the last segment's
+            return []
+        text = log.read_text()
+    except FileNotFoundError:
+        return []
+    return re.findall(r"^Time = ([0-9.e-]+)$", text, re.M)
+
+
 def _run_and_kill(case: Path, moment: float, at_write: bool, resume: bool) -> str:
     """Start ``stirtank run`` and kill everything once the solver is past ``moment``
     (``at_write``: as soon as a new checkpoint folder appears after it); its output."""
@@ -78,8 +86,7 @@ def _run_and_kill(case: Path, moment: float, at_write: bool, resume: bool) -> st
     log = case / f"log.{APP}"
     started, seen = time.time(), None
     while proc.poll() is None and time.time() < started + 180:
-        fresh = log.is_file() and log.stat().st_mtime > started  # not the last segment's
-        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) if fresh else []
+        times = _fresh_times(log, started)
         if times and float(times[-1]) >= moment:
             if not at_write:
                 break
