@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from live_log import last_solver_time
 
 from stirtank_orchestrator.case.writer import write_case
 from stirtank_orchestrator.case_model.io import validate
@@ -68,8 +69,7 @@ def _tank(path: Path) -> object:
 
 
 def _reached(log: Path) -> float:
-    times = re.findall(r"(?m)^Time = ([\d.eE+-]+)$", log.read_text()) if log.is_file() else []
-    return float(times[-1]) if times else 0.0
+    return last_solver_time(log)
 
 
 @pytest.mark.slow

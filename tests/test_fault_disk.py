@@ -15,6 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from live_log import solver_times
 from resume_cases import (
     CFD_DT,
     DEM_DT,
@@ -83,9 +84,8 @@ def test_a_disk_that_fills_mid_checkpoint_fails_by_name_and_resumes(tmp_path, sm
     log, writing = b / f"log.{APP}", None
     deadline = time.time() + 180
     while proc.poll() is None and time.time() < deadline:  # past the fill time
-        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
-            if log.is_file() else []
-        if times and float(times[-1]) >= FILL_AFTER:
+        times = solver_times(log)
+        if times and times[-1] >= FILL_AFTER:
             break
         time.sleep(0.002)
     # a checkpoint begins with the LIGGGHTS restart, the fluid's folder follows: hold the

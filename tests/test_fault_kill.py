@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import os
 import random
-import re
 import shutil
 import signal
 import subprocess
@@ -18,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from live_log import solver_times
 from resume_cases import (
     CFD_DT,
     DEM_DT,
@@ -65,18 +65,6 @@ def _kill_everything(proc: subprocess.Popen[str], case: Path) -> None:
     assert not solver_processes(APP, case)
 
 
-def _fresh_times(log: Path, started: float) -> list[str]:
-    """The solver times in ``log`` if this segment wrote it; none while the resume is still
-    moving the last segment's log aside (it can vanish between any two looks)."""
-    try:
-        if log.stat().st_mtime <= started:  # not the last segment's
-            return []
-        text = log.read_text()
-    except FileNotFoundError:
-        return []
-    return re.findall(r"^Time = ([0-9.e-]+)$", text, re.M)
-
-
 def _run_and_kill(case: Path, moment: float, at_write: bool, resume: bool) -> str:
     """Start ``stirtank run`` and kill everything once the solver is past ``moment``
     (``at_write``: as soon as a new checkpoint folder appears after it); its output."""
@@ -86,8 +74,8 @@ def _run_and_kill(case: Path, moment: float, at_write: bool, resume: bool) -> st
     log = case / f"log.{APP}"
     started, seen = time.time(), None
     while proc.poll() is None and time.time() < started + 180:
-        times = _fresh_times(log, started)
-        if times and float(times[-1]) >= moment:
+        times = solver_times(log, newer_than=started)  # not the last segment's
+        if times and times[-1] >= moment:
             if not at_write:
                 break
             seen = _times_on_disk(case) if seen is None else seen

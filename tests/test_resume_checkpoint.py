@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import tomli_w
+from live_log import solver_times
 from resume_cases import (
     CFD_DT,
     CONTACT_FREE_FROM,
@@ -99,9 +100,8 @@ def _start_and_signal(case: Path, n_procs: int, signum: int, after: float):
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     deadline = time.time() + 180
     while time.time() < deadline and proc.poll() is None:
-        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
-            if log.is_file() else []
-        if times and float(times[-1]) >= after:
+        times = solver_times(log)
+        if times and times[-1] >= after:
             os.kill(proc.pid, signum)
             break
         time.sleep(0.05)
@@ -296,9 +296,8 @@ def test_stop_signals_reaching_the_ranks_apart_stop_them_at_one_checkpoint(tmp_p
     deadline = time.time() + 180
     sent = False
     while time.time() < deadline and proc.poll() is None and not sent:
-        times = re.findall(r"^Time = ([0-9.e-]+)$", log.read_text(), re.M) \
-            if log.is_file() else []
-        pids = _rank_pids(case) if times and float(times[-1]) >= STOP_AFTER else {}
+        times = solver_times(log)
+        pids = _rank_pids(case) if times and times[-1] >= STOP_AFTER else {}
         if len(pids) == 2:
             for i, rank in enumerate(ranks):
                 time.sleep(lag if i else 0.0)

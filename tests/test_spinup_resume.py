@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from live_log import last_solver_time
 from solver_processes import solver_processes
 from stirred_cases import stirred_tiny
 
@@ -46,8 +47,7 @@ def _run(case: Path, *extra: str) -> subprocess.CompletedProcess[str]:
 
 
 def _spinup_time(log: Path) -> float:
-    times = re.findall(r"(?m)^Time = ([\d.eE+-]+)$", log.read_text()) if log.is_file() else []
-    return float(times[-1]) if times else 0.0
+    return last_solver_time(log)
 
 
 def _stop_when(case: Path, log: Path, reached: float, n_procs: int = 1,

@@ -18,6 +18,7 @@ import time
 import numpy as np
 import pytest
 from foamlib import FoamFieldFile
+from live_log import live_text
 
 from stirtank_orchestrator.case_model.io import load
 
@@ -47,8 +48,7 @@ def test_thesis_preset_runs_its_interval_within_the_guards(tmp_path):
     log = case / "postProcessing" / "coupling.dat"
     deadline = time.monotonic() + 900
     while time.monotonic() < deadline and proc.poll() is None:
-        rows = [r for r in log.read_text().splitlines() if not r.startswith("#")] \
-            if log.is_file() else []
+        rows = [r for r in live_text(log).splitlines() if not r.startswith("#")]
         if len(rows) >= COUPLED_STEPS:
             proc.send_signal(signal.SIGUSR1)
             break
