@@ -17,6 +17,7 @@ from pathlib import Path
 
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE
 from stirtank_orchestrator.exit_status import ExitStatus, RunFailed
+from stirtank_orchestrator.stability.alternation import explain_case
 from stirtank_orchestrator.templates import REPO_ROOT
 
 DEBIAN_FOAM_ETC = Path("/usr/share/openfoam")
@@ -83,10 +84,20 @@ def divergence_error(case: Path, app: str) -> DivergenceError | None:
     if not diagnosis_file.is_file():
         return None
     diagnosis = json.loads(diagnosis_file.read_text())
+    advice = diagnosis["advice"]
+    if "mode" not in diagnosis:
+        mode = explain_case(case)  # the cause, read from the steps before the trip
+        if mode is not None:
+            diagnosis["mode"] = mode
+            tmp = diagnosis_file.with_suffix(".json.tmp")
+            tmp.write_text(json.dumps(diagnosis, indent=4))
+            tmp.replace(diagnosis_file)
+    if "mode" in diagnosis:
+        advice = f"{diagnosis['mode']['advice']} (the check's own advice: {advice})"
     return DivergenceError(
         f"{app} stopped by its stability checks: {diagnosis['criterion']} = "
         f"{diagnosis['value']} (limit {diagnosis['limit']}) at t = {diagnosis['time']}; "
-        f"{diagnosis['advice']}",
+        f"{advice}",
         diagnosis,
     )
 

@@ -1,0 +1,125 @@
+"""The cause of a divergence, read from the coupling log (``stability.alternation``).
+
+Checks from the definitions: a total force that flips sign every step and grows as
+g^n is found from its first flipping step with g itself; a healthy log (the beads'
+weight carried by the liquid, with noise) and a decaying alternation are not; a diverged
+run's diagnosis names the explicit virtual mass and its cure, not the Courant check's
+"reduce deltaT", and is written back into divergence.json once.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from stirtank_orchestrator.case_model import dumps, from_preset
+from stirtank_orchestrator.runner.local import DivergenceError, divergence_error
+from stirtank_orchestrator.stability.alternation import (
+    MIN_FLIPS,
+    alternating_growth,
+    explain,
+    model_growth,
+)
+
+DT = 1e-3
+WEIGHT = 6.46  # N: 62,904 glass beads of 2 mm in water, less their buoyancy
+
+
+def _rows(forces: np.ndarray, eps: float = 0.3) -> list[dict[str, float]]:
+    return [{"time": (i + 1) * DT, "sumFx": f[0], "sumFy": f[1], "sumFz": f[2],
+             "minVoidfractionRaw": eps} for i, f in enumerate(forces)]
+
+
+def _healthy(n: int, seed: int = 0) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return np.array([0.0, 0.0, WEIGHT]) + rng.normal(0.0, 1.0, (n, 3))
+
+
+def _alternating(n: int, g: float, a0: float = 2.0) -> np.ndarray:
+    return np.array([[0.3, 1.0, -0.2]]) * (a0 * (-g) ** np.arange(n))[:, None]
+
+
+@pytest.mark.parametrize("g", [1.05, 1.18, 2.0])
+def test_a_growing_alternation_is_found_from_its_first_step_with_its_factor(g):
+    n = 30
+    rows = _rows(np.vstack([_healthy(200), _alternating(n, g, a0=40.0)]))
+    mode = alternating_growth(rows)
+    assert mode is not None
+    # the first alternating row flips against the last healthy one (its force is
+    # 40 N against ~6.5 N): the mode starts at that healthy row
+    assert mode["start_time"] == pytest.approx(200 * DT)
+    assert mode["steps"] == n
+    # the median step ratio: n - 1 of the n ratios are g to round-off, the first one is
+    # 40 |e| / |F_200| (the healthy start), so the median is g
+    assert mode["growth_per_step"] == pytest.approx(g, rel=1e-12)
+
+def test_a_pure_alternation_gives_its_factor_to_round_off():
+    rows = _rows(_alternating(25, 1.17))
+    mode = alternating_growth(rows)
+    assert mode is not None and mode["start_time"] == pytest.approx(DT)
+    # every ratio is (a0 g^(k+1)) / (a0 g^k): g to a few ulps
+    assert mode["growth_per_step"] == pytest.approx(1.17, rel=1e-12)
+
+
+def test_a_healthy_log_a_decaying_or_a_short_alternation_is_no_mode():
+    assert alternating_growth(_rows(_healthy(500))) is None
+    assert alternating_growth(_rows(np.vstack([_healthy(50), _alternating(40, 0.8)]))) is None
+    short = np.vstack([_healthy(50), _alternating(MIN_FLIPS - 1, 1.5, a0=40.0)])
+    assert alternating_growth(_rows(short)) is None
+
+
+def test_the_one_cell_model_grows_at_every_drag_time_in_a_packed_cell():
+    lo, hi = model_growth(0.3, DT)
+    assert 1.0 < lo <= hi
+    # with no drag the explicit root is Cvm (alpha / eps + rho_f / rho_p) by hand
+    # (tests/test_coupling_modes.py); the drag times quoted only damp it
+    assert hi <= 0.5 * (0.7 / 0.3 + 1000.0 / 2500.0) + 1e-9
+
+
+def test_the_explanation_follows_the_case_models():
+    rows = _rows(np.vstack([_healthy(100), _alternating(30, 1.18, a0=40.0)]))
+    vm = explain(rows, {"virtual_mass": True, "virtual_mass_form": "explicit",
+                        "implicit_particle_drag": True}, DT)
+    assert vm is not None and vm["mechanism"] == "explicit virtual mass"
+    assert "virtual_mass_form = 'implicit'" in vm["advice"]
+    assert "does not cure it" in vm["advice"] and vm["min_void_fraction_raw"] == 0.3
+    drag = explain(rows, {"virtual_mass": True, "virtual_mass_form": "implicit",
+                          "implicit_particle_drag": False}, DT)
+    assert drag is not None and drag["mechanism"] == "explicit particle drag"
+    assert explain(_rows(_healthy(300)), {"virtual_mass": True}, DT) is None
+
+
+def test_a_diverged_runs_error_names_the_mode_and_divergence_json_keeps_it(tmp_path):
+    case = tmp_path / "case"
+    (case / "postProcessing").mkdir(parents=True)
+    spec = from_preset("thesis-550rpm")  # explicit virtual mass, implicit drag
+    assert spec.models.virtual_mass and spec.models.virtual_mass_form == "explicit"
+    (case / "case.toml").write_text(dumps(spec))
+    rows = _rows(np.vstack([_healthy(100), _alternating(30, 1.18, a0=40.0)]))
+    names = ["time", "sumFx", "sumFy", "sumFz", "minVoidfractionRaw"]
+    (case / "postProcessing" / "coupling.dat").write_text(
+        "# " + " ".join(names) + "\n" +
+        "".join(" ".join(repr(float(r[k])) for k in names) + "\n" for r in rows))
+    trip = {"criterion": "courant", "value": 13.9, "limit": 10, "time": 0.13,
+            "last_good_time": 0.129, "advice": "reduce deltaT"}
+    (case / "divergence.json").write_text(json.dumps(trip))
+    err = divergence_error(case, "stirtankDemFoam")
+    assert isinstance(err, DivergenceError)
+    text = str(err)
+    assert text.index("explicit virtual mass") < text.index("reduce deltaT")
+    saved = json.loads((case / "divergence.json").read_text())
+    assert saved["mode"]["mechanism"] == "explicit virtual mass"
+    assert {k: saved[k] for k in trip} == trip  # the solver's own figures kept
+    again = str(divergence_error(case, "stirtankDemFoam"))
+    assert again == text and again.count("explicit virtual mass") == 1
+
+
+def test_without_a_coupling_log_the_checks_advice_stands(tmp_path):
+    trip = {"criterion": "courant", "value": 13.9, "limit": 10, "time": 0.13,
+            "last_good_time": 0.129, "advice": "reduce deltaT"}
+    (tmp_path / "divergence.json").write_text(json.dumps(trip))
+    err = divergence_error(tmp_path, "simpleFoam")
+    assert err is not None and str(err).endswith("reduce deltaT")
+    assert "mode" not in json.loads((tmp_path / "divergence.json").read_text())
