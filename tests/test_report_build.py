@@ -414,7 +414,9 @@ def test_report_of_the_shipped_table8_sweep_layout(tmp_path):
     from stirtank_orchestrator.sweep.sweep_file import load_sweep
 
     root = write_sweep(load_sweep("thesis-table8"), tmp_path / "t8")
-    for i, (name, lift) in enumerate((("1C", 0.6), ("2A", 0.5), ("3A", 0.7))):
+    # 2A runs on the implicit virtual mass: its force effect is told against 1C-implicit
+    for i, (name, lift) in enumerate((("1C", 0.6), ("1C-implicit", 0.55), ("2A", 0.5),
+                                      ("3A", 0.7))):
         folder = root / "members" / name
         case = (folder / "case.toml").read_text()
         make_member(folder, n=300, frames=6, lift=lift, seed=40 + i, wall_s=50.0 + i,
@@ -431,7 +433,7 @@ def test_report_of_the_shipped_table8_sweep_layout(tmp_path):
     assert_valid_pngs(rep.html.parent, html.images)
     members = next(t for t in html.tables if t[0][0] == "member")
     states = {r[0]: r[2] for r in members[1:]}
-    assert states["3E"] == "pending" and len(states) == 17
+    assert states["3E"] == "pending" and len(states) == 18  # 17 cases and 1C-implicit
 
 
 def test_results_of_another_format_cost_one_section_not_the_report(run_dir, tmp_path):

@@ -103,6 +103,17 @@ def test_force_inclusion_sign_follows_with_minus_without():
     assert eff["2D"].d_si == pytest.approx(0.546 - 0.571)
 
 
+def test_a_force_switched_on_another_form_is_measured_against_the_base_on_it():
+    vmi = {"models.virtual_mass_form": "implicit"}
+    base, base_vmi = run("1C", 0.571, 0.024), run("1C-implicit", 0.600, 0.050, settings=vmi)
+    no_pg = run("2A", 0.517, -0.207, settings={"models.pressure_gradient": False, **vmi})
+    eff = {e.member: e for e in force_inclusion([base, base_vmi, no_pg])}
+    # with minus without, both on the implicit form: 0.600 - 0.517, 0.050 + 0.207
+    assert eff["2A"].d_si == pytest.approx(0.083) and eff["2A"].d_di == pytest.approx(0.257)
+    assert "1C-implicit" not in eff  # a form alone switches no force
+    assert force_inclusion([base, no_pg]) == []  # its base on that form not run: no effect
+
+
 def test_trends_group_by_the_other_settings():
     mu = "particles.sliding_friction"
     mr = "particles.rolling_friction"

@@ -28,12 +28,40 @@ def test_amdahl_ratio_reproduces_the_measured_two_rank_efficiency():
     assert amdahl_time_ratio(2, 8, 0.8) == pytest.approx(0.34375 / 0.625)
 
 
-def _record(folder, name, si, hsi, di, hdi, wall=1800.0):
+def _record(folder, name, si, hsi, di, hdi, wall=1800.0, changes=None):
     (folder / name).mkdir()
     (folder / name / "summary.json").write_text(json.dumps({
         "SI": si, "SI_half_width_95": hsi, "DI": di, "DI_half_width_95": hdi,
         "relative_error_eq67_percent": 50.0, "wall_time_s": {"total": wall},
-        "core_seconds": 2 * wall, "n_procs": 2, "start": {"from": "fork", "time": 7.1}}))
+        "core_seconds": 2 * wall, "n_procs": 2,
+        "start": {"from": "fork", "time": 7.1, "changes": changes or {}}}))
+
+
+IMPLICIT_VM = {"models.virtual_mass_form": ["explicit", "implicit"]}
+
+
+def test_a_member_on_another_form_is_told_against_the_base_on_that_form(tmp_path):
+    """2A leaves the explicit virtual mass (it diverges there): its sign is told against
+    1C on the implicit form, never against the explicit 1C."""
+    _record(tmp_path, "1C", 0.80, 0.02, 0.20, 0.03)
+    _record(tmp_path, "2A", 0.70, 0.02, 0.10, 0.03, changes={
+        "models.pressure_gradient": [True, False], **IMPLICIT_VM})
+    # against the explicit 1C both would be told (0.10 apart, half-width 0.028 / 0.042)
+    rows = {e["case"]: e for e in table8_study(tmp_path)["table9"]}
+    assert rows["2A"]["reference"] is None and "direction" not in rows["2A"]
+    _record(tmp_path, "1C-implicit", 0.71, 0.02, 0.11, 0.03, changes=IMPLICIT_VM)
+    study = table8_study(tmp_path)
+    rows = {e["case"]: e for e in study["table9"]}
+    assert rows["2A"]["reference"] == "1C-implicit"
+    assert rows["2A"]["form"] == {"models.virtual_mass_form": "implicit"}
+    # 0.01 from 1C-implicit in both: within sqrt(2) h, no sign told
+    assert rows["2A"]["direction"]["SI"]["ours"] == 0
+    assert rows["2A"]["direction"]["DI"]["ours"] == 0
+    assert "reference" not in rows["1C"]
+    assert [e["case"] for e in study["beyond_table9"]] == ["1C-implicit"]
+    write_table8_study(tmp_path)
+    md = (tmp_path / "summary.md").read_text()
+    assert "told against 1C-implicit" in md and "| 1C-implicit | base on" in md
 
 
 def test_the_study_counts_the_directions_that_agree_with_table9(tmp_path):

@@ -20,7 +20,11 @@ TABLE8 = {
     "1A": {"models.drag": "DiFelice"},
     "1B": {"models.drag": "Gidaspow"},
     "1C": {},
-    "2A": {"models.pressure_gradient": False},
+    # not in Table 8: the base on the implicit virtual mass, 2A's reference
+    "1C-implicit": {"models.virtual_mass_form": "implicit"},
+    # without the pressure gradient the beads lose their buoyancy, pack the bottom corner,
+    # and the explicit virtual mass diverges there: 2A runs on the implicit form
+    "2A": {"models.pressure_gradient": False, "models.virtual_mass_form": "implicit"},
     "2B": {"models.virtual_mass": False},
     "2C": {"models.saffman": False},
     # Magnus reads the spin; spin coupling needs explicit drag, explicit drag a shorter
@@ -48,7 +52,7 @@ def _cli(*args, cwd=None):
                           capture_output=True, text=True, check=False, cwd=cwd)
 
 
-def test_table8_ships_the_17_thesis_cases_each_differing_from_1c_as_in_the_thesis():
+def test_table8_ships_the_17_thesis_cases_and_1c_implicit_each_as_in_the_thesis():
     sweep = load_sweep("thesis-table8")
     assert [m.name for m in sweep.members] == list(TABLE8)
     for m in sweep.members:

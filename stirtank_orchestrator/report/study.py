@@ -19,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from stirtank_orchestrator.ert.experiment import thesis_data
+from stirtank_orchestrator.report.trends import FORM_KEYS
 
 BASE = "1C"
 #: ranks per member and members at once on the cluster the cost is projected to
@@ -125,21 +126,45 @@ def member_row(name: str, rec: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+def _changes(rec: dict[str, Any]) -> dict[str, Any]:
+    return dict((rec.get("start") or {}).get("changes") or {})
+
+
+def form_of(rec: dict[str, Any]) -> dict[str, Any]:
+    """The member's numerical forms that differ from the base's: key -> its value."""
+    return {k: v[1] for k, v in _changes(rec).items() if k in FORM_KEYS}
+
+
+def reference_of(name: str, records: dict[str, dict[str, Any]]) -> str | None:
+    """The member ``name`` is told against: the base, or for a member on another form
+    (``FORM_KEYS``) the member whose only changes are that form (None while it is not
+    recorded)."""
+    form = form_of(records[name])
+    if not form:
+        return BASE
+    return next((n for n, r in sorted(records.items()) if n != name
+                 and set(_changes(r)) == set(form) and form_of(r) == form), None)
+
+
 def table8_study(folder: Path) -> dict[str, Any]:
     """summary.json of the Table 8 study from its member records."""
     records = load_records(folder)
     thesis = thesis_data()["table9"]
     rows = {n: member_row(n, r) for n, r in records.items()}
-    base = rows.get(BASE)
     t_base = thesis[BASE]
     table9, agree, told = [], 0, 0
     for case, t in thesis.items():
         row = rows.get(case, {})
+        ref = reference_of(case, records) if row else BASE
+        base = rows.get(ref) if ref is not None else None
         entry: dict[str, Any] = {"case": case, "change": t["change"],
                                  "thesis": {k: t[k] for k in ("SI", "DI", "relative_error")},
                                  "ours": {k: row.get(k) for k in (
                                      "SI", "SI_half_width_95", "DI", "DI_half_width_95",
                                      "relative_error_eq67_percent")} if row else None}
+        if row and ref != BASE:
+            entry["reference"] = ref
+            entry["form"] = form_of(records[case])
         if row and base is not None and case != BASE:
             entry["direction"] = {}
             for k in ("SI", "DI"):
@@ -152,8 +177,11 @@ def table8_study(folder: Path) -> dict[str, Any]:
                     told += 1
                     agree += int(same)
         table9.append(entry)
+    extra = [{"case": n, "form": form_of(records[n]), "ours": {k: rows[n].get(k) for k in (
+        "SI", "SI_half_width_95", "DI", "DI_half_width_95", "relative_error_eq67_percent")}}
+        for n in rows if n not in thesis]
     return {"study": "thesis-table8", "base": BASE, "members": list(rows.values()),
-            "n_members": len(rows), "table9": table9,
+            "n_members": len(rows), "table9": table9, "beyond_table9": extra,
             "directions": {"told": told, "agree": agree,
                            "rule": "a sign is told where |ours - base| > "
                                    "sqrt(h_member^2 + h_base^2) and the thesis's differs "
@@ -209,12 +237,21 @@ def table8_markdown(study: dict[str, Any]) -> str:
              "|---|---|---|---|---|---|---|---|---|---|"]
     for e in study["table9"]:
         o, t, d = e["ours"] or {}, e["thesis"], e.get("direction") or {}
+        change = e["change"] + (f" (on {_form_text(e['form'])}, told against "
+                                f"{e['reference'] or 'its base on that form, not recorded'})"
+                                if "reference" in e else "")
         lines.append(
-            f"| {e['case']} | {e['change']} | {t['SI']:.3f} | {t['DI']:.3f} | "
+            f"| {e['case']} | {change} | {t['SI']:.3f} | {t['DI']:.3f} | "
             f"{t['relative_error']:.1f} % | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
             f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
             f"{_pct(o.get('relative_error_eq67_percent'))} | {_arrow(d.get('SI'))} | "
             f"{_arrow(d.get('DI'))} |")
+    for e in study.get("beyond_table9", []):
+        o = e["ours"]
+        lines.append(f"| {e['case']} | base on {_form_text(e['form'])} (not in Table 9) | "
+                     f"— | — | — | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
+                     f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
+                     f"{_pct(o.get('relative_error_eq67_percent'))} | — | — |")
     dirs, cost = study["directions"], study["cost"]
     lines += ["", f"Directions against the base 1C told by our half-widths: {dirs['told']}; "
               f"the same as the thesis's: {dirs['agree']} (↑ up, ↓ down, · not told; "
@@ -238,6 +275,10 @@ def table8_markdown(study: dict[str, Any]) -> str:
               f"{c['model']}, E2 = {c['efficiency_np2']}) about {_f(c['wall_hours'], 1)} h.",
               ""]
     return "\n".join(lines)
+
+
+def _form_text(form: dict[str, Any]) -> str:
+    return ", ".join(f"{k.split('.')[-1]} {v}" for k, v in form.items()) or "the base's forms"
 
 
 def write_table8_study(folder: Path) -> Path:

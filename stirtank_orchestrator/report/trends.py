@@ -29,6 +29,11 @@ PROPERTY_KEYS = {
     "particles.restitution": "restitution e (Fig. 21)",
 }
 RPM_KEY = "impeller.rpm"
+#: numerical forms a member may take away from the base's because the base's form
+#: diverges in its state (the explicit virtual mass in packed cells once 2A's beads lose
+#: their buoyancy: stability/alternation.py). Such a member is compared with the base run
+#: on the same form, a member of the sweep itself, so the difference is its change's alone.
+FORM_KEYS = ("models.virtual_mass_form",)
 
 
 @dataclass(frozen=True)
@@ -82,17 +87,26 @@ def _eq67(si: float, di: float) -> float:
     return relative_error(si, di, exp["SI"], exp["DI"])
 
 
+def split_forms(settings: Mapping[str, object]) -> tuple[dict[str, object], dict[str, object]]:
+    """(the member's own changes, its numerical forms): see ``FORM_KEYS``."""
+    return ({k: v for k, v in settings.items() if k not in FORM_KEYS},
+            {k: v for k, v in settings.items() if k in FORM_KEYS})
+
+
 def force_inclusion(members: Sequence[RunData]) -> list[ForceEffect]:
-    """Fig. 18: each member that switches exactly one force against the base."""
+    """Fig. 18: each member that switches exactly one force against the base (on the
+    member's numerical forms: the base, or the member with only those forms changed)."""
     base = base_member(members)
-    if base is None or base.means is None:
-        return []
-    b = base.means
     out = []
     for m in members:
-        if m is base or m.means is None or len(m.settings) != 1:
+        own, forms = split_forms(m.settings)
+        if m is base or m.means is None or len(own) != 1:
             continue
-        (key, value), = m.settings.items()
+        ref = next((r for r in members if dict(r.settings) == forms), None) if forms else base
+        if ref is None or ref.means is None:
+            continue
+        b = ref.means
+        (key, value), = own.items()
         if key not in FORCE_KEYS:
             continue
         on, off = (m.means, b) if bool(value) else (b, m.means)
