@@ -10,6 +10,7 @@ run's diagnosis names the explicit virtual mass and its cure, not the Courant ch
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -68,6 +69,30 @@ def test_a_healthy_log_a_decaying_or_a_short_alternation_is_no_mode():
     assert alternating_growth(_rows(np.vstack([_healthy(50), _alternating(40, 0.8)]))) is None
     short = np.vstack([_healthy(50), _alternating(MIN_FLIPS - 1, 1.5, a0=40.0)])
     assert alternating_growth(_rows(short)) is None
+
+
+def test_a_settled_beds_flipping_but_bounded_force_is_no_mode():
+    # a bed at rest on the bottom: the liquid carries none of its weight, the total is
+    # noise around zero and flips on most steps; it does not rise tenfold
+    rng = np.random.default_rng(3)
+    bounded = _alternating(60, 1.0, a0=0.3) * rng.uniform(0.5, 2.0, (60, 1))
+    assert alternating_growth(_rows(bounded)) is None
+
+
+def test_the_recorded_2a_divergence_is_the_explicit_virtual_mass_lag():
+    """The thesis tank's own case: the coupling log's tail of Table 8's 2A on the explicit
+    form (validation/thesis-table8/diverged/2A-explicit.json)."""
+    record = Path(__file__).parents[1] / "validation" / "thesis-table8" / "diverged" / \
+        "2A-explicit.json"
+    rows = json.loads(record.read_text())["coupling_log_tail"]
+    mode = explain(rows, {"virtual_mass": True, "virtual_mass_form": "explicit"}, 1e-3)
+    assert mode is not None and mode["mechanism"] == "explicit virtual mass"
+    assert mode["start_time"] == pytest.approx(7.322)
+    # inside the one-cell model's range at its packing, and near the lag alone:
+    # Cvm alpha / eps = 0.5 x 0.7 / 0.3 = 1.167 (the drag and the beads' own lag move it)
+    lo, hi = mode["model_growth_per_step"]
+    assert lo < mode["growth_per_step"] < hi
+    assert mode["growth_per_step"] == pytest.approx(0.5 * 0.7 / 0.3, rel=0.05)
 
 
 def test_the_one_cell_model_grows_at_every_drag_time_in_a_packed_cell():

@@ -1,6 +1,7 @@
 """Pre-flight: set-ups that cannot hold are refused with field, value, limit and fix."""
 
 import math
+import re
 
 import pytest
 
@@ -68,6 +69,32 @@ def test_thesis_case_and_demo_pass_the_numerical_checks():
         issues, warnings = preflight(spec, need_solver=False)
         assert [i for i in issues if i.path != "<toolchain>"] == []
         assert warnings == []
+
+
+def test_explicit_virtual_mass_without_buoyancy_is_warned_with_its_growth():
+    from stirtank_orchestrator.stability.alternation import DRAG_TIMES
+    from stirtank_orchestrator.stability.coupling_modes import spectral_radius
+
+    spec = from_preset("thesis-550rpm")
+    models = spec.models.model_copy(update={"pressure_gradient": False})
+    no_buoyancy = spec.model_copy(update={"models": models})
+    warnings = preflight(no_buoyancy, need_solver=False)[1]
+    (vm,) = [w for w in warnings if "virtual_mass_form" in w]
+    # at the void-fraction bound 0.3 (solids 0.7) the explicit form grows at every drag
+    # time quoted, by the one-cell model's figures to their 3 digits
+    lo, hi = map(float, re.search(r"grows x ([\d.]+) to ([\d.]+)", vm).groups())
+    radii = [spectral_radius(t, 0.7, 0.5, "explicit", 1e-3) for t in DRAG_TIMES]
+    assert 1.0 < lo <= hi
+    assert (lo, hi) == (pytest.approx(min(radii), rel=5e-3), pytest.approx(max(radii),
+                                                                          rel=5e-3))
+    implicit = no_buoyancy.model_copy(update={"models": models.model_copy(
+        update={"virtual_mass_form": "implicit"})})
+    assert not [w for w in preflight(implicit, need_solver=False)[1]
+                if "virtual_mass_form" in w]
+    buoyant = no_buoyancy.model_copy(update={"models": models.model_copy(
+        update={"buoyancy": True})})
+    assert not [w for w in preflight(buoyant, need_solver=False)[1]
+                if "virtual_mass_form" in w]
 
 
 def test_glass_stiffness_refused_by_toml_key_with_the_step_it_needs():

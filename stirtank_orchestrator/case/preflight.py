@@ -137,6 +137,26 @@ def schedule_issues(spec: CaseSpec) -> list[Issue]:
     return issues
 
 
+def virtual_mass_warnings(spec: CaseSpec) -> list[str]:
+    """The explicit virtual mass on beads without buoyancy: they pack the bottom, and in
+    packed cells the explicit form's lagged reaction outweighs the liquid (Table 8's 2A
+    diverged so; with the buoyancy the base 1C and every explicit member run so far held,
+    so only this set-up is warned)."""
+    m = spec.models
+    if not (m.virtual_mass and m.virtual_mass_form == "explicit" and not m.pressure_gradient
+            and not m.buoyancy and plan(spec).coupled):
+        return []
+    from stirtank_orchestrator.stability.alternation import model_growth
+
+    lo, hi = model_growth(m.voidfraction_min, spec.numerics.cfd_dt)
+    return [f"models.virtual_mass_form = 'explicit' with neither pressure_gradient nor "
+            f"buoyancy: the beads pack the bottom, and at the void-fraction bound "
+            f"({m.voidfraction_min:g}) the one-cell model of the explicit form grows x "
+            f"{lo:.3g} to {hi:.3g} a coupling step (stability/coupling_modes.py); forked "
+            "into the thesis tank so, Table 8's 2A diverged in 0.25 s; 'implicit' is the "
+            "same force without the lag"]
+
+
 def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], list[str]]:
     """(refusals, warnings) for ``spec``."""
     issues: list[Issue] = [*mesh_size_issues(spec), *schedule_issues(spec)]
@@ -167,6 +187,7 @@ def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], li
                             "'implicit' with turbulent_drag",
                             "set models.virtual_mass_form = 'implicit', or virtual_mass = "
                             "false"))
+    warnings.extend(virtual_mass_warnings(spec))
     tools = [*mesher_tools(spec), "checkMesh", "decomposePar", "mpirun"]
     if spec.schedule.initial_flow in ("steady", "steady-transient"):
         tools.append("simpleFoam")

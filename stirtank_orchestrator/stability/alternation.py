@@ -27,6 +27,10 @@ from stirtank_orchestrator.stability.coupling_modes import spectral_radius
 #: total is the beads' weight carried by the liquid and keeps its direction from step to
 #: step; six flips in a row with growth is no noise (2A showed 25 before the Courant trip)
 MIN_FLIPS = 6
+#: and the force's rise over them: a settled bed's total is near zero and flips sign on
+#: most steps without growing (the stability matrix's dense bed on the explicit virtual
+#: mass without buoyancy, 0.1 s: 88 % of its steps, 28 in a row, never above 1.3 N)
+MIN_RISE = 10.0
 #: Odar and Hamilton's coefficient never falls below 0.5 (thesis Eq. 21), the drag time
 #: of a 2 mm bead spans a packed cell's 0.2 ms to a dilute one's 0.1 s: the one-cell
 #: model's growth is quoted over that range
@@ -56,7 +60,7 @@ def alternating_growth(rows: Sequence[Mapping[str, float]],
     # the median step ratio: blind to the healthy force the mode starts from and to the
     # saturation where the check trips (2A: 1.169 against the lag's 1.167)
     growth = float(np.median(mags[1:] / mags[:-1]))
-    if growth <= 1.0:
+    if growth <= 1.0 or mags.max() < MIN_RISE * mags[0]:
         return None
     return {"start_time": float(rows[first]["time"]), "end_time": float(rows[-1]["time"]),
             "steps": flips, "growth_per_step": growth,
