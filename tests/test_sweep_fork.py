@@ -33,12 +33,14 @@ T_FORK, T_PARENT_END, T_MEMBER_END = 0.125, 0.25, 0.35
 SPEED_TOL = 0.03
 
 
-def _settling_case(folder: Path, drag: str, end: float, **particles: float) -> None:
+def _settling_case(folder: Path, drag: str, end: float, numerics: dict | None = None,
+                   **particles: float) -> None:
     data = preset_data("settling")
     data["models"]["drag"] = drag
     data["particles"].update(particles)
     data["schedule"]["end_time"] = end
     data["numerics"]["write_interval"] = T_FORK
+    data["numerics"].update(numerics or {})
     folder.mkdir(parents=True)
     (folder / "case.toml").write_text(tomli_w.dumps(data))
 
@@ -92,6 +94,54 @@ def test_a_forked_member_keeps_the_beads_and_falls_at_its_own_drag_laws_speed(tm
         (member / "in.liggghts.resume").read_text()
 
 
+@pytest.mark.slow
+@pytest.mark.solver
+def test_a_fork_onto_a_shorter_dem_step_keeps_the_clock_and_the_bead(tmp_path):
+    """Table 8's 3G needs a 2.5x shorter DEM step than its parent: the member's dumps
+    must still say the fluid's time (step x its own DEM step), so its bead is where the
+    parent's is at the same time, and nothing is inserted again."""
+    parent, member = tmp_path / "parent", tmp_path / "member"
+    _settling_case(parent, "Gidaspow", T_PARENT_END)
+    proc = _run("run", str(parent), "--np", "1")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    dt_parent = json.loads((parent / "plan.json").read_text())["dem_dt"]
+    _settling_case(member, "Gidaspow", T_PARENT_END, {"dem_dt": dt_parent / 2.5},
+                   youngs_modulus=1.0e8)
+    spec = load(member / "case.toml")
+    record = fork_case(parent, member, spec, 1, at=T_FORK)
+    assert record["changes"]["numerics.dem_dt"][1] == pytest.approx(dt_parent / 2.5)
+    proc = _run("run", str(member), "--np", "1", "--resume")
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    script = (member / "in.liggghts.resume").read_text()
+    assert f"reset_timestep  {round(T_FORK / (dt_parent / 2.5))}" in script
+    run = json.loads((member / "run.json").read_text())
+    assert run["status"] == "complete" and run["particles_final"] == 1
+    dump_dt = spec.numerics.dump_interval
+    times = {}
+    for case, dt in ((parent, dt_parent), (member, dt_parent / 2.5)):
+        for path in (case / "DEM" / "post").glob("dump*.liggghts"):
+            times.setdefault(case.name, {})[round(int(path.stem[4:]) * dt / dump_dt)] = path
+    # the member's dumps fall on the dump grid after the fork, on its own step
+    assert min(times["member"]) * dump_dt >= T_FORK - 1e-9
+    common = sorted(set(times["member"]) & set(times["parent"]))
+    assert len(common) >= 8
+    for k in common:
+        a, b = (np.array(_bead_of(times[c][k])) for c in ("parent", "member"))
+        assert a[0] == b[0]  # the same bead, by id
+        # the drag is held over each coupling interval, and velocity Verlet integrates a
+        # constant force exactly at any step: the two agree to the dumps' 6 digits
+        # (measured: identical). A dump read at the wrong time is off by the 2.6 mm the
+        # bead falls between dumps, or more
+        assert np.abs(a[1:4] - b[1:4]).max() < 1e-4, (k, a, b)
+
+
+def _bead_of(path: Path) -> list[float]:
+    lines = path.read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("ITEM: ATOMS")) + 1
+    row = lines[start].split()
+    return [float(v) for v in row[:1] + row[2:8]]
+
+
 def _spec(**changes: object):
     data = preset_data("thesis-550rpm")
     for key, value in changes.items():
@@ -108,6 +158,17 @@ def test_a_change_the_restart_cannot_take_is_refused_by_name(key, value):
     parent = _spec().model_dump(mode="json")
     with pytest.raises(BadInput, match=key.replace(".", r"\.") + r".*start this member"):
         fork_changes(parent, _spec(**{key: value}))
+
+
+def test_the_dem_step_may_change_on_a_fork_that_falls_on_the_new_step():
+    from stirtank_orchestrator.sweep.fork import check_fork_time
+
+    parent = _spec().model_dump(mode="json")
+    g = _spec(**{"particles.youngs_modulus": 1.0e8, "numerics.dem_dt": 8.0e-6})
+    assert fork_changes(parent, g)["numerics.dem_dt"][1] == 8.0e-6
+    check_fork_time(7.1, g)  # 887,500 steps of 8 us
+    with pytest.raises(BadInput, match=r"t = 7\.100003 s is not a whole number.*8e-06"):
+        check_fork_time(7.1 + 3e-6, g)
 
 
 def test_forces_contacts_and_speed_may_change_on_a_fork():
@@ -177,16 +238,16 @@ def test_a_member_the_restart_cannot_take_starts_from_rest_and_says_why(tmp_path
     _parent_record(tmp_path / "p")
     path = tmp_path / "s.toml"
     path.write_text('name = "s"\n[base]\npreset = "thesis-550rpm"\n[[variants]]\nname = "g"\n'
-                    'numerics.dem_dt = 8e-6\n[[variants]]\nname = "f"\n'
+                    'particles.density = 2600.0\n[[variants]]\nname = "f"\n'
                     'particles.sliding_friction = 0.9\n')
     sweep = load_sweep(str(path), Overrides(fork_from=str(tmp_path / "p")))
     starts = {m.name: (m.start, m.start_note) for m in sweep.members}
     assert starts["f"] == ("fork", "")
-    assert starts["g"][0] == "rest" and "numerics.dem_dt" in starts["g"][1]
+    assert starts["g"][0] == "rest" and "particles.density" in starts["g"][1]
     # asked for a fork in so many words, the same member is refused
-    path.write_text(path.read_text().replace("numerics.dem_dt = 8e-6", "numerics.dem_dt = "
-                                             '8e-6\nstart = "fork"'))
-    with pytest.raises(SweepError, match="member g: fork: numerics.dem_dt"):
+    path.write_text(path.read_text().replace("particles.density = 2600.0", "particles."
+                                             'density = 2600.0\nstart = "fork"'))
+    with pytest.raises(SweepError, match="member g: fork: particles.density"):
         load_sweep(str(path), Overrides(fork_from=str(tmp_path / "p")))
 
 

@@ -236,7 +236,8 @@ def _walls(geo: TankGeometry, plan: Plan, stl: list[str], tube: float,
 
 
 def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
-                 stl: list[str], restart: str | None = None) -> Path:
+                 stl: list[str], restart: str | None = None,
+                 restart_time: float | None = None) -> Path:
     """``case/in.liggghts`` for the case; ``stl`` names the mesh wall files in ``meshes/``
     (``write_walls``).
 
@@ -244,6 +245,9 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
     particles back instead of creating the box, and goes to ``in.liggghts.resume``. The
     insertion batches are the solver's (``case.insertion``): it skips those before the
     checkpoint's step, so nothing is inserted twice, and the others draw as they would have.
+    ``restart_time``: the checkpoint's time; the step count is set to it over this case's
+    DEM step, so the dumps' times (step x DEM step) and the batches' steps hold when a
+    forked member runs another DEM step than its parent (a no-op on the same step).
     """
     p, n = spec.particles, spec.numerics
     pad = PAD_OVER_DIAMETER * p.diameter
@@ -275,6 +279,10 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
                                         spec.models.spin_coupling),
         dump=dump,
     )
+    if restart is not None and restart_time is not None:
+        # LIGGGHTS takes a restart's reset only as the last command before the run
+        text += ("\n# the checkpoint's time in this case's DEM steps (a fork may change the "
+                 f"step)\nreset_timestep  {round(restart_time / plan.dem_dt)}\n")
     out = case / ("in.liggghts" if restart is None else "in.liggghts.resume")
     out.write_text(text)
     (case / "DEM" / "post").mkdir(parents=True, exist_ok=True)

@@ -47,5 +47,6 @@ def prepare_resume(case: Path, spec: CaseSpec, time_name: str) -> None:
     stl = sorted(p.stem for p in (case / MESH_DIR).glob("*.stl"))
     pl, geo = plan(spec), TankGeometry.from_spec(spec)
     write_coupling(case, spec, geo, pl)
-    out = write_script(case, spec, geo, pl, stl, restart=restart)
+    out = write_script(case, spec, geo, pl, stl, restart=restart,
+                       restart_time=float(time_name))
     use_script(case, out.name)

@@ -6,8 +6,9 @@ matter. A fork copies one checkpoint of the parent (the fluid time folder and th
 LIGGGHTS restart of the same time), writes the member's dictionaries and LIGGGHTS script
 over it, and records where it came from; ``stirtank run --resume`` then goes on from
 there. It holds only where the restart can take the change: forces, contact properties,
-the speed, the coupling interval. Anything the restart fixes (the beads, the DEM step, the
-mesh, the liquid) is refused by name.
+the speed, the coupling interval, the DEM step (the resumed script sets the step count to
+the checkpoint's time over the new step, so the dumps' clock holds). Anything the restart
+fixes (the beads, the mesh, the liquid) is refused by name.
 """
 
 from __future__ import annotations
@@ -46,7 +47,8 @@ from stirtank_orchestrator.runner.checkpoint import (
 FORKABLE = ("name", "models.", "particles.sliding_friction", "particles.rolling_friction",
             "particles.restitution", "particles.contact_model", "particles.youngs_modulus",
             "particles.poisson_ratio",
-            "impeller.rpm", "numerics.cfd_dt", "numerics.dump_", "numerics.write_interval",
+            "impeller.rpm", "numerics.cfd_dt", "numerics.dem_dt", "numerics.dump_",
+            "numerics.write_interval",
             "schedule.end_time", "ert.")
 NOT_FORKABLE = ("models.turbulence",)
 #: the earliest parent time a member may fork from, in insertion durations after the
@@ -81,23 +83,20 @@ def fork_changes(parent_spec: dict[str, object], spec: CaseSpec) -> dict[str, li
     refused = [k for k in changed if k in NOT_FORKABLE or not k.startswith(FORKABLE)]
     if refused:
         raise BadInput(f"fork: {', '.join(refused)} differ from the parent's, and a restart "
-                       "keeps them as the parent had them (the beads, the DEM step, the mesh "
-                       f"or the liquid); allowed to change: {', '.join(FORKABLE[1:])}; hint: "
+                       "keeps them as the parent had them (the beads, the mesh or the liquid)"
+                       f"; allowed to change: {', '.join(FORKABLE[1:])}; hint: "
                        "start this member from rest (start = \"rest\")")
     return changed
 
 
-def check_dem_step(parent: Path, spec: CaseSpec) -> None:
-    """The dumps' times are step x DEM step: one run must keep one DEM step."""
-    try:
-        old = float(json.loads((parent / PLAN_FILE).read_text())["dem_dt"])
-    except (OSError, ValueError, KeyError, TypeError):
-        return
-    new = plan(spec).dem_dt
-    if abs(new - old) > 1e-12 * old:
-        raise BadInput(f"fork: the DEM step would change from {old:g} s to {new:g} s (it is "
-                       "derived from numerics.cfd_dt and the contact stiffness); the dumps' "
-                       "times count steps of one size; hint: start this member from rest")
+def check_fork_time(t_fork: float, spec: CaseSpec) -> None:
+    """The member's clock counts its own DEM steps from zero: the fork must fall on one."""
+    dt = plan(spec).dem_dt
+    steps = t_fork / dt
+    if abs(steps - round(steps)) > 1e-6:  # a step count off by round-off only
+        raise BadInput(f"fork: t = {t_fork:.9g} s is not a whole number of the member's DEM "
+                       f"steps ({dt:g} s); allowed: a checkpoint time on that step; hint: "
+                       "fork at another checkpoint, or start this member from rest")
 
 
 def parent_checkpoint(parent: Path, at: float | None, n_procs: int) -> str:
@@ -172,8 +171,8 @@ def fork_case(parent: Path, member: Path, spec: CaseSpec, n_procs: int,
     name = parent_checkpoint(parent, at, n_procs)
     parent_spec = json.loads((parent / WRITTEN_SPEC_FILE).read_text())
     changes = fork_changes(parent_spec, spec)
-    check_dem_step(parent, spec)
     t_fork = float(name)
+    check_fork_time(t_fork, spec)
     if spec.schedule.end_time <= t_fork:
         raise BadInput(f"fork: schedule.end_time = {spec.schedule.end_time:g} s is not after "
                        f"the fork at t = {name} s; allowed: > {name}")

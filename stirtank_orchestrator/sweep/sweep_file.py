@@ -320,7 +320,7 @@ def _resolve_starts(members: list[Member], fork: ForkPlan | None) -> list[Member
     if fork is None:
         return members
     from stirtank_orchestrator.contracts import WRITTEN_SPEC_FILE
-    from stirtank_orchestrator.sweep.fork import check_dem_step, fork_changes
+    from stirtank_orchestrator.sweep.fork import check_fork_time, fork_changes
 
     parent = Path(fork.parent)
     try:
@@ -335,7 +335,8 @@ def _resolve_starts(members: list[Member], fork: ForkPlan | None) -> list[Member
             continue
         try:
             fork_changes(parent_spec, m.spec)
-            check_dem_step(parent, m.spec)
+            if fork.time is not None:
+                check_fork_time(fork.time, m.spec)
         except BadInput as err:
             if "start" in m.sets:
                 raise SweepError(f"member {m.name}: {err}") from None
