@@ -89,9 +89,11 @@ def test_a_forked_member_keeps_the_beads_and_falls_at_its_own_drag_laws_speed(tm
     assert abs(-bead_p[6] / w_parent - 1) < SPEED_TOL
     assert abs(-bead_m[6] / w_member - 1) < SPEED_TOL
     assert abs(w_parent / w_member - 1) > 4 * SPEED_TOL  # the change is seen, not noise
-    # the script the member ran holds its own contact property
-    assert "coefficientRestitution peratomtypepair 1 0.5" in \
-        (member / "in.liggghts.resume").read_text()
+    # the script the member ran holds its own contact property, and on the parent's DEM
+    # step no reset of the step count (LIGGGHTS takes one only right before a run)
+    script = (member / "in.liggghts.resume").read_text()
+    assert "coefficientRestitution peratomtypepair 1 0.5" in script
+    assert "reset_timestep" not in script
 
 
 @pytest.mark.slow

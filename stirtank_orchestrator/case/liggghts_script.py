@@ -245,9 +245,9 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
     particles back instead of creating the box, and goes to ``in.liggghts.resume``. The
     insertion batches are the solver's (``case.insertion``): it skips those before the
     checkpoint's step, so nothing is inserted twice, and the others draw as they would have.
-    ``restart_time``: the checkpoint's time; the step count is set to it over this case's
-    DEM step, so the dumps' times (step x DEM step) and the batches' steps hold when a
-    forked member runs another DEM step than its parent (a no-op on the same step).
+    ``restart_time`` (given for a fork onto another DEM step only: ``case.resume``): the
+    checkpoint's time; the step count is set to it over this case's DEM step, so the
+    dumps' times (step x DEM step) and the batches' steps hold.
     """
     p, n = spec.particles, spec.numerics
     pad = PAD_OVER_DIAMETER * p.diameter

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import Any
 
 from stirtank_orchestrator.case.liggghts_script import MESH_DIR, write_script
 from stirtank_orchestrator.case.openfoam_files import write_coupling
@@ -37,7 +38,19 @@ def prepare_fresh(case: Path) -> None:
         use_script(case, FRESH_SCRIPT)
 
 
-def prepare_resume(case: Path, spec: CaseSpec, time_name: str) -> None:
+def new_dem_step_at(forked_from: dict[str, Any] | None, time_name: str) -> bool:
+    """Whether ``time_name`` is the checkpoint a fork onto another DEM step starts from
+    (run.json's ``forked_from``): only there does the restart's step count need resetting.
+    Elsewhere the script stays as it was: LIGGGHTS takes a restart's reset only as the
+    last command before a run, and a resume inside the insertion defines a batch's fix
+    before its first run."""
+    fork = forked_from or {}
+    changed = any(k.startswith("numerics.dem_dt") for k in fork.get("changes") or {})
+    return changed and abs(float(fork.get("time", -1.0)) - float(time_name)) <= 1e-9
+
+
+def prepare_resume(case: Path, spec: CaseSpec, time_name: str,
+                   forked_from: dict[str, Any] | None = None) -> None:
     """Write ``in.liggghts.resume`` reading the DEM checkpoint of ``time_name``, and the
     couplingProperties of this version (its insertion batches: the solver skips those the
     checkpoint's step has passed)."""
@@ -48,5 +61,6 @@ def prepare_resume(case: Path, spec: CaseSpec, time_name: str) -> None:
     pl, geo = plan(spec), TankGeometry.from_spec(spec)
     write_coupling(case, spec, geo, pl)
     out = write_script(case, spec, geo, pl, stl, restart=restart,
-                       restart_time=float(time_name))
+                       restart_time=float(time_name) if new_dem_step_at(forked_from, time_name)
+                       else None)
     use_script(case, out.name)

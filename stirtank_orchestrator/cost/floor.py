@@ -184,7 +184,7 @@ def dem_alone(case: Path, spec: CaseSpec, checkpoint: str, steps: int, n_procs: 
     pl = plan(spec)
     stl = sorted(p.stem for p in (case / MESH_DIR).glob("*.stl"))
     resume = write_script(work, spec, TankGeometry.from_spec(spec), pl, stl,
-                          restart=restart.as_posix(), restart_time=float(checkpoint))
+                          restart=restart.as_posix())
     n_dem = round(pl.dem_steps_per_cfd) * steps
     gamma, v_t = settling_drag(spec)
     (work / "in.floor").write_text(dem_alone_script(resume.read_text(), gamma, n_dem))

@@ -163,7 +163,7 @@ def _run_stages(case: Path, spec: CaseSpec, n_procs: int, echo: Callable[[str], 
     else:
         prune_after(case, start_name)
         cut_logs_after(case, start_name)  # the solver appends its rows to these
-        prepare_resume(case, spec, start_name)
+        prepare_resume(case, spec, start_name, seg.previous.get("forked_from"))
         report["initial_flow"] = seg.previous.get("initial_flow", {"method": "resumed"})
         if "forked_from" in seg.previous:  # where a forked member came from stays said
             report["forked_from"] = seg.previous["forked_from"]
