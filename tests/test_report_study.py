@@ -62,6 +62,12 @@ def test_a_member_on_another_form_is_told_against_the_base_on_that_form(tmp_path
     write_table8_study(tmp_path)
     md = (tmp_path / "summary.md").read_text()
     assert "told against 1C-implicit" in md and "| 1C-implicit | base on" in md
+    assert "†" not in md  # the records say nothing of steadiness: nothing is marked
+    record = json.loads((tmp_path / "2A" / "summary.json").read_text())
+    (tmp_path / "2A" / "summary.json").write_text(json.dumps({**record, "steady": False}))
+    write_table8_study(tmp_path)
+    md = (tmp_path / "summary.md").read_text()
+    assert "1C-implicit) †" in md and "† the member's window was not steady" in md
 
 
 def test_the_study_counts_the_directions_that_agree_with_table9(tmp_path):

@@ -235,11 +235,14 @@ def table8_markdown(study: dict[str, Any]) -> str:
              "| case | change | SI thesis | DI thesis | error thesis | SI ours | DI ours | "
              "error ours | SI dir. ours / thesis | DI dir. ours / thesis |",
              "|---|---|---|---|---|---|---|---|---|---|"]
+    steady = {r["member"]: r.get("steady") for r in study["members"]}
     for e in study["table9"]:
         o, t, d = e["ours"] or {}, e["thesis"], e.get("direction") or {}
         change = e["change"] + (f" (on {_form_text(e['form'])}, told against "
                                 f"{e['reference'] or 'its base on that form, not recorded'})"
                                 if "reference" in e else "")
+        if e["ours"] and steady.get(e["case"]) is False:
+            change += " †"
         lines.append(
             f"| {e['case']} | {change} | {t['SI']:.3f} | {t['DI']:.3f} | "
             f"{t['relative_error']:.1f} % | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
@@ -253,6 +256,9 @@ def table8_markdown(study: dict[str, Any]) -> str:
                      f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
                      f"{_pct(o.get('relative_error_eq67_percent'))} | — | — |")
     dirs, cost = study["directions"], study["cost"]
+    if any(v is False for v in steady.values()):
+        lines += ["", "† the member's window was not steady when it reached the cap: its "
+                  "indexes were still moving, and its mean is where they had got to."]
     lines += ["", f"Directions against the base 1C told by our half-widths: {dirs['told']}; "
               f"the same as the thesis's: {dirs['agree']} (↑ up, ↓ down, · not told; "
               f"{dirs['rule']}).", "", "| member | start | window (s) | wall (h) | "
