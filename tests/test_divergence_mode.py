@@ -130,12 +130,18 @@ def test_a_diverged_runs_error_names_the_mode_and_divergence_json_keeps_it(tmp_p
     trip = {"criterion": "courant", "value": 13.9, "limit": 10, "time": 0.13,
             "last_good_time": 0.129, "advice": "reduce deltaT"}
     (case / "divergence.json").write_text(json.dumps(trip))
+    # checkpoints before and after the mode's start (t = 0.1 s, the last healthy row)
+    (case / "DEM" / "restart").mkdir(parents=True)
+    for name in ("0.05", "0.08", "0.12"):
+        (case / "DEM" / "restart" / f"liggghts.restart.{name}").write_bytes(b"")
     err = divergence_error(case, "stirtankDemFoam")
     assert isinstance(err, DivergenceError)
     text = str(err)
     assert text.index("explicit virtual mass") < text.index("reduce deltaT")
     saved = json.loads((case / "divergence.json").read_text())
     assert saved["mode"]["mechanism"] == "explicit virtual mass"
+    assert saved["mode"]["checkpoint_before"] == 0.08
+    assert "the last checkpoint before the mode began is t = 0.08 s" in text
     assert {k: saved[k] for k in trip} == trip  # the solver's own figures kept
     again = str(divergence_error(case, "stirtankDemFoam"))
     assert again == text and again.count("explicit virtual mass") == 1

@@ -129,4 +129,24 @@ def explain_case(case: Path) -> dict[str, Any] | None:
         spec = load(case / CASE_FILE)
     except (SpecError, ValueError, OSError):
         return None
-    return explain(rows[-TAIL_ROWS:], spec.models.model_dump(), spec.numerics.cfd_dt)
+    mode = explain(rows[-TAIL_ROWS:], spec.models.model_dump(), spec.numerics.cfd_dt)
+    if mode is not None:
+        before = checkpoint_before(case, mode["start_time"])
+        mode["checkpoint_before"] = before
+        if before is not None:  # the solver's last fluid state is already inside the mode
+            mode["advice"] += (f"; the last checkpoint before the mode began is t = "
+                               f"{before:g} s")
+    return mode
+
+
+def checkpoint_before(case: Path, t: float) -> float | None:
+    """The latest DEM checkpoint (a LIGGGHTS restart) strictly before ``t`` [s]."""
+    from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX
+
+    times = []
+    for path in (case / RESTART_DIR).glob(RESTART_PREFIX + "*"):
+        try:
+            times.append(float(path.name.removeprefix(RESTART_PREFIX)))
+        except ValueError:
+            continue
+    return max((x for x in times if x < t - 1e-9), default=None)
