@@ -1,4 +1,4 @@
-"""The one-cell linear model of the coupling sequence (``stability.coupling_modes``): why the
+"""The one-cell linear model of the coupling sequence (``physics.coupling_modes``): why the
 explicit virtual mass grows in dense, stiff cells and the implicit form does not.
 
 Checks from the definitions: the mixture's momentum is a neutral mode (an eigenvalue 1);
@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from stirtank_orchestrator.stability.coupling_modes import (
+from stirtank_orchestrator.physics.coupling_modes import (
     RHO_F,
     RHO_P,
     growth_table,

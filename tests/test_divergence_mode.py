@@ -1,4 +1,4 @@
-"""The cause of a divergence, read from the coupling log (``stability.alternation``).
+"""The cause of a divergence, read from the coupling log (``physics.alternation``).
 
 Checks from the definitions: a total force that flips sign every step and grows as
 g^n is found from its first flipping step with g itself; a healthy log (the beads'
@@ -16,13 +16,13 @@ import numpy as np
 import pytest
 
 from stirtank_orchestrator.case_model import dumps, from_preset
-from stirtank_orchestrator.runner.local import DivergenceError, divergence_error
-from stirtank_orchestrator.stability.alternation import (
+from stirtank_orchestrator.physics.alternation import (
     MIN_FLIPS,
     alternating_growth,
     explain,
     model_growth,
 )
+from stirtank_orchestrator.runner.local import DivergenceError, divergence_error
 
 DT = 1e-3
 WEIGHT = 6.46  # N: 62,904 glass beads of 2 mm in water, less their buoyancy

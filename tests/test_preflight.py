@@ -72,8 +72,8 @@ def test_thesis_case_and_demo_pass_the_numerical_checks():
 
 
 def test_explicit_virtual_mass_without_buoyancy_is_warned_with_its_growth():
-    from stirtank_orchestrator.stability.alternation import DRAG_TIMES
-    from stirtank_orchestrator.stability.coupling_modes import spectral_radius
+    from stirtank_orchestrator.physics.alternation import DRAG_TIMES
+    from stirtank_orchestrator.physics.coupling_modes import spectral_radius
 
     spec = from_preset("thesis-550rpm")
     models = spec.models.model_copy(update={"pressure_gradient": False})

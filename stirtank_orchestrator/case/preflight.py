@@ -146,13 +146,13 @@ def virtual_mass_warnings(spec: CaseSpec) -> list[str]:
     if not (m.virtual_mass and m.virtual_mass_form == "explicit" and not m.pressure_gradient
             and not m.buoyancy and plan(spec).coupled):
         return []
-    from stirtank_orchestrator.stability.alternation import model_growth
+    from stirtank_orchestrator.physics.alternation import model_growth
 
     lo, hi = model_growth(m.voidfraction_min, spec.numerics.cfd_dt)
     return [f"models.virtual_mass_form = 'explicit' with neither pressure_gradient nor "
             f"buoyancy: the beads pack the bottom, and at the void-fraction bound "
             f"({m.voidfraction_min:g}) the one-cell model of the explicit form grows x "
-            f"{lo:.3g} to {hi:.3g} a coupling step (stability/coupling_modes.py); forked "
+            f"{lo:.3g} to {hi:.3g} a coupling step (physics/coupling_modes.py); forked "
             "into the thesis tank so, Table 8's 2A diverged in 0.25 s; 'implicit' is the "
             "same force without the lag"]
 

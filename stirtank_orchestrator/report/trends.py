@@ -31,7 +31,7 @@ PROPERTY_KEYS = {
 RPM_KEY = "impeller.rpm"
 #: numerical forms a member may take away from the base's because the base's form
 #: diverges in its state (the explicit virtual mass in packed cells once 2A's beads lose
-#: their buoyancy: stability/alternation.py). Such a member is compared with the base run
+#: their buoyancy: physics/alternation.py). Such a member is compared with the base run
 #: on the same form, a member of the sweep itself, so the difference is its change's alone.
 FORM_KEYS = ("models.virtual_mass_form",)
 

@@ -17,7 +17,7 @@ from pathlib import Path
 
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE
 from stirtank_orchestrator.exit_status import ExitStatus, RunFailed
-from stirtank_orchestrator.stability.alternation import explain_case
+from stirtank_orchestrator.runner.divergence_mode import explain_case
 from stirtank_orchestrator.templates import REPO_ROOT
 
 DEBIAN_FOAM_ETC = Path("/usr/share/openfoam")

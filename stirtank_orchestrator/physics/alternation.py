@@ -4,7 +4,8 @@ Why: the solver's checks trip on the symptom (a Courant number, a void fraction)
 steps after the cause, and their advice is the symptom's ("reduce deltaT"). A lagged
 exchange shows itself earlier and unmistakably: the beads' total force from the liquid
 flips sign every coupling step and grows by a fixed factor, the unstable eigenvalue of
-the coupling step (``stability.coupling_modes``). Table 8's 2A (no pressure gradient,
+the coupling step (``physics.coupling_modes``); ``runner.divergence_mode`` reads it
+from a diverged run's folder. Table 8's 2A (no pressure gradient,
 so no buoyancy) died so at t = 7.35 s: from 5 N to 715 N in 31 steps, x 1.17 a step,
 in the packed bottom corner (void fraction 0.30) where the explicit virtual mass's
 reaction outweighs the liquid; a smaller deltaT does not help there, the implicit form
@@ -15,13 +16,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from stirtank_orchestrator.contracts import CASE_FILE
-from stirtank_orchestrator.stability.coupling_modes import spectral_radius
+from stirtank_orchestrator.physics.coupling_modes import spectral_radius
 
 #: consecutive sign flips of the total force that make an alternation: a healthy run's
 #: total is the beads' weight carried by the liquid and keeps its direction from step to
@@ -37,9 +36,6 @@ MIN_RISE = 10.0
 CVM_FLOOR = 0.5
 DRAG_TIMES = (2e-4, 5e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1)
 FORCE_COLUMNS = ("sumFx", "sumFy", "sumFz")
-COUPLING_LOG = Path("postProcessing") / "coupling.dat"
-#: the coupling log's last rows read: far more than an alternation lasts before a trip
-TAIL_ROWS = 2000
 
 
 def alternating_growth(rows: Sequence[Mapping[str, float]],
@@ -98,7 +94,7 @@ def explain(rows: Sequence[Mapping[str, float]], models: Mapping[str, Any],
             f"{seen}: the explicit virtual mass's one-step lag. In cells packed to void "
             f"fraction {eps:.2f} its reaction outweighs the liquid there, and the one-cell "
             f"model of the coupling step grows x {lo:.3g} to {hi:.3g} a step over drag "
-            "times of 0.2 ms to 0.1 s (stability/coupling_modes.py, Cvm 0.5), and a "
+            "times of 0.2 ms to 0.1 s (physics/coupling_modes.py, Cvm 0.5), and a "
             "smaller deltaT does not cure it. Set models.virtual_mass_form = 'implicit' "
             "(the same force, its added mass moved with the bead), or "
             "models.virtual_mass = false")
@@ -110,43 +106,7 @@ def explain(rows: Sequence[Mapping[str, float]], models: Mapping[str, Any],
     else:
         out.update(mechanism="a coupling mode")
         out["advice"] = (f"{seen}: a lagged exchange between beads and liquid "
-                         "(stability/coupling_modes.py shows the mechanisms), set off before "
+                         "(physics/coupling_modes.py shows the mechanisms), set off before "
                          "the criterion that stopped the run")
     return out
 
-
-def explain_case(case: Path) -> dict[str, Any] | None:
-    """``explain`` on a case folder's coupling log, with its case file's models and
-    coupling interval; None without either (a liquid-only run has no coupling log)."""
-    from stirtank_orchestrator.case_model import SpecError
-    from stirtank_orchestrator.case_model.io import load
-    from stirtank_orchestrator.runner.progress import read_coupling_log
-
-    rows = read_coupling_log(case / COUPLING_LOG)
-    if not rows or not (case / CASE_FILE).is_file():
-        return None
-    try:
-        spec = load(case / CASE_FILE)
-    except (SpecError, ValueError, OSError):
-        return None
-    mode = explain(rows[-TAIL_ROWS:], spec.models.model_dump(), spec.numerics.cfd_dt)
-    if mode is not None:
-        before = checkpoint_before(case, mode["start_time"])
-        mode["checkpoint_before"] = before
-        if before is not None:  # the solver's last fluid state is already inside the mode
-            mode["advice"] += (f"; the last checkpoint before the mode began is t = "
-                               f"{before:g} s")
-    return mode
-
-
-def checkpoint_before(case: Path, t: float) -> float | None:
-    """The latest DEM checkpoint (a LIGGGHTS restart) strictly before ``t`` [s]."""
-    from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX
-
-    times = []
-    for path in (case / RESTART_DIR).glob(RESTART_PREFIX + "*"):
-        try:
-            times.append(float(path.name.removeprefix(RESTART_PREFIX)))
-        except ValueError:
-            continue
-    return max((x for x in times if x < t - 1e-9), default=None)
