@@ -133,7 +133,7 @@ def test_a_diverged_runs_error_names_the_mode_and_divergence_json_keeps_it(tmp_p
     # checkpoints before and after the mode's start (t = 0.1 s, the last healthy row)
     (case / "DEM" / "restart").mkdir(parents=True)
     for name in ("0.05", "0.08", "0.12"):
-        (case / "DEM" / "restart" / f"liggghts.restart.{name}").write_bytes(b"")
+        (case / "DEM" / "restart" / f"liggghts.restart.{name}").write_bytes(b"restart")
     err = divergence_error(case, "stirtankDemFoam")
     assert isinstance(err, DivergenceError)
     text = str(err)

@@ -27,6 +27,7 @@ from stirtank_orchestrator.case.liggghts_script import (
 )
 from stirtank_orchestrator.case_model import CaseSpec, Issue, plan
 from stirtank_orchestrator.numerical_limits import Setup, judge
+from stirtank_orchestrator.physics.alternation import model_growth
 from stirtank_orchestrator.runner.local import ToolError, solver_path
 
 #: spec key of a force -> (spec key of what it needs, why)
@@ -146,8 +147,6 @@ def virtual_mass_warnings(spec: CaseSpec) -> list[str]:
     if not (m.virtual_mass and m.virtual_mass_form == "explicit" and not m.pressure_gradient
             and not m.buoyancy and plan(spec).coupled):
         return []
-    from stirtank_orchestrator.physics.alternation import model_growth
-
     lo, hi = model_growth(m.voidfraction_min, spec.numerics.cfd_dt)
     return [f"models.virtual_mass_form = 'explicit' with neither pressure_gradient nor "
             f"buoyancy: the beads pack the bottom, and at the void-fraction bound "

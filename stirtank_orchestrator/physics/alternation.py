@@ -6,7 +6,7 @@ exchange shows itself earlier and unmistakably: the beads' total force from the 
 flips sign every coupling step and grows by a fixed factor, the unstable eigenvalue of
 the coupling step (``physics.coupling_modes``); ``runner.divergence_mode`` reads it
 from a diverged run's folder. Table 8's 2A (no pressure gradient,
-so no buoyancy) died so at t = 7.35 s: from 5 N to 715 N in 31 steps, x 1.17 a step,
+so no buoyancy) died so at t = 7.351 s: from 6 N to 715 N in 29 steps, x 1.17 a step,
 in the packed bottom corner (void fraction 0.30) where the explicit virtual mass's
 reaction outweighs the liquid; a smaller deltaT does not help there, the implicit form
 does. The diagnosis names the mode, the step it began and what cures it.
@@ -109,4 +109,3 @@ def explain(rows: Sequence[Mapping[str, float]], models: Mapping[str, Any],
                          "(physics/coupling_modes.py shows the mechanisms), set off before "
                          "the criterion that stopped the run")
     return out
-

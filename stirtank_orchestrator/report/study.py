@@ -126,6 +126,10 @@ def member_row(name: str, rec: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+#: a member's figures shown beside the thesis's
+OURS = ("SI", "SI_half_width_95", "DI", "DI_half_width_95", "relative_error_eq67_percent")
+
+
 def _changes(rec: dict[str, Any]) -> dict[str, Any]:
     return dict((rec.get("start") or {}).get("changes") or {})
 
@@ -159,9 +163,7 @@ def table8_study(folder: Path) -> dict[str, Any]:
         base = rows.get(ref) if ref is not None else None
         entry: dict[str, Any] = {"case": case, "change": t["change"],
                                  "thesis": {k: t[k] for k in ("SI", "DI", "relative_error")},
-                                 "ours": {k: row.get(k) for k in (
-                                     "SI", "SI_half_width_95", "DI", "DI_half_width_95",
-                                     "relative_error_eq67_percent")} if row else None}
+                                 "ours": {k: row.get(k) for k in OURS} if row else None}
         if row and ref != BASE:
             entry["reference"] = ref
             entry["form"] = form_of(records[case])
@@ -177,9 +179,8 @@ def table8_study(folder: Path) -> dict[str, Any]:
                     told += 1
                     agree += int(same)
         table9.append(entry)
-    extra = [{"case": n, "form": form_of(records[n]), "ours": {k: rows[n].get(k) for k in (
-        "SI", "SI_half_width_95", "DI", "DI_half_width_95", "relative_error_eq67_percent")}}
-        for n in rows if n not in thesis]
+    extra = [{"case": n, "form": form_of(records[n]), "ours": {k: rows[n].get(k) for k in OURS}}
+             for n in rows if n not in thesis]
     return {"study": "thesis-table8", "base": BASE, "members": list(rows.values()),
             "n_members": len(rows), "table9": table9, "beyond_table9": extra,
             "directions": {"told": told, "agree": agree,

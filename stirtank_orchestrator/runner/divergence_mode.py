@@ -14,12 +14,13 @@ from stirtank_orchestrator.case_model import SpecError
 from stirtank_orchestrator.case_model.io import load
 from stirtank_orchestrator.contracts import CASE_FILE
 from stirtank_orchestrator.physics.alternation import explain
-from stirtank_orchestrator.runner.checkpoint import RESTART_DIR, RESTART_PREFIX
+from stirtank_orchestrator.runner.checkpoint import dem_restarts
 from stirtank_orchestrator.runner.progress import read_coupling_log
 
 COUPLING_LOG = Path("postProcessing") / "coupling.dat"
 #: the coupling log's last rows read: far more than an alternation lasts before a trip
 TAIL_ROWS = 2000
+
 
 def explain_case(case: Path) -> dict[str, Any] | None:
     """``explain`` on a case folder's coupling log, with its case file's models and
@@ -43,10 +44,4 @@ def explain_case(case: Path) -> dict[str, Any] | None:
 
 def checkpoint_before(case: Path, t: float) -> float | None:
     """The latest DEM checkpoint (a LIGGGHTS restart) strictly before ``t`` [s]."""
-    times = []
-    for path in (case / RESTART_DIR).glob(RESTART_PREFIX + "*"):
-        try:
-            times.append(float(path.name.removeprefix(RESTART_PREFIX)))
-        except ValueError:
-            continue
-    return max((x for x in times if x < t - 1e-9), default=None)
+    return max((x for x in dem_restarts(case).values() if x < t - 1e-9), default=None)
