@@ -70,6 +70,33 @@ def test_a_member_on_another_form_is_told_against_the_base_on_that_form(tmp_path
     assert "1C-implicit) †" in md and "† the member's window was not steady" in md
 
 
+def test_a_member_beyond_table9_tells_its_direction_and_is_not_counted(tmp_path):
+    """2A-buoyant (2A with the buoyancy kept) is not in Table 9: its sign against
+    1C-implicit is told, with no thesis's sign to agree with, so the count stays 0."""
+    buoyant = {"models.pressure_gradient": [True, False], "models.buoyancy": [False, True],
+               **IMPLICIT_VM}
+    _record(tmp_path, "1C", 0.80, 0.02, 0.20, 0.03)
+    _record(tmp_path, "2A-buoyant", 0.60, 0.02, 0.19, 0.03, changes=buoyant)
+    extra = table8_study(tmp_path)["beyond_table9"][0]
+    assert extra["reference"] is None and "direction" not in extra  # 1C-implicit missing
+    _record(tmp_path, "1C-implicit", 0.70, 0.02, 0.20, 0.03, changes=IMPLICIT_VM)
+    study = table8_study(tmp_path)
+    extra = {e["case"]: e for e in study["beyond_table9"]}
+    assert extra["2A-buoyant"]["reference"] == "1C-implicit"
+    assert extra["2A-buoyant"]["changes"] == {"models.pressure_gradient": False,
+                                              "models.buoyancy": True}
+    # SI 0.10 below, beyond sqrt(2) 0.02 = 0.028; DI 0.01 within sqrt(2) 0.03 = 0.042
+    assert extra["2A-buoyant"]["direction"]["SI"]["ours"] == -1
+    assert extra["2A-buoyant"]["direction"]["DI"]["ours"] == 0
+    assert "reference" not in extra["1C-implicit"]  # the base on a form: a row of its own
+    assert study["directions"] == {**study["directions"], "told": 0, "agree": 0}
+    write_table8_study(tmp_path)
+    md = (tmp_path / "summary.md").read_text()
+    assert ("| 2A-buoyant | pressure_gradient false, buoyancy true (on virtual_mass_form "
+            "implicit, told against 1C-implicit; not in Table 9) |") in md
+    assert "| ↓ / — | · / — |" in md
+
+
 def test_the_study_counts_the_directions_that_agree_with_table9(tmp_path):
     # thesis: 1A lowers SI (0.466 < 0.571) and DI (-0.111 < 0.024); 2A lowers SI (0.565)
     # and raises DI (0.104)

@@ -25,6 +25,9 @@ TABLE8 = {
     # without the pressure gradient the beads lose their buoyancy, pack the bottom corner,
     # and the explicit virtual mass diverges there: 2A runs on the implicit form
     "2A": {"models.pressure_gradient": False, "models.virtual_mass_form": "implicit"},
+    # not in Table 8: 2A with the buoyancy kept as its own force
+    "2A-buoyant": {"models.pressure_gradient": False, "models.buoyancy": True,
+                   "models.virtual_mass_form": "implicit"},
     "2B": {"models.virtual_mass": False},
     "2C": {"models.saffman": False},
     # Magnus reads the spin; spin coupling needs explicit drag, explicit drag a shorter

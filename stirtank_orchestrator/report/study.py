@@ -179,8 +179,7 @@ def table8_study(folder: Path) -> dict[str, Any]:
                     told += 1
                     agree += int(same)
         table9.append(entry)
-    extra = [{"case": n, "form": form_of(records[n]), "ours": {k: rows[n].get(k) for k in OURS}}
-             for n in rows if n not in thesis]
+    extra = [beyond_table9(n, records, rows) for n in rows if n not in thesis]
     return {"study": "thesis-table8", "base": BASE, "members": list(rows.values()),
             "n_members": len(rows), "table9": table9, "beyond_table9": extra,
             "directions": {"told": told, "agree": agree,
@@ -188,6 +187,28 @@ def table8_study(folder: Path) -> dict[str, Any]:
                                    "sqrt(h_member^2 + h_base^2) and the thesis's differs "
                                    "from its 1C"},
             "cost": study_cost(list(rows.values()))}
+
+
+def beyond_table9(name: str, records: dict[str, dict[str, Any]],
+                  rows: dict[str, dict[str, Any]]) -> dict[str, Any]:
+    """A member the thesis did not run (1C on another form, 2A with its buoyancy kept):
+    its changes beyond its form, and their direction against its reference, with no
+    thesis's sign to agree with (so it is not counted)."""
+    form = form_of(records[name])
+    changes = {k: v[1] for k, v in _changes(records[name]).items() if k not in FORM_KEYS}
+    entry: dict[str, Any] = {"case": name, "form": form, "changes": changes,
+                             "ours": {k: rows[name].get(k) for k in OURS}}
+    if not changes:  # the base on another form: its reference is the base itself
+        return entry
+    ref = reference_of(name, records)
+    entry["reference"] = ref
+    base = rows.get(ref) if ref is not None else None
+    if base is not None:
+        entry["direction"] = {k: {"ours": direction(rows[name][k],
+                                                    rows[name][f"{k}_half_width_95"],
+                                                    base[k], base[f"{k}_half_width_95"]),
+                                  "thesis": None, "agree": None} for k in ("SI", "DI")}
+    return entry
 
 
 def study_cost(rows: list[dict[str, Any]]) -> dict[str, Any]:
@@ -251,11 +272,20 @@ def table8_markdown(study: dict[str, Any]) -> str:
             f"{_pct(o.get('relative_error_eq67_percent'))} | {_arrow(d.get('SI'))} | "
             f"{_arrow(d.get('DI'))} |")
     for e in study.get("beyond_table9", []):
-        o = e["ours"]
-        lines.append(f"| {e['case']} | base on {_form_text(e['form'])} (not in Table 9) | "
+        o, d = e["ours"], e.get("direction") or {}
+        if e.get("changes"):
+            told = e.get("reference") or "its base on that form, not recorded"
+            on = f"on {_form_text(e['form'])}, " if e["form"] else ""
+            change = f"{_form_text(e['changes'])} ({on}told against {told}; not in Table 9)"
+        else:
+            change = f"base on {_form_text(e['form'])} (not in Table 9)"
+        if steady.get(e["case"]) is False:
+            change += " †"
+        lines.append(f"| {e['case']} | {change} | "
                      f"— | — | — | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
                      f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
-                     f"{_pct(o.get('relative_error_eq67_percent'))} | — | — |")
+                     f"{_pct(o.get('relative_error_eq67_percent'))} | {_arrow(d.get('SI'))} | "
+                     f"{_arrow(d.get('DI'))} |")
     dirs, cost = study["directions"], study["cost"]
     if any(v is False for v in steady.values()):
         lines += ["", "† the member's window was not steady when it reached the cap: its "
@@ -285,7 +315,9 @@ def table8_markdown(study: dict[str, Any]) -> str:
 
 
 def _form_text(form: dict[str, Any]) -> str:
-    return ", ".join(f"{k.split('.')[-1]} {v}" for k, v in form.items()) or "the base's forms"
+    """Settings as the sweep file writes them (booleans as TOML's true / false)."""
+    return ", ".join(f"{k.split('.')[-1]} {str(v).lower() if isinstance(v, bool) else v}"
+                     for k, v in form.items()) or "the base's forms"
 
 
 def write_table8_study(folder: Path) -> Path:
