@@ -32,9 +32,11 @@ TABLE8 = {
     "2C": {"models.saffman": False},
     # Magnus reads the spin; spin coupling needs explicit drag, explicit drag a shorter
     # interval (the thesis's own numerics differ here: stated in the sweep file)
+    # both diverged on the explicit virtual mass in a packed cell: the implicit form
     "2D": {"models.magnus": True, "models.spin_coupling": True,
-           "models.implicit_particle_drag": False, "numerics.cfd_dt": 5.0e-4},
-    "2E": {"models.basset": True},
+           "models.implicit_particle_drag": False, "models.virtual_mass_form": "implicit",
+           "numerics.cfd_dt": 5.0e-4},
+    "2E": {"models.basset": True, "models.virtual_mass_form": "implicit"},
     "3A": {"particles.sliding_friction": 0.15},
     "3B": {"particles.sliding_friction": 0.9},
     "3C": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.01},
