@@ -95,6 +95,59 @@ def test_the_recorded_2a_divergence_is_the_explicit_virtual_mass_lag():
     assert mode["growth_per_step"] == pytest.approx(0.5 * 0.7 / 0.3, rel=0.05)
 
 
+DIVERGED = Path(__file__).parents[1] / "validation" / "thesis-table8" / "diverged"
+BASE_MODELS = {"virtual_mass": True, "virtual_mass_form": "explicit",
+               "implicit_particle_drag": True, "basset": False}
+
+
+def test_the_recorded_2d_divergence_adds_the_explicit_drag_beyond_the_models_range():
+    """2D (explicit particle drag, 5e-4 s coupling) on the explicit virtual mass grew
+    x 2.13 a step: beyond the one-cell range of the virtual mass alone (its drag held
+    implicit), so the explicit drag's lag is named beside it."""
+    rows = json.loads((DIVERGED / "2D-explicit.json").read_text())["coupling_log_tail"]
+    models = {**BASE_MODELS, "implicit_particle_drag": False}
+    mode = explain(rows, models, 5e-4)
+    assert mode is not None
+    assert mode["mechanism"] == "explicit virtual mass and explicit particle drag"
+    assert mode["growth_per_step"] > mode["model_growth_per_step"][1]
+    assert "Table 8's 2D" in mode["advice"] and "virtual_mass_form = 'implicit'" in \
+        mode["advice"]
+    # the same log with the drag implicit: the virtual mass alone is named
+    assert explain(rows, BASE_MODELS, 5e-4)["mechanism"] == "explicit virtual mass"
+
+
+def test_the_recorded_2e_divergence_names_the_basset_force_beside_the_virtual_mass():
+    rows = json.loads((DIVERGED / "2E-explicit.json").read_text())["coupling_log_tail"]
+    mode = explain(rows, {**BASE_MODELS, "basset": True}, DT)
+    assert mode is not None
+    assert mode["mechanism"] == "explicit virtual mass and Basset history force"
+    lo, hi = mode["model_growth_per_step"]
+    assert lo <= mode["growth_per_step"] * (1 + 1e-3) and mode["growth_per_step"] < hi
+    # the advice's "a third": over one step the history integral of a jump in slip dw is
+    # about 2 dw / sqrt(dt), so F = cB 2 dw / sqrt(dt) with cB = 3/2 d^2 sqrt(pi rho mu),
+    # an added mass 3 d^2 sqrt(pi rho mu dt) against the virtual mass's 0.5 rho pi d^3 / 6
+    d, rho, mu = 2e-3, 1000.0, 1e-3
+    ratio = 3 * d**2 * np.sqrt(np.pi * rho * mu * DT) / (0.5 * rho * np.pi * d**3 / 6)
+    assert ratio == pytest.approx(1 / 3, abs=0.03)
+
+
+@pytest.mark.parametrize(("change", "case"), [
+    ({}, None), ({"pressure_gradient": False}, "2A"), ({"basset": True}, "2E"),
+    ({"implicit_particle_drag": False}, "2D"),
+    ({"basset": True, "virtual_mass_form": "implicit"}, None)])
+def test_preflight_warns_of_each_set_up_whose_explicit_virtual_mass_diverged(change, case):
+    from stirtank_orchestrator.case.preflight import virtual_mass_warnings
+
+    spec = from_preset("thesis-550rpm")
+    spec = spec.model_copy(update={"models": spec.models.model_copy(update=change)})
+    warned = virtual_mass_warnings(spec)
+    if case is None:
+        assert warned == []
+    else:
+        assert len(warned) == 1 and f"Table 8's {case} diverged" in warned[0]
+        assert "'implicit' is the same force" in warned[0]
+
+
 def test_the_one_cell_model_grows_at_every_drag_time_in_a_packed_cell():
     lo, hi = model_growth(0.3, DT)
     assert 1.0 < lo <= hi

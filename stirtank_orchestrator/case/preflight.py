@@ -139,21 +139,28 @@ def schedule_issues(spec: CaseSpec) -> list[Issue]:
 
 
 def virtual_mass_warnings(spec: CaseSpec) -> list[str]:
-    """The explicit virtual mass on beads without buoyancy: they pack the bottom, and in
-    packed cells the explicit form's lagged reaction outweighs the liquid (Table 8's 2A
-    diverged so; with the buoyancy the base 1C and every explicit member run so far held,
-    so only this set-up is warned)."""
+    """The explicit virtual mass beside what makes its lag grow in packed cells, each
+    seen to diverge on the thesis tank forked at 7.1 s (Table 8): no buoyancy (the beads
+    pack the bottom, 2A), the Basset force (a further lagged added mass, 2E), the explicit
+    particle drag (its own lag, 2D). The base 1C and every other explicit member held,
+    so only these set-ups are warned."""
     m = spec.models
-    if not (m.virtual_mass and m.virtual_mass_form == "explicit" and not m.pressure_gradient
-            and not m.buoyancy and plan(spec).coupled):
+    if not (m.virtual_mass and m.virtual_mass_form == "explicit" and plan(spec).coupled):
+        return []
+    why = ([("neither pressure_gradient nor buoyancy: the beads pack the bottom", "2A",
+             "0.25 s")] if not m.pressure_gradient and not m.buoyancy else []) + \
+        ([("the Basset force, whose history adds a lagged added mass", "2E", "0.25 s")]
+         if m.basset else []) + \
+        ([("implicit_particle_drag = false, whose lag adds its own", "2D", "0.13 s")]
+         if not m.implicit_particle_drag else [])
+    if not why:
         return []
     lo, hi = model_growth(m.voidfraction_min, spec.numerics.cfd_dt)
-    return [f"models.virtual_mass_form = 'explicit' with neither pressure_gradient nor "
-            f"buoyancy: the beads pack the bottom, and at the void-fraction bound "
-            f"({m.voidfraction_min:g}) the one-cell model of the explicit form grows x "
-            f"{lo:.3g} to {hi:.3g} a coupling step (physics/coupling_modes.py); forked "
-            "into the thesis tank so, Table 8's 2A diverged in 0.25 s; 'implicit' is the "
-            "same force without the lag"]
+    return [f"models.virtual_mass_form = 'explicit' with {text}; at the void-fraction "
+            f"bound ({m.voidfraction_min:g}) the one-cell model of the explicit form alone "
+            f"grows x {lo:.3g} to {hi:.3g} a coupling step (physics/coupling_modes.py); "
+            f"forked into the thesis tank so, Table 8's {case} diverged in {when}; "
+            "'implicit' is the same force without the lag" for text, case, when in why]
 
 
 def preflight(spec: CaseSpec, need_solver: bool = True) -> tuple[list[Issue], list[str]]:

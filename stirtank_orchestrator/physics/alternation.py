@@ -72,6 +72,29 @@ def model_growth(min_void_fraction: float, dt: float, cvm: float = CVM_FLOOR
     return min(radii), max(radii)
 
 
+#: what else lags in the same exchange, and why it adds to the virtual mass's mode
+ALSO = {
+    "Basset history force": (
+        "the Basset history force lags too: over a coupling step it acts as a further "
+        "added mass of about 3 d^2 sqrt(pi rho_f mu dt), a third of the virtual mass's "
+        "for 2 mm beads in water at 1 ms (Table 8's 2E diverged so)"),
+    "explicit particle drag": (
+        "the growth is beyond that range: the explicit particle drag's own lag adds to "
+        "it, the coupling interval against the dense beads' response time (Table 8's 2D "
+        "diverged so)"),
+}
+
+
+def _other_lags(models: Mapping[str, Any], growth: float, model_high: float) -> list[str]:
+    """The lagged terms beside the explicit virtual mass that the case has on: the
+    Basset force always, the explicit drag where the growth is beyond the virtual
+    mass's own range (the one-cell model holds the drag implicit)."""
+    out = ["Basset history force"] if models.get("basset") else []
+    if not models.get("implicit_particle_drag", True) and not growth <= model_high:
+        out.append("explicit particle drag")
+    return out
+
+
 def explain(rows: Sequence[Mapping[str, float]], models: Mapping[str, Any],
             dt: float) -> dict[str, Any] | None:
     """The mechanism and its cure when the log ends in an alternation (else None).
@@ -89,15 +112,17 @@ def explain(rows: Sequence[Mapping[str, float]], models: Mapping[str, Any],
     out: dict[str, Any] = {**mode, "min_void_fraction_raw": eps}
     if models.get("virtual_mass") and models.get("virtual_mass_form", "explicit") == "explicit":
         lo, hi = model_growth(eps, dt) if math.isfinite(eps) else (math.nan, math.nan)
-        out.update(mechanism="explicit virtual mass", model_growth_per_step=[lo, hi])
+        also = _other_lags(models, mode["growth_per_step"], hi)
+        out.update(mechanism=" and ".join(["explicit virtual mass", *also]),
+                   model_growth_per_step=[lo, hi])
         out["advice"] = (
             f"{seen}: the explicit virtual mass's one-step lag. In cells packed to void "
             f"fraction {eps:.2f} its reaction outweighs the liquid there, and the one-cell "
             f"model of the coupling step grows x {lo:.3g} to {hi:.3g} a step over drag "
             "times of 0.2 ms to 0.1 s (physics/coupling_modes.py, Cvm 0.5), and a "
-            "smaller deltaT does not cure it. Set models.virtual_mass_form = 'implicit' "
-            "(the same force, its added mass moved with the bead), or "
-            "models.virtual_mass = false")
+            "smaller deltaT does not cure it" + "".join(f"; {ALSO[a]}" for a in also) +
+            ". Set models.virtual_mass_form = 'implicit' (the same force, its added mass "
+            "moved with the bead), or models.virtual_mass = false")
     elif not models.get("implicit_particle_drag", True):
         out.update(mechanism="explicit particle drag")
         out["advice"] = (f"{seen}: the explicit particle drag's lag, a coupling interval "
