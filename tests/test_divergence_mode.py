@@ -100,20 +100,23 @@ BASE_MODELS = {"virtual_mass": True, "virtual_mass_form": "explicit",
                "implicit_particle_drag": True, "basset": False}
 
 
-def test_the_recorded_2d_divergence_adds_the_explicit_drag_beyond_the_models_range():
+def test_the_recorded_2d_divergence_is_the_virtual_mass_and_the_explicit_drag():
     """2D (explicit particle drag, 5e-4 s coupling) on the explicit virtual mass grew
     x 2.13 a step: beyond the one-cell range of the virtual mass alone (its drag held
-    implicit), so the explicit drag's lag is named beside it."""
+    implicit), inside the range with the drag held over the step, as 2D ran."""
     rows = json.loads((DIVERGED / "2D-explicit.json").read_text())["coupling_log_tail"]
     models = {**BASE_MODELS, "implicit_particle_drag": False}
     mode = explain(rows, models, 5e-4)
     assert mode is not None
     assert mode["mechanism"] == "explicit virtual mass and explicit particle drag"
-    assert mode["growth_per_step"] > mode["model_growth_per_step"][1]
+    lo, hi = mode["model_growth_per_step"]
+    assert lo < mode["growth_per_step"] < hi
     assert "Table 8's 2D" in mode["advice"] and "virtual_mass_form = 'implicit'" in \
         mode["advice"]
-    # the same log with the drag implicit: the virtual mass alone is named
-    assert explain(rows, BASE_MODELS, 5e-4)["mechanism"] == "explicit virtual mass"
+    # read as if the drag were implicit: the virtual mass alone, whose range it exceeds
+    alone = explain(rows, BASE_MODELS, 5e-4)
+    assert alone["mechanism"] == "explicit virtual mass"
+    assert alone["growth_per_step"] > alone["model_growth_per_step"][1]
 
 
 def test_the_recorded_2e_divergence_names_the_basset_force_beside_the_virtual_mass():

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from stirtank_orchestrator.physics.coupling_modes import spectral_radius
+from stirtank_orchestrator.physics.coupling_modes import Drag, spectral_radius
 
 #: consecutive sign flips of the total force that make an alternation: a healthy run's
 #: total is the beads' weight carried by the liquid and keeps its direction from step to
@@ -63,36 +63,34 @@ def alternating_growth(rows: Sequence[Mapping[str, float]],
             "force_start_N": float(mags[0]), "force_end_N": float(mags[-1])}
 
 
-def model_growth(min_void_fraction: float, dt: float, cvm: float = CVM_FLOOR
-                 ) -> tuple[float, float]:
+def model_growth(min_void_fraction: float, dt: float, cvm: float = CVM_FLOOR,
+                 drag: Drag = "implicit") -> tuple[float, float]:
     """The one-cell model's growth per step of the explicit virtual mass at this packing,
-    over the drag times of ``DRAG_TIMES``: (least, most)."""
+    over the drag times of ``DRAG_TIMES``, with the particle drag ``drag``: (least,
+    most)."""
     alpha = min(max(1.0 - min_void_fraction, 1e-6), 0.95)
-    radii = [spectral_radius(tau, alpha, cvm, "explicit", dt) for tau in DRAG_TIMES]
+    radii = [spectral_radius(tau, alpha, cvm, "explicit", dt, drag=drag)
+             for tau in DRAG_TIMES]
     return min(radii), max(radii)
 
 
 #: what else lags in the same exchange, and why it adds to the virtual mass's mode
 ALSO = {
+    "explicit particle drag": (
+        "the explicit particle drag lags too, its force held over the coupling step, and "
+        "the model's range counts it (Table 8's 2D diverged so)"),
     "Basset history force": (
         "the Basset history force lags too: over a coupling step it acts as a further "
         "added mass of about 3 d^2 sqrt(pi rho_f mu dt), a third of the virtual mass's "
-        "for 2 mm beads in water at 1 ms (Table 8's 2E diverged so)"),
-    "explicit particle drag": (
-        "the growth is beyond that range: the explicit particle drag's own lag adds to "
-        "it, the coupling interval against the dense beads' response time (Table 8's 2D "
+        "for 2 mm beads in water at 1 ms, which the model leaves out (Table 8's 2E "
         "diverged so)"),
 }
 
 
-def _other_lags(models: Mapping[str, Any], growth: float, model_high: float) -> list[str]:
-    """The lagged terms beside the explicit virtual mass that the case has on: the
-    Basset force always, the explicit drag where the growth is beyond the virtual
-    mass's own range (the one-cell model holds the drag implicit)."""
-    out = ["Basset history force"] if models.get("basset") else []
-    if not models.get("implicit_particle_drag", True) and not growth <= model_high:
-        out.append("explicit particle drag")
-    return out
+def _other_lags(models: Mapping[str, Any]) -> list[str]:
+    """The lagged terms beside the explicit virtual mass that the case has on."""
+    return (["explicit particle drag"] if not models.get("implicit_particle_drag", True)
+            else []) + (["Basset history force"] if models.get("basset") else [])
 
 
 def explain(rows: Sequence[Mapping[str, float]], models: Mapping[str, Any],
@@ -111,8 +109,10 @@ def explain(rows: Sequence[Mapping[str, float]], models: Mapping[str, Any],
             f"{mode['steps']} steps)")
     out: dict[str, Any] = {**mode, "min_void_fraction_raw": eps}
     if models.get("virtual_mass") and models.get("virtual_mass_form", "explicit") == "explicit":
-        lo, hi = model_growth(eps, dt) if math.isfinite(eps) else (math.nan, math.nan)
-        also = _other_lags(models, mode["growth_per_step"], hi)
+        also = _other_lags(models)
+        drag: Drag = "explicit" if "explicit particle drag" in also else "implicit"
+        lo, hi = model_growth(eps, dt, drag=drag) if math.isfinite(eps) else \
+            (math.nan, math.nan)
         out.update(mechanism=" and ".join(["explicit virtual mass", *also]),
                    model_growth_per_step=[lo, hi])
         out["advice"] = (
