@@ -247,6 +247,39 @@ def _arrow(d: dict[str, Any] | None) -> str:
     return f"{mark[d['ours']]} / {mark[d['thesis']]}{agree}"
 
 
+def _ours_cells(e: dict[str, Any]) -> str:
+    """SI, DI, error and both told signs of a summary's row, as table cells."""
+    o, d = e["ours"] or {}, e.get("direction") or {}
+    return (f"{_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
+            f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
+            f"{_pct(o.get('relative_error_eq67_percent'))} | {_arrow(d.get('SI'))} | "
+            f"{_arrow(d.get('DI'))} |")
+
+
+def _dagger(e: dict[str, Any], steady: dict[str, Any]) -> str:
+    return " †" if e["ours"] and steady.get(e["case"]) is False else ""
+
+
+def _table9_row(e: dict[str, Any], steady: dict[str, Any]) -> str:
+    t = e["thesis"]
+    change = e["change"] + (f" (on {_form_text(e['form'])}, told against "
+                            f"{e['reference'] or 'its base on that form, not recorded'})"
+                            if "reference" in e else "")
+    return (f"| {e['case']} | {change}{_dagger(e, steady)} | {t['SI']:.3f} | {t['DI']:.3f} | "
+            f"{t['relative_error']:.1f} % | {_ours_cells(e)}")
+
+
+def _beyond_row(e: dict[str, Any], steady: dict[str, Any]) -> str:
+    """A member the thesis did not run: its changes, its form and its reference."""
+    if e.get("changes"):
+        told = e.get("reference") or "its base on that form, not recorded"
+        on = f"on {_form_text(e['form'])}, " if e["form"] else ""
+        change = f"{_form_text(e['changes'])} ({on}told against {told}; not in Table 9)"
+    else:
+        change = f"base on {_form_text(e['form'])} (not in Table 9)"
+    return f"| {e['case']} | {change}{_dagger(e, steady)} | — | — | — | {_ours_cells(e)}"
+
+
 def table8_markdown(study: dict[str, Any]) -> str:
     lines = ["# Table 8 at tank scale: the thesis's sensitivity matrix", "",
              f"![Eq. 67 error against cost]({ERROR_COST_PNG})", "",
@@ -258,34 +291,8 @@ def table8_markdown(study: dict[str, Any]) -> str:
              "error ours | SI dir. ours / thesis | DI dir. ours / thesis |",
              "|---|---|---|---|---|---|---|---|---|---|"]
     steady = {r["member"]: r.get("steady") for r in study["members"]}
-    for e in study["table9"]:
-        o, t, d = e["ours"] or {}, e["thesis"], e.get("direction") or {}
-        change = e["change"] + (f" (on {_form_text(e['form'])}, told against "
-                                f"{e['reference'] or 'its base on that form, not recorded'})"
-                                if "reference" in e else "")
-        if e["ours"] and steady.get(e["case"]) is False:
-            change += " †"
-        lines.append(
-            f"| {e['case']} | {change} | {t['SI']:.3f} | {t['DI']:.3f} | "
-            f"{t['relative_error']:.1f} % | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
-            f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
-            f"{_pct(o.get('relative_error_eq67_percent'))} | {_arrow(d.get('SI'))} | "
-            f"{_arrow(d.get('DI'))} |")
-    for e in study.get("beyond_table9", []):
-        o, d = e["ours"], e.get("direction") or {}
-        if e.get("changes"):
-            told = e.get("reference") or "its base on that form, not recorded"
-            on = f"on {_form_text(e['form'])}, " if e["form"] else ""
-            change = f"{_form_text(e['changes'])} ({on}told against {told}; not in Table 9)"
-        else:
-            change = f"base on {_form_text(e['form'])} (not in Table 9)"
-        if steady.get(e["case"]) is False:
-            change += " †"
-        lines.append(f"| {e['case']} | {change} | "
-                     f"— | — | — | {_pm(o.get('SI'), o.get('SI_half_width_95'))} | "
-                     f"{_pm(o.get('DI'), o.get('DI_half_width_95'))} | "
-                     f"{_pct(o.get('relative_error_eq67_percent'))} | {_arrow(d.get('SI'))} | "
-                     f"{_arrow(d.get('DI'))} |")
+    lines += [_table9_row(e, steady) for e in study["table9"]]
+    lines += [_beyond_row(e, steady) for e in study.get("beyond_table9", [])]
     dirs, cost = study["directions"], study["cost"]
     if any(v is False for v in steady.values()):
         lines += ["", "† the member's window was not steady when it reached the cap: its "
