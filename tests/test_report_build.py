@@ -433,8 +433,8 @@ def test_report_of_the_shipped_table8_sweep_layout(tmp_path):
     assert_valid_pngs(rep.html.parent, html.images)
     members = next(t for t in html.tables if t[0][0] == "member")
     states = {r[0]: r[2] for r in members[1:]}
-    # 17 cases, 1C-implicit and 2A-buoyant
-    assert states["3E"] == "pending" and len(states) == 19
+    # 17 cases, 1C-implicit, 2A-buoyant and 2D-no-Magnus
+    assert states["3E"] == "pending" and len(states) == 20
 
 
 def test_results_of_another_format_cost_one_section_not_the_report(run_dir, tmp_path):

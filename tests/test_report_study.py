@@ -97,6 +97,29 @@ def test_a_member_beyond_table9_tells_its_direction_and_is_not_counted(tmp_path)
     assert "| ↓ / — | · / — |" in md
 
 
+def test_2d_is_told_against_its_own_numerics_without_the_magnus_force(tmp_path):
+    """2D changes the drag's form, the interval and the spin coupling with the Magnus
+    force: its sign is the Magnus force's only against the member with all of those
+    and no Magnus (2D-no-Magnus), never against 1C or 1C-implicit."""
+    forms = {"models.spin_coupling": [False, True],
+             "models.implicit_particle_drag": [True, False],
+             "numerics.cfd_dt": [1e-3, 5e-4], **IMPLICIT_VM}
+    _record(tmp_path, "1C", 0.60, 0.01, 0.20, 0.03)
+    _record(tmp_path, "1C-implicit", 0.60, 0.01, 0.20, 0.03, changes=IMPLICIT_VM)
+    _record(tmp_path, "2D", 0.70, 0.01, 0.20, 0.03,
+            changes={"models.magnus": [False, True], **forms})
+    rows = {e["case"]: e for e in table8_study(tmp_path)["table9"]}
+    assert rows["2D"]["reference"] is None and "direction" not in rows["2D"]
+    _record(tmp_path, "2D-no-Magnus", 0.69, 0.01, 0.20, 0.03, changes=forms)
+    study = table8_study(tmp_path)
+    rows = {e["case"]: e for e in study["table9"]}
+    assert rows["2D"]["reference"] == "2D-no-Magnus"
+    # 0.01 apart, within sqrt(2) 0.01: no sign, where against 1C it would be up
+    assert rows["2D"]["direction"]["SI"]["ours"] == 0
+    extra = {e["case"]: e for e in study["beyond_table9"]}
+    assert extra["2D-no-Magnus"]["changes"] == {}  # all of it is numerics
+
+
 def test_the_study_counts_the_directions_that_agree_with_table9(tmp_path):
     # thesis: 1A lowers SI (0.466 < 0.571) and DI (-0.111 < 0.024); 2A lowers SI (0.565)
     # and raises DI (0.104)

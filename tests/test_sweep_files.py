@@ -36,6 +36,9 @@ TABLE8 = {
     "2D": {"models.magnus": True, "models.spin_coupling": True,
            "models.implicit_particle_drag": False, "models.virtual_mass_form": "implicit",
            "numerics.cfd_dt": 5.0e-4},
+    # not in Table 8: 2D's numerics without the Magnus force, 2D's reference
+    "2D-no-Magnus": {"models.spin_coupling": True, "models.implicit_particle_drag": False,
+                     "models.virtual_mass_form": "implicit", "numerics.cfd_dt": 5.0e-4},
     "2E": {"models.basset": True, "models.virtual_mass_form": "implicit"},
     "3A": {"particles.sliding_friction": 0.15},
     "3B": {"particles.sliding_friction": 0.9},

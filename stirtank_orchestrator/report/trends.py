@@ -29,11 +29,14 @@ PROPERTY_KEYS = {
     "particles.restitution": "restitution e (Fig. 21)",
 }
 RPM_KEY = "impeller.rpm"
-#: numerical forms a member may take away from the base's because the base's form
-#: diverges in its state (the explicit virtual mass in packed cells once 2A's beads lose
-#: their buoyancy: physics/alternation.py). Such a member is compared with the base run
-#: on the same form, a member of the sweep itself, so the difference is its change's alone.
-FORM_KEYS = ("models.virtual_mass_form",)
+#: numerical forms a member may take away from the base's, because the base's form
+#: diverges in its state (the explicit virtual mass in packed cells: 2A, 2D, 2E,
+#: physics/alternation.py) or because its change needs them (Magnus reads the spin,
+#: which LIGGGHTS hands over only with the explicit drag, and that needs a shorter
+#: interval: 2D). Such a member is compared with the base run on the same forms, a member
+#: of the sweep itself, so the difference is its change's alone.
+FORM_KEYS = ("models.virtual_mass_form", "models.implicit_particle_drag",
+             "models.spin_coupling", "numerics.cfd_dt")
 
 
 @dataclass(frozen=True)
