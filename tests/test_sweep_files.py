@@ -43,7 +43,9 @@ TABLE8 = {
     "3A": {"particles.sliding_friction": 0.15},
     "3B": {"particles.sliding_friction": 0.9},
     "3C": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.01},
-    "3D": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.5},
+    # diverged on the explicit virtual mass 2.77 s after the fork: the implicit form
+    "3D": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.5,
+           "models.virtual_mass_form": "implicit"},
     "3E": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 1.0},
     "3F": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e6},
     # 100 MPa: a 2.5x shorter DEM step (the thesis: 3B ran 60.4 % shorter than 3G)

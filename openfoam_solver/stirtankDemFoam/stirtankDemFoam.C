@@ -124,6 +124,10 @@ int main(int argc, char *argv[])
             runTime.setTime(lastGoodTime, runTime.timeIndex() - 1);
             runTime.writeNow();
             monitor.writeDiagnosis(runTime.globalPath()/"divergence.json", lastGoodTime);
+            // No rank may leave before the master has written the diagnosis: exit(3)
+            // aborts MPI, and a rank that got there first killed the master mid-write
+            // (Table 8's 3D stopped with status 3 and no divergence.json)
+            returnReduce(label(1), sumOp<label>());
             break;
         }
 
