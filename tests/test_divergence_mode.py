@@ -210,3 +210,31 @@ def test_without_a_coupling_log_the_checks_advice_stands(tmp_path):
     err = divergence_error(tmp_path, "simpleFoam")
     assert err is not None and str(err).endswith("reduce deltaT")
     assert "mode" not in json.loads((tmp_path / "divergence.json").read_text())
+
+
+def test_a_lost_diagnosis_is_read_from_the_coupling_log(tmp_path):
+    """3D's solver stopped with status 3 and no divergence.json (a rank's abort beat the
+    master's write): the error still names the mode, and divergence.json is written."""
+    case = tmp_path / "case"
+    (case / "postProcessing").mkdir(parents=True)
+    (case / "case.toml").write_text(dumps(from_preset("thesis-550rpm")))
+    rows = _rows(np.vstack([_healthy(100), _alternating(30, 1.18, a0=40.0)]))
+    names = ["time", "sumFx", "sumFy", "sumFz", "minVoidfractionRaw"]
+    (case / "postProcessing" / "coupling.dat").write_text(
+        "# " + " ".join(names) + "\n" +
+        "".join(" ".join(repr(float(r[k])) for k in names) + "\n" for r in rows))
+    # without the diverged status (a run that ended well) the log is not read
+    assert divergence_error(case, "stirtankDemFoam", 0) is None
+    assert not (case / "divergence.json").exists()
+    err = divergence_error(case, "stirtankDemFoam", 3)
+    assert isinstance(err, DivergenceError)
+    assert "left no diagnosis" in str(err) and "explicit virtual mass" in str(err)
+    saved = json.loads((case / "divergence.json").read_text())
+    assert saved["criterion"] == "unknown" and saved["mode"]["steps"] == 30
+    # a healthy log with no diagnosis is no divergence: the caller's own error stands
+    (case / "divergence.json").unlink()
+    (case / "postProcessing" / "coupling.dat").write_text(
+        "# " + " ".join(names) + "\n" + "".join(
+            " ".join(repr(float(r[k])) for k in names) + "\n" for r in _rows(_healthy(50))))
+    assert divergence_error(case, "stirtankDemFoam", 3) is None
+    assert not (case / "divergence.json").exists()

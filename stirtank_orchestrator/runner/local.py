@@ -71,18 +71,22 @@ def run_tool(case: Path, args: Sequence[str], log_name: str | None = None) -> fl
     wall = time.perf_counter() - t0
     if rc != 0:
         tail = "".join(log.read_text(errors="replace").splitlines(keepends=True)[-25:])
-        diverged = divergence_error(case, args[0]) if rc == ExitStatus.RUN_FAILED else None
+        diverged = divergence_error(case, args[0], rc) if rc == ExitStatus.RUN_FAILED \
+            else None
         if diverged is not None:
             raise diverged
         raise ToolError(f"{args[0]} failed with status {rc} in {case}; log {log}:\n{tail}")
     return wall
 
 
-def divergence_error(case: Path, app: str) -> DivergenceError | None:
-    """The solver's own diagnosis (divergence.json) as an error, if it wrote one."""
+def divergence_error(case: Path, app: str, status: int | None = None
+                     ) -> DivergenceError | None:
+    """The solver's own diagnosis (divergence.json) as an error, if it wrote one; else,
+    when it exited with the diverged status 3, the coupling mode its log ends in, if any
+    (a rank's abort can beat the master's write: the diagnosis is then written here)."""
     diagnosis_file = case / DIVERGENCE_FILE
     if not diagnosis_file.is_file():
-        return None
+        return _lost_diagnosis(case, app) if status == ExitStatus.RUN_FAILED else None
     diagnosis = json.loads(diagnosis_file.read_text())
     advice = diagnosis["advice"]
     if "mode" not in diagnosis:
@@ -100,6 +104,21 @@ def divergence_error(case: Path, app: str) -> DivergenceError | None:
         f"{advice}",
         diagnosis,
     )
+
+
+def _lost_diagnosis(case: Path, app: str) -> DivergenceError | None:
+    mode = explain_case(case)
+    if mode is None:
+        return None
+    diagnosis = {"criterion": "unknown", "value": None, "limit": None,
+                 "time": mode["end_time"], "mode": mode,
+                 "advice": "the solver stopped with status 3 and wrote no divergence.json; "
+                           "this diagnosis is read from its coupling log"}
+    tmp = (case / DIVERGENCE_FILE).with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(diagnosis, indent=4))
+    tmp.replace(case / DIVERGENCE_FILE)
+    return DivergenceError(f"{app} stopped with status 3 at t = {mode['end_time']:g} and "
+                           f"left no diagnosis; its coupling log: {mode['advice']}", diagnosis)
 
 
 @dataclass(frozen=True)

@@ -115,7 +115,7 @@ def _judge_exit(proc: subprocess.Popen[bytes], case: Path, app: str, log: Path,
     """Raise what the solver's end means: a divergence (its diagnosis file: under mpirun
     its exit status 3 can arrive as 0), or a failure with the log's tail; ``stopped``: a
     stage without checkpoints ended by our own signal, which is no failure."""
-    diverged = divergence_error(case, Path(app).name)
+    diverged = divergence_error(case, Path(app).name, proc.returncode)
     if diverged is not None:
         raise diverged
     if proc.returncode != 0 and not stopped:
