@@ -238,3 +238,14 @@ def test_a_lost_diagnosis_is_read_from_the_coupling_log(tmp_path):
             " ".join(repr(float(r[k])) for k in names) + "\n" for r in _rows(_healthy(50))))
     assert divergence_error(case, "stirtankDemFoam", 3) is None
     assert not (case / "divergence.json").exists()
+
+
+def test_the_recorded_3d_divergence_is_the_explicit_virtual_mass_late_in_the_run():
+    """3D (rolling friction 0.5) held 2.7 s on the explicit form, then packed a cell to
+    the bound and went the way 2A did, slower: inside the model's range there."""
+    rows = json.loads((DIVERGED / "3D-explicit.json").read_text())["coupling_log_tail"]
+    mode = explain(rows, BASE_MODELS, DT)
+    assert mode is not None and mode["mechanism"] == "explicit virtual mass"
+    assert mode["start_time"] == pytest.approx(9.823) and mode["min_void_fraction_raw"] == 0.3
+    lo, hi = mode["model_growth_per_step"]
+    assert lo < mode["growth_per_step"] < hi
