@@ -12,7 +12,8 @@ the implicit particle drag (v relaxes towards U_n + F/K as exp(-dt/tau)), or wit
 explicit one (the step's force held: v moves by dt/tau of the way, and overshoots where
 dt > tau); then the liquid with -K (U - v_n) implicit. The step is linear in
 x = (U_n, U_n-1, v_n, v_n-1); its spectral radius above 1 means a mode that grows (1 is
-the neutral mode of the mixture's momentum). Gravity and contacts add no feedback and are left out.
+the neutral mode of the mixture's momentum). Gravity and contacts add no feedback and are
+left out.
 """
 
 from __future__ import annotations

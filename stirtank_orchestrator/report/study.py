@@ -150,6 +150,12 @@ def reference_of(name: str, records: dict[str, dict[str, Any]]) -> str | None:
                  and set(_changes(r)) == set(form) and form_of(r) == form), None)
 
 
+def _told(row: dict[str, Any], base: dict[str, Any], key: str) -> int | None:
+    """The sign of ``key`` (SI or DI) from ``base`` to ``row``, told by their half-widths."""
+    return direction(row[key], row[f"{key}_half_width_95"], base[key],
+                     base[f"{key}_half_width_95"])
+
+
 def table8_study(folder: Path) -> dict[str, Any]:
     """summary.json of the Table 8 study from its member records."""
     records = load_records(folder)
@@ -170,8 +176,7 @@ def table8_study(folder: Path) -> dict[str, Any]:
         if row and base is not None and case != BASE:
             entry["direction"] = {}
             for k in ("SI", "DI"):
-                ours = direction(row[k], row[f"{k}_half_width_95"], base[k],
-                                 base[f"{k}_half_width_95"])
+                ours = _told(row, base, k)
                 theirs = _sign(t[k] - t_base[k])
                 same = None if not ours or not theirs else ours == theirs
                 entry["direction"][k] = {"ours": ours, "thesis": theirs, "agree": same}
@@ -204,10 +209,8 @@ def beyond_table9(name: str, records: dict[str, dict[str, Any]],
     entry["reference"] = ref
     base = rows.get(ref) if ref is not None else None
     if base is not None:
-        entry["direction"] = {k: {"ours": direction(rows[name][k],
-                                                    rows[name][f"{k}_half_width_95"],
-                                                    base[k], base[f"{k}_half_width_95"]),
-                                  "thesis": None, "agree": None} for k in ("SI", "DI")}
+        entry["direction"] = {k: {"ours": _told(rows[name], base, k), "thesis": None,
+                                  "agree": None} for k in ("SI", "DI")}
     return entry
 
 

@@ -14,6 +14,7 @@ import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from stirtank_orchestrator.contracts import DIVERGENCE_FILE
 from stirtank_orchestrator.exit_status import ExitStatus, RunFailed
@@ -93,9 +94,7 @@ def divergence_error(case: Path, app: str, status: int | None = None
         mode = explain_case(case)  # the cause, read from the steps before the trip
         if mode is not None:
             diagnosis["mode"] = mode
-            tmp = diagnosis_file.with_suffix(".json.tmp")
-            tmp.write_text(json.dumps(diagnosis, indent=4))
-            tmp.replace(diagnosis_file)
+            _write_diagnosis(case, diagnosis)
     if "mode" in diagnosis:
         advice = f"{diagnosis['mode']['advice']} (the check's own advice: {advice})"
     return DivergenceError(
@@ -106,6 +105,13 @@ def divergence_error(case: Path, app: str, status: int | None = None
     )
 
 
+def _write_diagnosis(case: Path, diagnosis: dict[str, Any]) -> None:
+    """divergence.json replaced whole: a reader never sees half of it."""
+    tmp = (case / DIVERGENCE_FILE).with_suffix(".json.tmp")
+    tmp.write_text(json.dumps(diagnosis, indent=4))
+    tmp.replace(case / DIVERGENCE_FILE)
+
+
 def _lost_diagnosis(case: Path, app: str) -> DivergenceError | None:
     mode = explain_case(case)
     if mode is None:
@@ -114,9 +120,7 @@ def _lost_diagnosis(case: Path, app: str) -> DivergenceError | None:
                  "time": mode["end_time"], "mode": mode,
                  "advice": "the solver stopped with status 3 and wrote no divergence.json; "
                            "this diagnosis is read from its coupling log"}
-    tmp = (case / DIVERGENCE_FILE).with_suffix(".json.tmp")
-    tmp.write_text(json.dumps(diagnosis, indent=4))
-    tmp.replace(case / DIVERGENCE_FILE)
+    _write_diagnosis(case, diagnosis)
     return DivergenceError(f"{app} stopped with status 3 at t = {mode['end_time']:g} and "
                            f"left no diagnosis; its coupling log: {mode['advice']}", diagnosis)
 
