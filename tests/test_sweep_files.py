@@ -46,7 +46,9 @@ TABLE8 = {
     # diverged on the explicit virtual mass 2.77 s after the fork: the implicit form
     "3D": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 0.5,
            "models.virtual_mass_form": "implicit"},
-    "3E": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 1.0},
+    # twice 3D's rolling friction: the implicit form from the start
+    "3E": {"particles.sliding_friction": 0.9, "particles.rolling_friction": 1.0,
+           "models.virtual_mass_form": "implicit"},
     "3F": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e6},
     # 100 MPa: a 2.5x shorter DEM step (the thesis: 3B ran 60.4 % shorter than 3G)
     "3G": {"particles.sliding_friction": 0.9, "particles.youngs_modulus": 1.0e8,
