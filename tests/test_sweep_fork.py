@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 import tomli_w
 
+from stirtank_orchestrator.case.liggghts_script import RESET_STEP_VARIABLE
 from stirtank_orchestrator.case_model import load, loads
 from stirtank_orchestrator.case_model.presets import preset_data
 from stirtank_orchestrator.ert.steady import mser_steady_state
@@ -34,9 +35,10 @@ SPEED_TOL = 0.03
 
 
 def _settling_case(folder: Path, drag: str, end: float, numerics: dict | None = None,
-                   **particles: float) -> None:
+                   models: dict | None = None, **particles: float) -> None:
     data = preset_data("settling")
     data["models"]["drag"] = drag
+    data["models"].update(models or {})
     data["particles"].update(particles)
     data["schedule"]["end_time"] = end
     data["numerics"]["write_interval"] = T_FORK
@@ -93,29 +95,43 @@ def test_a_forked_member_keeps_the_beads_and_falls_at_its_own_drag_laws_speed(tm
     # step no reset of the step count (LIGGGHTS takes one only right before a run)
     script = (member / "in.liggghts.resume").read_text()
     assert "coefficientRestitution peratomtypepair 1 0.5" in script
-    assert "reset_timestep" not in script
+    assert "reset_timestep" not in script and RESET_STEP_VARIABLE not in script
 
 
 @pytest.mark.slow
 @pytest.mark.solver
-def test_a_fork_onto_a_shorter_dem_step_keeps_the_clock_and_the_bead(tmp_path):
+@pytest.mark.parametrize("virtual_mass", [False, True], ids=["no-vm", "explicit-vm"])
+def test_a_fork_onto_a_shorter_dem_step_keeps_the_clock_and_the_bead(tmp_path,
+                                                                      virtual_mass):
     """Table 8's 3G needs a 2.5x shorter DEM step than its parent: the member's dumps
     must still say the fluid's time (step x its own DEM step), so its bead is where the
-    parent's is at the same time, and nothing is inserted again."""
+    parent's is at the same time, and nothing is inserted again. With the base's
+    explicit virtual mass the solver defines a fix (the kept velocity) after the script,
+    and LIGGGHTS takes a restart's reset_timestep only right before a run: the reset is
+    the solver's, at its first run (3G stopped there when the script held it)."""
     parent, member = tmp_path / "parent", tmp_path / "member"
-    _settling_case(parent, "Gidaspow", T_PARENT_END)
+    models = {"virtual_mass": True, "virtual_mass_form": "explicit"} if virtual_mass else {}
+    _settling_case(parent, "Gidaspow", T_PARENT_END, models=models)
     proc = _run("run", str(parent), "--np", "1")
     assert proc.returncode == 0, proc.stdout + proc.stderr
     dt_parent = json.loads((parent / "plan.json").read_text())["dem_dt"]
     _settling_case(member, "Gidaspow", T_PARENT_END, {"dem_dt": dt_parent / 2.5},
-                   youngs_modulus=1.0e8)
+                   models=models, youngs_modulus=1.0e8)
     spec = load(member / "case.toml")
     record = fork_case(parent, member, spec, 1, at=T_FORK)
     assert record["changes"]["numerics.dem_dt"][1] == pytest.approx(dt_parent / 2.5)
     proc = _run("run", str(member), "--np", "1", "--resume")
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    n_fork = round(T_FORK / (dt_parent / 2.5))
     script = (member / "in.liggghts.resume").read_text()
-    assert f"reset_timestep  {round(T_FORK / (dt_parent / 2.5))}" in script
+    assert f"variable        {RESET_STEP_VARIABLE} string {n_fork}" in script
+    assert "reset_timestep" not in script
+    # the solver's clock reads the asked-for step before its first run, and LIGGGHTS
+    # got the reset right before that run
+    assert f"Resumed at DEM step {n_fork} " in (member / "log.stirtankDemFoam").read_text()
+    log = (member / "log.liggghts").read_text().splitlines()
+    at = log.index(f"reset_timestep {n_fork}")
+    assert log[at + 1].startswith("run ")
     run = json.loads((member / "run.json").read_text())
     assert run["status"] == "complete" and run["particles_final"] == 1
     dump_dt = spec.numerics.dump_interval

@@ -45,6 +45,8 @@ from stirtank_orchestrator.templates import LIGGGHTS_TEMPLATES, render
 #: neighbour skin over d_p, and the box's padding beyond the tank in d_p
 SKIN_OVER_DIAMETER = 0.5
 PAD_OVER_DIAMETER = 2.0
+#: the resumed script's step count, read by the solver (bridge/liggghtsBridge.C)
+RESET_STEP_VARIABLE = "stirtank_reset_step"
 
 
 def neighbour_bin(diameter: float) -> float:
@@ -280,9 +282,13 @@ def write_script(case: Path, spec: CaseSpec, geo: TankGeometry, plan: Plan,
         dump=dump,
     )
     if restart is not None and restart_time is not None:
-        # LIGGGHTS takes a restart's reset only as the last command before the run
+        # LIGGGHTS takes a restart's reset_timestep only right before a run, and the
+        # solver defines fixes after the script (the explicit virtual mass's kept
+        # velocity): the solver issues the reset this variable asks for at its first run
         text += ("\n# the checkpoint's time in this case's DEM steps (a fork may change the "
-                 f"step)\nreset_timestep  {round(restart_time / plan.dem_dt)}\n")
+                 "step), set by the solver right before its first run\n"
+                 f"variable        {RESET_STEP_VARIABLE} string "
+                 f"{round(restart_time / plan.dem_dt)}\n")
     out = case / ("in.liggghts" if restart is None else "in.liggghts.resume")
     out.write_text(text)
     (case / "DEM" / "post").mkdir(parents=True, exist_ok=True)

@@ -13,6 +13,8 @@
 #include "modify.h"
 #include "fix.h"
 #include "force.h"
+#include "input.h"
+#include "variable.h"
 
 #include <vector>
 
@@ -27,7 +29,8 @@ LiggghtsBridge::LiggghtsBridge
 )
 :
     lmp_(nullptr),
-    setupNext_(true)
+    setupNext_(true),
+    pendingStep_(-1)
 {
     // "-screen none" crashes insert/pack on rank 0: send the screen to a file
     std::vector<std::string> args =
@@ -39,6 +42,14 @@ LiggghtsBridge::LiggghtsBridge
     }
     lammps_open(int(argv.size()), argv.data(), comm, &lmp_);
     lammps_file(lmp_, script.c_str());
+
+    LAMMPS_NS::Variable& vars =
+        *static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->input->variable;
+    char name[] = "stirtank_reset_step";
+    if (vars.find(name) >= 0)
+    {
+        pendingStep_ = std::stol(vars.retrieve(name));
+    }
 }
 
 
@@ -60,6 +71,12 @@ void LiggghtsBridge::command(const std::string& cmd)
 
 void LiggghtsBridge::run(int nSteps)
 {
+    if (pendingStep_ >= 0)
+    {
+        command("reset_timestep " + std::to_string(pendingStep_));
+        pendingStep_ = -1;
+        setupNext_ = true;
+    }
     std::string cmd = "run " + std::to_string(nSteps);
     if (!setupNext_)
     {
@@ -79,6 +96,10 @@ void LiggghtsBridge::define(const std::string& cmd)
 
 long LiggghtsBridge::step() const
 {
+    if (pendingStep_ >= 0)
+    {
+        return pendingStep_;
+    }
     return long(static_cast<LAMMPS_NS::LAMMPS*>(lmp_)->update->ntimestep);
 }
 

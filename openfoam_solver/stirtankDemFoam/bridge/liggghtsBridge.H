@@ -30,6 +30,11 @@ class LiggghtsBridge
     //- The next run sets up (pre yes): the first, and the first after a fix
     //  was removed
     bool setupNext_;
+    //- The step count a resumed script asks for (its variable
+    //  stirtank_reset_step), -1 if none: LIGGGHTS takes a restart's
+    //  reset_timestep only right before a run, and this solver defines fixes
+    //  after the script, so the first run issues it
+    long pendingStep_;
 
 public:
 
@@ -59,7 +64,7 @@ public:
     //- Make the next run set LIGGGHTS up again
     void setUpNextRun() { setupNext_ = true; }
 
-    //- The DEM step LIGGGHTS is at
+    //- The DEM step LIGGGHTS is at (a pending reset's, before the first run)
     long step() const;
 
     //- Remove a fix. Why not command("unfix ..."): a "run ... pre no" keeps
